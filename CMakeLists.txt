@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(semroad VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SEMROAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SEMROAD_BUILD_TESTS "Build the tests" ON)
+option(SEMROAD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(SEMROAD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_library(TINYGLTF_LIBRARY tinygltf REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+
+# Debian's tinygltf is a shared library whose header includes <stb_image.h> from /usr/include/stb.
+add_library(tinygltf_imported INTERFACE)
+target_link_libraries(tinygltf_imported INTERFACE ${TINYGLTF_LIBRARY})
+target_include_directories(tinygltf_imported SYSTEM INTERFACE ${STB_INCLUDE_DIR})
+
+if(SEMROAD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(SEMROAD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Library folders, bottom to top (DESIGN.md): core never depends on sensors or sim.
+add_subdirectory(core)
+add_subdirectory(sensors)
+add_subdirectory(sim)
+add_subdirectory(tools)
+if(SEMROAD_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

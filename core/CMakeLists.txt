@@ -1,0 +1,23 @@
+add_library(semroad_core
+  common/semantic_class.cc
+  geometry/geodesy.cc
+  geometry/ground_plane.cc
+  geometry/pinhole_camera.cc
+  geometry/random.cc
+  geometry/se3.cc
+)
+target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(semroad_core PUBLIC Eigen3::Eigen PRIVATE ${GeographicLib_LIBRARIES})
+
+if(SEMROAD_BUILD_TESTS)
+  add_executable(semroad_core_test
+    geometry/geodesy_test.cc
+    geometry/ground_plane_test.cc
+    geometry/pinhole_camera_test.cc
+    geometry/random_test.cc
+    geometry/se3_test.cc
+  )
+  target_link_libraries(semroad_core_test PRIVATE semroad_core GTest::gtest_main)
+  gtest_discover_tests(semroad_core_test DISCOVERY_TIMEOUT 60)
+endif()

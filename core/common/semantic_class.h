@@ -1,0 +1,43 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace semroad {
+
+/// Semantic classes of the road elements the map holds (Sec. II-B) and of the background the
+/// simulator places around them. The numeric values are stored in files: append, never reorder.
+enum class SemanticClass : int {
+  kRoad = 0,
+  kLaneSolid = 1,
+  kLaneDashed = 2,
+  kArrowStraight = 3,
+  kArrowLeft = 4,
+  kArrowRight = 5,
+  kDiamond = 6,
+  kStopLine = 7,
+  kCrosswalk = 8,
+  kStreetLamp = 9,
+  kSignPole = 10,
+  kTrafficLight = 11,
+  kBuilding = 12,
+  kTree = 13,
+  kFence = 14,
+  kParkedCar = 15,
+  kTerrain = 16,
+};
+
+inline constexpr int kNumSemanticClasses = 17;
+
+/// snake_case name used in files ("lane_dashed", "street_lamp", ...).
+const char* SemanticClassName(SemanticClass c);
+std::optional<SemanticClass> SemanticClassFromName(const std::string& name);
+
+/// Painted on the road surface (lanes and ground signs).
+bool IsGroundClass(SemanticClass c);
+/// Pole objects: lamps, sign poles, traffic lights (Sec. II-B).
+bool IsPoleClass(SemanticClass c);
+/// Standardized, persistent road elements a semantic map keeps (not background, not the road).
+bool IsMapClass(SemanticClass c);
+
+}  // namespace semroad

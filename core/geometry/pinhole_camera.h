@@ -1,0 +1,42 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace semroad {
+
+/// A pinhole camera with radial-tangential ("radtan", OpenCV's plumb-bob with k1 k2 p1 p2)
+/// distortion, the model EuRoC and Kalibr write. Camera frame: x right, y down, z forward;
+/// pixel (0, 0) is the centre of the top-left pixel.
+struct PinholeRadtanCamera {
+  int width = 640;
+  int height = 400;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // px
+  double k1 = 0, k2 = 0, p1 = 0, p2 = 0;  // radial and tangential coefficients
+
+  /// Empty when valid, else what is wrong.
+  std::string Check() const;
+
+  /// Distorts a normalized image point (x/z, y/z); optionally returns d(distorted)/d(point).
+  Eigen::Vector2d Distort(const Eigen::Vector2d& xy, Eigen::Matrix2d* J = nullptr) const;
+  /// Inverse of Distort by Gauss-Newton; exact to 1e-12 inside the image.
+  Eigen::Vector2d Undistort(const Eigen::Vector2d& xy_distorted) const;
+
+  /// Projects a point in the camera frame to a pixel; empty when the point is not in front
+  /// (z <= min_depth_m). J_pixel_point, if given, receives d(pixel)/d(p_cam).
+  std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_cam,
+                                         Eigen::Matrix<double, 2, 3>* J_pixel_point = nullptr,
+                                         double min_depth_m = 1e-6) const;
+  /// The ray through a pixel, as a point on the z = 1 plane of the camera frame.
+  Eigen::Vector3d Unproject(const Eigen::Vector2d& pixel) const;
+
+  /// True when the pixel lies inside the image, margin_px from its border.
+  bool InImage(const Eigen::Vector2d& pixel, double margin_px = 0.0) const;
+
+  /// The same camera at another resolution (intrinsics scaled, distortion unchanged).
+  PinholeRadtanCamera Scaled(double factor) const;
+};
+
+}  // namespace semroad
