@@ -1,4 +1,5 @@
 add_library(semroad_core
+  common/file_io.cc
   common/semantic_class.cc
   geometry/geodesy.cc
   geometry/ground_plane.cc

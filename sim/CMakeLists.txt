@@ -1,13 +1,22 @@
 add_library(semroad_sim
+  scenario/scenario.cc
+  scenario/world_job.cc
+  trajectory/route.cc
+  trajectory/trajectory.cc
+  world/gltf_export.cc
+  world/ground_truth_io.cc
   world/keypoints.cc
   world/mesh.cc
   world/road_geometry.cc
   world/road_markings.cc
   world/road_network.cc
+  world/topview.cc
   world/roadside_objects.cc
   world/world.cc
 )
-target_link_libraries(semroad_sim PUBLIC semroad_core semroad_sensors)
+target_link_libraries(semroad_sim
+  PUBLIC semroad_core semroad_sensors opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE tinygltf_imported nlohmann_json::nlohmann_json yaml-cpp)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test

@@ -102,7 +102,7 @@ Entity PlaceSign(const Site& site, const Eigen::Vector2d& travel, const std::str
 Entity PlaceTrafficLight(const Site& site, const Eigen::Vector2d& travel, double arm_m) {
   Entity e;
   e.semantic_class = SemanticClass::kTrafficLight;
-  constexpr double kHeightM = 5.9;
+  constexpr double kHeightM = 6.4;  // the head hangs below the arm, above the clearance
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d d = Lift(travel, 0.0);
   const Eigen::Vector3d right(travel.y(), -travel.x(), 0.0);

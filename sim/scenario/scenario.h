@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "sensors/rig.h"
+#include "sim/trajectory/route.h"
+#include "sim/trajectory/trajectory.h"
+#include "sim/world/world.h"
+
+namespace semroad::sim {
+
+enum class DriveRole { kMapping, kLocalization };
+/// Appearance presets (rendered by sim/render).
+enum class Season { kSummer, kAutumn, kWinter, kRain, kNight };
+
+const char* SeasonName(Season s);
+
+/// One drive of a scenario: a route driven once, with its own appearance, traffic and seed.
+struct DriveOptions {
+  std::string name;
+  DriveRole role = DriveRole::kMapping;
+  std::string route;
+  Season season = Season::kSummer;
+  double time_of_day_h = 12.0;
+  double traffic_density = 0.3;  // 0: empty roads; 1: dense
+  SpeedOptions speed;
+  uint64_t seed = 1;
+};
+
+/// A scenario (YAML, version 1): the world, the rig, the routes and the drives. All drives share
+/// the world's origin; every trajectory is in that local ENU frame.
+struct Scenario {
+  std::string name;
+  std::string source;  // the file it was read from
+  WorldOptions world;
+  sensors::Rig rig;
+  std::vector<RouteOptions> routes;
+  std::vector<DriveOptions> drives;
+
+  const RouteOptions* FindRoute(const std::string& name) const;
+  const DriveOptions* FindDrive(const std::string& name) const;
+};
+
+/// Reads and checks a scenario. Errors name the file, the line, the key and what was expected:
+/// unknown keys, wrong types, values out of range, names that refer to nothing.
+Result<Scenario> LoadScenario(const std::string& path);
+/// The same from YAML text; `source` names it in errors.
+Result<Scenario> ParseScenario(const std::string& yaml_text, const std::string& source);
+
+}  // namespace semroad::sim
