@@ -11,13 +11,14 @@ TEST(Rig, DefaultCameraSeesTheRoadAheadBelowTheHorizon) {
   const Rig rig = DefaultRig();
   ASSERT_EQ(rig.Check(), "");
   EXPECT_NEAR(rig.T_body_cam.linear().determinant(), 1.0, 1e-12);
-  // A point on the road 20 m ahead of the camera projects below the image centre, near the middle
-  // column; a point 1 km ahead at camera height projects above the centre (pitched down 5 deg).
+  // A point on the road 10 m ahead of the camera (8.5 deg below its height, more than the 5 deg
+  // pitch) projects below the image centre, in the middle column up to the tangential distortion
+  // (1e-3 px); a point 1 km ahead at camera height projects above the centre.
   const SE3 T_cam_body = Inverse(rig.T_body_cam);
-  const auto road = rig.camera.Project(T_cam_body * Eigen::Vector3d(21.8, 0, 0));
+  const auto road = rig.camera.Project(T_cam_body * Eigen::Vector3d(11.8, 0, 0));
   ASSERT_TRUE(road.has_value());
   EXPECT_GT(road->y(), rig.camera.cy);
-  EXPECT_NEAR(road->x(), rig.camera.cx, 1e-9);
+  EXPECT_NEAR(road->x(), rig.camera.cx, 1e-3);
   const auto far = rig.camera.Project(T_cam_body * Eigen::Vector3d(1000, 0, 1.5));
   ASSERT_TRUE(far.has_value());
   // tan(5 deg) * fx = 66.5 px above the centre (distortion changes it by under a pixel there).

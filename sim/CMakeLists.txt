@@ -20,9 +20,16 @@ target_link_libraries(semroad_sim
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test
+    scenario/scenario_test.cc
+    trajectory/trajectory_test.cc
     world/road_geometry_test.cc
     world/world_test.cc
   )
-  target_link_libraries(semroad_sim_test PRIVATE semroad_sim GTest::gtest_main)
+  target_link_libraries(semroad_sim_test PRIVATE semroad_sim semroad_test_support tinygltf_imported GTest::gtest_main)
   gtest_discover_tests(semroad_sim_test DISCOVERY_TIMEOUT 60)
+endif()
+
+if(SEMROAD_BUILD_BENCHMARKS)
+  add_executable(semroad_sim_benchmark world/world_benchmark.cc)
+  target_link_libraries(semroad_sim_benchmark PRIVATE semroad_sim benchmark::benchmark)
 endif()

@@ -10,7 +10,9 @@
 namespace semroad::sim {
 namespace {
 
-constexpr double kTimeKnotS = 0.1;   // knots of the distance-over-time spline
+// Knots of the distance-over-time spline: 0.5 s smooths the corners of the planned speed
+// profile into a jerk of a few m/s^3, as a driver would.
+constexpr double kTimeKnotS = 0.5;
 constexpr double kPlanStepM = 0.25;  // grid of the speed profile
 
 // Route distance at uniform times, from a speed profile limited by curvature, stops and

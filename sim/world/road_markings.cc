@@ -40,22 +40,27 @@ Eigen::Vector3d PaintPoint(const Road& road, double s, double l) {
   return road.surface.Point(ws, l) + kPaintLiftM * road.surface.Normal(ws, l);
 }
 
-// A strip over [s_begin, s_end] x [l_right, l_left] following the surface, lifted by `lift`.
+// A strip over [s_begin, s_end] x [l_right, l_left] following the surface, `across` quads wide,
+// lifted by kPaintLiftM along the normal when it is paint.
 void AddStrip(const Road& road, double s_begin, double s_end, double l_right, double l_left,
-              double step_m, bool paint, Mesh* mesh) {
+              double step_m, bool paint, Mesh* mesh, int across = 1) {
   const std::vector<double> s = Steps(s_begin, s_end, step_m);
   const uint32_t first = static_cast<uint32_t>(mesh->positions.size());
+  const uint32_t row = static_cast<uint32_t>(across + 1);
   for (double si : s) {
-    for (double l : {l_right, l_left}) {
-      const double ws = road.WrapS(si);
+    const double ws = road.WrapS(si);
+    for (int k = 0; k <= across; ++k) {
+      const double l = l_right + (l_left - l_right) * k / across;
       const Eigen::Vector3d n = road.surface.Normal(ws, l);
       mesh->positions.push_back(road.surface.Point(ws, l) + (paint ? kPaintLiftM : 0.0) * n);
       mesh->normals.push_back(n.cast<float>());
     }
   }
   for (uint32_t i = 0; i + 1 < s.size(); ++i) {
-    const uint32_t a = first + 2 * i;  // right at s_i; a + 1 left at s_i
-    mesh->indices.insert(mesh->indices.end(), {a, a + 2, a + 3, a, a + 3, a + 1});
+    for (uint32_t k = 0; k < row - 1; ++k) {
+      const uint32_t a = first + i * row + k;  // (s_i, l_k); a + 1 is one step left
+      mesh->indices.insert(mesh->indices.end(), {a, a + row, a + row + 1, a, a + row + 1, a + 1});
+    }
   }
 }
 
@@ -254,7 +259,10 @@ void BuildSurfaces(World* world, int* next_id) {
     surface.road_id = road.id;
     surface.subtype = road.name;
     const double hw = road.HalfWidth();
-    AddStrip(road, 0.0, road.length_m(), -hw, hw, kSurfaceStepM, false, &surface.mesh);
+    // About 1 m quads: the surface's crossfall and grade change along s, so wide quads would
+    // leave paint in or millimetres above their chords.
+    AddStrip(road, 0.0, road.length_m(), -hw, hw, kSurfaceStepM, false, &surface.mesh,
+             static_cast<int>(std::ceil(2.0 * hw)));
     world->entities.push_back(std::move(surface));
 
     for (int side : {-1, 1}) {

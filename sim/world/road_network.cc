@@ -148,7 +148,16 @@ SmoothStepProfile MakeGradeProfile(const WorldOptions& o, const World& world, co
                                    Random& random) {
   std::vector<SmoothStepProfile::Step> steps;
   if (o.hills == 0 || o.max_grade == 0.0) return SmoothStepProfile(0.0);
-  std::vector<std::pair<double, double>> free = FreeIntervals(world, road.id, 40.0);
+  // Profiles live on [0, length]: split stretches that wrap around a closed road's start.
+  std::vector<std::pair<double, double>> free;
+  for (const auto& [begin, end] : FreeIntervals(world, road.id, 40.0)) {
+    if (end <= road.length_m()) {
+      free.push_back({begin, end});
+    } else {
+      free.push_back({begin, road.length_m()});
+      free.push_back({0.0, end - road.length_m()});
+    }
+  }
   for (int h = 0; h < o.hills; ++h) {
     // The longest free stretch that is left.
     auto best = std::max_element(free.begin(), free.end(), [](const auto& x, const auto& y) {

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# End-to-end test of `semroad world`: outputs, the Khronos glTF validator, determinism, errors.
+# usage: cli_test.sh SEMROAD_BINARY SOURCE_DIR WORK_DIR NODE
+set -euo pipefail
+semroad=$1 src=$2 work=$3 node=$4
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+for scenario in town_loop hills; do
+  "$semroad" world "$src/scenarios/$scenario.yaml" --out "$work/$scenario" > "$work/$scenario.log" 2>&1 \
+    || { cat "$work/$scenario.log"; fail "semroad world $scenario"; }
+  for f in world.glb topview.png ground_truth/entities.json ground_truth/lanes.json ground_truth/roads.json; do
+    [ -s "$work/$scenario/$f" ] || fail "$scenario: $f missing or empty"
+  done
+  "$node" "$src/tools/gltf_validator/validate.js" "$work/$scenario/world.glb" || fail "$scenario: glTF validator"
+done
+
+# The same scenario twice gives byte-identical outputs.
+"$semroad" world "$src/scenarios/town_loop.yaml" --out "$work/again" > /dev/null 2>&1
+diff -r "$work/town_loop" "$work/again" > /dev/null || fail "two runs of town_loop differ"
+
+# Bad input: a non-zero exit and a message naming the file, line and key.
+cat > "$work/bad.yaml" <<'YAML'
+version: 1
+name: bad
+world:
+  lanes: {per_direction: 7}
+routes: []
+drives: []
+YAML
+if "$semroad" world "$work/bad.yaml" --out "$work/bad" 2> "$work/bad.err"; then fail "bad scenario accepted"; fi
+grep -q "bad.yaml:4: world.lanes.per_direction: expected an integer in \[1, 4\], got 7" "$work/bad.err" \
+  || { cat "$work/bad.err"; fail "unexpected error message"; }
+[ ! -e "$work/bad" ] || fail "a refused scenario left outputs behind"
+if "$semroad" world "$work/missing.yaml" --out "$work/x" 2> "$work/missing.err"; then fail "missing file accepted"; fi
+grep -q "missing.yaml: cannot open" "$work/missing.err" || fail "missing file message"
+echo "cli test passed"
