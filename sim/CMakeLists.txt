@@ -1,4 +1,6 @@
 add_library(semroad_sim
+  assets/scene_assets.cc
+  assets/textures.cc
   scenario/scenario.cc
   scenario/world_job.cc
   trajectory/route.cc
@@ -6,6 +8,7 @@ add_library(semroad_sim
   world/gltf_export.cc
   world/ground_truth_io.cc
   world/keypoints.cc
+  world/objects.cc
   world/mesh.cc
   world/road_geometry.cc
   world/road_markings.cc
@@ -20,6 +23,7 @@ target_link_libraries(semroad_sim
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test
+    assets/scene_assets_test.cc
     scenario/scenario_test.cc
     trajectory/trajectory_test.cc
     world/road_geometry_test.cc

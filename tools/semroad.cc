@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/assets/scene_assets.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/world_job.h"
 
@@ -19,6 +20,7 @@ usage:
   semroad world SCENARIO.yaml --out DIR   generate the world: DIR/world.glb, DIR/ground_truth/,
                                           DIR/topview.png
   semroad run SCENARIO.yaml --out DIR     the main job on a scenario (so far: the world)
+  semroad scenes --out DIR                write the textures and the object catalog (scenes/)
   semroad help                            this text
 )";
 
@@ -77,6 +79,21 @@ int World(int argc, char** argv) {
   return 0;
 }
 
+int Scenes(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2, {"out"});
+  if (!args || !args->positional.empty() || !args->options.count("out")) {
+    std::cerr << "usage: semroad scenes --out DIR\n";
+    return 2;
+  }
+  if (const auto s = semroad::sim::WriteSceneAssets(args->options.at("out")); !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  std::printf("wrote %s/textures/*.png and %s/catalog.glb\n", args->options.at("out").c_str(),
+              args->options.at("out").c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,6 +104,7 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   try {
     if (command == "world" || command == "run") return World(argc, argv);
+    if (command == "scenes") return Scenes(argc, argv);
   } catch (const std::exception& e) {
     // A broken invariant: report it rather than abort without a word.
     std::cerr << "semroad: internal error: " << e.what() << "\n";

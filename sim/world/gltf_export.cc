@@ -7,6 +7,7 @@
 #include <tiny_gltf.h>
 
 #include "core/common/file_io.h"
+#include "sim/assets/textures.h"
 
 namespace semroad::sim {
 namespace {
@@ -56,15 +57,57 @@ class GlbBuilder {
     return materials_[key] = static_cast<int>(model_.materials.size()) - 1;
   }
 
-  // Adds a mesh relative to its bounds' centre and returns the node holding it.
-  int Node(const std::string& name, const Mesh& mesh, int material, Value::Object extras) {
+  // A material that draws a texture (embedded once as PNG), white-lit.
+  int TexturedMaterial(const std::string& texture) {
+    const auto it = textured_materials_.find(texture);
+    if (it != textured_materials_.end()) return it->second;
+    const std::string png = EncodePng(MakeTexture(texture));
+    tinygltf::Image image;
+    image.name = texture;
+    image.mimeType = "image/png";
+    image.bufferView = View(png.data(), png.size(), 0);
+    model_.images.push_back(image);
+    if (model_.samplers.empty()) {
+      tinygltf::Sampler sampler;
+      sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+      sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+      sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
+      model_.samplers.push_back(sampler);
+    }
+    tinygltf::Texture t;
+    t.name = texture;
+    t.sampler = 0;
+    t.source = static_cast<int>(model_.images.size()) - 1;
+    model_.textures.push_back(t);
+    tinygltf::Material m;
+    m.name = texture;
+    m.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model_.textures.size()) - 1;
+    m.pbrMetallicRoughness.metallicFactor = 0.0;
+    m.pbrMetallicRoughness.roughnessFactor = 0.8;
+    model_.materials.push_back(m);
+    return textured_materials_[texture] = static_cast<int>(model_.materials.size()) - 1;
+  }
+
+  // Adds the parts (mesh, material) as one glTF mesh relative to their bounds' centre and returns
+  // the node holding it.
+  int Node(const std::string& name, const std::vector<std::pair<const Mesh*, int>>& parts, Value::Object extras) {
     tinygltf::Node node;
     node.name = name;
     node.extras = Value(std::move(extras));
-    if (!mesh.empty()) {
-      const Eigen::Vector3d center = mesh.Bounds().center();
+    Eigen::AlignedBox3d bounds;
+    for (const auto& [mesh, material] : parts) {
+      if (!mesh->empty()) bounds.extend(mesh->Bounds());
+    }
+    if (!bounds.isEmpty()) {
+      const Eigen::Vector3d center = bounds.center();
       node.translation = {center.x(), center.y(), center.z()};
-      node.mesh = AddMesh(name, mesh, center, material);
+      tinygltf::Mesh m;
+      m.name = name;
+      for (const auto& [mesh, material] : parts) {
+        if (!mesh->empty()) m.primitives.push_back(Primitive(*mesh, center, material));
+      }
+      model_.meshes.push_back(m);
+      node.mesh = static_cast<int>(model_.meshes.size()) - 1;
     }
     model_.nodes.push_back(node);
     return static_cast<int>(model_.nodes.size()) - 1;
@@ -99,7 +142,9 @@ class GlbBuilder {
     view.buffer = 0;
     view.byteOffset = offset;
     view.byteLength = bytes;
-    view.target = target;
+    view.target = target;  // 0 (none) for images
+    // Keep every view 4-byte aligned.
+    buffer.resize((buffer.size() + 3) / 4 * 4, 0);
     model_.bufferViews.push_back(view);
     return static_cast<int>(model_.bufferViews.size()) - 1;
   }
@@ -117,7 +162,7 @@ class GlbBuilder {
     return static_cast<int>(model_.accessors.size()) - 1;
   }
 
-  int AddMesh(const std::string& name, const Mesh& mesh, const Eigen::Vector3d& center, int material) {
+  tinygltf::Primitive Primitive(const Mesh& mesh, const Eigen::Vector3d& center, int material) {
     std::vector<float> positions, normals;
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
@@ -141,15 +186,17 @@ class GlbBuilder {
     primitive.indices = Accessor(
         View(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
         TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.indices.size());
-    tinygltf::Mesh m;
-    m.name = name;
-    m.primitives.push_back(primitive);
-    model_.meshes.push_back(m);
-    return static_cast<int>(model_.meshes.size()) - 1;
+    if (!mesh.uvs.empty()) {
+      primitive.attributes["TEXCOORD_0"] =
+          Accessor(View(mesh.uvs.data(), mesh.uvs.size() * sizeof(Eigen::Vector2f), TINYGLTF_TARGET_ARRAY_BUFFER),
+                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, mesh.uvs.size());
+    }
+    return primitive;
   }
 
   tinygltf::Model model_;
   std::map<std::pair<int, bool>, int> materials_;
+  std::map<std::string, int> textured_materials_;
 };
 
 Value::Object EntityExtras(SemanticClass c, int instance_id, const std::string& subtype, int road) {
@@ -169,15 +216,16 @@ std::string WorldToGlb(const World& world) {
   std::vector<int> children;
   for (const Entity& e : world.entities) {
     const std::string name = std::string(SemanticClassName(e.semantic_class)) + "_" + std::to_string(e.instance_id);
-    children.push_back(builder.Node(name, e.mesh, builder.Material(e.semantic_class, false),
-                                    EntityExtras(e.semantic_class, e.instance_id, e.subtype, e.road_id)));
+    std::vector<std::pair<const Mesh*, int>> parts = {{&e.mesh, builder.Material(e.semantic_class, false)}};
+    if (!e.textured_mesh.empty()) parts.push_back({&e.textured_mesh, builder.TexturedMaterial(e.texture)});
+    children.push_back(builder.Node(name, parts, EntityExtras(e.semantic_class, e.instance_id, e.subtype, e.road_id)));
   }
   for (const LaneMarking& m : world.lanes) {
     const std::string name = std::string(SemanticClassName(m.semantic_class)) + "_" + std::to_string(m.instance_id);
     Value::Object extras = EntityExtras(m.semantic_class, m.instance_id, m.yellow ? "yellow" : "white", m.road_id);
     extras["lateral_m"] = Value(m.lateral_m);
     extras["width_m"] = Value(m.width_m);
-    children.push_back(builder.Node(name, m.mesh, builder.Material(m.semantic_class, m.yellow), std::move(extras)));
+    children.push_back(builder.Node(name, {{&m.mesh, builder.Material(m.semantic_class, m.yellow)}}, std::move(extras)));
   }
   Value::Object origin;
   origin["latitude_deg"] = Value(world.options.origin.latitude_deg);

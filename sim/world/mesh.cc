@@ -1,5 +1,6 @@
 #include "sim/world/mesh.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -11,6 +12,12 @@ void Mesh::Append(const Mesh& other) {
   const uint32_t offset = static_cast<uint32_t>(positions.size());
   positions.insert(positions.end(), other.positions.begin(), other.positions.end());
   normals.insert(normals.end(), other.normals.begin(), other.normals.end());
+  if (!uvs.empty() || !other.uvs.empty()) {
+    // Keep one texture coordinate per vertex when either side has them.
+    uvs.resize(offset, Eigen::Vector2f::Zero());
+    if (other.uvs.empty()) uvs.resize(positions.size(), Eigen::Vector2f::Zero());
+    else uvs.insert(uvs.end(), other.uvs.begin(), other.uvs.end());
+  }
   for (uint32_t i : other.indices) indices.push_back(i + offset);
 }
 
@@ -26,6 +33,7 @@ void Mesh::AddConvexPolygon(const std::vector<Eigen::Vector3d>& polygon) {
     positions.push_back(p);
     normals.push_back(n);
   }
+  if (!uvs.empty()) uvs.resize(positions.size(), Eigen::Vector2f::Zero());
   for (uint32_t i = 1; i + 1 < polygon.size(); ++i) {
     indices.insert(indices.end(), {first, first + i, first + i + 1});
   }
@@ -36,6 +44,13 @@ void Mesh::AddQuad(const Eigen::Vector3d& a,
                    const Eigen::Vector3d& c,
                    const Eigen::Vector3d& d) {
   AddConvexPolygon({a, b, c, d});
+}
+
+void Mesh::AddTexturedQuad(const std::array<Eigen::Vector3d, 4>& corners,
+                           const std::array<Eigen::Vector2f, 4>& quad_uvs) {
+  AddQuad(corners[0], corners[1], corners[2], corners[3]);
+  uvs.resize(positions.size(), Eigen::Vector2f::Zero());
+  std::copy(quad_uvs.begin(), quad_uvs.end(), uvs.end() - 4);
 }
 
 Eigen::AlignedBox3d Mesh::Bounds() const {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +14,7 @@ namespace semroad::sim {
 struct Mesh {
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Vector3f> normals;
+  std::vector<Eigen::Vector2f> uvs;  // texture coordinates, empty or one per vertex
   std::vector<uint32_t> indices;
 
   bool empty() const { return indices.empty(); }
@@ -25,6 +27,9 @@ struct Mesh {
                const Eigen::Vector3d& b,
                const Eigen::Vector3d& c,
                const Eigen::Vector3d& d);
+  /// The same with texture coordinates per corner (the whole mesh then carries them).
+  void AddTexturedQuad(const std::array<Eigen::Vector3d, 4>& corners,
+                       const std::array<Eigen::Vector2f, 4>& uvs);
   /// Axis-aligned bounds; empty meshes give an inverted box.
   Eigen::AlignedBox3d Bounds() const;
 };

@@ -131,6 +131,10 @@ struct Entity {
   /// lights have a second one for the part above the road). Empty for painted and surface things.
   std::vector<Footprint> footprints;
   Mesh mesh;
+  /// The part drawn with a texture (a sign's face, a building's walls), with texture
+  /// coordinates; `texture` names it (sim/assets/textures.h).
+  Mesh textured_mesh;
+  std::string texture;
 };
 
 /// One painted line between two breaks (junctions): solid or dashed, white or yellow. Its left

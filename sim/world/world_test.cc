@@ -170,7 +170,9 @@ TEST_P(WorldTest, NoTwoObjectsIntersectAndNoneStandsOnARoad) {
     for (const Footprint& f : e.footprints) prisms.push_back({static_cast<int>(i), &f});
     // The prisms really bound the mesh.
     if (e.footprints.empty()) continue;
-    for (const Eigen::Vector3d& p : e.mesh.positions) {
+    std::vector<Eigen::Vector3d> vertices = e.mesh.positions;
+    vertices.insert(vertices.end(), e.textured_mesh.positions.begin(), e.textured_mesh.positions.end());
+    for (const Eigen::Vector3d& p : vertices) {
       bool inside = false;
       for (const Footprint& f : e.footprints) inside |= f.Contains(p, 1e-6);
       ASSERT_TRUE(inside) << SemanticClassName(e.semantic_class) << " " << e.instance_id << " vertex "
@@ -229,11 +231,13 @@ TEST_P(WorldTest, EveryPoleAndSignTypeIsPresentWithItsKeypoints) {
       for (size_t k = 3; k < e.keypoints.size(); ++k) bottom = std::min(bottom, e.keypoints[k].p_world.z());
       EXPECT_GE(bottom - e.keypoints[0].p_world.z(), 2.1 - 1e-9) << "panel bottom edge below 2.1 m";
     }
-    if (e.semantic_class == SemanticClass::kArrowStraight) EXPECT_EQ(e.keypoints.size(), 7u);
-    if (e.semantic_class == SemanticClass::kArrowLeft || e.semantic_class == SemanticClass::kArrowRight) {
-      EXPECT_EQ(e.keypoints.size(), 9u);
+    const std::map<SemanticClass, size_t> expected_keypoints = {
+        {SemanticClass::kArrowStraight, 7}, {SemanticClass::kArrowLeft, 9}, {SemanticClass::kArrowRight, 9},
+        {SemanticClass::kDiamond, 4},       {SemanticClass::kStopLine, 4},  {SemanticClass::kCrosswalk, 4},
+        {SemanticClass::kTrafficLight, 7}};
+    if (const auto it = expected_keypoints.find(e.semantic_class); it != expected_keypoints.end()) {
+      EXPECT_EQ(e.keypoints.size(), it->second) << SemanticClassName(e.semantic_class);
     }
-    if (e.semantic_class == SemanticClass::kTrafficLight) EXPECT_EQ(e.keypoints.size(), 7u);
   }
   for (SemanticClass c : {SemanticClass::kArrowStraight, SemanticClass::kArrowLeft, SemanticClass::kArrowRight,
                           SemanticClass::kDiamond, SemanticClass::kStopLine, SemanticClass::kCrosswalk,
