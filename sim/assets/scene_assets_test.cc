@@ -37,8 +37,8 @@ TEST(Textures, SignFacesCarryTheirColours) {
   // sign, blue of the guide sign (BGR).
   const auto at = [](const std::string& name, int x, int y) { return MakeTexture(name).at<cv::Vec3b>(y, x); };
   EXPECT_GT(at("sign_circle", 128, 40)[0], 200);
-  EXPECT_LT(at("sign_triangle", 128, 200)[0], 60);
-  EXPECT_GT(at("sign_triangle", 128, 200)[2], 200);
+  EXPECT_LT(at("sign_triangle", 80, 220)[0], 60);
+  EXPECT_GT(at("sign_triangle", 80, 220)[2], 200);
   EXPECT_GT(at("sign_octagon", 30, 128)[2], 150);
   EXPECT_LT(at("sign_octagon", 30, 128)[0], 60);
   EXPECT_GT(at("sign_rectangle", 40, 128)[0], 120);
