@@ -2,6 +2,7 @@ add_library(semroad_sim
   assets/scene_assets.cc
   assets/textures.cc
   scenario/scenario.cc
+  scenario/simulate_job.cc
   scenario/world_job.cc
   trajectory/route.cc
   trajectory/trajectory.cc

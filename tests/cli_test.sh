@@ -20,6 +20,18 @@ done
 "$semroad" world "$src/scenarios/town_loop.yaml" --out "$work/again" > /dev/null 2>&1
 diff -r "$work/town_loop" "$work/again" > /dev/null || fail "two runs of town_loop differ"
 
+# Datasets: written, read back by the core's reader, byte-identical from run to run.
+"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/sim_a" > /dev/null 2>&1 || fail "simulate"
+"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/sim_b" > /dev/null 2>&1 || fail "simulate again"
+diff -r "$work/sim_a" "$work/sim_b" > /dev/null || fail "two simulations of town_loop differ"
+"$semroad" dataset-info "$work/sim_a/map_summer" > "$work/info.txt" || fail "dataset-info"
+grep -q "gnss0: .* (rtk)" "$work/info.txt" || { cat "$work/info.txt"; fail "mapping drive without RTK"; }
+"$semroad" dataset-info "$work/sim_a/loc_summer" | grep -q "(consumer)" || fail "localization drive without consumer GPS"
+sed -i '5s/,[^,]*,/,oops,/' "$work/sim_a/map_summer/mav0/imu0/data.csv"
+if "$semroad" dataset-info "$work/sim_a/map_summer" 2> "$work/info.err"; then fail "corrupt dataset accepted"; fi
+grep -q "imu0/data.csv:5: column 'w_RS_S_x \[rad s^-1\]': expected a number, got 'oops'" "$work/info.err" \
+  || { cat "$work/info.err"; fail "unexpected dataset error"; }
+
 # Bad input: a non-zero exit and a message naming the file, line and key.
 cat > "$work/bad.yaml" <<'YAML'
 version: 1

@@ -1,6 +1,9 @@
 #include "core/geometry/geodesy.h"
 
+#include <cmath>
+
 #include <GeographicLib/LocalCartesian.hpp>
+#include <GeographicLib/NormalGravity.hpp>
 
 namespace semroad {
 
@@ -34,6 +37,12 @@ GeodeticPosition LocalEnu::ToGeodetic(const Eigen::Vector3d& p_enu) const {
   impl_->projection.Reverse(p_enu.x(), p_enu.y(), p_enu.z(), g.latitude_deg, g.longitude_deg,
                             g.altitude_m);
   return g;
+}
+
+double NormalGravityMagnitude(const GeodeticPosition& position) {
+  double gamma_y = 0, gamma_z = 0;
+  GeographicLib::NormalGravity::WGS84().Gravity(position.latitude_deg, position.altitude_m, gamma_y, gamma_z);
+  return std::hypot(gamma_y, gamma_z);
 }
 
 }  // namespace semroad

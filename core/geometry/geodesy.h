@@ -32,4 +32,8 @@ class LocalEnu {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Magnitude of normal gravity (WGS84 ellipsoid, GeographicLib::NormalGravity) at a position,
+/// m/s^2: 9.7913 at 30.27 N, 10 m.
+double NormalGravityMagnitude(const GeodeticPosition& position);
+
 }  // namespace semroad

@@ -122,11 +122,17 @@ class MapReader {
   }
 
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback, double limit) {
+    return Vector<3>(key, fallback, limit);
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> Vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback,
+                                     double limit) {
     const YAML::Node n = Take(key);
     if (!n) return fallback;
-    if (!n.IsSequence() || n.size() != 3) Fail(n, Path(key), "expected [x, y, z]");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) {
+    if (!n.IsSequence() || n.size() != N) Fail(n, Path(key), N == 2 ? "expected [x, y]" : "expected [x, y, z]");
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) {
       if (!YAML::convert<double>::decode(n[i], v[i]) || std::abs(v[i]) > limit) {
         Fail(n[i], Path(key), "expected a number within +-" + std::to_string(limit) + ", got '" + Text(n[i]) + "'");
       }
@@ -239,8 +245,9 @@ WorldOptions ReadWorld(MapReader m) {
   return w;
 }
 
-sensors::Rig ReadRig(MapReader m) {
-  sensors::Rig rig = sensors::DefaultRig();
+void ReadRig(MapReader m, Scenario* s) {
+  sensors::Rig& rig = s->rig;
+  rig = sensors::DefaultRig();
   {
     MapReader c = m.Map("camera");
     const double scale = c.Number("resolution_scale", 1.0, 0.1, 2.0);
@@ -258,8 +265,29 @@ sensors::Rig ReadRig(MapReader m) {
   }
   rig.T_body_imu.translation() = m.Vector3("imu_position_m", rig.T_body_imu.translation(), 10);
   rig.p_body_antenna = m.Vector3("antenna_position_m", rig.p_body_antenna, 10);
+  {
+    MapReader imu = m.Map("imu");
+    s->imu.rate_hz = imu.Number("rate_hz", s->imu.rate_hz, 50, 1000);
+    s->imu.noisy = imu.Bool("noisy", s->imu.noisy);
+    s->imu_time_offset_s = imu.Number("time_offset_s", 0.0, -0.1, 0.1);
+    imu.Finish();
+  }
+  {
+    MapReader gnss = m.Map("gnss");
+    s->rtk.base_station_m = gnss.Vector3("base_station_m", s->rtk.base_station_m, 1e5);
+    for (MapReader z : gnss.List("outages", false)) {
+      sensors::OutageZone zone;
+      zone.center_m = z.Vector<2>("center_m", Eigen::Vector2d::Zero(), 1e5);
+      zone.radius_m = z.Number("radius_m", zone.radius_m, 1, 1000);
+      const std::vector<std::string> kinds = {"tunnel", "bridge", "urban_canyon"};
+      zone.kind = kinds[z.Choice("kind", 0, kinds)];
+      z.Finish();
+      s->rtk.outages.push_back(zone);
+      s->gps.outages.push_back(zone);
+    }
+    gnss.Finish();
+  }
   m.Finish();
-  return rig;
 }
 
 RouteOptions ReadRoute(MapReader m) {
@@ -295,6 +323,7 @@ DriveOptions ReadDrive(MapReader m) {
   d.traffic_density = m.Number("traffic_density", d.traffic_density, 0, 1);
   d.speed.cruise_speed_mps = m.Number("cruise_speed_kmh", 40.0, 10, 120) / 3.6;
   d.speed.stop_duration_s = m.Number("stop_duration_s", d.speed.stop_duration_s, 0, 120);
+  d.rtk = m.Choice("gnss", d.role == DriveRole::kMapping ? 0 : 1, {"rtk", "consumer"}) == 0;
   d.seed = m.Seed("seed", d.seed);
   m.Finish();
   return d;
@@ -337,7 +366,7 @@ Result<Scenario> ParseScenario(const std::string& yaml_text, const std::string& 
     if (version != 1) m.Fail(root["version"] ? root["version"] : root, "version", "expected 1 (the only scenario format so far)");
     s.name = m.String("name", "", true);
     s.world = ReadWorld(m.Map("world"));
-    s.rig = ReadRig(m.Map("rig"));
+    ReadRig(m.Map("rig"), &s);
     const std::vector<MapReader> route_nodes = m.List("routes", true);
     for (const MapReader& r : route_nodes) s.routes.push_back(ReadRoute(r));
     const std::vector<MapReader> drive_nodes = m.List("drives", true);

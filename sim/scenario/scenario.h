@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "core/common/result.h"
+#include "sensors/gnss.h"
+#include "sensors/imu.h"
 #include "sensors/rig.h"
 #include "sim/trajectory/route.h"
 #include "sim/trajectory/trajectory.h"
@@ -27,6 +29,8 @@ struct DriveOptions {
   double time_of_day_h = 12.0;
   double traffic_density = 0.3;  // 0: empty roads; 1: dense
   SpeedOptions speed;
+  /// The GNSS receiver it carries: RTK for mapping, consumer GPS for localization by default.
+  bool rtk = true;
   uint64_t seed = 1;
 };
 
@@ -37,6 +41,10 @@ struct Scenario {
   std::string source;  // the file it was read from
   WorldOptions world;
   sensors::Rig rig;
+  sensors::ImuOptions imu;
+  double imu_time_offset_s = 0.0;  // IMU clock minus camera clock
+  sensors::RtkOptions rtk;
+  sensors::ConsumerGpsOptions gps;
   std::vector<RouteOptions> routes;
   std::vector<DriveOptions> drives;
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "core/geometry/se3.h"
+#include "sensors/motion.h"
 #include "sim/trajectory/bspline.h"
 #include "sim/trajectory/route.h"
 
@@ -26,20 +27,20 @@ struct SpeedOptions {
 /// distance a cubic B-spline in time from a speed profile (accelerate, cruise, slow for curves,
 /// stop at stop lines, stop at the end); the body's x axis follows the tangent and its z axis
 /// the road surface's normal, so it pitches with grades and rolls with crossfall.
-class Trajectory {
+class Trajectory : public sensors::BodyMotion {
  public:
   Trajectory(const RoutePath& path, const SpeedOptions& speed);
 
-  double duration_s() const { return duration_s_; }
+  double duration_s() const override { return duration_s_; }
   double length_m() const { return length_m_; }
 
   /// T_world_body at time t in [0, duration] (clamped).
-  SE3 Pose(double t) const;
+  SE3 Pose(double t) const override;
   /// Angular velocity of the body in the body frame, rad/s.
-  Eigen::Vector3d AngularVelocityBody(double t) const;
+  Eigen::Vector3d AngularVelocityBody(double t) const override;
   /// Velocity and acceleration of the body origin in the world frame.
-  Eigen::Vector3d VelocityWorld(double t) const;
-  Eigen::Vector3d AccelerationWorld(double t) const;
+  Eigen::Vector3d VelocityWorld(double t) const override;
+  Eigen::Vector3d AccelerationWorld(double t) const override;
   /// Route distance travelled at time t.
   double Distance(double t) const { return distance_.Evaluate(t)(0); }
 

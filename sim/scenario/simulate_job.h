@@ -1,0 +1,31 @@
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "core/common/result.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
+#include "sensors/dataset_writer.h"
+
+namespace semroad::sim {
+
+/// The first timestamp of every simulated drive: 2026-01-01T00:00:00Z in Unix nanoseconds.
+inline constexpr int64_t kDriveEpochNs = 1767225600LL * 1000000000LL;
+
+/// Samples every sensor of a drive along its trajectory: the BMI088 IMU (exact, then noise,
+/// saturation and quantization), the drive's GNSS receiver, the camera's frame times, and the
+/// ground truth, each sensor from its own stream of the drive's seed.
+sensors::DatasetContent SimulateDrive(const Scenario& scenario, const World& world, const DriveOptions& drive,
+                                      const Trajectory& trajectory);
+
+struct SimulateSummary {
+  int drives = 0;
+  size_t imu_samples = 0, gnss_fixes = 0, frames = 0;
+  double duration_s = 0.0;
+};
+
+/// `semroad simulate`: one dataset per drive in `out_dir/<drive>/`, with progress per drive.
+Result<SimulateSummary> RunSimulateJob(const Scenario& scenario, const std::string& out_dir, std::ostream& progress);
+
+}  // namespace semroad::sim
