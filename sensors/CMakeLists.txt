@@ -14,6 +14,6 @@ if(SEMROAD_BUILD_TESTS)
     imu_test.cc
     rig_test.cc
   )
-  target_link_libraries(semroad_sensors_test PRIVATE semroad_sensors GTest::gtest_main)
+  target_link_libraries(semroad_sensors_test PRIVATE semroad_sensors semroad_test_support GTest::gtest_main)
   gtest_discover_tests(semroad_sensors_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -1,11 +1,12 @@
 // The writer (sensors/) and the reader (core/io/) of the dataset layout, against each other.
 
-#include <filesystem>
-#include <fstream>
+#include "core/io/dataset.h"
 
 #include <gtest/gtest.h>
 
-#include "core/io/dataset.h"
+#include <filesystem>
+#include <fstream>
+
 #include "sensors/dataset_writer.h"
 
 namespace semroad::sensors {
@@ -21,8 +22,10 @@ DatasetContent SmallContent() {
   for (int k = 0; k < 50; ++k) {
     ImuMeasurement m;
     m.t_ns = 1767225600000000000LL + k * 5000000LL;
-    m.gyro_rad_s = Eigen::Vector3d(random.Gaussian(0.1), random.Gaussian(0.1), random.Gaussian(0.1));
-    m.accel_mps2 = Eigen::Vector3d(random.Gaussian(1), random.Gaussian(1), 9.8 + random.Gaussian(1));
+    m.gyro_rad_s =
+        Eigen::Vector3d(random.Gaussian(0.1), random.Gaussian(0.1), random.Gaussian(0.1));
+    m.accel_mps2 =
+        Eigen::Vector3d(random.Gaussian(1), random.Gaussian(1), 9.8 + random.Gaussian(1));
     c.imu.push_back(m);
     GroundTruthState s;
     s.t_ns = m.t_ns;
@@ -37,7 +40,8 @@ DatasetContent SmallContent() {
     c.frames.push_back({t, std::to_string(t) + ".png"});
     GnssMeasurement g;
     g.t_ns = t;
-    g.position = {30.274 + random.Gaussian(1e-4), 120.155 + random.Gaussian(1e-4), 10 + random.Gaussian(1)};
+    g.position = {30.274 + random.Gaussian(1e-4), 120.155 + random.Gaussian(1e-4),
+                  10 + random.Gaussian(1)};
     g.covariance_enu_m2 = Eigen::Vector3d(1e-4, 1e-4, 4e-4).asDiagonal();
     g.fix = k == 3 ? FixType::kFloat : FixType::kFixed;
     c.gnss.push_back(g);
@@ -48,7 +52,8 @@ DatasetContent SmallContent() {
 class DatasetTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = ::testing::TempDir() + "/dataset_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = ::testing::TempDir() + "/dataset_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::remove_all(dir_);
     ASSERT_TRUE(WriteDataset(SmallContent(), dir_).ok());
   }
@@ -57,8 +62,10 @@ class DatasetTest : public ::testing::Test {
     std::ifstream in(dir_ + "/" + file);
     std::vector<std::string> lines;
     for (std::string l; std::getline(in, l);) lines.push_back(l);
-    if (text.empty()) lines.erase(lines.begin() + line - 1);
-    else lines[line - 1] = text;
+    if (text.empty())
+      lines.erase(lines.begin() + line - 1);
+    else
+      lines[line - 1] = text;
     std::ofstream out(dir_ + "/" + file);
     for (const auto& l : lines) out << l << "\n";
   }
@@ -107,18 +114,25 @@ TEST_F(DatasetTest, MissingFileIsNamed) {
 
 TEST_F(DatasetTest, MissingColumnIsNamed) {
   EditLine("mav0/imu0/data.csv", 1, "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1]");
-  EXPECT_NE(ReadError().find(dir_ + "/mav0/imu0/data.csv:1: expected the header"), std::string::npos) << ReadError();
+  EXPECT_NE(ReadError().find(dir_ + "/mav0/imu0/data.csv:1: expected the header"),
+            std::string::npos)
+      << ReadError();
 }
 
 TEST_F(DatasetTest, NonNumericFieldIsNamed) {
   EditLine("mav0/imu0/data.csv", 4, "1767225600010000000,0.1,zero,0.3,0,0,9.8");
-  EXPECT_EQ(ReadError(), dir_ + "/mav0/imu0/data.csv:4: column 'w_RS_S_y [rad s^-1]': expected a number, got 'zero'");
+  EXPECT_EQ(
+      ReadError(),
+      dir_ + "/mav0/imu0/data.csv:4: column 'w_RS_S_y [rad s^-1]': expected a number, got 'zero'");
 }
 
 TEST_F(DatasetTest, TimestampsGoingBackIsRefused) {
-  EditLine("mav0/gnss0/data.csv", 4, "1767225600000000000,30.274,120.155,10,1e-4,0,0,1e-4,0,4e-4,fixed");
-  EXPECT_EQ(ReadError(), dir_ + "/mav0/gnss0/data.csv:4: timestamp 1767225600000000000 does not increase "
-                                "(previous 1767225600100000000)");
+  EditLine("mav0/gnss0/data.csv", 4,
+           "1767225600000000000,30.274,120.155,10,1e-4,0,0,1e-4,0,4e-4,fixed");
+  EXPECT_EQ(ReadError(),
+            dir_ +
+                "/mav0/gnss0/data.csv:4: timestamp 1767225600000000000 does not increase "
+                "(previous 1767225600100000000)");
 }
 
 TEST_F(DatasetTest, TruncatedLinesAreRefused) {
@@ -132,11 +146,15 @@ TEST_F(DatasetTest, TruncatedLinesAreRefused) {
 }
 
 TEST_F(DatasetTest, BadFixTypeAndCalibrationAreNamed) {
-  EditLine("mav0/gnss0/data.csv", 2, "1767225600000000000,30.274,120.155,10,1e-4,0,0,1e-4,0,4e-4,great");
-  EXPECT_EQ(ReadError(), dir_ + "/mav0/gnss0/data.csv:2: column 'fix_type': expected none, single, float or fixed, got 'great'");
+  EditLine("mav0/gnss0/data.csv", 2,
+           "1767225600000000000,30.274,120.155,10,1e-4,0,0,1e-4,0,4e-4,great");
+  EXPECT_EQ(ReadError(), dir_ +
+                             "/mav0/gnss0/data.csv:2: column 'fix_type': expected none, single, "
+                             "float or fixed, got 'great'");
   ASSERT_TRUE(WriteDataset(SmallContent(), dir_).ok());
   EditLine("mav0/imu0/sensor.yaml", 8, "rate_hz: fast");
-  EXPECT_NE(ReadError().find("imu0/sensor.yaml:8: rate_hz: expected a number"), std::string::npos) << ReadError();
+  EXPECT_NE(ReadError().find("imu0/sensor.yaml:8: rate_hz: expected a number"), std::string::npos)
+      << ReadError();
 }
 
 }  // namespace

@@ -20,9 +20,9 @@ struct DatasetContent {
   std::vector<ImuMeasurement> imu;
   std::vector<CameraFrame> frames;
   std::vector<GnssMeasurement> gnss;
-  std::vector<GroundTruthState> ground_truth;  // of the IMU frame, at the IMU rate
+  std::vector<GroundTruthState> ground_truth;         // of the IMU frame, at the IMU rate
   std::vector<std::pair<int64_t, SE3>> camera_poses;  // T_world_cam per frame (ground truth)
-  double true_time_offset_s = 0.0;  // IMU clock minus camera clock
+  double true_time_offset_s = 0.0;                    // IMU clock minus camera clock
 };
 
 /// Writes the dataset in the layout of core/io/dataset.h under `dir` (the folder that will hold

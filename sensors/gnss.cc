@@ -13,7 +13,10 @@ bool InOutage(const std::vector<OutageZone>& zones, const Eigen::Vector3d& p) {
   return false;
 }
 
-GnssMeasurement Fix(int64_t t_ns, const LocalEnu& enu, const Eigen::Vector3d& p_enu, const Eigen::Vector3d& sigma,
+GnssMeasurement Fix(int64_t t_ns,
+                    const LocalEnu& enu,
+                    const Eigen::Vector3d& p_enu,
+                    const Eigen::Vector3d& sigma,
                     FixType type) {
   GnssMeasurement m;
   m.t_ns = t_ns;
@@ -30,7 +33,10 @@ GnssMeasurement Fix(int64_t t_ns, const LocalEnu& enu, const Eigen::Vector3d& p_
 }
 
 template <typename Each>
-void ForEachEpoch(const BodyMotion& motion, const Eigen::Vector3d& p_body_antenna, double rate_hz, int64_t t0_ns,
+void ForEachEpoch(const BodyMotion& motion,
+                  const Eigen::Vector3d& p_body_antenna,
+                  double rate_hz,
+                  int64_t t0_ns,
                   Each each) {
   const int64_t period_ns = static_cast<int64_t>(std::llround(1e9 / rate_hz));
   for (int64_t k = 0;; ++k) {
@@ -42,76 +48,93 @@ void ForEachEpoch(const BodyMotion& motion, const Eigen::Vector3d& p_body_antenn
 
 }  // namespace
 
-std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion, const Eigen::Vector3d& p_body_antenna,
-                                         const LocalEnu& enu, const RtkOptions& o, int64_t t0_ns, Random& random) {
+std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion,
+                                         const Eigen::Vector3d& p_body_antenna,
+                                         const LocalEnu& enu,
+                                         const RtkOptions& o,
+                                         int64_t t0_ns,
+                                         Random& random) {
   std::vector<GnssMeasurement> out;
   const double dt = 1.0 / o.rate_hz;
   double float_left_s = 0.0, float_sigma = 0.0;
   Eigen::Vector3d float_error = Eigen::Vector3d::Zero();
   constexpr double kFloatTauS = 10.0;  // the float solution wanders slowly, as it converges
-  ForEachEpoch(motion, p_body_antenna, o.rate_hz, t0_ns, [&](double, int64_t t_ns, const Eigen::Vector3d& p) {
-    if (InOutage(o.outages, p)) {
-      out.push_back(Fix(t_ns, enu, p, Eigen::Vector3d::Zero(), FixType::kNone));
-      float_left_s = 0.0;
-      return;
-    }
-    if (float_left_s <= 0.0 && random.Bernoulli(o.float_episodes_per_hour / 3600.0 * dt)) {
-      float_left_s = random.Uniform(o.float_duration_min_s, o.float_duration_max_s);
-      float_sigma = random.Uniform(o.float_sigma_min_m, o.float_sigma_max_m);
-      float_error = float_sigma * Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0), random.Gaussian(2.0));
-    }
-    if (float_left_s > 0.0) {
-      float_left_s -= dt;
-      // First-order Gauss-Markov with stationary sigma float_sigma (2x vertically).
-      const double phi = std::exp(-dt / kFloatTauS), q = std::sqrt(1.0 - phi * phi);
-      float_error = phi * float_error + q * float_sigma *
-                                            Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0), random.Gaussian(2.0));
-      const Eigen::Vector3d sigma(float_sigma, float_sigma, 2.0 * float_sigma);
-      out.push_back(Fix(t_ns, enu, p + float_error, sigma, FixType::kFloat));
-      return;
-    }
-    const double baseline_m = (p - o.base_station_m).norm();
-    const double sigma_h = (o.cep_m + 1e-6 * o.cep_ppm * baseline_m) / kCepPerSigma;
-    const Eigen::Vector3d sigma(sigma_h, sigma_h, o.vertical_factor * sigma_h);
-    const Eigen::Vector3d error(random.Gaussian(sigma.x()), random.Gaussian(sigma.y()), random.Gaussian(sigma.z()));
-    out.push_back(Fix(t_ns, enu, p + error, sigma, FixType::kFixed));
-  });
+  ForEachEpoch(
+      motion, p_body_antenna, o.rate_hz, t0_ns,
+      [&](double, int64_t t_ns, const Eigen::Vector3d& p) {
+        if (InOutage(o.outages, p)) {
+          out.push_back(Fix(t_ns, enu, p, Eigen::Vector3d::Zero(), FixType::kNone));
+          float_left_s = 0.0;
+          return;
+        }
+        if (float_left_s <= 0.0 && random.Bernoulli(o.float_episodes_per_hour / 3600.0 * dt)) {
+          float_left_s = random.Uniform(o.float_duration_min_s, o.float_duration_max_s);
+          float_sigma = random.Uniform(o.float_sigma_min_m, o.float_sigma_max_m);
+          float_error = float_sigma * Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0),
+                                                      random.Gaussian(2.0));
+        }
+        if (float_left_s > 0.0) {
+          float_left_s -= dt;
+          // First-order Gauss-Markov with stationary sigma float_sigma (2x vertically).
+          const double phi = std::exp(-dt / kFloatTauS), q = std::sqrt(1.0 - phi * phi);
+          float_error =
+              phi * float_error +
+              q * float_sigma *
+                  Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0), random.Gaussian(2.0));
+          const Eigen::Vector3d sigma(float_sigma, float_sigma, 2.0 * float_sigma);
+          out.push_back(Fix(t_ns, enu, p + float_error, sigma, FixType::kFloat));
+          return;
+        }
+        const double baseline_m = (p - o.base_station_m).norm();
+        const double sigma_h = (o.cep_m + 1e-6 * o.cep_ppm * baseline_m) / kCepPerSigma;
+        const Eigen::Vector3d sigma(sigma_h, sigma_h, o.vertical_factor * sigma_h);
+        const Eigen::Vector3d error(random.Gaussian(sigma.x()), random.Gaussian(sigma.y()),
+                                    random.Gaussian(sigma.z()));
+        out.push_back(Fix(t_ns, enu, p + error, sigma, FixType::kFixed));
+      });
   return out;
 }
 
-std::vector<GnssMeasurement> SimulateConsumerGps(const BodyMotion& motion, const Eigen::Vector3d& p_body_antenna,
-                                                 const LocalEnu& enu, const ConsumerGpsOptions& o, int64_t t0_ns,
+std::vector<GnssMeasurement> SimulateConsumerGps(const BodyMotion& motion,
+                                                 const Eigen::Vector3d& p_body_antenna,
+                                                 const LocalEnu& enu,
+                                                 const ConsumerGpsOptions& o,
+                                                 int64_t t0_ns,
                                                  Random& random) {
   std::vector<GnssMeasurement> out;
   const double dt = 1.0 / o.rate_hz;
   const Eigen::Vector3d sigma_gm(o.horizontal_sigma_m, o.horizontal_sigma_m, o.vertical_sigma_m);
   const Eigen::Vector3d sigma_white(o.white_horizontal_m, o.white_horizontal_m, o.white_vertical_m);
   // Start in the stationary distribution, so the first fix is as wrong as any other.
-  Eigen::Vector3d bias(random.Gaussian(sigma_gm.x()), random.Gaussian(sigma_gm.y()), random.Gaussian(sigma_gm.z()));
+  Eigen::Vector3d bias(random.Gaussian(sigma_gm.x()), random.Gaussian(sigma_gm.y()),
+                       random.Gaussian(sigma_gm.z()));
   const double phi = std::exp(-dt / o.tau_s), q = std::sqrt(1.0 - phi * phi);
   double jump_left_s = 0.0;
   Eigen::Vector3d jump = Eigen::Vector3d::Zero();
-  ForEachEpoch(motion, p_body_antenna, o.rate_hz, t0_ns, [&](double, int64_t t_ns, const Eigen::Vector3d& p) {
-    for (int i = 0; i < 3; ++i) bias[i] = phi * bias[i] + q * random.Gaussian(sigma_gm[i]);
-    if (jump_left_s <= 0.0 && random.Bernoulli(o.multipath_per_hour / 3600.0 * dt)) {
-      jump_left_s = random.Uniform(o.multipath_duration_min_s, o.multipath_duration_max_s);
-      const double angle = random.Uniform(0.0, 2.0 * M_PI);
-      jump = random.Uniform(o.multipath_min_m, o.multipath_max_m) * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
-    }
-    Eigen::Vector3d error = bias;
-    if (jump_left_s > 0.0) {
-      error += jump;
-      jump_left_s -= dt;
-    }
-    for (int i = 0; i < 3; ++i) error[i] += random.Gaussian(sigma_white[i]);
-    if (InOutage(o.outages, p)) {
-      out.push_back(Fix(t_ns, enu, p, Eigen::Vector3d::Zero(), FixType::kNone));
-      return;
-    }
-    // The receiver reports its bias and noise, not the multipath it cannot see.
-    const Eigen::Vector3d sigma = (sigma_gm.cwiseAbs2() + sigma_white.cwiseAbs2()).cwiseSqrt();
-    out.push_back(Fix(t_ns, enu, p + error, sigma, FixType::kSingle));
-  });
+  ForEachEpoch(
+      motion, p_body_antenna, o.rate_hz, t0_ns,
+      [&](double, int64_t t_ns, const Eigen::Vector3d& p) {
+        for (int i = 0; i < 3; ++i) bias[i] = phi * bias[i] + q * random.Gaussian(sigma_gm[i]);
+        if (jump_left_s <= 0.0 && random.Bernoulli(o.multipath_per_hour / 3600.0 * dt)) {
+          jump_left_s = random.Uniform(o.multipath_duration_min_s, o.multipath_duration_max_s);
+          const double angle = random.Uniform(0.0, 2.0 * M_PI);
+          jump = random.Uniform(o.multipath_min_m, o.multipath_max_m) *
+                 Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+        }
+        Eigen::Vector3d error = bias;
+        if (jump_left_s > 0.0) {
+          error += jump;
+          jump_left_s -= dt;
+        }
+        for (int i = 0; i < 3; ++i) error[i] += random.Gaussian(sigma_white[i]);
+        if (InOutage(o.outages, p)) {
+          out.push_back(Fix(t_ns, enu, p, Eigen::Vector3d::Zero(), FixType::kNone));
+          return;
+        }
+        // The receiver reports its bias and noise, not the multipath it cannot see.
+        const Eigen::Vector3d sigma = (sigma_gm.cwiseAbs2() + sigma_white.cwiseAbs2()).cwiseSqrt();
+        out.push_back(Fix(t_ns, enu, p + error, sigma, FixType::kSingle));
+      });
   return out;
 }
 

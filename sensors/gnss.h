@@ -50,12 +50,18 @@ struct ConsumerGpsOptions {
 /// Simulates the receiver on the antenna at `p_body_antenna`, timestamps from t0_ns, positions
 /// through `enu` as WGS84 latitude, longitude and ellipsoidal altitude, with the covariance the
 /// receiver would report and its fix type.
-std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion, const Eigen::Vector3d& p_body_antenna,
-                                         const LocalEnu& enu, const RtkOptions& options, int64_t t0_ns,
+std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion,
+                                         const Eigen::Vector3d& p_body_antenna,
+                                         const LocalEnu& enu,
+                                         const RtkOptions& options,
+                                         int64_t t0_ns,
                                          Random& random);
-std::vector<GnssMeasurement> SimulateConsumerGps(const BodyMotion& motion, const Eigen::Vector3d& p_body_antenna,
-                                                 const LocalEnu& enu, const ConsumerGpsOptions& options,
-                                                 int64_t t0_ns, Random& random);
+std::vector<GnssMeasurement> SimulateConsumerGps(const BodyMotion& motion,
+                                                 const Eigen::Vector3d& p_body_antenna,
+                                                 const LocalEnu& enu,
+                                                 const ConsumerGpsOptions& options,
+                                                 int64_t t0_ns,
+                                                 Random& random);
 
 /// The horizontal CEP (50 % radius) of an isotropic 2D Gaussian is 1.1774 sigma.
 inline constexpr double kCepPerSigma = 1.1774100225154747;

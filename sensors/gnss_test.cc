@@ -1,17 +1,18 @@
 #include "sensors/gnss.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <gtest/gtest.h>
 
 namespace semroad::sensors {
 namespace {
 
 const LocalEnu kEnu({30.274, 120.155, 10.0});
 
-std::vector<Eigen::Vector3d> Errors(const std::vector<GnssMeasurement>& fixes, const Eigen::Vector3d& truth,
+std::vector<Eigen::Vector3d> Errors(const std::vector<GnssMeasurement>& fixes,
+                                    const Eigen::Vector3d& truth,
                                     FixType only) {
   std::vector<Eigen::Vector3d> e;
   for (const auto& f : fixes) {
@@ -44,7 +45,8 @@ TEST(Rtk, FixedCepIsOneCentimetrePlusOnePpmOfTheBaseline) {
     const double cep = 0.01 + 1e-6 * baseline_km * 1000.0;
     EXPECT_NEAR(Median(horizontal), cep, 0.2 * cep) << baseline_km << " km";
     // Vertical: about twice the horizontal per-axis sigma.
-    const double sigma_v = std::sqrt(std::accumulate(vertical.begin(), vertical.end(), 0.0) / vertical.size());
+    const double sigma_v =
+        std::sqrt(std::accumulate(vertical.begin(), vertical.end(), 0.0) / vertical.size());
     EXPECT_NEAR(sigma_v, 2.0 * cep / kCepPerSigma, 0.1 * 2.0 * cep / kCepPerSigma);
     EXPECT_NEAR(fixes[0].covariance_enu_m2(0, 0), std::pow(cep / kCepPerSigma, 2), 1e-12);
   }
@@ -118,8 +120,9 @@ TEST(ConsumerGps, MultipathJumpsAreSeveralMetres) {
   o.white_horizontal_m = o.white_vertical_m = 0.01;
   const StaticMotion still(SE3::Identity(), 3600.0);
   Random random(5);
-  const auto errors = Errors(SimulateConsumerGps(still, Eigen::Vector3d::Zero(), kEnu, o, 0, random),
-                             Eigen::Vector3d::Zero(), FixType::kSingle);
+  const auto errors =
+      Errors(SimulateConsumerGps(still, Eigen::Vector3d::Zero(), kEnu, o, 0, random),
+             Eigen::Vector3d::Zero(), FixType::kSingle);
   int jumped = 0;
   for (const auto& e : errors) {
     if (e.head<2>().norm() > 1.0) {

@@ -10,17 +10,23 @@ namespace semroad::sensors {
 
 std::string ImuOptions::Check() const {
   std::ostringstream s;
-  if (!(rate_hz >= 10 && rate_hz <= 2000)) s << "IMU rate must be in [10, 2000] Hz, got " << rate_hz;
-  else if (!(gyro_range_rad_s > 0 && accel_range_mps2 > 0)) s << "IMU ranges must be positive";
-  else if (bits < 8 || bits > 24) s << "IMU resolution must be 8 to 24 bits, got " << bits;
-  else if (noise.gyro_noise_density < 0 || noise.accel_noise_density < 0 || noise.gyro_random_walk < 0 ||
-           noise.accel_random_walk < 0)
+  if (!(rate_hz >= 10 && rate_hz <= 2000))
+    s << "IMU rate must be in [10, 2000] Hz, got " << rate_hz;
+  else if (!(gyro_range_rad_s > 0 && accel_range_mps2 > 0))
+    s << "IMU ranges must be positive";
+  else if (bits < 8 || bits > 24)
+    s << "IMU resolution must be 8 to 24 bits, got " << bits;
+  else if (noise.gyro_noise_density < 0 || noise.accel_noise_density < 0 ||
+           noise.gyro_random_walk < 0 || noise.accel_random_walk < 0)
     s << "IMU noise densities must not be negative";
   return s.str();
 }
 
-std::vector<ImuMeasurement> IdealImu(const BodyMotion& motion, const SE3& T_body_imu, double gravity_mps2,
-                                     double rate_hz, int64_t t0_ns) {
+std::vector<ImuMeasurement> IdealImu(const BodyMotion& motion,
+                                     const SE3& T_body_imu,
+                                     double gravity_mps2,
+                                     double rate_hz,
+                                     int64_t t0_ns) {
   const Eigen::Vector3d g_world(0.0, 0.0, -gravity_mps2);
   const Eigen::Matrix3d R_imu_body = T_body_imu.linear().transpose();
   const Eigen::Vector3d p_body_imu = T_body_imu.translation();
@@ -38,9 +44,12 @@ std::vector<ImuMeasurement> IdealImu(const BodyMotion& motion, const SE3& T_body
     constexpr double kStep = 1e-5;
     const double t_lo = std::max(0.0, t - kStep), t_hi = std::min(motion.duration_s(), t + kStep);
     const Eigen::Vector3d alpha_body =
-        t_hi > t_lo ? Eigen::Vector3d((motion.AngularVelocityBody(t_hi) - motion.AngularVelocityBody(t_lo)) / (t_hi - t_lo))
+        t_hi > t_lo ? Eigen::Vector3d(
+                          (motion.AngularVelocityBody(t_hi) - motion.AngularVelocityBody(t_lo)) /
+                          (t_hi - t_lo))
                     : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d a_lever = alpha_body.cross(p_body_imu) + omega_body.cross(omega_body.cross(p_body_imu));
+    const Eigen::Vector3d a_lever =
+        alpha_body.cross(p_body_imu) + omega_body.cross(omega_body.cross(p_body_imu));
     const Eigen::Vector3d a_world = motion.AccelerationWorld(t) + R_world_body * a_lever;
     ImuMeasurement m;
     m.t_ns = t0_ns + k * period_ns;
@@ -51,8 +60,10 @@ std::vector<ImuMeasurement> IdealImu(const BodyMotion& motion, const SE3& T_body
   return out;
 }
 
-std::vector<ImuMeasurement> CorruptImu(const std::vector<ImuMeasurement>& ideal, const ImuOptions& options,
-                                       Random& random, std::vector<ImuBias>* biases) {
+std::vector<ImuMeasurement> CorruptImu(const std::vector<ImuMeasurement>& ideal,
+                                       const ImuOptions& options,
+                                       Random& random,
+                                       std::vector<ImuBias>* biases) {
   const std::string problem = options.Check();
   SEMROAD_CHECK(problem.empty()) << problem;
   const ImuNoiseOptions& n = options.noise;
@@ -83,8 +94,10 @@ std::vector<ImuMeasurement> CorruptImu(const std::vector<ImuMeasurement>& ideal,
       noisy.gyro_rad_s += bias.gyro_rad_s + gaussian3(n.gyro_noise_density / std::sqrt(dt));
       noisy.accel_mps2 += bias.accel_mps2 + gaussian3(n.accel_noise_density / std::sqrt(dt));
     }
-    noisy.gyro_rad_s = saturate_quantize(noisy.gyro_rad_s, options.gyro_range_rad_s, options.GyroLsb());
-    noisy.accel_mps2 = saturate_quantize(noisy.accel_mps2, options.accel_range_mps2, options.AccelLsb());
+    noisy.gyro_rad_s =
+        saturate_quantize(noisy.gyro_rad_s, options.gyro_range_rad_s, options.GyroLsb());
+    noisy.accel_mps2 =
+        saturate_quantize(noisy.accel_mps2, options.accel_range_mps2, options.AccelLsb());
     out.push_back(noisy);
     if (biases) biases->push_back(bias);
     if (options.noisy) {

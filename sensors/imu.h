@@ -22,8 +22,8 @@ struct ImuNoiseOptions {
   double accel_random_walk = 1.0e-4;  // m/s^3/sqrt(Hz)
   // Turn-on biases: the datasheet's zero-rate offset is +-1 deg/s, zero-g offset +-20 mg; drawn
   // as Gaussians with half of those as sigma.
-  double gyro_turn_on_sigma = 8.7e-3;    // rad/s (0.5 deg/s)
-  double accel_turn_on_sigma = 0.098;    // m/s^2 (10 mg)
+  double gyro_turn_on_sigma = 8.7e-3;  // rad/s (0.5 deg/s)
+  double accel_turn_on_sigma = 0.098;  // m/s^2 (10 mg)
 };
 
 /// A Bosch BMI088 at 200 Hz: range, resolution and noise.
@@ -43,8 +43,11 @@ struct ImuOptions {
 /// The exact IMU measurements of a motion at the IMU's rate from t = 0: the angular rate in the
 /// IMU frame and the specific force R_imu_world (a_imu_world - g_world) of the IMU's own point
 /// (lever arm included), with g_world = (0, 0, -gravity).
-std::vector<ImuMeasurement> IdealImu(const BodyMotion& motion, const SE3& T_body_imu, double gravity_mps2,
-                                     double rate_hz, int64_t t0_ns);
+std::vector<ImuMeasurement> IdealImu(const BodyMotion& motion,
+                                     const SE3& T_body_imu,
+                                     double gravity_mps2,
+                                     double rate_hz,
+                                     int64_t t0_ns);
 
 /// The true biases of each sample of a noisy stream.
 struct ImuBias {
@@ -54,7 +57,9 @@ struct ImuBias {
 
 /// Adds turn-on bias, bias random walk and white noise (when options.noisy), then saturates and
 /// quantizes (when options.quantize). `biases`, if given, receives the true bias of each sample.
-std::vector<ImuMeasurement> CorruptImu(const std::vector<ImuMeasurement>& ideal, const ImuOptions& options,
-                                       Random& random, std::vector<ImuBias>* biases = nullptr);
+std::vector<ImuMeasurement> CorruptImu(const std::vector<ImuMeasurement>& ideal,
+                                       const ImuOptions& options,
+                                       Random& random,
+                                       std::vector<ImuBias>* biases = nullptr);
 
 }  // namespace semroad::sensors

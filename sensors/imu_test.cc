@@ -1,10 +1,11 @@
 #include "sensors/imu.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sensors/allan_deviation.h"
+#include "tests/imu_integration.h"
 
 namespace semroad::sensors {
 namespace {
@@ -20,17 +21,20 @@ class CircleMotion : public BodyMotion {
   SE3 Pose(double t) const override {
     SE3 T = SE3::Identity();
     T.linear() = Rotation(t);
-    T.translation() = Eigen::Vector3d(kR * std::cos(kW * t), kR * std::sin(kW * t), kH * std::sin(kP * t));
+    T.translation() =
+        Eigen::Vector3d(kR * std::cos(kW * t), kR * std::sin(kW * t), kH * std::sin(kP * t));
     return T;
   }
   Eigen::Vector3d AngularVelocityBody(double t) const override {
     // R = Rz(wt + pi/2) Ry(a sin(pt)): omega_body = Ry^T (0, 0, w) + (0, a p cos(pt), 0).
     const double pitch = kA * std::sin(kP * t);
-    return Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose() * Eigen::Vector3d(0, 0, kW) +
+    return Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose() *
+               Eigen::Vector3d(0, 0, kW) +
            Eigen::Vector3d(0, kA * kP * std::cos(kP * t), 0);
   }
   Eigen::Vector3d VelocityWorld(double t) const override {
-    return Eigen::Vector3d(-kR * kW * std::sin(kW * t), kR * kW * std::cos(kW * t), kH * kP * std::cos(kP * t));
+    return Eigen::Vector3d(-kR * kW * std::sin(kW * t), kR * kW * std::cos(kW * t),
+                           kH * kP * std::cos(kP * t));
   }
   Eigen::Vector3d AccelerationWorld(double t) const override {
     return Eigen::Vector3d(-kR * kW * kW * std::cos(kW * t), -kR * kW * kW * std::sin(kW * t),
@@ -46,23 +50,9 @@ class CircleMotion : public BodyMotion {
   static constexpr double kR = 40.0, kW = 0.25, kH = 0.5, kP = 0.7, kA = 0.03;
 };
 
-// Integrates IMU samples from a known initial state: rotation by the midpoint rate, velocity and
-// position by the trapezoid rule on the world acceleration.
-struct State {
-  Eigen::Matrix3d R;
-  Eigen::Vector3d v, p;
-};
-State Integrate(const std::vector<ImuMeasurement>& imu, State s, size_t steps) {
-  for (size_t k = 0; k + 1 <= steps && k + 1 < imu.size(); ++k) {
-    const double dt = 1e-9 * static_cast<double>(imu[k + 1].t_ns - imu[k].t_ns);
-    const Eigen::Vector3d a0 = s.R * imu[k].accel_mps2 + kGravityWorld;
-    const Eigen::Matrix3d R1 = s.R * ExpSO3(0.5 * (imu[k].gyro_rad_s + imu[k + 1].gyro_rad_s) * dt);
-    const Eigen::Vector3d a1 = R1 * imu[k + 1].accel_mps2 + kGravityWorld;
-    s.p += s.v * dt + (2.0 * a0 + a1) / 6.0 * dt * dt;
-    s.v += 0.5 * (a0 + a1) * dt;
-    s.R = R1;
-  }
-  return s;
+using testing::ImuState;
+ImuState Integrate(const std::vector<ImuMeasurement>& imu, const ImuState& s, size_t steps) {
+  return testing::IntegrateImu(imu, s, steps, kGravityWorld);
 }
 
 TEST(Imu, ExactStreamIntegratesBackToTheTrajectory) {
@@ -73,13 +63,14 @@ TEST(Imu, ExactStreamIntegratesBackToTheTrajectory) {
   const std::vector<ImuMeasurement> imu = IdealImu(motion, T_body_imu, kGravity, 200.0, 0);
   ASSERT_EQ(imu.size(), 12001u);
   const SE3 T0 = motion.Pose(0) * T_body_imu;
-  const Eigen::Vector3d v0 = motion.VelocityWorld(0) +
-                             motion.Pose(0).linear() * motion.AngularVelocityBody(0).cross(T_body_imu.translation());
-  const State end = Integrate(imu, {T0.linear(), v0, T0.translation()}, imu.size() - 1);
+  const Eigen::Vector3d v0 =
+      motion.VelocityWorld(0) +
+      motion.Pose(0).linear() * motion.AngularVelocityBody(0).cross(T_body_imu.translation());
+  const ImuState end = Integrate(imu, {T0.linear(), v0, T0.translation()}, imu.size() - 1);
   const SE3 T60 = motion.Pose(60.0) * T_body_imu;
   // 1 cm after 60 s (the bound); the integrator's own error is ~1 mm here.
-  EXPECT_LT((end.p - T60.translation()).norm(), 0.01);
-  EXPECT_LT(RotationAngle(end.R, T60.linear()), 1e-4);
+  EXPECT_LT((end.p_world - T60.translation()).norm(), 0.01);
+  EXPECT_LT(RotationAngle(end.R_world_imu, T60.linear()), 1e-4);
 }
 
 TEST(Imu, AtRestTheAccelerometerReadsGravityUp) {
@@ -87,7 +78,8 @@ TEST(Imu, AtRestTheAccelerometerReadsGravityUp) {
   T.linear() = ExpSO3(Eigen::Vector3d(0.1, 0.2, 0.3));
   const StaticMotion still(T, 1.0);
   const auto imu = IdealImu(still, SE3::Identity(), kGravity, 200.0, 0);
-  EXPECT_LT((imu[0].accel_mps2 - T.linear().transpose() * Eigen::Vector3d(0, 0, kGravity)).norm(), 1e-12);
+  EXPECT_LT((imu[0].accel_mps2 - T.linear().transpose() * Eigen::Vector3d(0, 0, kGravity)).norm(),
+            1e-12);
   EXPECT_LT(imu[0].gyro_rad_s.norm(), 1e-12);
 }
 
@@ -99,11 +91,13 @@ TEST(Imu, SaturatesAndQuantizesLikeA16BitSensor) {
   ideal[0].accel_mps2 = Eigen::Vector3d(1000.0, 9.81, -3.3);
   Random random(1);
   const ImuMeasurement m = CorruptImu(ideal, o, random)[0];
-  EXPECT_NEAR(m.gyro_rad_s.x(), o.gyro_range_rad_s, 1.01 * o.GyroLsb());  // the top code is range - 1 LSB
+  EXPECT_NEAR(m.gyro_rad_s.x(), o.gyro_range_rad_s,
+              1.01 * o.GyroLsb());  // the top code is range - 1 LSB
   EXPECT_NEAR(m.gyro_rad_s.y(), -o.gyro_range_rad_s, 1e-12);
   EXPECT_NEAR(m.accel_mps2.x(), o.accel_range_mps2, 1.01 * o.AccelLsb());
   for (double v : {m.gyro_rad_s.z()}) EXPECT_NEAR(std::remainder(v, o.GyroLsb()), 0.0, 1e-12);
-  for (double v : {m.accel_mps2.y(), m.accel_mps2.z()}) EXPECT_NEAR(std::remainder(v, o.AccelLsb()), 0.0, 1e-12);
+  for (double v : {m.accel_mps2.y(), m.accel_mps2.z()})
+    EXPECT_NEAR(std::remainder(v, o.AccelLsb()), 0.0, 1e-12);
   EXPECT_NEAR(m.gyro_rad_s.z(), 0.123456, 0.5 * o.GyroLsb());
 }
 
@@ -157,13 +151,17 @@ TEST(Imu, DriftFromNoiseGrowsAsTheoryPredicts) {
     double p2 = 0.0, theta2 = 0.0;
     for (int run = 0; run < kRuns; ++run) {
       Random random(1000 + run);
-      const State a = Integrate(CorruptImu(ideal, accel_only, random), {Eigen::Matrix3d::Identity(), {0, 0, 0}, {0, 0, 0}}, steps);
-      p2 += a.p.squaredNorm() / 3.0;
-      const State g = Integrate(CorruptImu(ideal, gyro_only, random), {Eigen::Matrix3d::Identity(), {0, 0, 0}, {0, 0, 0}}, steps);
-      theta2 += LogSO3(g.R).squaredNorm() / 3.0;
+      const ImuState a = Integrate(CorruptImu(ideal, accel_only, random),
+                                   {Eigen::Matrix3d::Identity(), {0, 0, 0}, {0, 0, 0}}, steps);
+      p2 += a.p_world.squaredNorm() / 3.0;
+      const ImuState g = Integrate(CorruptImu(ideal, gyro_only, random),
+                                   {Eigen::Matrix3d::Identity(), {0, 0, 0}, {0, 0, 0}}, steps);
+      theta2 += LogSO3(g.R_world_imu).squaredNorm() / 3.0;
     }
     const double p_rms = std::sqrt(p2 / kRuns), theta_rms = std::sqrt(theta2 / kRuns);
-    EXPECT_NEAR(p_rms, 1.72e-3 * std::sqrt(t * t * t / 3.0), 0.2 * 1.72e-3 * std::sqrt(t * t * t / 3.0)) << "t=" << t;
+    EXPECT_NEAR(p_rms, 1.72e-3 * std::sqrt(t * t * t / 3.0),
+                0.2 * 1.72e-3 * std::sqrt(t * t * t / 3.0))
+        << "t=" << t;
     EXPECT_NEAR(theta_rms, 2.44e-4 * std::sqrt(t), 0.2 * 2.44e-4 * std::sqrt(t)) << "t=" << t;
   }
 }

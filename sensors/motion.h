@@ -24,7 +24,8 @@ class BodyMotion {
 /// A body at rest at one pose, for static sensor tests (Allan deviation).
 class StaticMotion : public BodyMotion {
  public:
-  StaticMotion(const SE3& T_world_body, double duration_s) : T_(T_world_body), duration_s_(duration_s) {}
+  StaticMotion(const SE3& T_world_body, double duration_s)
+      : T_(T_world_body), duration_s_(duration_s) {}
   double duration_s() const override { return duration_s_; }
   SE3 Pose(double) const override { return T_; }
   Eigen::Vector3d AngularVelocityBody(double) const override { return Eigen::Vector3d::Zero(); }

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "core/geometry/pinhole_camera.h"
 #include "core/geometry/se3.h"

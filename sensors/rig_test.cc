@@ -1,8 +1,8 @@
 #include "sensors/rig.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace semroad::sensors {
 namespace {

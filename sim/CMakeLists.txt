@@ -26,6 +26,7 @@ if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test
     assets/scene_assets_test.cc
     scenario/scenario_test.cc
+    scenario/simulate_job_test.cc
     trajectory/trajectory_test.cc
     world/road_geometry_test.cc
     world/world_test.cc

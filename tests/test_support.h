@@ -2,6 +2,7 @@
 
 // Helpers shared by the test executables (header-only; linked as semroad_test_support).
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,8 +11,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sim/world/mesh.h"
 
@@ -74,7 +73,8 @@ class HeightQuery {
 };
 
 /// Distance from a point to a polyline in the x-y plane.
-inline double PlanDistanceToPolyline(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& line) {
+inline double PlanDistanceToPolyline(const Eigen::Vector2d& p,
+                                     const std::vector<Eigen::Vector2d>& line) {
   double best = 1e300;
   for (size_t i = 0; i + 1 < line.size(); ++i) {
     const Eigen::Vector2d d = line[i + 1] - line[i];

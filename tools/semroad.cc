@@ -16,7 +16,8 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(semroad: road mapping and localization with sparse semantic features
+constexpr const char* kUsage =
+    R"(semroad: road mapping and localization with sparse semantic features
 
 usage:
   semroad world SCENARIO.yaml --out DIR   generate the world: DIR/world.glb, DIR/ground_truth/,
@@ -37,7 +38,10 @@ struct Args {
   std::map<std::string, std::string> options;
 };
 
-std::optional<Args> ParseArgs(int argc, char** argv, int first, const std::vector<std::string>& known) {
+std::optional<Args> ParseArgs(int argc,
+                              char** argv,
+                              int first,
+                              const std::vector<std::string>& known) {
   Args args;
   for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
@@ -92,7 +96,8 @@ int WorldJob(const semroad::sim::Scenario& scenario, const std::string& out) {
   std::printf("scenario %s: %.0f m of road, %d junctions, %d painted lines, %d entities\n",
               scenario.name.c_str(), s.road_length_m, s.junctions, s.lanes, s.entities);
   std::printf("%d drives: %.0f m in %.0f s\n", s.drives, s.drive_length_m, s.drive_duration_s);
-  std::printf("wrote %s/world.glb, %s/ground_truth/, %s/topview.png\n", out.c_str(), out.c_str(), out.c_str());
+  std::printf("wrote %s/world.glb, %s/ground_truth/, %s/topview.png\n", out.c_str(), out.c_str(),
+              out.c_str());
   return 0;
 }
 
@@ -103,8 +108,9 @@ int SimulateJob(const semroad::sim::Scenario& scenario, const std::string& out) 
     return 1;
   }
   const auto& s = summary.value();
-  std::printf("%d datasets in %s: %.0f s of driving, %zu IMU samples, %zu GNSS fixes, %zu camera frames\n", s.drives,
-              out.c_str(), s.duration_s, s.imu_samples, s.gnss_fixes, s.frames);
+  std::printf(
+      "%d datasets in %s: %.0f s of driving, %zu IMU samples, %zu GNSS fixes, %zu camera frames\n",
+      s.drives, out.c_str(), s.duration_s, s.imu_samples, s.gnss_fixes, s.frames);
   return 0;
 }
 
@@ -124,11 +130,12 @@ int DatasetInfo(int argc, char** argv) {
   std::printf("dataset %s (origin %.6f, %.6f, %.1f m)\n", d.dir.c_str(), d.origin.latitude_deg,
               d.origin.longitude_deg, d.origin.altitude_m);
   if (!d.imu.empty()) {
-    std::printf("  imu0:  %zu samples over %.1f s (%.0f Hz)\n", d.imu.size(), span(d.imu.front().t_ns, d.imu.back().t_ns),
-                d.imu_calibration.rate_hz);
+    std::printf("  imu0:  %zu samples over %.1f s (%.0f Hz)\n", d.imu.size(),
+                span(d.imu.front().t_ns, d.imu.back().t_ns), d.imu_calibration.rate_hz);
   }
-  std::printf("  cam0:  %zu frames, %dx%d, %.0f Hz\n", d.frames.size(), d.camera_calibration.camera.width,
-              d.camera_calibration.camera.height, d.camera_calibration.rate_hz);
+  std::printf("  cam0:  %zu frames, %dx%d, %.0f Hz\n", d.frames.size(),
+              d.camera_calibration.camera.width, d.camera_calibration.camera.height,
+              d.camera_calibration.rate_hz);
   int counts[4] = {0, 0, 0, 0};
   for (const auto& g : d.gnss) ++counts[static_cast<int>(g.fix)];
   std::printf("  gnss0: %zu fixes (%s): %d fixed, %d float, %d single, %d none\n", d.gnss.size(),

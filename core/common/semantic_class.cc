@@ -6,9 +6,9 @@ namespace semroad {
 namespace {
 
 constexpr std::array<const char*, kNumSemanticClasses> kNames = {
-    "road",         "lane_solid", "lane_dashed", "arrow_straight", "arrow_left", "arrow_right",
-    "diamond",      "stop_line",  "crosswalk",   "street_lamp",    "sign_pole",  "traffic_light",
-    "building",     "tree",       "fence",       "parked_car",     "terrain"};
+    "road",     "lane_solid", "lane_dashed", "arrow_straight", "arrow_left", "arrow_right",
+    "diamond",  "stop_line",  "crosswalk",   "street_lamp",    "sign_pole",  "traffic_light",
+    "building", "tree",       "fence",       "parked_car",     "terrain"};
 
 }  // namespace
 

@@ -1,9 +1,8 @@
 #include "core/geometry/geodesy.h"
 
-#include <cmath>
-
 #include <GeographicLib/LocalCartesian.hpp>
 #include <GeographicLib/NormalGravity.hpp>
+#include <cmath>
 
 namespace semroad {
 
@@ -13,8 +12,8 @@ struct LocalEnu::Impl {
 
 LocalEnu::LocalEnu(const GeodeticPosition& origin)
     : origin_(origin),
-      impl_(new Impl{GeographicLib::LocalCartesian(origin.latitude_deg, origin.longitude_deg,
-                                                   origin.altitude_m)}) {}
+      impl_(new Impl{GeographicLib::LocalCartesian(
+          origin.latitude_deg, origin.longitude_deg, origin.altitude_m)}) {}
 LocalEnu::~LocalEnu() = default;
 LocalEnu::LocalEnu(const LocalEnu& other) : LocalEnu(other.origin_) {}
 LocalEnu& LocalEnu::operator=(const LocalEnu& other) {
@@ -41,7 +40,8 @@ GeodeticPosition LocalEnu::ToGeodetic(const Eigen::Vector3d& p_enu) const {
 
 double NormalGravityMagnitude(const GeodeticPosition& position) {
   double gamma_y = 0, gamma_z = 0;
-  GeographicLib::NormalGravity::WGS84().Gravity(position.latitude_deg, position.altitude_m, gamma_y, gamma_z);
+  GeographicLib::NormalGravity::WGS84().Gravity(position.latitude_deg, position.altitude_m, gamma_y,
+                                                gamma_z);
   return std::hypot(gamma_y, gamma_z);
 }
 

@@ -1,8 +1,8 @@
 #include "core/geometry/ground_plane.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace semroad {
 namespace {
@@ -16,8 +16,8 @@ TEST(GroundPlane, NormalOffsetRoundTrip) {
 
 TEST(GroundPlane, CameraLookingAtFlatRoad) {
   // Camera frame: y down. A camera 1.5 m above the road has the road at y = +1.5.
-  const GroundPlane road = GroundPlane::FromNormalPoint(Eigen::Vector3d(0, -1, 0),
-                                                        Eigen::Vector3d(0, 1.5, 0));
+  const GroundPlane road =
+      GroundPlane::FromNormalPoint(Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 1.5, 0));
   EXPECT_NEAR(road.SignedDistance(Eigen::Vector3d(3, 1.5, 20)), 0.0, 1e-12);
   EXPECT_NEAR(road.SignedDistance(Eigen::Vector3d::Zero()), 1.5, 1e-12);  // camera above
   // A ray 0.1 down per unit forward meets the road at depth 15 m.

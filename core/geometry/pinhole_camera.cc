@@ -1,16 +1,17 @@
 #include "core/geometry/pinhole_camera.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <sstream>
-
-#include <Eigen/LU>
 
 namespace semroad {
 
 std::string PinholeRadtanCamera::Check() const {
   std::ostringstream s;
-  if (width <= 0 || height <= 0) s << "resolution must be positive, got " << width << "x" << height;
-  else if (!(fx > 0 && fy > 0)) s << "focal lengths must be positive, got " << fx << ", " << fy;
+  if (width <= 0 || height <= 0)
+    s << "resolution must be positive, got " << width << "x" << height;
+  else if (!(fx > 0 && fy > 0))
+    s << "focal lengths must be positive, got " << fx << ", " << fy;
   else if (!(cx > 0 && cx < width && cy > 0 && cy < height))
     s << "principal point (" << cx << ", " << cy << ") must lie inside the image";
   return s.str();
@@ -45,9 +46,10 @@ Eigen::Vector2d PinholeRadtanCamera::Undistort(const Eigen::Vector2d& xy_distort
   return xy;
 }
 
-std::optional<Eigen::Vector2d> PinholeRadtanCamera::Project(const Eigen::Vector3d& p_cam,
-                                                            Eigen::Matrix<double, 2, 3>* J_pixel_point,
-                                                            double min_depth_m) const {
+std::optional<Eigen::Vector2d> PinholeRadtanCamera::Project(
+    const Eigen::Vector3d& p_cam,
+    Eigen::Matrix<double, 2, 3>* J_pixel_point,
+    double min_depth_m) const {
   if (!(p_cam.z() > min_depth_m)) return std::nullopt;
   const double inv_z = 1.0 / p_cam.z();
   const Eigen::Vector2d xy(p_cam.x() * inv_z, p_cam.y() * inv_z);
@@ -63,7 +65,8 @@ std::optional<Eigen::Vector2d> PinholeRadtanCamera::Project(const Eigen::Vector3
 }
 
 Eigen::Vector3d PinholeRadtanCamera::Unproject(const Eigen::Vector2d& pixel) const {
-  const Eigen::Vector2d xy = Undistort(Eigen::Vector2d((pixel.x() - cx) / fx, (pixel.y() - cy) / fy));
+  const Eigen::Vector2d xy =
+      Undistort(Eigen::Vector2d((pixel.x() - cx) / fx, (pixel.y() - cy) / fy));
   return Eigen::Vector3d(xy.x(), xy.y(), 1.0);
 }
 

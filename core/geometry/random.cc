@@ -11,7 +11,8 @@ int Random::UniformInt(int lo, int hi) {
   SEMROAD_CHECK(lo <= hi) << lo << " > " << hi;
   const uint64_t span = static_cast<uint64_t>(static_cast<int64_t>(hi) - lo) + 1;
   // Rejection sampling removes the modulo bias.
-  const uint64_t limit = std::numeric_limits<uint64_t>::max() - std::numeric_limits<uint64_t>::max() % span;
+  const uint64_t limit =
+      std::numeric_limits<uint64_t>::max() - std::numeric_limits<uint64_t>::max() % span;
   uint64_t r = engine_();
   while (r >= limit) r = engine_();
   return static_cast<int>(lo + static_cast<int64_t>(r % span));

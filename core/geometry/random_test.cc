@@ -1,8 +1,8 @@
 #include "core/geometry/random.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace semroad {
 namespace {

@@ -1,8 +1,7 @@
 #include "core/geometry/se3.h"
 
-#include <cmath>
-
 #include <Eigen/SVD>
+#include <cmath>
 
 #include "core/common/check.h"
 

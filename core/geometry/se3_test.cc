@@ -11,7 +11,8 @@ constexpr double kTol = 1e-9;  // double round-off over a handful of products
 
 SE3 RandomPose(Random& random) {
   const Eigen::Vector3d omega(random.Gaussian(1.0), random.Gaussian(1.0), random.Gaussian(1.0));
-  const Eigen::Vector3d t(random.Uniform(-10, 10), random.Uniform(-10, 10), random.Uniform(-10, 10));
+  const Eigen::Vector3d t(random.Uniform(-10, 10), random.Uniform(-10, 10),
+                          random.Uniform(-10, 10));
   SE3 T = SE3::Identity();
   T.linear() = ExpSO3(omega);
   T.translation() = t;
@@ -30,7 +31,8 @@ TEST(SE3, InverseAndComposeGiveIdentity) {
 TEST(SE3, ExpLogRoundTrip) {
   Random random(2);
   for (int i = 0; i < 20; ++i) {
-    const Eigen::Vector3d omega(random.Uniform(-1, 1), random.Uniform(-1, 1), random.Uniform(-1, 1));
+    const Eigen::Vector3d omega(random.Uniform(-1, 1), random.Uniform(-1, 1),
+                                random.Uniform(-1, 1));
     EXPECT_LT((LogSO3(ExpSO3(omega)) - omega).norm(), kTol);
   }
 }

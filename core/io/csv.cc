@@ -30,7 +30,8 @@ std::vector<std::string> Split(const std::string& line) {
 
 }  // namespace
 
-Result<CsvReader> CsvReader::Open(const std::string& path, const std::vector<std::string>& columns) {
+Result<CsvReader> CsvReader::Open(const std::string& path,
+                                  const std::vector<std::string>& columns) {
   Result<std::string> text = ReadFile(path);
   if (!text.ok()) return text.error();
   CsvReader r;
@@ -47,7 +48,8 @@ Result<CsvReader> CsvReader::Open(const std::string& path, const std::vector<std
   }
   // A file cut short ends without a newline: its last line cannot be trusted.
   if (!text.value().empty() && text.value().back() != '\n') {
-    return Error{path + ":" + std::to_string(r.lines_.size()) + ": truncated line (the file does not end with a newline)"};
+    return Error{path + ":" + std::to_string(r.lines_.size()) +
+                 ": truncated line (the file does not end with a newline)"};
   }
   return r;
 }
@@ -60,7 +62,8 @@ bool CsvReader::Next(std::vector<std::string>* fields) {
     if (Strip(line).empty()) continue;
     *fields = Split(line);
     if (fields->size() != columns_.size()) {
-      Fail("expected " + std::to_string(columns_.size()) + " fields, got " + std::to_string(fields->size()));
+      Fail("expected " + std::to_string(columns_.size()) + " fields, got " +
+           std::to_string(fields->size()));
       return false;
     }
     return true;

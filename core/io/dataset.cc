@@ -1,9 +1,9 @@
 #include "core/io/dataset.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/io/csv.h"
 
@@ -36,7 +36,9 @@ class YamlFile {
     return v;
   }
 
-  std::optional<std::vector<double>> Numbers(const YAML::Node& n, const std::string& key, size_t count,
+  std::optional<std::vector<double>> Numbers(const YAML::Node& n,
+                                             const std::string& key,
+                                             size_t count,
                                              Error* error) const {
     std::vector<double> v;
     if (n && n.IsSequence() && n.size() == count) {
@@ -97,7 +99,8 @@ Status ReadRows(const std::string& path, const std::vector<std::string>& columns
     const int64_t t = csv.Int(fields, 0);
     if (!csv.status().ok()) break;
     if (t <= previous) {
-      csv.Fail("timestamp " + std::to_string(t) + " does not increase (previous " + std::to_string(previous) + ")");
+      csv.Fail("timestamp " + std::to_string(t) + " does not increase (previous " +
+               std::to_string(previous) + ")");
       break;
     }
     previous = t;
@@ -139,7 +142,8 @@ Status ReadCamera(const std::string& mav0, Dataset* d) {
   const auto rate = y->Number("rate_hz", &error);
   const auto resolution = y->Numbers(y->root()["resolution"], "resolution", 2, &error);
   const auto intrinsics = y->Numbers(y->root()["intrinsics"], "intrinsics", 4, &error);
-  const auto distortion = y->Numbers(y->root()["distortion_coefficients"], "distortion_coefficients", 4, &error);
+  const auto distortion =
+      y->Numbers(y->root()["distortion_coefficients"], "distortion_coefficients", 4, &error);
   if (!T || !rate || !resolution || !intrinsics || !distortion) return error;
   const YAML::Node model = y->root()["distortion_model"];
   if (!model || model.as<std::string>("") != "radial-tangential") {
@@ -177,7 +181,8 @@ Status ReadGnss(const std::string& mav0, Dataset* d) {
   if (!T || !rate) return error;
   d->gnss_calibration.p_body_antenna = T->translation();
   d->gnss_calibration.rate_hz = *rate;
-  d->gnss_calibration.receiver = y->root()["receiver"] ? y->root()["receiver"].as<std::string>("") : "";
+  d->gnss_calibration.receiver =
+      y->root()["receiver"] ? y->root()["receiver"].as<std::string>("") : "";
 
   Result<YamlFile> g = YamlFile::Open(mav0 + "/georeference.yaml");
   if (!g.ok()) return g.error();
@@ -187,36 +192,42 @@ Status ReadGnss(const std::string& mav0, Dataset* d) {
   if (!lat || !lon || !alt) return error;
   d->origin = {*lat, *lon, *alt};
 
-  return ReadRows(mav0 + "/gnss0/data.csv", dataset_layout::kGnssColumns,
-                  [&](CsvReader& csv, const std::vector<std::string>& f, int64_t t) {
-                    GnssMeasurement m;
-                    m.t_ns = t;
-                    const std::string& type = f[10];
-                    if (type == "none") m.fix = FixType::kNone;
-                    else if (type == "single") m.fix = FixType::kSingle;
-                    else if (type == "float") m.fix = FixType::kFloat;
-                    else if (type == "fixed") m.fix = FixType::kFixed;
-                    else {
-                      csv.Fail("column 'fix_type': expected none, single, float or fixed, got '" + type + "'");
-                      return;
-                    }
-                    if (m.fix == FixType::kNone) {
-                      // No solution: the receiver writes no position.
-                      const double nan = std::numeric_limits<double>::quiet_NaN();
-                      m.position = {nan, nan, nan};
-                      m.covariance_enu_m2.setConstant(nan);
-                    } else {
-                      m.position = {csv.Double(f, 1), csv.Double(f, 2), csv.Double(f, 3)};
-                      const double c[6] = {csv.Double(f, 4), csv.Double(f, 5), csv.Double(f, 6),
-                                           csv.Double(f, 7), csv.Double(f, 8), csv.Double(f, 9)};
-                      m.covariance_enu_m2 << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
-                    }
-                    d->gnss.push_back(m);
-                  });
+  return ReadRows(
+      mav0 + "/gnss0/data.csv", dataset_layout::kGnssColumns,
+      [&](CsvReader& csv, const std::vector<std::string>& f, int64_t t) {
+        GnssMeasurement m;
+        m.t_ns = t;
+        const std::string& type = f[10];
+        if (type == "none")
+          m.fix = FixType::kNone;
+        else if (type == "single")
+          m.fix = FixType::kSingle;
+        else if (type == "float")
+          m.fix = FixType::kFloat;
+        else if (type == "fixed")
+          m.fix = FixType::kFixed;
+        else {
+          csv.Fail("column 'fix_type': expected none, single, float or fixed, got '" + type + "'");
+          return;
+        }
+        if (m.fix == FixType::kNone) {
+          // No solution: the receiver writes no position.
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          m.position = {nan, nan, nan};
+          m.covariance_enu_m2.setConstant(nan);
+        } else {
+          m.position = {csv.Double(f, 1), csv.Double(f, 2), csv.Double(f, 3)};
+          const double c[6] = {csv.Double(f, 4), csv.Double(f, 5), csv.Double(f, 6),
+                               csv.Double(f, 7), csv.Double(f, 8), csv.Double(f, 9)};
+          m.covariance_enu_m2 << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+        }
+        d->gnss.push_back(m);
+      });
 }
 
 Status ReadGroundTruth(const std::string& mav0, Dataset* d) {
-  return ReadRows(mav0 + "/state_groundtruth_estimate0/data.csv", dataset_layout::kGroundTruthColumns,
+  return ReadRows(mav0 + "/state_groundtruth_estimate0/data.csv",
+                  dataset_layout::kGroundTruthColumns,
                   [&](CsvReader& csv, const std::vector<std::string>& f, int64_t t) {
                     GroundTruthState s;
                     s.t_ns = t;

@@ -20,18 +20,30 @@ namespace semroad {
 //   groundtruth.tum                          (simulated data only) the same poses, TUM format
 namespace dataset_layout {
 inline const std::vector<std::string> kImuColumns = {
-    "timestamp [ns]",     "w_RS_S_x [rad s^-1]", "w_RS_S_y [rad s^-1]", "w_RS_S_z [rad s^-1]",
+    "timestamp [ns]",    "w_RS_S_x [rad s^-1]", "w_RS_S_y [rad s^-1]", "w_RS_S_z [rad s^-1]",
     "a_RS_S_x [m s^-2]", "a_RS_S_y [m s^-2]",   "a_RS_S_z [m s^-2]"};
 inline const std::vector<std::string> kCameraColumns = {"timestamp [ns]", "filename"};
 inline const std::vector<std::string> kGnssColumns = {
-    "timestamp [ns]", "latitude [deg]", "longitude [deg]", "altitude [m]", "cov_ee [m^2]", "cov_en [m^2]",
-    "cov_eu [m^2]",   "cov_nn [m^2]",   "cov_nu [m^2]",    "cov_uu [m^2]", "fix_type"};
-inline const std::vector<std::string> kGroundTruthColumns = {
-    "timestamp",          "p_RS_R_x [m]",        "p_RS_R_y [m]",        "p_RS_R_z [m]",
-    "q_RS_w []",          "q_RS_x []",           "q_RS_y []",           "q_RS_z []",
-    "v_RS_R_x [m s^-1]",  "v_RS_R_y [m s^-1]",   "v_RS_R_z [m s^-1]",   "b_w_RS_S_x [rad s^-1]",
-    "b_w_RS_S_y [rad s^-1]", "b_w_RS_S_z [rad s^-1]", "b_a_RS_S_x [m s^-2]", "b_a_RS_S_y [m s^-2]",
-    "b_a_RS_S_z [m s^-2]"};
+    "timestamp [ns]", "latitude [deg]", "longitude [deg]", "altitude [m]",
+    "cov_ee [m^2]",   "cov_en [m^2]",   "cov_eu [m^2]",    "cov_nn [m^2]",
+    "cov_nu [m^2]",   "cov_uu [m^2]",   "fix_type"};
+inline const std::vector<std::string> kGroundTruthColumns = {"timestamp",
+                                                             "p_RS_R_x [m]",
+                                                             "p_RS_R_y [m]",
+                                                             "p_RS_R_z [m]",
+                                                             "q_RS_w []",
+                                                             "q_RS_x []",
+                                                             "q_RS_y []",
+                                                             "q_RS_z []",
+                                                             "v_RS_R_x [m s^-1]",
+                                                             "v_RS_R_y [m s^-1]",
+                                                             "v_RS_R_z [m s^-1]",
+                                                             "b_w_RS_S_x [rad s^-1]",
+                                                             "b_w_RS_S_y [rad s^-1]",
+                                                             "b_w_RS_S_z [rad s^-1]",
+                                                             "b_a_RS_S_x [m s^-2]",
+                                                             "b_a_RS_S_y [m s^-2]",
+                                                             "b_a_RS_S_z [m s^-2]"};
 }  // namespace dataset_layout
 
 /// Calibration of the IMU (imu0/sensor.yaml): extrinsics and Kalibr-style noise densities.

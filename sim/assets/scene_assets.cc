@@ -9,7 +9,10 @@ namespace semroad::sim {
 
 Status WriteSceneAssets(const std::string& dir) {
   for (const std::string& name : TextureNames()) {
-    if (Status s = WriteFileAtomic(dir + "/textures/" + name + ".png", EncodePng(MakeTexture(name))); !s.ok()) return s;
+    if (Status s =
+            WriteFileAtomic(dir + "/textures/" + name + ".png", EncodePng(MakeTexture(name)));
+        !s.ok())
+      return s;
   }
   World catalog;
   catalog.entities = ObjectCatalog();

@@ -1,9 +1,9 @@
 #include "sim/assets/scene_assets.h"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <iterator>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "sim/assets/textures.h"
@@ -23,7 +23,8 @@ TEST(SceneAssets, CommittedScenesMatchWhatTheCodeDraws) {
   ASSERT_TRUE(WriteSceneAssets(dir).ok());
   for (const std::string& name : TextureNames()) {
     const std::string file = "/textures/" + name + ".png";
-    const cv::Mat committed = cv::imread(testing::SourcePath("scenes") + file, cv::IMREAD_UNCHANGED);
+    const cv::Mat committed =
+        cv::imread(testing::SourcePath("scenes") + file, cv::IMREAD_UNCHANGED);
     const cv::Mat drawn = cv::imread(dir + file, cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(committed.empty()) << "scenes" << file << " is missing";
     ASSERT_EQ(committed.size(), drawn.size()) << file;
@@ -35,7 +36,9 @@ TEST(SceneAssets, CommittedScenesMatchWhatTheCodeDraws) {
 TEST(Textures, SignFacesCarryTheirColours) {
   // Centre pixels: white disc of the speed limit, yellow of the warning sign, red of the stop
   // sign, blue of the guide sign (BGR).
-  const auto at = [](const std::string& name, int x, int y) { return MakeTexture(name).at<cv::Vec3b>(y, x); };
+  const auto at = [](const std::string& name, int x, int y) {
+    return MakeTexture(name).at<cv::Vec3b>(y, x);
+  };
   EXPECT_GT(at("sign_circle", 128, 40)[0], 200);
   EXPECT_LT(at("sign_triangle", 80, 220)[0], 60);
   EXPECT_GT(at("sign_triangle", 80, 220)[2], 200);

@@ -1,7 +1,6 @@
 #include "sim/assets/textures.h"
 
 #include <cmath>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,18 +10,25 @@ namespace semroad::sim {
 namespace {
 
 constexpr int kSignSize = 256;
-const cv::Scalar kWhite(245, 245, 245), kBlack(20, 20, 20), kRed(30, 30, 200), kYellow(20, 200, 240),
-    kBlue(160, 70, 20), kGrey(150, 150, 150);
+const cv::Scalar kWhite(245, 245, 245), kBlack(20, 20, 20), kRed(30, 30, 200),
+    kYellow(20, 200, 240), kBlue(160, 70, 20), kGrey(150, 150, 150);
 
-void CenteredText(cv::Mat& image, const std::string& text, double scale, int thickness, const cv::Scalar& color,
+void CenteredText(cv::Mat& image,
+                  const std::string& text,
+                  double scale,
+                  int thickness,
+                  const cv::Scalar& color,
                   cv::Point center) {
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_DUPLEX, scale, thickness, &baseline);
-  cv::putText(image, text, center + cv::Point(-size.width / 2, size.height / 2), cv::FONT_HERSHEY_DUPLEX, scale,
-              color, thickness, cv::LINE_AA);
+  cv::putText(image, text, center + cv::Point(-size.width / 2, size.height / 2),
+              cv::FONT_HERSHEY_DUPLEX, scale, color, thickness, cv::LINE_AA);
 }
 
-std::vector<cv::Point> RegularPolygon(int sides, double radius, double first_angle_deg, cv::Point2d center) {
+std::vector<cv::Point> RegularPolygon(int sides,
+                                      double radius,
+                                      double first_angle_deg,
+                                      cv::Point2d center) {
   std::vector<cv::Point> points;
   for (int i = 0; i < sides; ++i) {
     const double a = (first_angle_deg + 360.0 * i / sides) * M_PI / 180.0;
@@ -52,8 +58,10 @@ cv::Mat SignFace(const std::string& shape) {
     cv::rectangle(image, cv::Rect(10, 10, s - 20, s - 20), kBlue, cv::FILLED);
     cv::arrowedLine(image, {s / 2, s - 40}, {s / 2, 40}, kWhite, 26, cv::LINE_AA, 0, 0.35);
   } else if (shape == "octagon") {
-    cv::fillConvexPoly(image, RegularPolygon(8, s / 2 / std::cos(M_PI / 8), 112.5, c), kWhite, cv::LINE_AA);
-    cv::fillConvexPoly(image, RegularPolygon(8, (s / 2 - 12) / std::cos(M_PI / 8), 112.5, c), kRed, cv::LINE_AA);
+    cv::fillConvexPoly(image, RegularPolygon(8, s / 2 / std::cos(M_PI / 8), 112.5, c), kWhite,
+                       cv::LINE_AA);
+    cv::fillConvexPoly(image, RegularPolygon(8, (s / 2 - 12) / std::cos(M_PI / 8), 112.5, c), kRed,
+                       cv::LINE_AA);
     CenteredText(image, "STOP", 1.9, 7, kWhite, c);
   } else {
     SEMROAD_CHECK(false) << "unknown sign shape '" << shape << "'";
@@ -64,12 +72,14 @@ cv::Mat SignFace(const std::string& shape) {
 cv::Mat Facade(bool office) {
   // 12 m x 9 m at 16 px/m; three floors of four windows, or glass bands for offices.
   constexpr int kPxPerM = 16;
-  cv::Mat image(static_cast<int>(kFacadeTileHeightM * kPxPerM), static_cast<int>(kFacadeTileWidthM * kPxPerM),
-                CV_8UC3, office ? cv::Scalar(120, 115, 110) : cv::Scalar(150, 185, 205));
+  cv::Mat image(static_cast<int>(kFacadeTileHeightM * kPxPerM),
+                static_cast<int>(kFacadeTileWidthM * kPxPerM), CV_8UC3,
+                office ? cv::Scalar(120, 115, 110) : cv::Scalar(150, 185, 205));
   for (int floor = 0; floor < 3; ++floor) {
     const int y0 = floor * 3 * kPxPerM;
     if (office) {
-      cv::rectangle(image, cv::Rect(0, y0 + 8, image.cols, 2 * kPxPerM), cv::Scalar(95, 75, 55), cv::FILLED);
+      cv::rectangle(image, cv::Rect(0, y0 + 8, image.cols, 2 * kPxPerM), cv::Scalar(95, 75, 55),
+                    cv::FILLED);
       for (int x = 0; x < image.cols; x += 2 * kPxPerM) {
         cv::line(image, {x, y0 + 8}, {x, y0 + 8 + 2 * kPxPerM}, cv::Scalar(60, 60, 60), 2);
       }
@@ -78,7 +88,8 @@ cv::Mat Facade(bool office) {
         const cv::Rect window(w * 3 * kPxPerM + 12, y0 + 10, 24, 26);
         cv::rectangle(image, window, cv::Scalar(80, 60, 50), cv::FILLED);
         cv::rectangle(image, window, cv::Scalar(235, 235, 235), 2);
-        cv::line(image, {window.x + 12, window.y}, {window.x + 12, window.y + 26}, cv::Scalar(235, 235, 235), 1);
+        cv::line(image, {window.x + 12, window.y}, {window.x + 12, window.y + 26},
+                 cv::Scalar(235, 235, 235), 1);
       }
     }
   }
@@ -88,8 +99,8 @@ cv::Mat Facade(bool office) {
 }  // namespace
 
 std::vector<std::string> TextureNames() {
-  return {"sign_circle", "sign_triangle", "sign_rectangle", "sign_octagon", "facade_residential",
-          "facade_office"};
+  return {"sign_circle",  "sign_triangle",      "sign_rectangle",
+          "sign_octagon", "facade_residential", "facade_office"};
 }
 
 std::string SignTextureName(const std::string& shape) { return "sign_" + shape; }

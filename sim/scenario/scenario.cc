@@ -1,10 +1,10 @@
 #include "sim/scenario/scenario.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <set>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/common/file_io.h"
 
@@ -50,8 +50,9 @@ class MapReader {
       Fail(n, Path(key), "expected an integer, got '" + Text(n) + "'");
     }
     if (v < lo || v > hi) {
-      Fail(n, Path(key), "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                             "], got " + std::to_string(v));
+      Fail(n, Path(key),
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+               std::to_string(v));
     }
     return static_cast<int>(v);
   }
@@ -102,7 +103,9 @@ class MapReader {
   }
 
   // A [lo, hi] pair of numbers, each within [min, max].
-  std::pair<double, double> Range(const std::string& key, std::pair<double, double> fallback, double min,
+  std::pair<double, double> Range(const std::string& key,
+                                  std::pair<double, double> fallback,
+                                  double min,
                                   double max) {
     const YAML::Node n = Take(key);
     if (!n) return fallback;
@@ -110,7 +113,8 @@ class MapReader {
     std::pair<double, double> v;
     for (int i = 0; i < 2; ++i) {
       double x = 0;
-      if (!YAML::convert<double>::decode(n[i], x)) Fail(n[i], Path(key), "expected a number, got '" + Text(n[i]) + "'");
+      if (!YAML::convert<double>::decode(n[i], x))
+        Fail(n[i], Path(key), "expected a number, got '" + Text(n[i]) + "'");
       (i == 0 ? v.first : v.second) = x;
     }
     if (v.first > v.second || v.first < min || v.second > max) {
@@ -126,15 +130,18 @@ class MapReader {
   }
 
   template <int N>
-  Eigen::Matrix<double, N, 1> Vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback,
+  Eigen::Matrix<double, N, 1> Vector(const std::string& key,
+                                     const Eigen::Matrix<double, N, 1>& fallback,
                                      double limit) {
     const YAML::Node n = Take(key);
     if (!n) return fallback;
-    if (!n.IsSequence() || n.size() != N) Fail(n, Path(key), N == 2 ? "expected [x, y]" : "expected [x, y, z]");
+    if (!n.IsSequence() || n.size() != N)
+      Fail(n, Path(key), N == 2 ? "expected [x, y]" : "expected [x, y, z]");
     Eigen::Matrix<double, N, 1> v;
     for (int i = 0; i < N; ++i) {
       if (!YAML::convert<double>::decode(n[i], v[i]) || std::abs(v[i]) > limit) {
-        Fail(n[i], Path(key), "expected a number within +-" + std::to_string(limit) + ", got '" + Text(n[i]) + "'");
+        Fail(n[i], Path(key),
+             "expected a number within +-" + std::to_string(limit) + ", got '" + Text(n[i]) + "'");
       }
     }
     return v;
@@ -154,7 +161,8 @@ class MapReader {
       return out;
     }
     if (!n.IsSequence()) Fail(n, Path(key), "expected a list");
-    for (size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], Path(key) + "[" + std::to_string(i) + "]", source_);
+    for (size_t i = 0; i < n.size(); ++i)
+      out.emplace_back(n[i], Path(key) + "[" + std::to_string(i) + "]", source_);
     return out;
   }
 
@@ -165,7 +173,9 @@ class MapReader {
     }
   }
 
-  [[noreturn]] void Fail(const YAML::Node& n, const std::string& path, const std::string& what) const {
+  [[noreturn]] void Fail(const YAML::Node& n,
+                         const std::string& path,
+                         const std::string& what) const {
     const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : node_.Mark().line + 1;
     throw ParseError{source_ + ":" + std::to_string(line) + ": " + path + ": " + what};
   }
@@ -211,11 +221,13 @@ WorldOptions ReadWorld(MapReader m) {
     l.Finish();
   }
   w.cross_streets = m.Integer("cross_streets", w.cross_streets, 0, 2);
-  w.cross_street_overhang_m = m.Number("cross_street_overhang_m", w.cross_street_overhang_m, 20, 1000);
+  w.cross_street_overhang_m =
+      m.Number("cross_street_overhang_m", w.cross_street_overhang_m, 20, 1000);
   {
     MapReader l = m.Map("lanes");
     w.lanes_per_direction = l.Integer("per_direction", w.lanes_per_direction, 1, 4);
-    w.cross_lanes_per_direction = l.Integer("cross_per_direction", w.cross_lanes_per_direction, 1, 4);
+    w.cross_lanes_per_direction =
+        l.Integer("cross_per_direction", w.cross_lanes_per_direction, 1, 4);
     w.lane_width_m = l.Number("width_m", w.lane_width_m, 2.5, 5.0);
     l.Finish();
   }
@@ -235,7 +247,8 @@ WorldOptions ReadWorld(MapReader m) {
     std::tie(w.lamp_height_min_m, w.lamp_height_max_m) =
         p.Range("lamp_height_m", {w.lamp_height_min_m, w.lamp_height_max_m}, 4, 20);
     w.lamp_arrangement = static_cast<LampArrangement>(
-        p.Choice("lamp_arrangement", static_cast<int>(w.lamp_arrangement), {"one_side", "both_sides", "staggered"}));
+        p.Choice("lamp_arrangement", static_cast<int>(w.lamp_arrangement),
+                 {"one_side", "both_sides", "staggered"}));
     w.sign_spacing_m = p.Number("sign_spacing_m", w.sign_spacing_m, 20, 2000);
     p.Finish();
   }
@@ -318,7 +331,8 @@ DriveOptions ReadDrive(MapReader m) {
   d.name = m.String("name", "", true);
   d.role = static_cast<DriveRole>(m.Choice("role", 0, {"mapping", "localization"}));
   d.route = m.String("route", "", true);
-  d.season = static_cast<Season>(m.Choice("season", 0, {"summer", "autumn", "winter", "rain", "night"}));
+  d.season =
+      static_cast<Season>(m.Choice("season", 0, {"summer", "autumn", "winter", "rain", "night"}));
   d.time_of_day_h = m.Number("time_of_day_h", d.time_of_day_h, 0, 24);
   d.traffic_density = m.Number("traffic_density", d.traffic_density, 0, 1);
   d.speed.cruise_speed_mps = m.Number("cruise_speed_kmh", 40.0, 10, 120) / 3.6;
@@ -363,7 +377,9 @@ Result<Scenario> ParseScenario(const std::string& yaml_text, const std::string& 
     Scenario s;
     s.source = source;
     const int version = m.Integer("version", 0, 0, 1000);
-    if (version != 1) m.Fail(root["version"] ? root["version"] : root, "version", "expected 1 (the only scenario format so far)");
+    if (version != 1)
+      m.Fail(root["version"] ? root["version"] : root, "version",
+             "expected 1 (the only scenario format so far)");
     s.name = m.String("name", "", true);
     s.world = ReadWorld(m.Map("world"));
     ReadRig(m.Map("rig"), &s);
@@ -375,16 +391,19 @@ Result<Scenario> ParseScenario(const std::string& yaml_text, const std::string& 
     std::set<std::string> names;
     for (size_t i = 0; i < s.routes.size(); ++i) {
       if (!names.insert("route:" + s.routes[i].name).second) {
-        route_nodes[i].Fail(route_nodes[i].node()["name"], route_nodes[i].path() + ".name", "duplicate route name '" + s.routes[i].name + "'");
+        route_nodes[i].Fail(route_nodes[i].node()["name"], route_nodes[i].path() + ".name",
+                            "duplicate route name '" + s.routes[i].name + "'");
       }
     }
     for (size_t i = 0; i < s.drives.size(); ++i) {
       const MapReader& node = drive_nodes[i];
       if (!names.insert("drive:" + s.drives[i].name).second) {
-        node.Fail(node.node()["name"], node.path() + ".name", "duplicate drive name '" + s.drives[i].name + "'");
+        node.Fail(node.node()["name"], node.path() + ".name",
+                  "duplicate drive name '" + s.drives[i].name + "'");
       }
       if (!s.FindRoute(s.drives[i].route)) {
-        node.Fail(node.node()["route"], node.path() + ".route", "no route named '" + s.drives[i].route + "'");
+        node.Fail(node.node()["route"], node.path() + ".route",
+                  "no route named '" + s.drives[i].route + "'");
       }
     }
     if (s.drives.empty()) m.Fail(root["drives"], "drives", "expected at least one drive");

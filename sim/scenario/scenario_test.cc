@@ -9,7 +9,8 @@ namespace {
 
 TEST(Scenario, ShippedScenariosLoad) {
   for (const char* name : {"town_loop", "hills"}) {
-    const Result<Scenario> s = LoadScenario(testing::SourcePath(std::string("scenarios/") + name + ".yaml"));
+    const Result<Scenario> s =
+        LoadScenario(testing::SourcePath(std::string("scenarios/") + name + ".yaml"));
     ASSERT_TRUE(s.ok()) << s.error().message;
     EXPECT_EQ(s->name, name);
     EXPECT_GE(s->drives.size(), 2u);
@@ -61,7 +62,8 @@ TEST(Scenario, ValidTextParsesWithDefaults) {
 }
 
 TEST(Scenario, ErrorsNameFileLineKeyAndExpectation) {
-  EXPECT_EQ(ErrorOf(Replace(kValid, "  seed: 3", "  sead: 3")), "test.yaml:4: world.sead: unknown key");
+  EXPECT_EQ(ErrorOf(Replace(kValid, "  seed: 3", "  sead: 3")),
+            "test.yaml:4: world.sead: unknown key");
   EXPECT_EQ(ErrorOf(Replace(kValid, "{per_direction: 2}", "{per_direction: two}")),
             "test.yaml:5: world.lanes.per_direction: expected an integer, got 'two'");
   EXPECT_EQ(ErrorOf(Replace(kValid, "{per_direction: 2}", "{per_direction: 5}")),
@@ -77,17 +79,20 @@ TEST(Scenario, ErrorsNameFileLineKeyAndExpectation) {
   EXPECT_EQ(ErrorOf(Replace(kValid, "  seed: 3", "  seed: -3")),
             "test.yaml:4: world.seed: expected a non-negative integer seed, got '-3'");
   EXPECT_EQ(ErrorOf(Replace(kValid, "name: tiny\n", "")), "test.yaml:1: name: is required");
-  EXPECT_NE(ErrorOf(Replace(kValid, "  lanes: {per_direction: 2}", "  lanes: {per_direction: 2")).find("test.yaml:"),
+  EXPECT_NE(ErrorOf(Replace(kValid, "  lanes: {per_direction: 2}", "  lanes: {per_direction: 2"))
+                .find("test.yaml:"),
             std::string::npos);
   EXPECT_EQ(ErrorOf(""), "test.yaml: empty file, expected a scenario");
-  EXPECT_EQ(ErrorOf(Replace(kValid, "  - name: d\n", "  - name: r2\n") + "  - name: r2\n    route: r\n"),
-            "test.yaml:14: drives[1].name: duplicate drive name 'r2'");
+  EXPECT_EQ(
+      ErrorOf(Replace(kValid, "  - name: d\n", "  - name: r2\n") + "  - name: r2\n    route: r\n"),
+      "test.yaml:14: drives[1].name: duplicate drive name 'r2'");
 }
 
 TEST(Scenario, MissingFileIsNamed) {
   const Result<Scenario> s = LoadScenario("/nonexistent/x.yaml");
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.error().message.rfind("/nonexistent/x.yaml: cannot open", 0), 0u) << s.error().message;
+  EXPECT_EQ(s.error().message.rfind("/nonexistent/x.yaml: cannot open", 0), 0u)
+      << s.error().message;
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "core/common/result.h"
+#include "sensors/dataset_writer.h"
 #include "sim/scenario/scenario.h"
 #include "sim/world/world.h"
-#include "sensors/dataset_writer.h"
 
 namespace semroad::sim {
 
@@ -16,7 +16,9 @@ inline constexpr int64_t kDriveEpochNs = 1767225600LL * 1000000000LL;
 /// Samples every sensor of a drive along its trajectory: the BMI088 IMU (exact, then noise,
 /// saturation and quantization), the drive's GNSS receiver, the camera's frame times, and the
 /// ground truth, each sensor from its own stream of the drive's seed.
-sensors::DatasetContent SimulateDrive(const Scenario& scenario, const World& world, const DriveOptions& drive,
+sensors::DatasetContent SimulateDrive(const Scenario& scenario,
+                                      const World& world,
+                                      const DriveOptions& drive,
                                       const Trajectory& trajectory);
 
 struct SimulateSummary {
@@ -26,6 +28,8 @@ struct SimulateSummary {
 };
 
 /// `semroad simulate`: one dataset per drive in `out_dir/<drive>/`, with progress per drive.
-Result<SimulateSummary> RunSimulateJob(const Scenario& scenario, const std::string& out_dir, std::ostream& progress);
+Result<SimulateSummary> RunSimulateJob(const Scenario& scenario,
+                                       const std::string& out_dir,
+                                       std::ostream& progress);
 
 }  // namespace semroad::sim

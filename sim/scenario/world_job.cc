@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/common/file_io.h"
@@ -22,7 +21,8 @@ class Stage {
     out_ << "[" << index << "/" << count << "] " << what << " ... " << std::flush;
   }
   ~Stage() {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     char text[32];
     std::snprintf(text, sizeof(text), "%.2f s", s);
     out_ << text << std::endl;
@@ -35,15 +35,20 @@ class Stage {
 
 }  // namespace
 
-Result<Trajectory> DriveTrajectory(const Scenario& scenario, const World& world, const DriveOptions& drive) {
+Result<Trajectory> DriveTrajectory(const Scenario& scenario,
+                                   const World& world,
+                                   const DriveOptions& drive) {
   const RouteOptions* route = scenario.FindRoute(drive.route);
-  if (!route) return Error{scenario.source + ": drive '" + drive.name + "': no route '" + drive.route + "'"};
+  if (!route)
+    return Error{scenario.source + ": drive '" + drive.name + "': no route '" + drive.route + "'"};
   Result<RoutePath> path = LayRoute(world, *route);
   if (!path.ok()) return Error{scenario.source + ": " + path.error().message};
   return Trajectory(path.value(), drive.speed);
 }
 
-Result<WorldJobSummary> RunWorldJob(const Scenario& scenario, const std::string& out_dir, std::ostream& progress) {
+Result<WorldJobSummary> RunWorldJob(const Scenario& scenario,
+                                    const std::string& out_dir,
+                                    std::ostream& progress) {
   constexpr int kStages = 4;
   World world;
   {
@@ -58,16 +63,20 @@ Result<WorldJobSummary> RunWorldJob(const Scenario& scenario, const std::string&
 
   std::vector<TopViewPath> paths;
   {
-    Stage stage(progress, 2, kStages, "laying " + std::to_string(scenario.drives.size()) + " drives");
+    Stage stage(progress, 2, kStages,
+                "laying " + std::to_string(scenario.drives.size()) + " drives");
     for (const DriveOptions& drive : scenario.drives) {
       Result<Trajectory> trajectory = DriveTrajectory(scenario, world, drive);
       if (!trajectory.ok()) return trajectory.error();
       const Trajectory& t = trajectory.value();
-      if (Status s = WriteTumTrajectory(t, kTumRateHz, out_dir + "/ground_truth/" + drive.name + ".tum"); !s.ok()) {
+      if (Status s =
+              WriteTumTrajectory(t, kTumRateHz, out_dir + "/ground_truth/" + drive.name + ".tum");
+          !s.ok()) {
         return s.error();
       }
       TopViewPath path{drive.name + " (" + drive.route + ")", {}};
-      for (double time = 0.0; time < t.duration_s(); time += 0.5) path.points_m.push_back(t.Pose(time).translation().head<2>());
+      for (double time = 0.0; time < t.duration_s(); time += 0.5)
+        path.points_m.push_back(t.Pose(time).translation().head<2>());
       paths.push_back(std::move(path));
       summary.drives += 1;
       summary.drive_length_m += t.length_m();
@@ -77,13 +86,15 @@ Result<WorldJobSummary> RunWorldJob(const Scenario& scenario, const std::string&
   {
     Stage stage(progress, 3, kStages, "writing world.glb and ground truth");
     if (Status s = WriteWorldGlb(world, out_dir + "/world.glb"); !s.ok()) return s.error();
-    if (Status s = WriteWorldGroundTruth(world, out_dir + "/ground_truth"); !s.ok()) return s.error();
+    if (Status s = WriteWorldGroundTruth(world, out_dir + "/ground_truth"); !s.ok())
+      return s.error();
   }
   {
     Stage stage(progress, 4, kStages, "drawing topview.png");
     std::vector<unsigned char> png;
     cv::imencode(".png", RenderTopView(world, paths), png);
-    if (Status s = WriteFileAtomic(out_dir + "/topview.png", std::string(png.begin(), png.end())); !s.ok()) {
+    if (Status s = WriteFileAtomic(out_dir + "/topview.png", std::string(png.begin(), png.end()));
+        !s.ok()) {
       return s.error();
     }
   }

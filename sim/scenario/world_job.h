@@ -25,11 +25,13 @@ struct WorldJobSummary {
 ///   ground_truth/<drive>.tum       each drive's body trajectory at 20 Hz, TUM format, ENU
 ///   topview.png                    the world from above with every route drawn
 /// Progress goes to `progress` (one line per stage).
-Result<WorldJobSummary> RunWorldJob(const Scenario& scenario, const std::string& out_dir,
+Result<WorldJobSummary> RunWorldJob(const Scenario& scenario,
+                                    const std::string& out_dir,
                                     std::ostream& progress);
 
 /// The trajectory of a drive of the scenario in a generated world, or why it cannot be laid.
-Result<Trajectory> DriveTrajectory(const Scenario& scenario, const World& world,
+Result<Trajectory> DriveTrajectory(const Scenario& scenario,
+                                   const World& world,
                                    const DriveOptions& drive);
 
 }  // namespace semroad::sim

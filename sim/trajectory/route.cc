@@ -47,7 +47,9 @@ Result<RoutePath> LayRoute(const World& world, const RouteOptions& route) {
     const std::string field = "lane_changes[" + std::to_string(i) + "]";
     if (auto e = check_lane(c.to_lane, field + ".to_lane")) return *e;
     if (c.at_m < previous_at || c.at_m + c.length_m > length_m || c.length_m < 10.0) {
-      return Error{where + field + ": must start after the previous change, last at least 10 m and end within the route"};
+      return Error{
+          where + field +
+          ": must start after the previous change, last at least 10 m and end within the route"};
     }
     previous_at = c.at_m + c.length_m;
   }
@@ -79,11 +81,13 @@ Result<RoutePath> LayRoute(const World& world, const RouteOptions& route) {
   const auto u_at = [&](double distance) {
     const auto it = std::lower_bound(travelled.begin(), travelled.end(), distance);
     const size_t i = std::clamp<size_t>(it - travelled.begin(), 1, travelled.size() - 1);
-    const double f = (distance - travelled[i - 1]) / std::max(travelled[i] - travelled[i - 1], 1e-12);
+    const double f =
+        (distance - travelled[i - 1]) / std::max(travelled[i] - travelled[i - 1], 1e-12);
     return u_table[i - 1] + std::clamp(f, 0.0, 1.0) * (u_table[i] - u_table[i - 1]);
   };
   const auto travelled_at = [&](double u) {
-    const size_t i = std::clamp<size_t>(static_cast<size_t>(u / kFineStepM), 0, travelled.size() - 2);
+    const size_t i =
+        std::clamp<size_t>(static_cast<size_t>(u / kFineStepM), 0, travelled.size() - 2);
     const double f = (u - u_table[i]) / std::max(u_table[i + 1] - u_table[i], 1e-12);
     return travelled[i] + f * (travelled[i + 1] - travelled[i]);
   };
@@ -104,7 +108,8 @@ Result<RoutePath> LayRoute(const World& world, const RouteOptions& route) {
   for (const World::StopPoint& stop : world.stops) {
     if (stop.road_id != road->id || stop.forward != route.forward) continue;
     double first = direction * (stop.s_m - route.start_s_m);
-    if (road->closed) first = std::fmod(std::fmod(first, road->length_m()) + road->length_m(), road->length_m());
+    if (road->closed)
+      first = std::fmod(std::fmod(first, road->length_m()) + road->length_m(), road->length_m());
     const double period = road->closed ? road->length_m() : 1e300;
     for (double u = first; u < length_m; u += period) {
       const double at = travelled_at(u) - kStopBeforeLineM;

@@ -31,7 +31,8 @@ std::vector<double> PlanDistance(const RoutePath& path, const SpeedOptions& o) {
     for (int k = std::max(0, k0 - 10); k <= std::min<int>(path.points.size() - 1, k0 + 10); ++k) {
       kappa = std::max(kappa, std::abs(path.curvature_per_m[k]));
     }
-    v[i] = std::min(o.cruise_speed_mps, std::sqrt(o.max_lateral_accel_mps2 / std::max(kappa, 1e-9)));
+    v[i] =
+        std::min(o.cruise_speed_mps, std::sqrt(o.max_lateral_accel_mps2 / std::max(kappa, 1e-9)));
   }
   for (double s : path.stops_m) {
     const int i = std::clamp(static_cast<int>(std::lround(s / kPlanStepM)), 0, n);
@@ -40,10 +41,12 @@ std::vector<double> PlanDistance(const RoutePath& path, const SpeedOptions& o) {
   }
   v[0] = v[n] = 0.0;
   for (int i = 1; i <= n; ++i) {
-    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * o.accel_mps2 * (sigma[i] - sigma[i - 1])));
+    v[i] = std::min(v[i],
+                    std::sqrt(v[i - 1] * v[i - 1] + 2 * o.accel_mps2 * (sigma[i] - sigma[i - 1])));
   }
   for (int i = n - 1; i >= 0; --i) {
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * o.decel_mps2 * (sigma[i + 1] - sigma[i])));
+    v[i] = std::min(v[i],
+                    std::sqrt(v[i + 1] * v[i + 1] + 2 * o.decel_mps2 * (sigma[i + 1] - sigma[i])));
   }
   // Times of the grid nodes (constant acceleration between nodes), with a dwell at each stop.
   std::vector<double> t_node(n + 1, 0.0), t_leave(n + 1, 0.0);
@@ -84,14 +87,17 @@ Eigen::Vector3d NormalizedDerivative(const Eigen::Vector3d& v, const Eigen::Vect
 }  // namespace
 
 std::string SpeedOptions::Check() const {
-  if (!(cruise_speed_mps > 0.5 && cruise_speed_mps < 60.0)) return "cruise speed must be in (0.5, 60) m/s";
+  if (!(cruise_speed_mps > 0.5 && cruise_speed_mps < 60.0))
+    return "cruise speed must be in (0.5, 60) m/s";
   if (!(max_lateral_accel_mps2 > 0.1)) return "max lateral acceleration must exceed 0.1 m/s^2";
-  if (!(accel_mps2 > 0.1 && decel_mps2 > 0.1)) return "acceleration and deceleration must exceed 0.1 m/s^2";
+  if (!(accel_mps2 > 0.1 && decel_mps2 > 0.1))
+    return "acceleration and deceleration must exceed 0.1 m/s^2";
   if (!(stop_duration_s >= 0.0)) return "stop duration must not be negative";
   return "";
 }
 
-Trajectory::Trajectory(const RoutePath& path, const SpeedOptions& speed) : length_m_(path.length_m()) {
+Trajectory::Trajectory(const RoutePath& path, const SpeedOptions& speed)
+    : length_m_(path.length_m()) {
   const std::string problem = speed.Check();
   SEMROAD_CHECK(problem.empty()) << problem;
   SEMROAD_CHECK(path.points.size() >= 4) << "route too short";
@@ -164,8 +170,9 @@ Status WriteTumTrajectory(const Trajectory& trajectory, double rate_hz, const st
     const double t = i / rate_hz;
     const SE3 T = trajectory.Pose(t);
     const Eigen::Quaterniond q(T.linear());
-    std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t, T.translation().x(),
-                  T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w());
+    std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t,
+                  T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(),
+                  q.z(), q.w());
     out << line;
   }
   return WriteFileAtomic(path, out.str());

@@ -1,8 +1,8 @@
 #include "sim/trajectory/trajectory.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/world_job.h"
@@ -23,7 +23,8 @@ const Drive& GetDrive(const std::string& scenario_name, const std::string& drive
   const std::string key = scenario_name + "/" + drive_name;
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  const Result<Scenario> s = LoadScenario(testing::SourcePath("scenarios/" + scenario_name + ".yaml"));
+  const Result<Scenario> s =
+      LoadScenario(testing::SourcePath("scenarios/" + scenario_name + ".yaml"));
   SEMROAD_CHECK(s.ok()) << s.error().message;
   Drive d;
   d.world = GenerateWorld(s->world);
@@ -37,9 +38,13 @@ const Drive& GetDrive(const std::string& scenario_name, const std::string& drive
 // |numeric - analytic| <= kRelTol * (|analytic| + floor): relative where the value is large,
 // absolute (floor in the value's unit) near zero, where a relative error means nothing.
 constexpr double kRelTol = 1e-6;
-void ExpectClose(const Eigen::Vector3d& numeric, const Eigen::Vector3d& analytic, double floor,
-                 const std::string& what, double t) {
-  EXPECT_LE((numeric - analytic).norm(), kRelTol * (analytic.norm() + floor)) << what << " at t=" << t;
+void ExpectClose(const Eigen::Vector3d& numeric,
+                 const Eigen::Vector3d& analytic,
+                 double floor,
+                 const std::string& what,
+                 double t) {
+  EXPECT_LE((numeric - analytic).norm(), kRelTol * (analytic.norm() + floor))
+      << what << " at t=" << t;
 }
 
 class TrajectoryTest : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
@@ -52,7 +57,8 @@ TEST_P(TrajectoryTest, NumericDerivativesMatchTheAnalyticOnes) {
   constexpr double kH = 1e-4;
   for (double t = 0.37; t < tr.duration_s() - 0.5; t += 1.013) {
     if (std::abs(std::remainder(t, 0.5)) < 2 * kH) continue;  // a knot of the time spline
-    const Eigen::Vector3d v_num = (tr.Pose(t + kH).translation() - tr.Pose(t - kH).translation()) / (2 * kH);
+    const Eigen::Vector3d v_num =
+        (tr.Pose(t + kH).translation() - tr.Pose(t - kH).translation()) / (2 * kH);
     ExpectClose(v_num, tr.VelocityWorld(t), 1.0, "velocity", t);
     const Eigen::Vector3d a_num = (tr.VelocityWorld(t + kH) - tr.VelocityWorld(t - kH)) / (2 * kH);
     ExpectClose(a_num, tr.AccelerationWorld(t), 1.0, "acceleration", t);
@@ -75,12 +81,14 @@ TEST_P(TrajectoryTest, IsContinuousAndFollowsTheLane) {
     const SE3 T = tr.Pose(t);
     // Rotation stays orthonormal; steps stay small (continuity at 10 ms).
     EXPECT_LT((T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-9);
-    EXPECT_LT((T.translation() - previous.translation()).norm(), d.speed.cruise_speed_mps * kDt * 1.02);
+    EXPECT_LT((T.translation() - previous.translation()).norm(),
+              d.speed.cruise_speed_mps * kDt * 1.02);
     EXPECT_LT(RotationAngle(T.linear(), previous.linear()), 0.01);
     const Eigen::Vector3d a = tr.AccelerationWorld(t);
     max_accel_jump = std::max(max_accel_jump, (a - previous_a).norm());
     max_speed = std::max(max_speed, tr.VelocityWorld(t).norm());
-    max_lane_offset = std::max(max_lane_offset, testing::PlanDistanceToPolyline(T.translation().head<2>(), lane));
+    max_lane_offset =
+        std::max(max_lane_offset, testing::PlanDistanceToPolyline(T.translation().head<2>(), lane));
     previous = T;
     previous_a = a;
   }
@@ -109,8 +117,10 @@ TEST_P(TrajectoryTest, StopsAtStopLinesAndKeepsTheBodyOnTheSurface) {
   // Body z follows the surface normal (pitch with grades, roll with crossfall): within 0.2 deg.
   for (double t = 0.0; t < tr.duration_s(); t += 2.0) {
     const double sigma = tr.Distance(t);
-    const size_t i = std::min(d.path.normals.size() - 1, static_cast<size_t>(std::lround(sigma / RoutePath::kStepM)));
-    const double angle = std::acos(std::clamp(tr.Pose(t).linear().col(2).dot(d.path.normals[i]), -1.0, 1.0));
+    const size_t i = std::min(d.path.normals.size() - 1,
+                              static_cast<size_t>(std::lround(sigma / RoutePath::kStepM)));
+    const double angle =
+        std::acos(std::clamp(tr.Pose(t).linear().col(2).dot(d.path.normals[i]), -1.0, 1.0));
     EXPECT_LT(angle, 0.2 * M_PI / 180.0) << "t=" << t;
   }
   // Lateral acceleration stays near the curve limit.
@@ -120,7 +130,8 @@ TEST_P(TrajectoryTest, StopsAtStopLinesAndKeepsTheBodyOnTheSurface) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Drives, TrajectoryTest,
+INSTANTIATE_TEST_SUITE_P(Drives,
+                         TrajectoryTest,
                          ::testing::Values(std::make_pair("town_loop", "map_summer"),
                                            std::make_pair("town_loop", "loc_cross"),
                                            std::make_pair("hills", "loc_reverse")));

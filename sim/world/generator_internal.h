@@ -45,6 +45,8 @@ void BuildBackground(World* world, Random& random, PlacementIndex* index, int* n
 
 /// Junction-free intervals [begin, end] of a road (end may exceed the length on closed roads,
 /// meaning the interval wraps), with `margin_m` more cut on each side of every junction box.
-std::vector<std::pair<double, double>> FreeIntervals(const World& world, int road_id, double margin_m);
+std::vector<std::pair<double, double>> FreeIntervals(const World& world,
+                                                     int road_id,
+                                                     double margin_m);
 
 }  // namespace semroad::sim::internal

@@ -1,10 +1,10 @@
 #include "sim/world/gltf_export.h"
 
+#include <tiny_gltf.h>
+
 #include <cstring>
 #include <map>
 #include <sstream>
-
-#include <tiny_gltf.h>
 
 #include "core/common/file_io.h"
 #include "sim/assets/textures.h"
@@ -20,18 +20,29 @@ struct Look {
 };
 Look LookOf(SemanticClass c, bool yellow) {
   switch (c) {
-    case SemanticClass::kRoad: return {0.08, 0.08, 0.09, 0.9};
-    case SemanticClass::kTerrain: return {0.20, 0.32, 0.12, 1.0};
+    case SemanticClass::kRoad:
+      return {0.08, 0.08, 0.09, 0.9};
+    case SemanticClass::kTerrain:
+      return {0.20, 0.32, 0.12, 1.0};
     case SemanticClass::kLaneSolid:
-    case SemanticClass::kLaneDashed: return yellow ? Look{0.85, 0.62, 0.05, 0.6} : Look{0.85, 0.85, 0.85, 0.6};
-    case SemanticClass::kStreetLamp: return {0.35, 0.36, 0.38, 0.4};
-    case SemanticClass::kSignPole: return {0.75, 0.08, 0.06, 0.5};
-    case SemanticClass::kTrafficLight: return {0.10, 0.10, 0.10, 0.5};
-    case SemanticClass::kBuilding: return {0.55, 0.50, 0.45, 0.9};
-    case SemanticClass::kTree: return {0.12, 0.35, 0.08, 1.0};
-    case SemanticClass::kFence: return {0.40, 0.28, 0.15, 0.9};
-    case SemanticClass::kParkedCar: return {0.15, 0.25, 0.55, 0.3};
-    default: return {0.85, 0.85, 0.85, 0.6};  // ground signs: white paint
+    case SemanticClass::kLaneDashed:
+      return yellow ? Look{0.85, 0.62, 0.05, 0.6} : Look{0.85, 0.85, 0.85, 0.6};
+    case SemanticClass::kStreetLamp:
+      return {0.35, 0.36, 0.38, 0.4};
+    case SemanticClass::kSignPole:
+      return {0.75, 0.08, 0.06, 0.5};
+    case SemanticClass::kTrafficLight:
+      return {0.10, 0.10, 0.10, 0.5};
+    case SemanticClass::kBuilding:
+      return {0.55, 0.50, 0.45, 0.9};
+    case SemanticClass::kTree:
+      return {0.12, 0.35, 0.08, 1.0};
+    case SemanticClass::kFence:
+      return {0.40, 0.28, 0.15, 0.9};
+    case SemanticClass::kParkedCar:
+      return {0.15, 0.25, 0.55, 0.3};
+    default:
+      return {0.85, 0.85, 0.85, 0.6};  // ground signs: white paint
   }
 }
 
@@ -90,7 +101,9 @@ class GlbBuilder {
 
   // Adds the parts (mesh, material) as one glTF mesh relative to their bounds' centre and returns
   // the node holding it.
-  int Node(const std::string& name, const std::vector<std::pair<const Mesh*, int>>& parts, Value::Object extras) {
+  int Node(const std::string& name,
+           const std::vector<std::pair<const Mesh*, int>>& parts,
+           Value::Object extras) {
     tinygltf::Node node;
     node.name = name;
     node.extras = Value(std::move(extras));
@@ -149,7 +162,11 @@ class GlbBuilder {
     return static_cast<int>(model_.bufferViews.size()) - 1;
   }
 
-  int Accessor(int view, int component, int type, size_t count, std::vector<double> min = {},
+  int Accessor(int view,
+               int component,
+               int type,
+               size_t count,
+               std::vector<double> min = {},
                std::vector<double> max = {}) {
     tinygltf::Accessor a;
     a.bufferView = view;
@@ -176,19 +193,21 @@ class GlbBuilder {
     tinygltf::Primitive primitive;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
     primitive.material = material;
-    primitive.attributes["POSITION"] =
-        Accessor(View(positions.data(), positions.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER),
-                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, mesh.positions.size(),
-                 {lo.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), hi.z()});
+    primitive.attributes["POSITION"] = Accessor(
+        View(positions.data(), positions.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, mesh.positions.size(),
+        {lo.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), hi.z()});
     primitive.attributes["NORMAL"] =
         Accessor(View(normals.data(), normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER),
                  TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, mesh.positions.size());
-    primitive.indices = Accessor(
-        View(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-        TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.indices.size());
+    primitive.indices =
+        Accessor(View(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
+                      TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.indices.size());
     if (!mesh.uvs.empty()) {
       primitive.attributes["TEXCOORD_0"] =
-          Accessor(View(mesh.uvs.data(), mesh.uvs.size() * sizeof(Eigen::Vector2f), TINYGLTF_TARGET_ARRAY_BUFFER),
+          Accessor(View(mesh.uvs.data(), mesh.uvs.size() * sizeof(Eigen::Vector2f),
+                        TINYGLTF_TARGET_ARRAY_BUFFER),
                    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, mesh.uvs.size());
     }
     return primitive;
@@ -215,17 +234,24 @@ std::string WorldToGlb(const World& world) {
   GlbBuilder builder;
   std::vector<int> children;
   for (const Entity& e : world.entities) {
-    const std::string name = std::string(SemanticClassName(e.semantic_class)) + "_" + std::to_string(e.instance_id);
-    std::vector<std::pair<const Mesh*, int>> parts = {{&e.mesh, builder.Material(e.semantic_class, false)}};
-    if (!e.textured_mesh.empty()) parts.push_back({&e.textured_mesh, builder.TexturedMaterial(e.texture)});
-    children.push_back(builder.Node(name, parts, EntityExtras(e.semantic_class, e.instance_id, e.subtype, e.road_id)));
+    const std::string name =
+        std::string(SemanticClassName(e.semantic_class)) + "_" + std::to_string(e.instance_id);
+    std::vector<std::pair<const Mesh*, int>> parts = {
+        {&e.mesh, builder.Material(e.semantic_class, false)}};
+    if (!e.textured_mesh.empty())
+      parts.push_back({&e.textured_mesh, builder.TexturedMaterial(e.texture)});
+    children.push_back(builder.Node(
+        name, parts, EntityExtras(e.semantic_class, e.instance_id, e.subtype, e.road_id)));
   }
   for (const LaneMarking& m : world.lanes) {
-    const std::string name = std::string(SemanticClassName(m.semantic_class)) + "_" + std::to_string(m.instance_id);
-    Value::Object extras = EntityExtras(m.semantic_class, m.instance_id, m.yellow ? "yellow" : "white", m.road_id);
+    const std::string name =
+        std::string(SemanticClassName(m.semantic_class)) + "_" + std::to_string(m.instance_id);
+    Value::Object extras =
+        EntityExtras(m.semantic_class, m.instance_id, m.yellow ? "yellow" : "white", m.road_id);
     extras["lateral_m"] = Value(m.lateral_m);
     extras["width_m"] = Value(m.width_m);
-    children.push_back(builder.Node(name, {{&m.mesh, builder.Material(m.semantic_class, m.yellow)}}, std::move(extras)));
+    children.push_back(builder.Node(name, {{&m.mesh, builder.Material(m.semantic_class, m.yellow)}},
+                                    std::move(extras)));
   }
   Value::Object origin;
   origin["latitude_deg"] = Value(world.options.origin.latitude_deg);

@@ -1,7 +1,6 @@
 #include "sim/world/ground_truth_io.h"
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "core/common/file_io.h"
@@ -12,7 +11,9 @@ namespace {
 using nlohmann::json;
 
 double Round(double v) { return std::round(v * 1e4) / 1e4; }  // 0.1 mm
-json Point(const Eigen::Vector3d& p) { return json::array({Round(p.x()), Round(p.y()), Round(p.z())}); }
+json Point(const Eigen::Vector3d& p) {
+  return json::array({Round(p.x()), Round(p.y()), Round(p.z())});
+}
 
 json Header(const World& world, const std::string& format) {
   json j;
@@ -65,9 +66,11 @@ json EntitiesJson(const World& world) {
   json j = Header(world, "semroad entities");
   j["entities"] = json::array();
   for (const Entity& e : world.entities) {
-    if (e.semantic_class == SemanticClass::kRoad || e.semantic_class == SemanticClass::kTerrain) continue;
+    if (e.semantic_class == SemanticClass::kRoad || e.semantic_class == SemanticClass::kTerrain)
+      continue;
     json keypoints = json::array();
-    for (const Keypoint& k : e.keypoints) keypoints.push_back({{"index", k.index}, {"p", Point(k.p_world)}});
+    for (const Keypoint& k : e.keypoints)
+      keypoints.push_back({{"index", k.index}, {"p", Point(k.p_world)}});
     const Eigen::AlignedBox3d b = e.mesh.Bounds();
     j["entities"].push_back({{"instance_id", e.instance_id},
                              {"class", SemanticClassName(e.semantic_class)},
@@ -111,10 +114,9 @@ json LanesJson(const World& world) {
 }  // namespace
 
 Status WriteWorldGroundTruth(const World& world, const std::string& dir) {
-  for (const auto& [name, content] :
-       {std::pair<std::string, json>{"roads.json", RoadsJson(world)},
-        {"entities.json", EntitiesJson(world)},
-        {"lanes.json", LanesJson(world)}}) {
+  for (const auto& [name, content] : {std::pair<std::string, json>{"roads.json", RoadsJson(world)},
+                                      {"entities.json", EntitiesJson(world)},
+                                      {"lanes.json", LanesJson(world)}}) {
     if (Status s = WriteFileAtomic(dir + "/" + name, content.dump(1) + "\n"); !s.ok()) return s;
   }
   return OkStatus();

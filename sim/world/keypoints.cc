@@ -18,7 +18,7 @@ constexpr double kHeadLengthM = 1.3;
 GroundSignShape StraightArrowShape(double length_m) {
   const double sw = kStemWidthM / 2, hw = kHeadWidthM / 2, stem = length_m - kHeadLengthM;
   GroundSignShape shape;
-  shape.keypoints = {{0, -sw}, {stem, -sw}, {stem, -hw}, {length_m, 0},
+  shape.keypoints = {{0, -sw},   {stem, -sw}, {stem, -hw}, {length_m, 0},
                      {stem, hw}, {stem, sw},  {0, sw}};
   shape.pieces = {{{0, -sw}, {stem, -sw}, {stem, sw}, {0, sw}},
                   {{stem, -hw}, {length_m, 0}, {stem, hw}}};
@@ -28,12 +28,13 @@ GroundSignShape StraightArrowShape(double length_m) {
 GroundSignShape TurnArrowShape(double length_m, bool left) {
   // A stem along x, then a bar towards the turn side ending in a head pointing that way.
   const double sw = kStemWidthM, stem = length_m - kHeadLengthM;
-  const double bar = 0.9;                 // bar reach beyond the stem, metres
-  const double c = stem - sw / 2;         // bar centre line (x)
+  const double bar = 0.9;          // bar reach beyond the stem, metres
+  const double c = stem - sw / 2;  // bar centre line (x)
   const double hw = kHeadWidthM / 2, hl = 0.8;
   GroundSignShape shape;
-  shape.keypoints = {{0, -sw / 2},    {stem, -sw / 2}, {stem, bar},    {c + hw, bar}, {c, bar + hl},
-                     {c - hw, bar},   {stem - sw, bar}, {stem - sw, sw / 2}, {0, sw / 2}};
+  shape.keypoints = {{0, -sw / 2},     {stem, -sw / 2},     {stem, bar},
+                     {c + hw, bar},    {c, bar + hl},       {c - hw, bar},
+                     {stem - sw, bar}, {stem - sw, sw / 2}, {0, sw / 2}};
   shape.pieces = {{{0, -sw / 2}, {stem - sw, -sw / 2}, {stem - sw, sw / 2}, {0, sw / 2}},
                   {{stem - sw, -sw / 2}, {stem, -sw / 2}, {stem, bar}, {stem - sw, bar}},
                   {{c + hw, bar}, {c, bar + hl}, {c - hw, bar}}};
@@ -49,7 +50,8 @@ GroundSignShape TurnArrowShape(double length_m, bool left) {
 
 GroundSignShape DiamondShape(double length_m, double width_m) {
   GroundSignShape shape;
-  shape.keypoints = {{0, 0}, {length_m / 2, -width_m / 2}, {length_m, 0}, {length_m / 2, width_m / 2}};
+  shape.keypoints = {
+      {0, 0}, {length_m / 2, -width_m / 2}, {length_m, 0}, {length_m / 2, width_m / 2}};
   shape.pieces = {shape.keypoints};
   return shape;
 }
@@ -62,13 +64,15 @@ std::vector<Eigen::Vector2d> PanelOutline(const std::string& shape, double size_
     const double h = size_m * std::sqrt(3.0) / 2;
     return {{0, 2 * h / 3}, {r, -h / 3}, {-r, -h / 3}};
   }
-  if (shape == "rectangle") return {{-r * 1.25, r * 0.8}, {r * 1.25, r * 0.8}, {r * 1.25, -r * 0.8}, {-r * 1.25, -r * 0.8}};
+  if (shape == "rectangle")
+    return {{-r * 1.25, r * 0.8}, {r * 1.25, r * 0.8}, {r * 1.25, -r * 0.8}, {-r * 1.25, -r * 0.8}};
   if (shape == "octagon") {
     std::vector<Eigen::Vector2d> v;
     for (int i = 0; i < 8; ++i) {
       // Vertices at 112.5, 67.5, 22.5, ... degrees: the first two bound the top edge, clockwise.
       const double angle = (112.5 - 45.0 * i) * M_PI / 180.0;
-      v.emplace_back(r / std::cos(M_PI / 8) * std::cos(angle), r / std::cos(M_PI / 8) * std::sin(angle));
+      v.emplace_back(r / std::cos(M_PI / 8) * std::cos(angle),
+                     r / std::cos(M_PI / 8) * std::sin(angle));
     }
     return v;
   }

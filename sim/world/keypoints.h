@@ -12,7 +12,8 @@
 //   arrow_right (9):    arrow_left mirrored left to right, same indices
 //   diamond (4):        0 near, 1 right, 2 far, 3 left
 //   stop_line (4):      0 near-right, 1 far-right, 2 far-left, 3 near-left
-//   crosswalk (4):      the striped area's corners, 0 near-right, 1 far-right, 2 far-left, 3 near-left
+//   crosswalk (4):      the striped area's corners, 0 near-right, 1 far-right, 2 far-left, 3
+//   near-left
 // Pole objects:
 //   street_lamp (3):    0 pole base, 1 pole top (arm root), 2 lamp head (centre of its underside)
 //   sign_pole (3 + n):  0 pole base, 1 pole top, 2 panel centre, then the panel outline seen from
@@ -24,10 +25,9 @@
 //                       front face top-left, top-right, bottom-right, bottom-left
 // Lanes carry contours and dash corners instead (LaneMarking in sim/world/world.h).
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace semroad::sim {
 

@@ -15,8 +15,10 @@ void Mesh::Append(const Mesh& other) {
   if (!uvs.empty() || !other.uvs.empty()) {
     // Keep one texture coordinate per vertex when either side has them.
     uvs.resize(offset, Eigen::Vector2f::Zero());
-    if (other.uvs.empty()) uvs.resize(positions.size(), Eigen::Vector2f::Zero());
-    else uvs.insert(uvs.end(), other.uvs.begin(), other.uvs.end());
+    if (other.uvs.empty())
+      uvs.resize(positions.size(), Eigen::Vector2f::Zero());
+    else
+      uvs.insert(uvs.end(), other.uvs.begin(), other.uvs.end());
   }
   for (uint32_t i : other.indices) indices.push_back(i + offset);
 }
@@ -114,9 +116,9 @@ Mesh MakeEllipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& radii) 
                                     {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
                                     {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   const std::vector<std::array<int, 3>> faces = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   Mesh m;
   auto add_vertex = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d unit = p.normalized();
@@ -128,8 +130,7 @@ Mesh MakeEllipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& radii) 
     const Eigen::Vector3d a = v[f[0]], b = v[f[1]], c = v[f[2]];
     const uint32_t ia = add_vertex(a), ib = add_vertex(b), ic = add_vertex(c);
     const uint32_t iab = add_vertex(a + b), ibc = add_vertex(b + c), ica = add_vertex(c + a);
-    m.indices.insert(m.indices.end(),
-                     {ia, iab, ica, ib, ibc, iab, ic, ica, ibc, iab, ibc, ica});
+    m.indices.insert(m.indices.end(), {ia, iab, ica, ib, ibc, iab, ic, ica, ibc, iab, ibc, ica});
   }
   return m;
 }

@@ -3,10 +3,9 @@
 // Builders of the objects that stand beside roads: pole objects with their indexed keypoints
 // (sim/world/keypoints.h) and background objects, each with the prisms that contain it.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sim/world/world.h"
 
@@ -24,8 +23,11 @@ struct Site {
 Entity MakeStreetLamp(const Site& site, double height_m, double arm_m);
 /// A sign pole with a panel of `shape` (circle, triangle, rectangle, octagon) facing traffic
 /// that travels along `travel`, its bottom edge `bottom_m` above the ground.
-Entity MakeSignPole(const Site& site, const Eigen::Vector2d& travel, const std::string& shape,
-                    double size_m, double bottom_m);
+Entity MakeSignPole(const Site& site,
+                    const Eigen::Vector2d& travel,
+                    const std::string& shape,
+                    double size_m,
+                    double bottom_m);
 /// A traffic light whose arm reaches `arm_m` over the lanes of traffic travelling `travel`.
 Entity MakeTrafficLight(const Site& site, const Eigen::Vector2d& travel, double arm_m);
 /// A box building centred on the site, walls textured with a facade.

@@ -1,9 +1,8 @@
 #include "sim/world/road_geometry.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "core/common/check.h"
 
@@ -98,9 +97,8 @@ PlanPose ReferenceLine::Evaluate(double s_m) const {
   const double u_node = cache[k].s_m - start.s_m;
 
   PlanPose pose;
-  pose.position_m = cache[k].position_m +
-                    IntegrateChord(start.heading_rad, p.curvature_start_per_m, rate, u_node,
-                                   u - u_node);
+  pose.position_m = cache[k].position_m + IntegrateChord(start.heading_rad, p.curvature_start_per_m,
+                                                         rate, u_node, u - u_node);
   pose.heading_rad = start.heading_rad + p.curvature_start_per_m * u + 0.5 * rate * u * u;
   pose.curvature_per_m = p.curvature_start_per_m + rate * u;
   pose.curvature_rate_per_m2 = rate;
@@ -111,8 +109,10 @@ double SmoothStepProfile::Value(double s_m) const {
   double v = base_;
   for (const Step& st : steps_) {
     const double x = (s_m - st.start_m) / st.length_m;
-    if (x >= 1.0) v += st.delta;
-    else if (x > 0.0) v += st.delta * Smoother(x);
+    if (x >= 1.0)
+      v += st.delta;
+    else if (x > 0.0)
+      v += st.delta * Smoother(x);
   }
   return v;
 }
@@ -139,8 +139,10 @@ double SmoothStepProfile::Integral(double s_m) const {
   double v = base_ * s_m;
   for (const Step& st : steps_) {
     const double x = (s_m - st.start_m) / st.length_m;
-    if (x >= 1.0) v += st.delta * st.length_m * (x - 0.5);
-    else if (x > 0.0) v += st.delta * st.length_m * SmootherIntegral(x);
+    if (x >= 1.0)
+      v += st.delta * st.length_m * (x - 0.5);
+    else if (x > 0.0)
+      v += st.delta * st.length_m * SmootherIntegral(x);
   }
   return v;
 }

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace semroad::sim {
 
@@ -26,8 +25,8 @@ struct PlanPrimitive {
 /// The state of the reference line at an arc length s.
 struct PlanPose {
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
-  double heading_rad = 0.0;          // of the tangent, from +x (east) towards +y (north)
-  double curvature_per_m = 0.0;      // d(heading)/ds
+  double heading_rad = 0.0;            // of the tangent, from +x (east) towards +y (north)
+  double curvature_per_m = 0.0;        // d(heading)/ds
   double curvature_rate_per_m2 = 0.0;  // d(curvature)/ds
 
   Eigen::Vector2d Tangent() const;

@@ -1,8 +1,8 @@
 #include "sim/world/road_geometry.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace semroad::sim {
 namespace {
@@ -21,17 +21,19 @@ Eigen::Vector2d BruteForcePosition(const ReferenceLine& line, double s_target) {
 
 ReferenceLine TestLine() {
   // Straight, clothoid into a 40 m arc, arc, clothoid out, straight, reverse clothoid.
-  return ReferenceLine(Eigen::Vector2d(10, -5), 0.3,
-                       {PlanPrimitive::Straight(25.0), PlanPrimitive::Clothoid(30.0, 0.0, 1 / 40.0),
-                        PlanPrimitive::Arc(35.0, 1 / 40.0), PlanPrimitive::Clothoid(30.0, 1 / 40.0, 0.0),
-                        PlanPrimitive::Straight(12.0), PlanPrimitive::Clothoid(25.0, 0.0, -1 / 60.0)});
+  return ReferenceLine(
+      Eigen::Vector2d(10, -5), 0.3,
+      {PlanPrimitive::Straight(25.0), PlanPrimitive::Clothoid(30.0, 0.0, 1 / 40.0),
+       PlanPrimitive::Arc(35.0, 1 / 40.0), PlanPrimitive::Clothoid(30.0, 1 / 40.0, 0.0),
+       PlanPrimitive::Straight(12.0), PlanPrimitive::Clothoid(25.0, 0.0, -1 / 60.0)});
 }
 
 TEST(ReferenceLine, PositionsMatchBruteForceIntegration) {
   const ReferenceLine line = TestLine();
   for (double s : {7.0, 31.5, 55.0, 80.0, 112.0, 140.0, line.length_m()}) {
     // 1e-6 m: far below any use (paint is 0.1 m wide), well above quadrature round-off.
-    EXPECT_LT((line.Evaluate(s).position_m - BruteForcePosition(line, s)).norm(), 1e-6) << "s=" << s;
+    EXPECT_LT((line.Evaluate(s).position_m - BruteForcePosition(line, s)).norm(), 1e-6)
+        << "s=" << s;
   }
 }
 
@@ -65,7 +67,8 @@ TEST(SmoothStepProfile, DerivativesAndIntegralAreConsistent) {
   for (double s = -5.0; s < 260.0; s += 1.3) {
     constexpr double kStep = 1e-4;
     EXPECT_NEAR((p.Value(s + kStep) - p.Value(s - kStep)) / (2 * kStep), p.Derivative(s), 1e-8);
-    EXPECT_NEAR((p.Derivative(s + kStep) - p.Derivative(s - kStep)) / (2 * kStep), p.SecondDerivative(s), 1e-7);
+    EXPECT_NEAR((p.Derivative(s + kStep) - p.Derivative(s - kStep)) / (2 * kStep),
+                p.SecondDerivative(s), 1e-7);
     EXPECT_NEAR((p.Integral(s + kStep) - p.Integral(s - kStep)) / (2 * kStep), p.Value(s), 1e-9);
   }
   EXPECT_NEAR(p.Value(300.0), 0.01, 1e-15);

@@ -42,8 +42,15 @@ Eigen::Vector3d PaintPoint(const Road& road, double s, double l) {
 
 // A strip over [s_begin, s_end] x [l_right, l_left] following the surface, `across` quads wide,
 // lifted by kPaintLiftM along the normal when it is paint.
-void AddStrip(const Road& road, double s_begin, double s_end, double l_right, double l_left,
-              double step_m, bool paint, Mesh* mesh, int across = 1) {
+void AddStrip(const Road& road,
+              double s_begin,
+              double s_end,
+              double l_right,
+              double l_left,
+              double step_m,
+              bool paint,
+              Mesh* mesh,
+              int across = 1) {
   const std::vector<double> s = Steps(s_begin, s_end, step_m);
   const uint32_t first = static_cast<uint32_t>(mesh->positions.size());
   const uint32_t row = static_cast<uint32_t>(across + 1);
@@ -110,7 +117,10 @@ class LineArcLength {
   std::vector<double> s_, lambda_;
 };
 
-LaneMarking MakeLine(const Road& road, const LineSpec& spec, double s_begin, double s_end,
+LaneMarking MakeLine(const Road& road,
+                     const LineSpec& spec,
+                     double s_begin,
+                     double s_end,
                      const WorldOptions& options) {
   LaneMarking m;
   m.semantic_class = spec.dashed ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
@@ -139,10 +149,9 @@ LaneMarking MakeLine(const Road& road, const LineSpec& spec, double s_begin, dou
     const double a = arc.SAt(offset + k * period);
     const double b = arc.SAt(offset + k * period + options.DashLength());
     m.dash_s_m.push_back({a, b});
-    m.dash_corners.push_back({PaintPoint(road, a, spec.lateral_m + half),
-                              PaintPoint(road, a, spec.lateral_m - half),
-                              PaintPoint(road, b, spec.lateral_m - half),
-                              PaintPoint(road, b, spec.lateral_m + half)});
+    m.dash_corners.push_back(
+        {PaintPoint(road, a, spec.lateral_m + half), PaintPoint(road, a, spec.lateral_m - half),
+         PaintPoint(road, b, spec.lateral_m - half), PaintPoint(road, b, spec.lateral_m + half)});
     AddStrip(road, a, b, spec.lateral_m - half, spec.lateral_m + half, 0.5, true, &m.mesh);
   }
   return m;
@@ -162,8 +171,11 @@ struct Approach {
   }
 };
 
-Entity MakeGroundSign(const Approach& a, SemanticClass cls, const std::vector<std::vector<Eigen::Vector2d>>& pieces,
-                      const std::vector<Eigen::Vector2d>& keypoints, const Eigen::Vector2d& origin) {
+Entity MakeGroundSign(const Approach& a,
+                      SemanticClass cls,
+                      const std::vector<std::vector<Eigen::Vector2d>>& pieces,
+                      const std::vector<Eigen::Vector2d>& keypoints,
+                      const Eigen::Vector2d& origin) {
   Entity e;
   e.semantic_class = cls;
   e.road_id = a.road->id;
@@ -178,7 +190,8 @@ Entity MakeGroundSign(const Approach& a, SemanticClass cls, const std::vector<st
   return e;
 }
 
-std::vector<Entity> ApproachSigns(const Approach& a, const WorldOptions& options,
+std::vector<Entity> ApproachSigns(const Approach& a,
+                                  const WorldOptions& options,
                                   const std::vector<std::pair<double, double>>& free) {
   std::vector<Entity> out;
   const double w = a.road->lane_width_m;
@@ -209,7 +222,8 @@ std::vector<Entity> ApproachSigns(const Approach& a, const WorldOptions& options
   crosswalk.road_id = a.road->id;
   const double y_right = -a.lanes * w + 0.1, y_left = a.opposite_lanes * w - 0.1;
   const double x0 = kCrosswalkStartM, x1 = kCrosswalkStartM + kCrosswalkDepthM;
-  const int stripes = static_cast<int>((y_left - y_right + kStripeGapM) / (kStripeWidthM + kStripeGapM));
+  const int stripes =
+      static_cast<int>((y_left - y_right + kStripeGapM) / (kStripeWidthM + kStripeGapM));
   const double used = stripes * (kStripeWidthM + kStripeGapM) - kStripeGapM;
   const double y_start = y_right + 0.5 * ((y_left - y_right) - used);
   for (int k = 0; k < stripes; ++k) {
@@ -232,9 +246,10 @@ std::vector<Entity> ApproachSigns(const Approach& a, const WorldOptions& options
     if (a.lanes >= 2 && lane == a.lanes - 1 && (a.lanes >= 3 || a.index % 2 == 1)) {
       cls = SemanticClass::kArrowRight;
     }
-    const GroundSignShape shape = cls == SemanticClass::kArrowStraight
-                                      ? StraightArrowShape(arrow_length)
-                                      : TurnArrowShape(arrow_length, cls == SemanticClass::kArrowLeft);
+    const GroundSignShape shape =
+        cls == SemanticClass::kArrowStraight
+            ? StraightArrowShape(arrow_length)
+            : TurnArrowShape(arrow_length, cls == SemanticClass::kArrowLeft);
     for (double tip : kArrowTipsM) {
       if (!is_free(tip - arrow_length, tip)) continue;
       out.push_back(MakeGroundSign(a, cls, shape.pieces, shape.keypoints,
@@ -282,8 +297,12 @@ void BuildSurfaces(World* world, int* next_id) {
       }
       for (uint32_t i = 0; i + 1 < s.size(); ++i) {
         const uint32_t a = 2 * i;  // a: at the road edge, a + 1: far out
-        if (side > 0) terrain.mesh.indices.insert(terrain.mesh.indices.end(), {a, a + 2, a + 3, a, a + 3, a + 1});
-        else terrain.mesh.indices.insert(terrain.mesh.indices.end(), {a, a + 1, a + 3, a, a + 3, a + 2});
+        if (side > 0)
+          terrain.mesh.indices.insert(terrain.mesh.indices.end(),
+                                      {a, a + 2, a + 3, a, a + 3, a + 1});
+        else
+          terrain.mesh.indices.insert(terrain.mesh.indices.end(),
+                                      {a, a + 1, a + 3, a, a + 3, a + 2});
       }
       world->entities.push_back(std::move(terrain));
     }
@@ -312,8 +331,12 @@ void BuildMarkings(World* world, int* next_id) {
       for (int direction : {1, -1}) {
         const int lanes = direction > 0 ? road.lanes_forward : road.lanes_backward;
         if (lanes == 0) continue;
-        Approach a{&road, s_j - direction * (half + kMarkingGapM), direction, lanes,
-                   direction > 0 ? road.lanes_backward : road.lanes_forward, approach_index++};
+        Approach a{&road,
+                   s_j - direction * (half + kMarkingGapM),
+                   direction,
+                   lanes,
+                   direction > 0 ? road.lanes_backward : road.lanes_forward,
+                   approach_index++};
         if (!road.closed && (a.s_stop_m < 1.0 || a.s_stop_m > road.length_m() - 1.0)) continue;
         a.s_stop_m = road.WrapS(a.s_stop_m);
         for (Entity& e : ApproachSigns(a, options, free)) {

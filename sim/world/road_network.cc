@@ -69,8 +69,8 @@ Road MakeLoop(const WorldOptions& o, Random& random) {
   road.closed = true;
   road.lanes_forward = road.lanes_backward = o.lanes_per_direction;
   road.lane_width_m = o.lane_width_m;
-  road.surface.plan = ReferenceLine(v[0] + dir0 * (tangent[0] + first),
-                                    std::atan2(dir0.y(), dir0.x()), primitives);
+  road.surface.plan =
+      ReferenceLine(v[0] + dir0 * (tangent[0] + first), std::atan2(dir0.y(), dir0.x()), primitives);
   return road;
 }
 
@@ -81,12 +81,14 @@ std::vector<Road> MakeCrossStreets(const WorldOptions& o, const Road& loop) {
   // Primitive 0 is the rest of edge 0; the straights of edges 1, 2, 3 are primitives 4, 8, 12,
   // and primitive 16 is the first part of edge 0.
   const auto mid = [&](int primitive) {
-    return plan.Evaluate(plan.PrimitiveStart(primitive) + 0.5 * plan.primitives()[primitive].length_m)
+    return plan
+        .Evaluate(plan.PrimitiveStart(primitive) + 0.5 * plan.primitives()[primitive].length_m)
         .position_m;
   };
   // Edge 0's straight is split by s = 0: primitive 16 then primitive 0.
   const Eigen::Vector2d edge0_mid =
-      plan.Evaluate(0.5 * (plan.primitives()[0].length_m - plan.primitives()[16].length_m)).position_m;
+      plan.Evaluate(0.5 * (plan.primitives()[0].length_m - plan.primitives()[16].length_m))
+          .position_m;
   const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ends = {{edge0_mid, mid(8)},
                                                                          {mid(4), mid(12)}};
   for (int k = 0; k < o.cross_streets; ++k) {
@@ -96,8 +98,9 @@ std::vector<Road> MakeCrossStreets(const WorldOptions& o, const Road& loop) {
     road.name = "cross_" + std::to_string(k);
     road.lanes_forward = road.lanes_backward = o.cross_lanes_per_direction;
     road.lane_width_m = o.lane_width_m;
-    road.surface.plan = ReferenceLine(a - dir * o.cross_street_overhang_m, std::atan2(dir.y(), dir.x()),
-                                      {PlanPrimitive::Straight((b - a).norm() + 2 * o.cross_street_overhang_m)});
+    road.surface.plan =
+        ReferenceLine(a - dir * o.cross_street_overhang_m, std::atan2(dir.y(), dir.x()),
+                      {PlanPrimitive::Straight((b - a).norm() + 2 * o.cross_street_overhang_m)});
     streets.push_back(std::move(road));
   }
   return streets;
@@ -136,15 +139,17 @@ std::vector<Crossing> FindCrossings(const Road& a, const Road& b) {
       const double t = (w.x() * d2.y() - w.y() * d2.x()) / denom;
       const double u = (w.x() * d1.y() - w.y() * d1.x()) / denom;
       if (t < 0 || t >= 1 || u < 0 || u >= 1) continue;
-      out.push_back({sa[i] + t * (sa[i + 1] - sa[i]), sb[j] + u * (sb[j + 1] - sb[j]),
-                     pa[i] + t * d1});
+      out.push_back(
+          {sa[i] + t * (sa[i + 1] - sa[i]), sb[j] + u * (sb[j + 1] - sb[j]), pa[i] + t * d1});
     }
   }
   return out;
 }
 
 // Hills or dips with net zero rise, placed in the loop's junction-free stretches.
-SmoothStepProfile MakeGradeProfile(const WorldOptions& o, const World& world, const Road& road,
+SmoothStepProfile MakeGradeProfile(const WorldOptions& o,
+                                   const World& world,
+                                   const Road& road,
                                    Random& random) {
   std::vector<SmoothStepProfile::Step> steps;
   if (o.hills == 0 || o.max_grade == 0.0) return SmoothStepProfile(0.0);
@@ -170,7 +175,8 @@ SmoothStepProfile MakeGradeProfile(const WorldOptions& o, const World& world, co
     if (lc < 0.0) break;
     const double length = 4 * lv + 2 * lc;
     const double start = best->first + 10.0 + random.Uniform(0.0, available - length);
-    const double grade = (random.Bernoulli(0.5) ? 1.0 : -1.0) * o.max_grade * random.Uniform(0.7, 1.0);
+    const double grade =
+        (random.Bernoulli(0.5) ? 1.0 : -1.0) * o.max_grade * random.Uniform(0.7, 1.0);
     steps.push_back({start, lv, grade});
     steps.push_back({start + lv + lc, 2 * lv, -2 * grade});
     steps.push_back({start + 3 * lv + 2 * lc, lv, grade});
@@ -179,7 +185,8 @@ SmoothStepProfile MakeGradeProfile(const WorldOptions& o, const World& world, co
     *best = before;
     free.push_back(after);
   }
-  std::sort(steps.begin(), steps.end(), [](const auto& x, const auto& y) { return x.start_m < y.start_m; });
+  std::sort(steps.begin(), steps.end(),
+            [](const auto& x, const auto& y) { return x.start_m < y.start_m; });
   return SmoothStepProfile(0.0, steps);
 }
 
@@ -205,7 +212,8 @@ SmoothStepProfile MakeCrossfallProfile(const WorldOptions& o, const Road& road) 
 
 void BuildRoads(const WorldOptions& options, Random& random, World* world) {
   world->roads.push_back(MakeLoop(options, random));
-  for (Road& street : MakeCrossStreets(options, world->roads[0])) world->roads.push_back(std::move(street));
+  for (Road& street : MakeCrossStreets(options, world->roads[0]))
+    world->roads.push_back(std::move(street));
   for (size_t i = 0; i < world->roads.size(); ++i) world->roads[i].id = static_cast<int>(i);
 
   for (size_t a = 0; a < world->roads.size(); ++a) {
@@ -237,12 +245,18 @@ void BuildRoads(const WorldOptions& options, Random& random, World* world) {
   loop.surface.crossfall = MakeCrossfallProfile(options, loop);
 }
 
-std::vector<std::pair<double, double>> FreeIntervals(const World& world, int road_id, double margin_m) {
+std::vector<std::pair<double, double>> FreeIntervals(const World& world,
+                                                     int road_id,
+                                                     double margin_m) {
   const Road& road = world.road(road_id);
   std::vector<std::pair<double, double>> blocked;  // [begin, end] in s
   for (const Junction& j : world.junctions) {
-    if (j.road_a == road_id) blocked.push_back({j.s_a_m - j.half_length_a_m - margin_m, j.s_a_m + j.half_length_a_m + margin_m});
-    if (j.road_b == road_id) blocked.push_back({j.s_b_m - j.half_length_b_m - margin_m, j.s_b_m + j.half_length_b_m + margin_m});
+    if (j.road_a == road_id)
+      blocked.push_back(
+          {j.s_a_m - j.half_length_a_m - margin_m, j.s_a_m + j.half_length_a_m + margin_m});
+    if (j.road_b == road_id)
+      blocked.push_back(
+          {j.s_b_m - j.half_length_b_m - margin_m, j.s_b_m + j.half_length_b_m + margin_m});
   }
   std::sort(blocked.begin(), blocked.end());
   std::vector<std::pair<double, double>> free;

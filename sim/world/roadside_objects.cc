@@ -12,12 +12,12 @@
 namespace semroad::sim::internal {
 namespace {
 
-constexpr double kClearanceM = 4.5;        // free height above the road for vehicles
-constexpr double kCorridorMarginM = 0.2;   // beyond the road's border
-constexpr double kGroundDropM = 0.05;      // terrain lies this far below the road edge
-constexpr double kLampOffsetM = 0.8;       // from the road's border
+constexpr double kClearanceM = 4.5;       // free height above the road for vehicles
+constexpr double kCorridorMarginM = 0.2;  // beyond the road's border
+constexpr double kGroundDropM = 0.05;     // terrain lies this far below the road edge
+constexpr double kLampOffsetM = 0.8;      // from the road's border
 constexpr double kSignOffsetM = 0.9;
-constexpr double kJunctionMarginM = 9.0;   // poles keep clear of junction boxes
+constexpr double kJunctionMarginM = 9.0;  // poles keep clear of junction boxes
 
 Site SiteAt(const Road& road, double s, int side, double offset_from_border_m) {
   const double ws = road.WrapS(s);
@@ -25,10 +25,15 @@ Site SiteAt(const Road& road, double s, int side, double offset_from_border_m) {
   const double hw = road.HalfWidth();
   const Eigen::Vector2d xy = pose.position_m + side * (hw + offset_from_border_m) * pose.Left();
   const double z = road.surface.Point(ws, side * hw).z() - kGroundDropM;
-  return {Eigen::Vector3d(xy.x(), xy.y(), z), pose.Tangent(), -side * pose.Left(), pose.heading_rad};
+  return {Eigen::Vector3d(xy.x(), xy.y(), z), pose.Tangent(), -side * pose.Left(),
+          pose.heading_rad};
 }
 
-Footprint Prism(const Eigen::Vector2d& center, double half_x, double half_y, double yaw, double z_min,
+Footprint Prism(const Eigen::Vector2d& center,
+                double half_x,
+                double half_y,
+                double yaw,
+                double z_min,
                 double z_max) {
   return Footprint{center, Eigen::Vector2d(half_x, half_y), yaw, z_min, z_max};
 }
@@ -42,11 +47,16 @@ bool TryPlace(Entity entity, PlacementIndex* index, int* next_id, World* world) 
 }
 
 // Positions every `spacing` (random within [min, max]) inside the road's junction-free stretches.
-std::vector<double> Positions(const World& world, const Road& road, double min_spacing,
-                              double max_spacing, double phase, Random& random) {
+std::vector<double> Positions(const World& world,
+                              const Road& road,
+                              double min_spacing,
+                              double max_spacing,
+                              double phase,
+                              Random& random) {
   std::vector<double> out;
   for (const auto& [begin, end] : FreeIntervals(world, road.id, kJunctionMarginM)) {
-    for (double s = begin + phase; s < end; s += random.Uniform(min_spacing, max_spacing)) out.push_back(s);
+    for (double s = begin + phase; s < end; s += random.Uniform(min_spacing, max_spacing))
+      out.push_back(s);
   }
   return out;
 }
@@ -78,7 +88,8 @@ void BuildPoles(World* world, Random& random, PlacementIndex* index, int* next_i
     const Site site = SiteAt(road, stop.s_m, side, kLampOffsetM);
     const Eigen::Vector2d travel = stop.forward ? site.along : Eigen::Vector2d(-site.along);
     const int lanes = stop.forward ? road.lanes_forward : road.lanes_backward;
-    Entity light = MakeTrafficLight(site, travel, kLampOffsetM + kShoulderM + (lanes - 0.5) * road.lane_width_m);
+    Entity light = MakeTrafficLight(site, travel,
+                                    kLampOffsetM + kShoulderM + (lanes - 0.5) * road.lane_width_m);
     light.road_id = road.id;
     TryPlace(std::move(light), index, next_id, world);
   }
@@ -86,8 +97,8 @@ void BuildPoles(World* world, Random& random, PlacementIndex* index, int* next_i
   int shape_counter = random.UniformInt(0, 3);
   for (const Road& road : world->roads) {
     for (int side : {-1, 1}) {
-      const bool lit = o.lamp_arrangement == LampArrangement::kBothSides ||
-                       side == -1 || o.lamp_arrangement == LampArrangement::kStaggered;
+      const bool lit = o.lamp_arrangement == LampArrangement::kBothSides || side == -1 ||
+                       o.lamp_arrangement == LampArrangement::kStaggered;
       if (lit) {
         const double phase = (o.lamp_arrangement == LampArrangement::kStaggered && side == 1)
                                  ? 0.5 * (o.lamp_spacing_min_m + o.lamp_spacing_max_m)
@@ -96,8 +107,8 @@ void BuildPoles(World* world, Random& random, PlacementIndex* index, int* next_i
         for (double s : Positions(*world, road, spacing_scale * o.lamp_spacing_min_m,
                                   spacing_scale * o.lamp_spacing_max_m, phase, random)) {
           Entity lamp = MakeStreetLamp(SiteAt(road, s, side, kLampOffsetM),
-                                        random.Uniform(o.lamp_height_min_m, o.lamp_height_max_m),
-                                        random.Uniform(1.5, 2.5));
+                                       random.Uniform(o.lamp_height_min_m, o.lamp_height_max_m),
+                                       random.Uniform(1.5, 2.5));
           lamp.road_id = road.id;
           TryPlace(std::move(lamp), index, next_id, world);
         }

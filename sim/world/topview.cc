@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/imgproc.hpp>
 
 namespace semroad::sim {
@@ -21,8 +20,8 @@ const cv::Scalar kCar(170, 110, 60);
 const cv::Scalar kLamp(0, 150, 255);
 const cv::Scalar kSign(40, 40, 220);
 const cv::Scalar kTrafficLight(200, 40, 200);
-const std::vector<cv::Scalar> kPathColors = {{230, 120, 20}, {40, 170, 40}, {20, 200, 230},
-                                             {130, 30, 90}, {120, 120, 20}};
+const std::vector<cv::Scalar> kPathColors = {
+    {230, 120, 20}, {40, 170, 40}, {20, 200, 230}, {130, 30, 90}, {120, 120, 20}};
 
 class Canvas {
  public:
@@ -55,9 +54,10 @@ class Canvas {
   }
   void Triangles(const Mesh& mesh, const cv::Scalar& color) {
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      Polygon({mesh.positions[mesh.indices[t]].head<2>(), mesh.positions[mesh.indices[t + 1]].head<2>(),
-               mesh.positions[mesh.indices[t + 2]].head<2>()},
-              color);
+      Polygon(
+          {mesh.positions[mesh.indices[t]].head<2>(), mesh.positions[mesh.indices[t + 1]].head<2>(),
+           mesh.positions[mesh.indices[t + 2]].head<2>()},
+          color);
     }
   }
   cv::Mat& image() { return image_; }
@@ -79,11 +79,16 @@ void DrawLegend(cv::Mat& image, const std::vector<TopViewPath>& paths, double px
     std::string label;
     cv::Scalar color;
   };
-  std::vector<Item> items = {{"road", kRoad},         {"lane paint", kWhitePaint},
-                             {"centre line", kYellowPaint}, {"street lamp", kLamp},
-                             {"sign pole", kSign},     {"traffic light", kTrafficLight},
-                             {"building", kBuilding},  {"tree", kTree},
-                             {"fence", kFence},        {"parked car", kCar}};
+  std::vector<Item> items = {{"road", kRoad},
+                             {"lane paint", kWhitePaint},
+                             {"centre line", kYellowPaint},
+                             {"street lamp", kLamp},
+                             {"sign pole", kSign},
+                             {"traffic light", kTrafficLight},
+                             {"building", kBuilding},
+                             {"tree", kTree},
+                             {"fence", kFence},
+                             {"parked car", kCar}};
   for (size_t i = 0; i < paths.size(); ++i) {
     items.push_back({"route " + paths[i].name, kPathColors[i % kPathColors.size()]});
   }
@@ -113,20 +118,23 @@ void DrawLegend(cv::Mat& image, const std::vector<TopViewPath>& paths, double px
   }
   const int bar_px = static_cast<int>(std::lround(bar_m * px_per_m));
   const int y = box.y + box.height - 28;
-  cv::line(image, cv::Point(box.x + 10, y), cv::Point(box.x + 10 + bar_px, y), cv::Scalar(0, 0, 0), 3);
+  cv::line(image, cv::Point(box.x + 10, y), cv::Point(box.x + 10 + bar_px, y), cv::Scalar(0, 0, 0),
+           3);
   char label[32];
   std::snprintf(label, sizeof(label), "%g m", bar_m);
   cv::putText(image, label, cv::Point(box.x + 16 + bar_px, y + 5), cv::FONT_HERSHEY_SIMPLEX, 0.55,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const cv::Point north(box.x + width - 30, y + 8);
-  cv::arrowedLine(image, north, north - cv::Point(0, 40), cv::Scalar(0, 0, 0), 2, cv::LINE_AA, 0, 0.3);
-  cv::putText(image, "N", north - cv::Point(6, 46), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0),
-              2, cv::LINE_AA);
+  cv::arrowedLine(image, north, north - cv::Point(0, 40), cv::Scalar(0, 0, 0), 2, cv::LINE_AA, 0,
+                  0.3);
+  cv::putText(image, "N", north - cv::Point(6, 46), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+              cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
 }
 
 }  // namespace
 
-cv::Mat RenderTopView(const World& world, const std::vector<TopViewPath>& paths,
+cv::Mat RenderTopView(const World& world,
+                      const std::vector<TopViewPath>& paths,
                       const TopViewOptions& options) {
   Eigen::AlignedBox2d box;
   for (const Entity& e : world.entities) {
@@ -157,7 +165,8 @@ cv::Mat RenderTopView(const World& world, const std::vector<TopViewPath>& paths,
       canvas.Polyline(centre, color, thickness);
     } else {
       for (const auto& c : m.dash_corners) {
-        canvas.Polyline({0.5 * (c[0] + c[1]).head<2>(), 0.5 * (c[2] + c[3]).head<2>()}, color, thickness);
+        canvas.Polyline({0.5 * (c[0] + c[1]).head<2>(), 0.5 * (c[2] + c[3]).head<2>()}, color,
+                        thickness);
       }
     }
   }
@@ -169,7 +178,8 @@ cv::Mat RenderTopView(const World& world, const std::vector<TopViewPath>& paths,
       canvas.Polyline(Corners2d(e.footprints.at(0)), cv::Scalar(90, 90, 100), 1);
     }
     if (c == SemanticClass::kTree) {
-      canvas.Dot(e.footprints.at(0).center_m, e.footprints.at(0).half_extent_m.x() * px_per_m, kTree);
+      canvas.Dot(e.footprints.at(0).center_m, e.footprints.at(0).half_extent_m.x() * px_per_m,
+                 kTree);
     }
     if (c == SemanticClass::kFence) canvas.Polygon(Corners2d(e.footprints.at(0)), kFence);
     if (c == SemanticClass::kParkedCar) canvas.Polygon(Corners2d(e.footprints.at(0)), kCar);
@@ -198,7 +208,8 @@ cv::Mat RenderTopView(const World& world, const std::vector<TopViewPath>& paths,
       const Eigen::Vector2d a = paths[i].points_m[k - 1], b = paths[i].points_m[k];
       const Eigen::Vector2d dir = (b - a).normalized();
       const Eigen::Vector2d from = b - dir * (12.0 / px_per_m);
-      cv::arrowedLine(canvas.image(), canvas.Px(from), canvas.Px(b), color, 3, cv::LINE_AA, Canvas::kShift, 0.8);
+      cv::arrowedLine(canvas.image(), canvas.Px(from), canvas.Px(b), color, 3, cv::LINE_AA,
+                      Canvas::kShift, 0.8);
     }
   }
   DrawLegend(canvas.image(), paths, px_per_m);

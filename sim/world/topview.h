@@ -1,10 +1,9 @@
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "core/common/result.h"
 #include "sim/world/world.h"
@@ -25,7 +24,8 @@ struct TopViewOptions {
 
 /// The world from above: roads, painted lines, ground signs, poles by class, background, and the
 /// paths, with a legend, a scale bar and north up.
-cv::Mat RenderTopView(const World& world, const std::vector<TopViewPath>& paths,
+cv::Mat RenderTopView(const World& world,
+                      const std::vector<TopViewPath>& paths,
                       const TopViewOptions& options = {});
 
 }  // namespace semroad::sim

@@ -11,7 +11,8 @@ namespace semroad::sim {
 std::string WorldOptions::Check() const {
   std::ostringstream s;
   const auto range = [&](const char* name, double v, double lo, double hi) {
-    if (s.tellp() == 0 && !(v >= lo && v <= hi)) s << name << " must be in [" << lo << ", " << hi << "], got " << v;
+    if (s.tellp() == 0 && !(v >= lo && v <= hi))
+      s << name << " must be in [" << lo << ", " << hi << "], got " << v;
   };
   range("loop_width_m", loop_width_m, 150, 5000);
   range("loop_height_m", loop_height_m, 150, 5000);

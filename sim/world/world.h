@@ -1,13 +1,12 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/common/semantic_class.h"
 #include "core/geometry/geodesy.h"
@@ -33,7 +32,7 @@ struct WorldOptions {
   int cross_streets = 1;
   double cross_street_overhang_m = 80.0;  // how far they run beyond the loop
 
-  int lanes_per_direction = 2;       // of the loop
+  int lanes_per_direction = 2;        // of the loop
   int cross_lanes_per_direction = 1;  // of the cross streets
   double lane_width_m = 3.5;
   double design_speed_kmh = 50.0;  // >= 60: 6 m dash / 9 m gap, 0.15 m paint; else 2/4, 0.10
@@ -147,7 +146,7 @@ struct LaneMarking {
   double lateral_m = 0.0;  // centre of the paint
   double width_m = 0.1;
   double s_begin_m = 0.0, s_end_m = 0.0;
-  std::vector<Eigen::Vector3d> left_contour;   // dense (kContourStepM), on the surface + lift
+  std::vector<Eigen::Vector3d> left_contour;  // dense (kContourStepM), on the surface + lift
   std::vector<Eigen::Vector3d> right_contour;
   /// Dashes as [s_start, s_end] and their corners: 0 start-left, 1 start-right, 2 end-right,
   /// 3 end-left (left = +l side).

@@ -1,5 +1,8 @@
 #include "sim/world/world.h"
 
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,9 +10,6 @@
 #include <iterator>
 #include <map>
 #include <set>
-
-#include <gtest/gtest.h>
-#include <tiny_gltf.h>
 
 #include "sim/scenario/scenario.h"
 #include "sim/world/gltf_export.h"
@@ -51,13 +51,16 @@ TEST_P(WorldTest, LaneWidthsMatchTheConfiguration) {
       if (m.road_id == road.id) stretches[m.s_begin_m].push_back(&m);
     }
     for (auto& [begin, lines] : stretches) {
-      std::sort(lines.begin(), lines.end(), [](auto* a, auto* b) { return a->lateral_m < b->lateral_m; });
-      ASSERT_EQ(lines.size(), static_cast<size_t>(2 + road.lanes_forward - 1 + road.lanes_backward - 1 + 2));
+      std::sort(lines.begin(), lines.end(),
+                [](auto* a, auto* b) { return a->lateral_m < b->lateral_m; });
+      ASSERT_EQ(lines.size(),
+                static_cast<size_t>(2 + road.lanes_forward - 1 + road.lanes_backward - 1 + 2));
       std::vector<std::vector<Eigen::Vector3d>> boundaries;
       for (size_t i = 0; i < lines.size(); ++i) {
         const LaneMarking* m = lines[i];
         std::vector<Eigen::Vector3d> centre;
-        for (size_t k = 0; k < m->left_contour.size(); ++k) centre.push_back(Mid(m->left_contour[k], m->right_contour[k]));
+        for (size_t k = 0; k < m->left_contour.size(); ++k)
+          centre.push_back(Mid(m->left_contour[k], m->right_contour[k]));
         if (m->yellow && i + 1 < lines.size() && lines[i + 1]->yellow) {
           const LaneMarking* other = lines[++i];
           for (size_t k = 0; k < centre.size(); ++k) {
@@ -126,18 +129,21 @@ TEST_P(WorldTest, LoopClosesWithContinuousCurvature) {
   const Road& loop = *world().FindRoad("loop");
   const ReferenceLine& plan = loop.surface.plan;
   EXPECT_LT((plan.Evaluate(plan.length_m()).position_m - plan.Evaluate(0).position_m).norm(), 1e-6);
-  EXPECT_NEAR(plan.Evaluate(plan.length_m()).heading_rad - plan.Evaluate(0).heading_rad, 2 * M_PI, 1e-9);
+  EXPECT_NEAR(plan.Evaluate(plan.length_m()).heading_rad - plan.Evaluate(0).heading_rad, 2 * M_PI,
+              1e-9);
   int clothoids = 0;
   for (size_t i = 1; i < plan.primitives().size(); ++i) {
     const double s = plan.PrimitiveStart(static_cast<int>(i));
-    EXPECT_NEAR(plan.Evaluate(s - 1e-7).curvature_per_m, plan.Evaluate(s + 1e-7).curvature_per_m, 1e-8);
+    EXPECT_NEAR(plan.Evaluate(s - 1e-7).curvature_per_m, plan.Evaluate(s + 1e-7).curvature_per_m,
+                1e-8);
     const PlanPrimitive& p = plan.primitives()[i];
     if (p.curvature_start_per_m != p.curvature_end_per_m) {
       ++clothoids;
       // kappa(s) = s / A^2 from the clothoid's flat end.
       const double a2 = p.length_m / std::abs(p.curvature_end_per_m - p.curvature_start_per_m);
-      EXPECT_NEAR(std::abs(plan.Evaluate(s + 0.25 * p.length_m).curvature_per_m - p.curvature_start_per_m),
-                  0.25 * p.length_m / a2, 1e-12);
+      EXPECT_NEAR(
+          std::abs(plan.Evaluate(s + 0.25 * p.length_m).curvature_per_m - p.curvature_start_per_m),
+          0.25 * p.length_m / a2, 1e-12);
     }
   }
   EXPECT_EQ(clothoids, 8);  // two per corner
@@ -158,7 +164,8 @@ TEST_P(WorldTest, GradesAndCrossfallStayWithinTheirLimits) {
   EXPECT_NEAR(loop.surface.Elevation(loop.length_m()), loop.surface.Elevation(0.0), 1e-9);
   // Roads meet at the same height at every junction.
   for (const Junction& j : w.junctions) {
-    EXPECT_NEAR(w.road(j.road_a).surface.Point(j.s_a_m, 0).z(), w.road(j.road_b).surface.Point(j.s_b_m, 0).z(), 1e-6);
+    EXPECT_NEAR(w.road(j.road_a).surface.Point(j.s_a_m, 0).z(),
+                w.road(j.road_b).surface.Point(j.s_b_m, 0).z(), 1e-6);
   }
 }
 
@@ -171,12 +178,13 @@ TEST_P(WorldTest, NoTwoObjectsIntersectAndNoneStandsOnARoad) {
     // The prisms really bound the mesh.
     if (e.footprints.empty()) continue;
     std::vector<Eigen::Vector3d> vertices = e.mesh.positions;
-    vertices.insert(vertices.end(), e.textured_mesh.positions.begin(), e.textured_mesh.positions.end());
+    vertices.insert(vertices.end(), e.textured_mesh.positions.begin(),
+                    e.textured_mesh.positions.end());
     for (const Eigen::Vector3d& p : vertices) {
       bool inside = false;
       for (const Footprint& f : e.footprints) inside |= f.Contains(p, 1e-6);
-      ASSERT_TRUE(inside) << SemanticClassName(e.semantic_class) << " " << e.instance_id << " vertex "
-                          << p.transpose() << " outside its footprints";
+      ASSERT_TRUE(inside) << SemanticClassName(e.semantic_class) << " " << e.instance_id
+                          << " vertex " << p.transpose() << " outside its footprints";
     }
   }
   for (size_t a = 0; a < prisms.size(); ++a) {
@@ -192,7 +200,8 @@ TEST_P(WorldTest, NoTwoObjectsIntersectAndNoneStandsOnARoad) {
   std::vector<std::vector<Eigen::Vector2d>> lines;
   for (const Road& r : w.roads) {
     std::vector<Eigen::Vector2d> line;
-    for (double s = 0.0; s <= r.length_m(); s += 1.0) line.push_back(r.surface.plan.Evaluate(s).position_m);
+    for (double s = 0.0; s <= r.length_m(); s += 1.0)
+      line.push_back(r.surface.plan.Evaluate(s).position_m);
     lines.push_back(line);
   }
   int objects = 0;
@@ -205,7 +214,8 @@ TEST_P(WorldTest, NoTwoObjectsIntersectAndNoneStandsOnARoad) {
         if (p.z() > r.surface.Elevation(0) + 20.0) continue;  // far above any road here
         const double d = testing::PlanDistanceToPolyline(p.head<2>(), lines[r.id]);
         if (d < r.HalfWidth()) {
-          EXPECT_GT(p.z(), 4.5 - 0.5) << SemanticClassName(e.semantic_class) << " over road " << r.name;
+          EXPECT_GT(p.z(), 4.5 - 0.5)
+              << SemanticClassName(e.semantic_class) << " over road " << r.name;
         }
       }
     }
@@ -228,22 +238,25 @@ TEST_P(WorldTest, EveryPoleAndSignTypeIsPresentWithItsKeypoints) {
     if (e.semantic_class == SemanticClass::kSignPole) {
       panel_shapes.insert(e.subtype);
       double bottom = 1e9;
-      for (size_t k = 3; k < e.keypoints.size(); ++k) bottom = std::min(bottom, e.keypoints[k].p_world.z());
+      for (size_t k = 3; k < e.keypoints.size(); ++k)
+        bottom = std::min(bottom, e.keypoints[k].p_world.z());
       EXPECT_GE(bottom - e.keypoints[0].p_world.z(), 2.1 - 1e-9) << "panel bottom edge below 2.1 m";
     }
     const std::map<SemanticClass, size_t> expected_keypoints = {
-        {SemanticClass::kArrowStraight, 7}, {SemanticClass::kArrowLeft, 9}, {SemanticClass::kArrowRight, 9},
-        {SemanticClass::kDiamond, 4},       {SemanticClass::kStopLine, 4},  {SemanticClass::kCrosswalk, 4},
+        {SemanticClass::kArrowStraight, 7}, {SemanticClass::kArrowLeft, 9},
+        {SemanticClass::kArrowRight, 9},    {SemanticClass::kDiamond, 4},
+        {SemanticClass::kStopLine, 4},      {SemanticClass::kCrosswalk, 4},
         {SemanticClass::kTrafficLight, 7}};
     if (const auto it = expected_keypoints.find(e.semantic_class); it != expected_keypoints.end()) {
       EXPECT_EQ(e.keypoints.size(), it->second) << SemanticClassName(e.semantic_class);
     }
   }
-  for (SemanticClass c : {SemanticClass::kArrowStraight, SemanticClass::kArrowLeft, SemanticClass::kArrowRight,
-                          SemanticClass::kDiamond, SemanticClass::kStopLine, SemanticClass::kCrosswalk,
-                          SemanticClass::kStreetLamp, SemanticClass::kSignPole, SemanticClass::kTrafficLight,
-                          SemanticClass::kBuilding, SemanticClass::kTree, SemanticClass::kFence,
-                          SemanticClass::kParkedCar}) {
+  for (SemanticClass c :
+       {SemanticClass::kArrowStraight, SemanticClass::kArrowLeft, SemanticClass::kArrowRight,
+        SemanticClass::kDiamond, SemanticClass::kStopLine, SemanticClass::kCrosswalk,
+        SemanticClass::kStreetLamp, SemanticClass::kSignPole, SemanticClass::kTrafficLight,
+        SemanticClass::kBuilding, SemanticClass::kTree, SemanticClass::kFence,
+        SemanticClass::kParkedCar}) {
     EXPECT_GT(count[c], 0) << "no " << SemanticClassName(c);
   }
   EXPECT_EQ(panel_shapes, (std::set<std::string>{"circle", "octagon", "rectangle", "triangle"}));
@@ -268,12 +281,15 @@ TEST_P(WorldTest, GlbLoadsBackWithEveryEntitysExtras) {
   for (const tinygltf::Node& node : model.nodes) {
     if (!node.extras.Has("instance_id")) continue;
     by_id[node.extras.Get("instance_id").Get<int>()] = node.extras.Get("class").Get<std::string>();
-    EXPECT_EQ(node.extras.Get("class_id").Get<int>(),
-              static_cast<int>(*SemanticClassFromName(node.extras.Get("class").Get<std::string>())));
+    EXPECT_EQ(
+        node.extras.Get("class_id").Get<int>(),
+        static_cast<int>(*SemanticClassFromName(node.extras.Get("class").Get<std::string>())));
   }
   EXPECT_EQ(by_id.size(), w.entities.size() + w.lanes.size());
-  for (const Entity& e : w.entities) EXPECT_EQ(by_id[e.instance_id], SemanticClassName(e.semantic_class));
-  for (const LaneMarking& m : w.lanes) EXPECT_EQ(by_id[m.instance_id], SemanticClassName(m.semantic_class));
+  for (const Entity& e : w.entities)
+    EXPECT_EQ(by_id[e.instance_id], SemanticClassName(e.semantic_class));
+  for (const LaneMarking& m : w.lanes)
+    EXPECT_EQ(by_id[m.instance_id], SemanticClassName(m.semantic_class));
   EXPECT_NEAR(model.scenes[0].extras.Get("origin").Get("latitude_deg").Get<double>(),
               w.options.origin.latitude_deg, 1e-12);
 }
