@@ -1,6 +1,7 @@
 add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
+  geometry/catmull_rom.cc
   geometry/geodesy.cc
   geometry/ground_plane.cc
   geometry/pinhole_camera.cc
@@ -16,6 +17,7 @@ target_link_libraries(semroad_core PUBLIC Eigen3::Eigen PRIVATE ${GeographicLib_
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
+    geometry/catmull_rom_test.cc
     geometry/geodesy_test.cc
     geometry/ground_plane_test.cc
     geometry/pinhole_camera_test.cc
