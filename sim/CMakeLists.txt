@@ -28,6 +28,7 @@ if(SEMROAD_BUILD_TESTS)
     scenario/scenario_test.cc
     scenario/simulate_job_test.cc
     trajectory/trajectory_test.cc
+    world/lane_spline_test.cc
     world/road_geometry_test.cc
     world/world_test.cc
   )

@@ -106,7 +106,8 @@ CurveClosestPoint CatmullRomSpline::ClosestPoint(const Eigen::Vector3d& p,
       {t_first, distance2(t_first), Derivative(t_first).dot(Position(t_first) - p) >= 0});
   candidates.push_back(
       {t_last, distance2(t_last), Derivative(t_last).dot(Position(t_last) - p) <= 0});
-  Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;
+  Eigen::PolynomialSolver<double, 5> quintic;  // the common case, without allocation
+  Eigen::PolynomialSolver<double, Eigen::Dynamic> lower;
   for (int k = first_segment; k <= last_segment; ++k) {
     Eigen::Vector3d a, b, c, d;
     Coefficients(k, &a, &b, &c, &d);
@@ -124,9 +125,12 @@ CurveClosestPoint CatmullRomSpline::ClosestPoint(const Eigen::Vector3d& p,
     std::vector<double> roots;
     if (degree == 1) {
       roots.push_back(-f[0] / f[1]);
+    } else if (degree == 5) {
+      quintic.compute(f);
+      quintic.realRoots(roots, 1e-7);
     } else {
-      solver.compute(f.head(degree + 1));
-      solver.realRoots(roots, 1e-7);
+      lower.compute(f.head(degree + 1));
+      lower.realRoots(roots, 1e-7);
     }
     for (double u : roots) {
       if (u < -1e-9 || u > 1 + 1e-9) continue;
