@@ -2,6 +2,7 @@ add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
   geometry/catmull_rom.cc
+  geometry/curve_projection.cc
   geometry/geodesy.cc
   geometry/ground_plane.cc
   geometry/pinhole_camera.cc
@@ -19,6 +20,8 @@ target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${G
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
     geometry/catmull_rom_test.cc
+    estimation/factors/spline_observation_factor_test.cc
+    geometry/curve_projection_test.cc
     geometry/geodesy_test.cc
     geometry/ground_plane_test.cc
     geometry/pinhole_camera_test.cc

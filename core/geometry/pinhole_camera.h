@@ -38,4 +38,18 @@ struct PinholeRadtanCamera {
   PinholeRadtanCamera Scaled(double factor) const;
 };
 
+/// Projection of a point in the camera frame through the pinhole-radtan model, templated for
+/// Ceres (the same model as PinholeRadtanCamera::Project). Returns false behind the camera.
+template <typename T>
+bool ProjectRadtan(const PinholeRadtanCamera& c, const Eigen::Matrix<T, 3, 1>& p_cam, Eigen::Matrix<T, 2, 1>* pixel) {
+  if (!(p_cam.z() > T(1e-6))) return false;
+  const T x = p_cam.x() / p_cam.z(), y = p_cam.y() / p_cam.z();
+  const T r2 = x * x + y * y;
+  const T radial = T(1.0) + c.k1 * r2 + c.k2 * r2 * r2;
+  const T xd = x * radial + 2.0 * c.p1 * x * y + c.p2 * (r2 + 2.0 * x * x);
+  const T yd = y * radial + c.p1 * (r2 + 2.0 * y * y) + 2.0 * c.p2 * x * y;
+  (*pixel) << c.fx * xd + c.cx, c.fy * yd + c.cy;
+  return true;
+}
+
 }  // namespace semroad
