@@ -37,6 +37,6 @@ if(SEMROAD_BUILD_TESTS)
 endif()
 
 if(SEMROAD_BUILD_BENCHMARKS)
-  add_executable(semroad_sim_benchmark world/world_benchmark.cc)
-  target_link_libraries(semroad_sim_benchmark PRIVATE semroad_sim benchmark::benchmark)
+  add_executable(semroad_sim_benchmark world/lane_spline_benchmark.cc world/world_benchmark.cc)
+  target_link_libraries(semroad_sim_benchmark PRIVATE semroad_sim benchmark::benchmark benchmark::benchmark_main)
 endif()

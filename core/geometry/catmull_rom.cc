@@ -1,7 +1,9 @@
 #include "core/geometry/catmull_rom.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <unsupported/Eigen/Polynomials>
 
 #include "core/common/check.h"
@@ -106,7 +108,6 @@ CurveClosestPoint CatmullRomSpline::ClosestPoint(const Eigen::Vector3d& p,
       {t_first, distance2(t_first), Derivative(t_first).dot(Position(t_first) - p) >= 0});
   candidates.push_back(
       {t_last, distance2(t_last), Derivative(t_last).dot(Position(t_last) - p) <= 0});
-  Eigen::PolynomialSolver<double, 5> quintic;  // the common case, without allocation
   Eigen::PolynomialSolver<double, Eigen::Dynamic> lower;
   for (int k = first_segment; k <= last_segment; ++k) {
     Eigen::Vector3d a, b, c, d;
@@ -126,8 +127,17 @@ CurveClosestPoint CatmullRomSpline::ClosestPoint(const Eigen::Vector3d& p,
     if (degree == 1) {
       roots.push_back(-f[0] / f[1]);
     } else if (degree == 5) {
-      quintic.compute(f);
-      quintic.realRoots(roots, 1e-7);
+      // The common case: eigenvalues of the companion matrix, without the eigenvectors that
+      // PolynomialSolver also computes (they cost most of its time).
+      Eigen::Matrix<double, 5, 5> companion = Eigen::Matrix<double, 5, 5>::Zero();
+      companion.diagonal(-1).setOnes();
+      companion.col(4) = -f.head<5>() / f[5];
+      const Eigen::EigenSolver<Eigen::Matrix<double, 5, 5>> eigen(companion,
+                                                                  /*computeEigenvectors=*/false);
+      for (int i = 0; i < 5; ++i) {
+        const std::complex<double> z = eigen.eigenvalues()[i];
+        if (std::abs(z.imag()) <= 1e-7 * std::max(1.0, std::abs(z))) roots.push_back(z.real());
+      }
     } else {
       lower.compute(f.head(degree + 1));
       lower.realRoots(roots, 1e-7);

@@ -41,7 +41,9 @@ struct PinholeRadtanCamera {
 /// Projection of a point in the camera frame through the pinhole-radtan model, templated for
 /// Ceres (the same model as PinholeRadtanCamera::Project). Returns false behind the camera.
 template <typename T>
-bool ProjectRadtan(const PinholeRadtanCamera& c, const Eigen::Matrix<T, 3, 1>& p_cam, Eigen::Matrix<T, 2, 1>* pixel) {
+bool ProjectRadtan(const PinholeRadtanCamera& c,
+                   const Eigen::Matrix<T, 3, 1>& p_cam,
+                   Eigen::Matrix<T, 2, 1>* pixel) {
   if (!(p_cam.z() > T(1e-6))) return false;
   const T x = p_cam.x() / p_cam.z(), y = p_cam.y() / p_cam.z();
   const T r2 = x * x + y * y;

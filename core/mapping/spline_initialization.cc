@@ -329,13 +329,18 @@ CatmullRomSpline RefineSpline(const CatmullRomSpline& initial,
   std::vector<Eigen::Vector3d>& control = spline.mutable_control();
   out.converged = false;
   out.refine_iterations = 0;
+  // Associations: solved with the quintic in the first round; later rounds keep Ceres' t unless it
+  // ended on its segment's bound, where the closest point may have moved to the next segment.
+  std::vector<double> t(points.size(), -1.0);
+  std::vector<int> segment(points.size(), 0);
   for (int round = 0; round < o.refine_rounds; ++round) {
     ceres::Problem problem;
-    std::vector<double> t(points.size());
     for (size_t j = 0; j < points.size(); ++j) {
-      const CurveClosestPoint c = NearbyClosestPoint(spline, points[j]);
-      const int k = spline.Segment(c.t);
-      t[j] = c.t;
+      if (round == 0 || t[j] <= segment[j] + 1e-9 || t[j] >= segment[j] + 1.0 - 1e-9) {
+        t[j] = NearbyClosestPoint(spline, points[j]).t;
+        segment[j] = spline.Segment(t[j]);
+      }
+      const int k = segment[j];
       problem.AddResidualBlock(
           MakePointToSplineCost(points[j], k, spline.tension(), o.point_sigma_m),
           new ceres::CauchyLoss(1.0), control[k - 2].data(), control[k - 1].data(),
@@ -359,7 +364,7 @@ CatmullRomSpline RefineSpline(const CatmullRomSpline& initial,
     }
     ceres::Solver::Options solver;
     // Eliminate the associations t (each touches one segment), then solve for the control points.
-    solver.linear_solver_type = ceres::SPARSE_SCHUR;  // the reduced system is banded
+    solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (double& tj : t) ordering->AddElementToGroup(&tj, 0);
     for (Eigen::Vector3d& c : control) {
@@ -377,8 +382,8 @@ CatmullRomSpline RefineSpline(const CatmullRomSpline& initial,
   }
   double sum2 = 0.0;
   int inliers = 0;
-  for (const auto& p : points) {
-    const double d = NearbyClosestPoint(spline, p).distance_m;
+  for (size_t j = 0; j < points.size(); ++j) {
+    const double d = (spline.Position(t[j]) - points[j]).norm();  // at the optimized association
     if (d < 3.0 * o.point_sigma_m) {
       sum2 += d * d;
       ++inliers;

@@ -52,5 +52,3 @@ BENCHMARK(BM_WorldToGlb10km)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace semroad::sim
-
-BENCHMARK_MAIN();

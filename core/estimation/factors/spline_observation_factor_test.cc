@@ -1,7 +1,7 @@
 #include "core/estimation/factors/spline_observation_factor.h"
 
-#include <gtest/gtest.h>
 #include <ceres/numeric_diff_cost_function.h>
+#include <gtest/gtest.h>
 
 #include "core/geometry/random.h"
 #include "core/geometry/se3.h"
@@ -25,7 +25,9 @@ PinholeRadtanCamera Camera() {
 }
 
 // Evaluates a cost function's residuals and Jacobians at the given parameter blocks.
-void Evaluate(const ceres::CostFunction& f, const std::vector<double*>& blocks, Eigen::VectorXd* r,
+void Evaluate(const ceres::CostFunction& f,
+              const std::vector<double*>& blocks,
+              Eigen::VectorXd* r,
               std::vector<Eigen::MatrixXd>* J) {
   r->resize(f.num_residuals());
   std::vector<std::vector<double>> storage;
@@ -45,19 +47,23 @@ TEST(SplineObservationFactor, JacobiansMatchNumericDifferentiation) {
   const PinholeRadtanCamera camera = Camera();
   for (int trial = 0; trial < 20; ++trial) {
     // A camera 1.5 m above a lane curve ahead of it (camera frame: z forward, y down).
-    Eigen::Quaterniond q(ExpSO3(Eigen::Vector3d(random.Gaussian(0.05), random.Gaussian(0.05), random.Gaussian(0.05))));
+    Eigen::Quaterniond q(ExpSO3(
+        Eigen::Vector3d(random.Gaussian(0.05), random.Gaussian(0.05), random.Gaussian(0.05))));
     Eigen::Vector3d p(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(0.5));
     std::vector<Eigen::Vector3d> c;
-    for (int i = 0; i < 4; ++i) c.emplace_back(random.Gaussian(2.0) + 1.0, 1.5 + random.Gaussian(0.1), 8.0 + 6.0 * i);
+    for (int i = 0; i < 4; ++i)
+      c.emplace_back(random.Gaussian(2.0) + 1.0, 1.5 + random.Gaussian(0.1), 8.0 + 6.0 * i);
     double t = 2.0 + random.Uniform(0.05, 0.95);
     const Eigen::Vector2d pixel(random.Uniform(100, 500), random.Uniform(200, 380));
     const SplineObservationFactor functor(pixel, 0.52, 2, 0.5, camera);
-    std::unique_ptr<ceres::CostFunction> autodiff(SplineObservationFactor::Create(pixel, 0.52, 2, 0.5, camera));
+    std::unique_ptr<ceres::CostFunction> autodiff(
+        SplineObservationFactor::Create(pixel, 0.52, 2, 0.5, camera));
     ceres::NumericDiffOptions numeric_options;
     numeric_options.relative_step_size = 1e-7;
-    ceres::NumericDiffCostFunction<SplineObservationFactor, ceres::CENTRAL, 2, 4, 3, 3, 3, 3, 3, 1> numeric(
-        new SplineObservationFactor(pixel, 0.52, 2, 0.5, camera), ceres::TAKE_OWNERSHIP, 2, numeric_options);
-    const std::vector<double*> blocks = {q.coeffs().data(), p.data(), c[0].data(), c[1].data(),
+    ceres::NumericDiffCostFunction<SplineObservationFactor, ceres::CENTRAL, 2, 4, 3, 3, 3, 3, 3, 1>
+        numeric(new SplineObservationFactor(pixel, 0.52, 2, 0.5, camera), ceres::TAKE_OWNERSHIP, 2,
+                numeric_options);
+    const std::vector<double*> blocks = {q.coeffs().data(), p.data(),    c[0].data(), c[1].data(),
                                          c[2].data(),       c[3].data(), &t};
     Eigen::VectorXd ra, rn;
     std::vector<Eigen::MatrixXd> Ja, Jn;
@@ -66,14 +72,18 @@ TEST(SplineObservationFactor, JacobiansMatchNumericDifferentiation) {
     EXPECT_LT((ra - rn).norm(), 1e-9);
     for (size_t b = 0; b < Ja.size(); ++b) {
       // Central differences: ~1e-6 relative accuracy on these magnitudes (up to ~1e3 px/m).
-      EXPECT_LT((Ja[b] - Jn[b]).norm(), 1e-5 * (1.0 + Ja[b].norm())) << "block " << b << "\n" << Ja[b] << "\n" << Jn[b];
+      EXPECT_LT((Ja[b] - Jn[b]).norm(), 1e-5 * (1.0 + Ja[b].norm())) << "block " << b << "\n"
+                                                                     << Ja[b] << "\n"
+                                                                     << Jn[b];
     }
     // The residual is zero at the pixel the curve point projects to.
-    const Eigen::Vector3d on_curve = CatmullRomPoint(c[0].data(), c[1].data(), c[2].data(), c[3].data(), t - 2.0, 0.5);
+    const Eigen::Vector3d on_curve =
+        CatmullRomPoint(c[0].data(), c[1].data(), c[2].data(), c[3].data(), t - 2.0, 0.5);
     const Eigen::Vector2d projected = *camera.Project(q.conjugate() * (on_curve - p));
     const SplineObservationFactor exact(projected, 0.52, 2, 0.5, camera);
     double r[2];
-    ASSERT_TRUE(exact(q.coeffs().data(), p.data(), c[0].data(), c[1].data(), c[2].data(), c[3].data(), &t, r));
+    ASSERT_TRUE(exact(q.coeffs().data(), p.data(), c[0].data(), c[1].data(), c[2].data(),
+                      c[3].data(), &t, r));
     EXPECT_LT(std::hypot(r[0], r[1]), 1e-9);
   }
 }
@@ -82,7 +92,11 @@ TEST(PointToSplineCost, AnalyticJacobiansMatchNumericDifferentiation) {
   Random random(4);
   struct Functor {
     Eigen::Vector3d point;
-    bool operator()(const double* c0, const double* c1, const double* c2, const double* c3, const double* t,
+    bool operator()(const double* c0,
+                    const double* c1,
+                    const double* c2,
+                    const double* c3,
+                    const double* t,
                     double* r) const {
       const Eigen::Vector3d q = CatmullRomPoint(c0, c1, c2, c3, t[0] - 2.0, 0.5);
       for (int i = 0; i < 3; ++i) r[i] = (point[i] - q[i]) / 0.1;
@@ -91,18 +105,21 @@ TEST(PointToSplineCost, AnalyticJacobiansMatchNumericDifferentiation) {
   };
   for (int trial = 0; trial < 20; ++trial) {
     std::vector<Eigen::Vector3d> c;
-    for (int i = 0; i < 4; ++i) c.emplace_back(10.0 * i + random.Gaussian(1), random.Gaussian(1), random.Gaussian(0.2));
+    for (int i = 0; i < 4; ++i)
+      c.emplace_back(10.0 * i + random.Gaussian(1), random.Gaussian(1), random.Gaussian(0.2));
     double t = 2.0 + random.Uniform(0, 1);
     const Eigen::Vector3d point(random.Gaussian(10) + 15, random.Gaussian(2), random.Gaussian(1));
     std::unique_ptr<ceres::CostFunction> analytic(MakePointToSplineCost(point, 2, 0.5, 0.1));
-    ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, 3, 3, 3, 3, 3, 1> numeric(new Functor{point});
+    ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, 3, 3, 3, 3, 3, 1> numeric(
+        new Functor{point});
     const std::vector<double*> blocks = {c[0].data(), c[1].data(), c[2].data(), c[3].data(), &t};
     Eigen::VectorXd ra, rn;
     std::vector<Eigen::MatrixXd> Ja, Jn;
     Evaluate(*analytic, blocks, &ra, &Ja);
     Evaluate(numeric, blocks, &rn, &Jn);
     EXPECT_LT((ra - rn).norm(), 1e-12);
-    for (size_t b = 0; b < Ja.size(); ++b) EXPECT_LT((Ja[b] - Jn[b]).norm(), 1e-6 * (1.0 + Ja[b].norm())) << "block " << b;
+    for (size_t b = 0; b < Ja.size(); ++b)
+      EXPECT_LT((Ja[b] - Jn[b]).norm(), 1e-6 * (1.0 + Ja[b].norm())) << "block " << b;
   }
 }
 
