@@ -28,6 +28,6 @@ if(SEMROAD_BUILD_TESTS)
     geometry/random_test.cc
     geometry/se3_test.cc
   )
-  target_link_libraries(semroad_core_test PRIVATE semroad_core GTest::gtest_main)
+  target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gtest_main)
   gtest_discover_tests(semroad_core_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -2,18 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_camera.h"
+
 namespace semroad {
 namespace {
 
 TEST(CurveProjection, ProjectedPointsLieOnThePolylinesAndOffsetsMeasureInPixels) {
-  PinholeRadtanCamera camera;
-  camera.width = 640;
-  camera.height = 400;
-  camera.fx = camera.fy = 380;
-  camera.cx = 319.5;
-  camera.cy = 199.5;
-  camera.k1 = -0.28;
-  camera.k2 = 0.07;
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
   // A straight lane edge 1.5 m below and 2 m right of the camera, from 2 m to 60 m ahead
   // (camera frame: x right, y down, z forward; world = camera here).
   const CatmullRomSpline lane(
@@ -37,17 +32,10 @@ TEST(CurveProjection, ProjectedPointsLieOnThePolylinesAndOffsetsMeasureInPixels)
 }
 
 TEST(CurveProjection, TemplatedProjectionMatchesTheCamera) {
-  PinholeRadtanCamera camera;
-  camera.width = 640;
-  camera.height = 400;
-  camera.fx = 381;
+  PinholeRadtanCamera camera = testing::TestCamera640x400();
+  camera.fx = 381;  // unequal focal lengths and an off-centre principal point
   camera.fy = 379;
   camera.cx = 320.1;
-  camera.cy = 199.2;
-  camera.k1 = -0.28;
-  camera.k2 = 0.07;
-  camera.p1 = 2e-4;
-  camera.p2 = -1.5e-4;
   const Eigen::Vector3d p(1.2, -0.7, 6.5);
   Eigen::Vector2d templated;
   ASSERT_TRUE(ProjectRadtan(camera, p, &templated));

@@ -3,24 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry/random.h"
+#include "tests/test_camera.h"
 
 namespace semroad {
 namespace {
 
-PinholeRadtanCamera TestCamera() {
-  PinholeRadtanCamera c;
-  c.width = 1280;
-  c.height = 800;
-  c.fx = 760;
-  c.fy = 760;
-  c.cx = 639.5;
-  c.cy = 399.5;
-  c.k1 = -0.28;
-  c.k2 = 0.07;
-  c.p1 = 2e-4;
-  c.p2 = -1.5e-4;
-  return c;
-}
+PinholeRadtanCamera TestCamera() { return testing::TestCamera640x400().Scaled(2.0); }  // 1280x800
 
 TEST(PinholeRadtanCamera, ProjectUnprojectRoundTrip) {
   const PinholeRadtanCamera camera = TestCamera();

@@ -7,8 +7,6 @@
 #include "sim/world/keypoints.h"
 
 namespace semroad::sim {
-namespace {
-
 Footprint Prism(const Eigen::Vector2d& center,
                 double half_x,
                 double half_y,
@@ -17,6 +15,8 @@ Footprint Prism(const Eigen::Vector2d& center,
                 double z_max) {
   return Footprint{center, Eigen::Vector2d(half_x, half_y), yaw, z_min, z_max};
 }
+
+namespace {
 
 double Yaw(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 

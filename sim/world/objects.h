@@ -19,6 +19,14 @@ struct Site {
   double heading_rad = 0.0;                            // of `along`
 };
 
+/// A footprint prism: a rectangle of half extents (half_x along yaw, half_y across) and a z range.
+Footprint Prism(const Eigen::Vector2d& center,
+                double half_x,
+                double half_y,
+                double yaw,
+                double z_min,
+                double z_max);
+
 /// A lamp post of `height_m` with an arm reaching `arm_m` over the road and a lamp head.
 Entity MakeStreetLamp(const Site& site, double height_m, double arm_m);
 /// A sign pole with a panel of `shape` (circle, triangle, rectangle, octagon) facing traffic

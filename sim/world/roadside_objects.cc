@@ -29,15 +29,6 @@ Site SiteAt(const Road& road, double s, int side, double offset_from_border_m) {
           pose.heading_rad};
 }
 
-Footprint Prism(const Eigen::Vector2d& center,
-                double half_x,
-                double half_y,
-                double yaw,
-                double z_min,
-                double z_max) {
-  return Footprint{center, Eigen::Vector2d(half_x, half_y), yaw, z_min, z_max};
-}
-
 bool TryPlace(Entity entity, PlacementIndex* index, int* next_id, World* world) {
   if (!index->IsFree(entity.footprints)) return false;
   index->Add(entity.footprints);

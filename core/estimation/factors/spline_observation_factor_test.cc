@@ -6,23 +6,12 @@
 #include "core/geometry/random.h"
 #include "core/geometry/se3.h"
 #include "core/mapping/spline_initialization.h"
+#include "tests/test_camera.h"
 
 namespace semroad {
 namespace {
 
-PinholeRadtanCamera Camera() {
-  PinholeRadtanCamera c;
-  c.width = 640;
-  c.height = 400;
-  c.fx = c.fy = 380;
-  c.cx = 319.5;
-  c.cy = 199.5;
-  c.k1 = -0.28;
-  c.k2 = 0.07;
-  c.p1 = 2e-4;
-  c.p2 = -1.5e-4;
-  return c;
-}
+PinholeRadtanCamera Camera() { return testing::TestCamera640x400(); }
 
 // Evaluates a cost function's residuals and Jacobians at the given parameter blocks.
 void Evaluate(const ceres::CostFunction& f,
