@@ -38,6 +38,15 @@ routes:
     lane: 0
     start_s_m: 10
     length_m: 400
+  - name: loop_cross_loop
+    road: loop
+    direction: forward
+    lane: 0
+    start_s_m: 20
+    length_m: 15          # then left at the next junction with cross_0, and left again
+    turns:
+      - {road: cross_0, direction: forward, lane: 0, length_m: 100}
+      - {road: loop, direction: forward, lane: 0, length_m: 300}
 drives:
   - name: map_summer
     role: mapping
@@ -55,6 +64,14 @@ drives:
     traffic_density: 0.5
     cruise_speed_kmh: 45
     seed: 23
+  - name: loc_turns
+    role: localization
+    route: loop_cross_loop
+    season: summer
+    time_of_day_h: 17.0
+    traffic_density: 0.4
+    cruise_speed_kmh: 40
+    seed: 41
   - name: loc_cross
     role: localization
     route: cross_north

@@ -322,6 +322,15 @@ RouteOptions ReadRoute(MapReader m) {
     c.Finish();
     r.lane_changes.push_back(change);
   }
+  for (MapReader t : m.List("turns", false)) {
+    Turn turn;
+    turn.road = t.String("road", "", true);
+    turn.forward = t.Choice("direction", 0, {"forward", "backward"}) == 0;
+    turn.lane = t.Integer("lane", 0, 0, 3);
+    turn.length_m = t.Number("length_m", turn.length_m, 10, 1e6);
+    t.Finish();
+    r.turns.push_back(turn);
+  }
   m.Finish();
   return r;
 }

@@ -54,66 +54,160 @@ Result<RoutePath> LayRoute(const World& world, const RouteOptions& route) {
     previous_at = c.at_m + c.length_m;
   }
 
-  const double direction = route.forward ? 1.0 : -1.0;
-  const auto lane_center = [&](int lane) { return road->LaneCenter(route.forward, lane); };
-  // Lateral offset as a function of the distance u along the road's reference line.
-  const auto lateral = [&](double u) {
-    double l = lane_center(route.lane);
+  // The parts of the route: a stretch of one lane of one road each, u the distance along the
+  // road's reference line from the part's start.
+  struct Part {
+    const Road* road;
+    bool forward;
+    int lane;
+    double s0;
+    double u_end;
+    double direction() const { return forward ? 1.0 : -1.0; }
+    double S(double u) const { return road->WrapS(s0 + direction() * u); }
+  };
+  constexpr double kJunctionMarginM = 2.0;  // turns start and end this far outside the box
+  // The first junction of `part`'s road with `other` at least `min_u` ahead: u and the junction.
+  const auto next_junction =
+      [&](const Part& part, const Road& other,
+          double min_u) -> std::optional<std::pair<double, const Junction*>> {
+    std::optional<std::pair<double, const Junction*>> best;
+    for (const Junction& j : world.junctions) {
+      const bool a = j.road_a == part.road->id && j.road_b == other.id;
+      const bool b = j.road_b == part.road->id && j.road_a == other.id;
+      if (!a && !b) continue;
+      double u = part.direction() * ((a ? j.s_a_m : j.s_b_m) - part.s0);
+      if (part.road->closed) {
+        const double length = part.road->length_m();
+        u = std::fmod(std::fmod(u, length) + length, length);
+        while (u < min_u) u += length;
+      }
+      if (u >= min_u && (!best || u < best->first)) best = std::make_pair(u, &j);
+    }
+    return best;
+  };
+  const auto half_length_on = [](const Junction& j, int road_id) {
+    return j.road_a == road_id ? j.half_length_a_m : j.half_length_b_m;
+  };
+  std::vector<Part> parts = {{road, route.forward, route.lane, route.start_s_m, length_m}};
+  for (size_t i = 0; i < route.turns.size(); ++i) {
+    const Turn& turn = route.turns[i];
+    const std::string field = "turns[" + std::to_string(i) + "]";
+    const Road* next = world.FindRoad(turn.road);
+    if (!next) return Error{where + field + ".road: no road named '" + turn.road + "'"};
+    const int next_lanes = turn.forward ? next->lanes_forward : next->lanes_backward;
+    if (turn.lane < 0 || turn.lane >= next_lanes) {
+      return Error{where + field + ".lane: lane " + std::to_string(turn.lane) +
+                   " does not exist on road '" + next->name + "'"};
+    }
+    Part& last = parts.back();
+    const auto junction = next_junction(last, *next, last.u_end);
+    if (!junction) {
+      return Error{where + field + ": road '" + last.road->name +
+                   "' meets no junction with road '" + next->name + "' ahead"};
+    }
+    const Junction& j = *junction->second;
+    last.u_end = junction->first - half_length_on(j, last.road->id) - kJunctionMarginM;
+    const double s_j = j.road_a == next->id ? j.s_a_m : j.s_b_m;
+    Part part{next, turn.forward, turn.lane,
+              next->WrapS(s_j + (turn.forward ? 1.0 : -1.0) *
+                                    (half_length_on(j, next->id) + kJunctionMarginM)),
+              turn.length_m};
+    if (!next->closed) {
+      const double end = part.s0 + part.direction() * part.u_end;
+      if (end < 0.0 || end > next->length_m()) {
+        return Error{where + field + ".length_m: runs off the end of road '" + next->name + "'"};
+      }
+    }
+    parts.push_back(part);
+  }
+
+  // The lane's centre, densely: each part along its road, joined by cubic Hermite turns.
+  const auto lateral = [&](const Part& part, double u, bool first) {
+    double l = part.road->LaneCenter(part.forward, part.lane);
+    if (!first) return l;
     for (const LaneChange& c : route.lane_changes) {
       const double f = SmootherStep((u - c.at_m) / c.length_m);
-      if (f > 0.0) l = (1.0 - f) * l + f * lane_center(c.to_lane);
+      if (f > 0.0) l = (1.0 - f) * l + f * part.road->LaneCenter(part.forward, c.to_lane);
     }
     return l;
   };
-  const auto road_s = [&](double u) { return road->WrapS(route.start_s_m + direction * u); };
-  // The lane driven is longer or shorter than the reference line in curves (by 1 - kappa l):
-  // tabulate the distance travelled over u, then sample every kStepM of travelled distance.
   constexpr double kFineStepM = 0.1;
-  const int fine = static_cast<int>(std::ceil(length_m / kFineStepM));
-  std::vector<double> u_table(fine + 1), travelled(fine + 1, 0.0);
-  Eigen::Vector3d previous = road->surface.Point(road_s(0.0), lateral(0.0));
-  for (int i = 0; i <= fine; ++i) {
-    u_table[i] = std::min(length_m, i * kFineStepM);
-    const Eigen::Vector3d p = road->surface.Point(road_s(u_table[i]), lateral(u_table[i]));
-    if (i > 0) travelled[i] = travelled[i - 1] + (p - previous).norm();
-    previous = p;
+  std::vector<Eigen::Vector3d> dense, dense_normals;
+  std::vector<std::pair<size_t, const Part*>> part_starts;  // first dense index of each part
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const Part& part = parts[i];
+    if (i > 0) {
+      // The turn: from the previous part's last point and direction to this part's first.
+      const Eigen::Vector3d p0 = dense.back(),
+                            t0 = (dense.back() - dense[dense.size() - 2]).normalized();
+      const Eigen::Vector3d p1 = part.road->surface.Point(part.S(0.0), lateral(part, 0.0, false));
+      const Eigen::Vector3d t1 =
+          part.direction() *
+          part.road->surface.TangentS(part.S(0.0), lateral(part, 0.0, false)).normalized();
+      const Eigen::Vector3d n0 = dense_normals.back();
+      const Eigen::Vector3d n1 = part.road->surface.Normal(part.S(0.0), lateral(part, 0.0, false));
+      // A quintic Hermite with zero second derivatives at both ends: the lanes are straight at
+      // junctions, so the path's curvature stays continuous into and out of the turn.
+      const double m = (p1 - p0).norm();
+      const int steps = std::max(2, static_cast<int>(std::ceil(1.5 * m / kFineStepM)));
+      for (int k = 1; k < steps; ++k) {
+        const double x = static_cast<double>(k) / steps, x3 = x * x * x, x4 = x3 * x, x5 = x4 * x;
+        dense.push_back((1 - 10 * x3 + 15 * x4 - 6 * x5) * p0 +
+                        (x - 6 * x3 + 8 * x4 - 3 * x5) * m * t0 +
+                        (10 * x3 - 15 * x4 + 6 * x5) * p1 + (-4 * x3 + 7 * x4 - 3 * x5) * m * t1);
+        dense_normals.push_back(((1 - x) * n0 + x * n1).normalized());
+      }
+    }
+    part_starts.push_back({dense.size(), &part});
+    const int n = std::max(1, static_cast<int>(std::ceil(part.u_end / kFineStepM)));
+    for (int k = 0; k <= n; ++k) {
+      const double u = part.u_end * k / n;
+      const double l = lateral(part, u, i == 0);
+      dense.push_back(part.road->surface.Point(part.S(u), l));
+      dense_normals.push_back(part.road->surface.Normal(part.S(u), l));
+    }
   }
-  const auto u_at = [&](double distance) {
-    const auto it = std::lower_bound(travelled.begin(), travelled.end(), distance);
-    const size_t i = std::clamp<size_t>(it - travelled.begin(), 1, travelled.size() - 1);
-    const double f =
-        (distance - travelled[i - 1]) / std::max(travelled[i] - travelled[i - 1], 1e-12);
-    return u_table[i - 1] + std::clamp(f, 0.0, 1.0) * (u_table[i] - u_table[i - 1]);
-  };
-  const auto travelled_at = [&](double u) {
-    const size_t i =
-        std::clamp<size_t>(static_cast<size_t>(u / kFineStepM), 0, travelled.size() - 2);
-    const double f = (u - u_table[i]) / std::max(u_table[i + 1] - u_table[i], 1e-12);
-    return travelled[i] + f * (travelled[i + 1] - travelled[i]);
-  };
+  std::vector<double> travelled(dense.size(), 0.0);
+  for (size_t i = 1; i < dense.size(); ++i)
+    travelled[i] = travelled[i - 1] + (dense[i] - dense[i - 1]).norm();
 
   RoutePath path;
   path.name = route.name;
   const int n = static_cast<int>(std::floor(travelled.back() / RoutePath::kStepM));
-  for (int i = 0; i <= n; ++i) {
-    const double u = u_at(i * RoutePath::kStepM);
-    const double s = road_s(u), l = lateral(u);
-    path.points.push_back(road->surface.Point(s, l));
-    path.normals.push_back(road->surface.Normal(s, l));
-    const double kappa = road->surface.plan.Evaluate(s).curvature_per_m;
-    path.curvature_per_m.push_back(kappa / (1.0 - kappa * l));
+  size_t i = 1;
+  for (int k = 0; k <= n; ++k) {
+    const double at = k * RoutePath::kStepM;
+    while (i + 1 < travelled.size() && travelled[i] < at) ++i;
+    const double f = std::clamp(
+        (at - travelled[i - 1]) / std::max(travelled[i] - travelled[i - 1], 1e-12), 0.0, 1.0);
+    path.points.push_back((1 - f) * dense[i - 1] + f * dense[i]);
+    path.normals.push_back(((1 - f) * dense_normals[i - 1] + f * dense_normals[i]).normalized());
   }
-  // Stop lines of the driven direction, every time the route passes them.
+  // Plan curvature of the path from its heading change per metre.
+  path.curvature_per_m.assign(path.points.size(), 0.0);
+  for (size_t k = 1; k + 1 < path.points.size(); ++k) {
+    const Eigen::Vector2d a = (path.points[k] - path.points[k - 1]).head<2>();
+    const Eigen::Vector2d b = (path.points[k + 1] - path.points[k]).head<2>();
+    path.curvature_per_m[k] =
+        std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) / RoutePath::kStepM;
+  }
+  // Stop lines of each part's road and direction, every time the part passes them.
   constexpr double kStopBeforeLineM = 3.0;  // the body origin stops this far before the line
-  for (const World::StopPoint& stop : world.stops) {
-    if (stop.road_id != road->id || stop.forward != route.forward) continue;
-    double first = direction * (stop.s_m - route.start_s_m);
-    if (road->closed)
-      first = std::fmod(std::fmod(first, road->length_m()) + road->length_m(), road->length_m());
-    const double period = road->closed ? road->length_m() : 1e300;
-    for (double u = first; u < length_m; u += period) {
-      const double at = travelled_at(u) - kStopBeforeLineM;
-      if (at > 5.0 && at < path.length_m() - 5.0) path.stops_m.push_back(at);
+  for (const auto& [start, part] : part_starts) {
+    for (const World::StopPoint& stop : world.stops) {
+      if (stop.road_id != part->road->id || stop.forward != part->forward) continue;
+      double first = part->direction() * (stop.s_m - part->s0);
+      const double period = part->road->closed ? part->road->length_m() : 1e300;
+      if (part->road->closed) first = std::fmod(std::fmod(first, period) + period, period);
+      for (double u = first; u <= part->u_end; u += period) {
+        if (u < 0.0) continue;
+        const int steps = std::max(1, static_cast<int>(std::ceil(part->u_end / kFineStepM)));
+        const size_t index =
+            std::min(start + static_cast<size_t>(std::lround(u / part->u_end * steps)),
+                     travelled.size() - 1);
+        const double at = travelled[index] - kStopBeforeLineM;
+        if (at > 5.0 && at < path.length_m() - 5.0) path.stops_m.push_back(at);
+      }
     }
   }
   std::sort(path.stops_m.begin(), path.stops_m.end());

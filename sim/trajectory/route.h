@@ -16,8 +16,19 @@ struct LaneChange {
   double length_m = 60.0;
 };
 
-/// A route: a sequence of lanes along one road of the network, driven forward (+s) or backward,
-/// with lane changes; on a closed road it may run several laps, so that one drive revisits places.
+/// A turn at a junction onto another road of the network.
+struct Turn {
+  std::string road;
+  bool forward = true;
+  int lane = 0;
+  double length_m = 200.0;  // driven on the new road (before the next turn, at least this)
+};
+
+/// A route: a sequence of lanes through the network. It starts on `road` at `start_s_m`, driven
+/// forward (+s) or backward, with lane changes (on this first road); on a closed road it may run
+/// several laps, so that one drive revisits places. With `turns`, it drives at least `length_m`
+/// (or `laps`) on the first road, turns at the next junction with the first turn's road, and
+/// so on.
 struct RouteOptions {
   std::string name;
   std::string road;
@@ -27,6 +38,7 @@ struct RouteOptions {
   double length_m = 1000.0;
   double laps = 0.0;  // when > 0: laps of a closed road, instead of length_m
   std::vector<LaneChange> lane_changes;
+  std::vector<Turn> turns;
 };
 
 /// A route laid onto the world: the centre of the lane driven, sampled every `kStepM` of route

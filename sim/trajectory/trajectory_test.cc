@@ -96,8 +96,11 @@ TEST_P(TrajectoryTest, IsContinuousAndFollowsTheLane) {
   EXPECT_GT(max_speed, 0.9 * d.speed.cruise_speed_mps);
   // C2: acceleration changes by at most jerk * dt between 10 ms samples (jerk < 5 m/s^3 here).
   EXPECT_LT(max_accel_jump, 5.0 * kDt);
-  // The B-spline through 1 m samples of the lane centre deviates by kappa h^2 / 6 < 5 mm.
-  EXPECT_LT(max_lane_offset, 0.005);
+  // The B-spline through 1 m samples of the lane centre deviates by kappa h^2 / 6: under 5 mm on
+  // the roads' curves, more in the tight turns at junctions.
+  double max_kappa = 0.0;
+  for (double k : d.path.curvature_per_m) max_kappa = std::max(max_kappa, std::abs(k));
+  EXPECT_LT(max_lane_offset, max_kappa * RoutePath::kStepM * RoutePath::kStepM / 6.0 + 0.002);
   // At rest at both ends.
   EXPECT_LT(tr.VelocityWorld(0.0).norm(), 1e-9);
   EXPECT_LT(tr.VelocityWorld(tr.duration_s()).norm(), 1e-9);
@@ -134,6 +137,7 @@ INSTANTIATE_TEST_SUITE_P(Drives,
                          TrajectoryTest,
                          ::testing::Values(std::make_pair("town_loop", "map_summer"),
                                            std::make_pair("town_loop", "loc_cross"),
+                                           std::make_pair("town_loop", "loc_turns"),
                                            std::make_pair("hills", "loc_reverse")));
 
 TEST(Route, RefusesWhatDoesNotFit) {
