@@ -21,7 +21,7 @@ const cv::Scalar kLamp(0, 150, 255);
 const cv::Scalar kSign(40, 40, 220);
 const cv::Scalar kTrafficLight(200, 40, 200);
 const std::vector<cv::Scalar> kPathColors = {
-    {230, 120, 20}, {40, 170, 40}, {20, 200, 230}, {130, 30, 90}, {120, 120, 20}};
+    {230, 120, 20}, {40, 170, 40}, {200, 200, 0}, {130, 30, 90}, {120, 120, 20}};
 
 class Canvas {
  public:
