@@ -107,6 +107,10 @@ Result<RoutePath> LayRoute(const World& world, const RouteOptions& route) {
     }
     const Junction& j = *junction->second;
     last.u_end = junction->first - half_length_on(j, last.road->id) - kJunctionMarginM;
+    if (last.u_end < 5.0) {
+      return Error{where + field + ": the junction with road '" + next->name +
+                   "' is too close to where the previous part starts; start further back"};
+    }
     const double s_j = j.road_a == next->id ? j.s_a_m : j.s_b_m;
     Part part{next, turn.forward, turn.lane,
               next->WrapS(s_j + (turn.forward ? 1.0 : -1.0) *
