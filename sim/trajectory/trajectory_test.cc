@@ -156,6 +156,17 @@ TEST(Route, RefusesWhatDoesNotFit) {
   r.laps = 0;
   r.length_m = 1e5;
   EXPECT_NE(LayRoute(world, r).error().message.find("runs off the end"), std::string::npos);
+  // Turns name a road that meets this one at a junction ahead.
+  r.road = "loop";
+  r.length_m = 20;
+  r.turns = {{"nowhere", true, 0, 100}};
+  EXPECT_EQ(LayRoute(world, r).error().message,
+            "route 'r': turns[0].road: no road named 'nowhere'");
+  r.turns = {{"loop", true, 0, 100}};
+  EXPECT_NE(LayRoute(world, r).error().message.find("meets no junction with road 'loop'"),
+            std::string::npos);
+  r.turns = {{"cross_0", true, 0, 100}};
+  EXPECT_TRUE(LayRoute(world, r).ok()) << LayRoute(world, r).error().message;
 }
 
 }  // namespace
