@@ -1,5 +1,6 @@
 // The semroad command line: each subcommand parses its options, calls the library, reports.
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -86,8 +87,10 @@ std::optional<ScenarioArgs> ReadScenarioArgs(int argc, char** argv, int* exit_co
   return ScenarioArgs{std::move(scenario).value(), args->options.at("out")};
 }
 
-int WorldJob(const semroad::sim::Scenario& scenario, const std::string& out) {
-  const auto summary = semroad::sim::RunWorldJob(scenario, out, std::cerr);
+int WorldJob(const semroad::sim::Scenario& scenario,
+             const semroad::sim::World& world,
+             const std::string& out) {
+  const auto summary = semroad::sim::RunWorldJob(scenario, world, out, std::cerr);
   if (!summary.ok()) {
     std::cerr << "semroad: " << summary.error().message << "\n";
     return 1;
@@ -101,8 +104,10 @@ int WorldJob(const semroad::sim::Scenario& scenario, const std::string& out) {
   return 0;
 }
 
-int SimulateJob(const semroad::sim::Scenario& scenario, const std::string& out) {
-  const auto summary = semroad::sim::RunSimulateJob(scenario, out, std::cerr);
+int SimulateJob(const semroad::sim::Scenario& scenario,
+                const semroad::sim::World& world,
+                const std::string& out) {
+  const auto summary = semroad::sim::RunSimulateJob(scenario, world, out, std::cerr);
   if (!summary.ok()) {
     std::cerr << "semroad: " << summary.error().message << "\n";
     return 1;
@@ -172,10 +177,16 @@ int main(int argc, char** argv) {
       int code = 0;
       const auto a = ReadScenarioArgs(argc, argv, &code);
       if (!a) return code;
-      if (command == "world") return WorldJob(a->scenario, a->out);
-      if (command == "simulate") return SimulateJob(a->scenario, a->out);
-      if (int c = WorldJob(a->scenario, a->out + "/world"); c != 0) return c;
-      return SimulateJob(a->scenario, a->out + "/datasets");
+      // One world for every stage of the job.
+      const auto start = std::chrono::steady_clock::now();
+      std::cerr << "generating world ... " << std::flush;
+      const semroad::sim::World world = semroad::sim::GenerateWorld(a->scenario.world);
+      std::fprintf(stderr, "%.2f s\n",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      if (command == "world") return WorldJob(a->scenario, world, a->out);
+      if (command == "simulate") return SimulateJob(a->scenario, world, a->out);
+      if (int c = WorldJob(a->scenario, world, a->out + "/world"); c != 0) return c;
+      return SimulateJob(a->scenario, world, a->out + "/datasets");
     }
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);

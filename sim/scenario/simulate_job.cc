@@ -71,9 +71,9 @@ sensors::DatasetContent SimulateDrive(const Scenario& scenario,
 }
 
 Result<SimulateSummary> RunSimulateJob(const Scenario& scenario,
+                                       const World& world,
                                        const std::string& out_dir,
                                        std::ostream& progress) {
-  const World world = GenerateWorld(scenario.world);
   SimulateSummary summary;
   for (size_t i = 0; i < scenario.drives.size(); ++i) {
     const DriveOptions& drive = scenario.drives[i];

@@ -27,8 +27,10 @@ struct SimulateSummary {
   double duration_s = 0.0;
 };
 
-/// `semroad simulate`: one dataset per drive in `out_dir/<drive>/`, with progress per drive.
+/// `semroad simulate`: one dataset per drive of the scenario's generated world in
+/// `out_dir/<drive>/`, with progress per drive.
 Result<SimulateSummary> RunSimulateJob(const Scenario& scenario,
+                                       const World& world,
                                        const std::string& out_dir,
                                        std::ostream& progress);
 

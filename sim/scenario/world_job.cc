@@ -47,14 +47,10 @@ Result<Trajectory> DriveTrajectory(const Scenario& scenario,
 }
 
 Result<WorldJobSummary> RunWorldJob(const Scenario& scenario,
+                                    const World& world,
                                     const std::string& out_dir,
                                     std::ostream& progress) {
-  constexpr int kStages = 4;
-  World world;
-  {
-    Stage stage(progress, 1, kStages, "generating world");
-    world = GenerateWorld(scenario.world);
-  }
+  constexpr int kStages = 3;
   WorldJobSummary summary;
   summary.road_length_m = world.TotalRoadLength();
   summary.entities = static_cast<int>(world.entities.size());
@@ -63,7 +59,7 @@ Result<WorldJobSummary> RunWorldJob(const Scenario& scenario,
 
   std::vector<TopViewPath> paths;
   {
-    Stage stage(progress, 2, kStages,
+    Stage stage(progress, 1, kStages,
                 "laying " + std::to_string(scenario.drives.size()) + " drives");
     for (const DriveOptions& drive : scenario.drives) {
       Result<Trajectory> trajectory = DriveTrajectory(scenario, world, drive);
@@ -84,13 +80,13 @@ Result<WorldJobSummary> RunWorldJob(const Scenario& scenario,
     }
   }
   {
-    Stage stage(progress, 3, kStages, "writing world.glb and ground truth");
+    Stage stage(progress, 2, kStages, "writing world.glb and ground truth");
     if (Status s = WriteWorldGlb(world, out_dir + "/world.glb"); !s.ok()) return s.error();
     if (Status s = WriteWorldGroundTruth(world, out_dir + "/ground_truth"); !s.ok())
       return s.error();
   }
   {
-    Stage stage(progress, 4, kStages, "drawing topview.png");
+    Stage stage(progress, 3, kStages, "drawing topview.png");
     std::vector<unsigned char> png;
     cv::imencode(".png", RenderTopView(world, paths), png);
     if (Status s = WriteFileAtomic(out_dir + "/topview.png", std::string(png.begin(), png.end()));

@@ -19,13 +19,14 @@ struct WorldJobSummary {
   double drive_duration_s = 0.0;
 };
 
-/// Generates the scenario's world and writes, under `out_dir`:
+/// Writes the scenario's generated world (GenerateWorld(scenario.world)), under `out_dir`:
 ///   world.glb                      the world (sim/world/gltf_export.h)
 ///   ground_truth/*.json            roads, entities, lanes (sim/world/ground_truth_io.h)
 ///   ground_truth/<drive>.tum       each drive's body trajectory at 20 Hz, TUM format, ENU
 ///   topview.png                    the world from above with every route drawn
 /// Progress goes to `progress` (one line per stage).
 Result<WorldJobSummary> RunWorldJob(const Scenario& scenario,
+                                    const World& world,
                                     const std::string& out_dir,
                                     std::ostream& progress);
 
