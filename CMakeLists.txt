@@ -27,6 +27,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 find_library(TINYGLTF_LIBRARY tinygltf REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 # Debian's tinygltf is a shared library whose header includes <stb_image.h> from /usr/include/stb.

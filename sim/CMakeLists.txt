@@ -1,6 +1,13 @@
 add_library(semroad_sim
   assets/scene_assets.cc
   assets/textures.cc
+  render/appearance.cc
+  render/camera_sensor.cc
+  render/frame_renderer.cc
+  render/gl_context.cc
+  render/render_mesh.cc
+  render/scene_renderer.cc
+  render/shaders.cc
   scenario/scenario.cc
   scenario/simulate_job.cc
   scenario/world_job.cc
@@ -20,7 +27,7 @@ add_library(semroad_sim
 )
 target_link_libraries(semroad_sim
   PUBLIC semroad_core semroad_sensors opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE tinygltf_imported nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE tinygltf_imported nlohmann_json::nlohmann_json yaml-cpp PkgConfig::OSMESA embree)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test

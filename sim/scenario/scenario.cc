@@ -344,6 +344,7 @@ DriveOptions ReadDrive(MapReader m) {
       static_cast<Season>(m.Choice("season", 0, {"summer", "autumn", "winter", "rain", "night"}));
   d.time_of_day_h = m.Number("time_of_day_h", d.time_of_day_h, 0, 24);
   d.traffic_density = m.Number("traffic_density", d.traffic_density, 0, 1);
+  d.paint_wear = m.Number("paint_wear", d.paint_wear, 0, 1);
   d.speed.cruise_speed_mps = m.Number("cruise_speed_kmh", 40.0, 10, 120) / 3.6;
   d.speed.stop_duration_s = m.Number("stop_duration_s", d.speed.stop_duration_s, 0, 120);
   d.rtk = m.Choice("gnss", d.role == DriveRole::kMapping ? 0 : 1, {"rtk", "consumer"}) == 0;
@@ -353,11 +354,6 @@ DriveOptions ReadDrive(MapReader m) {
 }
 
 }  // namespace
-
-const char* SeasonName(Season s) {
-  static const char* kNames[] = {"summer", "autumn", "winter", "rain", "night"};
-  return kNames[static_cast<int>(s)];
-}
 
 const RouteOptions* Scenario::FindRoute(const std::string& name) const {
   for (const auto& r : routes) {

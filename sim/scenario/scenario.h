@@ -8,6 +8,7 @@
 #include "sensors/gnss.h"
 #include "sensors/imu.h"
 #include "sensors/rig.h"
+#include "sim/render/appearance.h"
 #include "sim/trajectory/route.h"
 #include "sim/trajectory/trajectory.h"
 #include "sim/world/world.h"
@@ -15,10 +16,6 @@
 namespace semroad::sim {
 
 enum class DriveRole { kMapping, kLocalization };
-/// Appearance presets (rendered by sim/render).
-enum class Season { kSummer, kAutumn, kWinter, kRain, kNight };
-
-const char* SeasonName(Season s);
 
 /// One drive of a scenario: a route driven once, with its own appearance, traffic and seed.
 struct DriveOptions {
@@ -28,6 +25,7 @@ struct DriveOptions {
   Season season = Season::kSummer;
   double time_of_day_h = 12.0;
   double traffic_density = 0.3;  // 0: empty roads; 1: dense
+  double paint_wear = 0.15;      // share of worn-off lane paint
   SpeedOptions speed;
   /// The GNSS receiver it carries: RTK for mapping, consumer GPS for localization by default.
   bool rtk = true;

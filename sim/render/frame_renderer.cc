@@ -1,0 +1,38 @@
+#include "sim/render/frame_renderer.h"
+
+#include "core/common/check.h"
+
+namespace semroad::sim {
+
+std::string RenderOptions::Check() const {
+  if (std::string s = scene.Check(); !s.empty()) return s;
+  return effects.Check();
+}
+
+FrameRenderer::FrameRenderer(const World& world,
+                             const std::vector<RenderChunk>& prototypes,
+                             const PinholeRadtanCamera& camera,
+                             const RenderOptions& options)
+    : options_(options),
+      sensor_(camera, options.effects),
+      scene_(world, prototypes, sensor_.render_camera(), options.scene) {}
+
+cv::Mat FrameRenderer::Render(const std::vector<SE3>& T_world_cam_exposure,
+                              const Appearance& appearance,
+                              const std::vector<DynamicObject>& objects,
+                              uint64_t noise_seed) {
+  SEMROAD_CHECK(!T_world_cam_exposure.empty()) << "no camera pose";
+  cv::Mat sum, radiance;
+  for (const SE3& T_world_cam : T_world_cam_exposure) {
+    scene_.Render(T_world_cam, appearance, objects, &radiance);
+    if (sum.empty()) {
+      sum = radiance.clone();
+    } else {
+      sum += radiance;
+    }
+  }
+  if (T_world_cam_exposure.size() > 1) sum /= static_cast<double>(T_world_cam_exposure.size());
+  return sensor_.Expose(sum, noise_seed);
+}
+
+}  // namespace semroad::sim
