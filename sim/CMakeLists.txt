@@ -1,6 +1,9 @@
 add_library(semroad_sim
   assets/scene_assets.cc
   assets/textures.cc
+  raycast/frame_labels.cc
+  raycast/label_overlay.cc
+  raycast/ray_scene.cc
   render/appearance.cc
   render/camera_sensor.cc
   render/frame_renderer.cc
@@ -8,10 +11,13 @@ add_library(semroad_sim
   render/render_mesh.cc
   render/scene_renderer.cc
   render/shaders.cc
+  scenario/frame_maker.cc
+  scenario/render_job.cc
   scenario/scenario.cc
   scenario/simulate_job.cc
   scenario/world_job.cc
   trajectory/route.cc
+  trajectory/traffic.cc
   trajectory/trajectory.cc
   world/gltf_export.cc
   world/ground_truth_io.cc

@@ -11,6 +11,7 @@
 
 #include "core/io/dataset.h"
 #include "sim/assets/scene_assets.h"
+#include "sim/scenario/render_job.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
@@ -23,9 +24,14 @@ constexpr const char* kUsage =
 usage:
   semroad world SCENARIO.yaml --out DIR   generate the world: DIR/world.glb, DIR/ground_truth/,
                                           DIR/topview.png
-  semroad simulate SCENARIO.yaml --out DIR
+  semroad simulate SCENARIO.yaml --out DIR [--drives A,B] [--max-seconds S] [--frames png|none]
                                           simulate every drive's sensors: DIR/<drive>/ in the
-                                          EuRoC layout (IMU, GNSS, camera frames, ground truth)
+                                          EuRoC layout (IMU, GNSS, rendered camera frames with
+                                          labels, ground truth)
+  semroad render SCENARIO.yaml --drive NAME --time T --out FRAME.png [--contact-sheet yes]
+                                          render one frame at T s into a drive, with its labels
+                                          (FRAME_labels.png, FRAME.json); the contact sheet shows
+                                          the place under every appearance preset
   semroad run SCENARIO.yaml --out DIR     the main job (so far: world into DIR/world, datasets
                                           into DIR/datasets)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -70,11 +76,18 @@ std::optional<Args> ParseArgs(int argc,
 struct ScenarioArgs {
   semroad::sim::Scenario scenario;
   std::string out;
+  std::map<std::string, std::string> options;
 };
-std::optional<ScenarioArgs> ReadScenarioArgs(int argc, char** argv, int* exit_code) {
-  const auto args = ParseArgs(argc, argv, 2, {"out"});
+std::optional<ScenarioArgs> ReadScenarioArgs(int argc,
+                                             char** argv,
+                                             const std::vector<std::string>& known,
+                                             const char* usage,
+                                             int* exit_code) {
+  std::vector<std::string> keys = known;
+  keys.push_back("out");
+  const auto args = ParseArgs(argc, argv, 2, keys);
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
-    std::cerr << "usage: semroad " << argv[1] << " SCENARIO.yaml --out DIR\n";
+    std::cerr << "usage: semroad " << argv[1] << " SCENARIO.yaml --out " << usage << "\n";
     *exit_code = 2;
     return std::nullopt;
   }
@@ -84,7 +97,7 @@ std::optional<ScenarioArgs> ReadScenarioArgs(int argc, char** argv, int* exit_co
     *exit_code = 1;
     return std::nullopt;
   }
-  return ScenarioArgs{std::move(scenario).value(), args->options.at("out")};
+  return ScenarioArgs{std::move(scenario).value(), args->options.at("out"), args->options};
 }
 
 int WorldJob(const semroad::sim::Scenario& scenario,
@@ -104,10 +117,55 @@ int WorldJob(const semroad::sim::Scenario& scenario,
   return 0;
 }
 
+// --key value as a number, or a message.
+std::optional<double> NumberOption(const std::map<std::string, std::string>& options,
+                                   const std::string& key,
+                                   double fallback) {
+  const auto it = options.find(key);
+  if (it == options.end()) return fallback;
+  try {
+    size_t used = 0;
+    const double v = std::stod(it->second, &used);
+    if (used == it->second.size()) return v;
+  } catch (const std::exception&) {
+  }
+  std::cerr << "semroad: --" << key << ": expected a number, got '" << it->second << "'\n";
+  return std::nullopt;
+}
+
+std::optional<semroad::sim::SimulateOptions> ReadSimulateOptions(
+    const std::map<std::string, std::string>& options) {
+  semroad::sim::SimulateOptions o;
+  const auto seconds = NumberOption(options, "max-seconds", 0.0);
+  if (!seconds || *seconds < 0.0) {
+    if (seconds) std::cerr << "semroad: --max-seconds: expected a positive number\n";
+    return std::nullopt;
+  }
+  o.max_duration_s = *seconds;
+  if (options.count("frames")) {
+    const std::string f = options.at("frames");
+    if (f != "png" && f != "none") {
+      std::cerr << "semroad: --frames: expected png or none, got '" << f << "'\n";
+      return std::nullopt;
+    }
+    o.render_frames = f == "png";
+  }
+  if (options.count("drives")) {
+    std::string list = options.at("drives");
+    for (size_t start = 0; start <= list.size();) {
+      const size_t comma = std::min(list.find(',', start), list.size());
+      if (comma > start) o.drives.push_back(list.substr(start, comma - start));
+      start = comma + 1;
+    }
+  }
+  return o;
+}
+
 int SimulateJob(const semroad::sim::Scenario& scenario,
                 const semroad::sim::World& world,
-                const std::string& out) {
-  const auto summary = semroad::sim::RunSimulateJob(scenario, world, out, std::cerr);
+                const std::string& out,
+                const semroad::sim::SimulateOptions& options) {
+  const auto summary = semroad::sim::RunSimulateJob(scenario, world, out, options, std::cerr);
   if (!summary.ok()) {
     std::cerr << "semroad: " << summary.error().message << "\n";
     return 1;
@@ -116,6 +174,10 @@ int SimulateJob(const semroad::sim::Scenario& scenario,
   std::printf(
       "%d datasets in %s: %.0f s of driving, %zu IMU samples, %zu GNSS fixes, %zu camera frames\n",
       s.drives, out.c_str(), s.duration_s, s.imu_samples, s.gnss_fixes, s.frames);
+  if (s.rendered > 0) {
+    std::printf("rendered and labelled %zu frames in %.1f s (%.1f frames/s)\n", s.rendered,
+                s.render_seconds, s.rendered / s.render_seconds);
+  }
   return 0;
 }
 
@@ -173,10 +235,37 @@ int main(int argc, char** argv) {
   }
   const std::string command = argv[1];
   try {
-    if (command == "world" || command == "simulate" || command == "run") {
+    if (command == "world" || command == "simulate" || command == "run" || command == "render") {
       int code = 0;
-      const auto a = ReadScenarioArgs(argc, argv, &code);
+      const bool simulates = command == "simulate" || command == "run";
+      const auto a =
+          command == "render"
+              ? ReadScenarioArgs(argc, argv, {"drive", "time", "contact-sheet"},
+                                 "FRAME.png --drive NAME --time T [--contact-sheet yes]", &code)
+          : simulates
+              ? ReadScenarioArgs(argc, argv, {"drives", "max-seconds", "frames"},
+                                 "DIR [--drives A,B] [--max-seconds S] [--frames png|none]", &code)
+              : ReadScenarioArgs(argc, argv, {}, "DIR", &code);
       if (!a) return code;
+      std::optional<semroad::sim::SimulateOptions> simulate;
+      if (simulates && !(simulate = ReadSimulateOptions(a->options))) return 2;
+      semroad::sim::RenderStillOptions still;
+      if (command == "render") {
+        const auto time = NumberOption(a->options, "time", 0.0);
+        if (!time || !a->options.count("drive")) {
+          if (time) std::cerr << "semroad: render needs --drive NAME\n";
+          return 2;
+        }
+        still.drive = a->options.at("drive");
+        still.time_s = *time;
+        const std::string sheet =
+            a->options.count("contact-sheet") ? a->options.at("contact-sheet") : "no";
+        if (sheet != "yes" && sheet != "no") {
+          std::cerr << "semroad: --contact-sheet: expected yes or no\n";
+          return 2;
+        }
+        still.contact_sheet = sheet == "yes";
+      }
       // One world for every stage of the job.
       const auto start = std::chrono::steady_clock::now();
       std::cerr << "generating world ... " << std::flush;
@@ -184,9 +273,19 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%.2f s\n",
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       if (command == "world") return WorldJob(a->scenario, world, a->out);
-      if (command == "simulate") return SimulateJob(a->scenario, world, a->out);
+      if (command == "simulate") return SimulateJob(a->scenario, world, a->out, *simulate);
+      if (command == "render") {
+        if (const auto s = semroad::sim::RunRenderJob(a->scenario, world, still, a->out, std::cerr);
+            !s.ok()) {
+          std::cerr << "semroad: " << s.error().message << "\n";
+          return 1;
+        }
+        std::printf("wrote %s with its labels%s\n", a->out.c_str(),
+                    still.contact_sheet ? " and the contact sheet" : "");
+        return 0;
+      }
       if (int c = WorldJob(a->scenario, world, a->out + "/world"); c != 0) return c;
-      return SimulateJob(a->scenario, world, a->out + "/datasets");
+      return SimulateJob(a->scenario, world, a->out + "/datasets", *simulate);
     }
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);

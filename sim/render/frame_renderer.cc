@@ -10,12 +10,11 @@ std::string RenderOptions::Check() const {
 }
 
 FrameRenderer::FrameRenderer(const World& world,
-                             const std::vector<RenderChunk>& prototypes,
                              const PinholeRadtanCamera& camera,
                              const RenderOptions& options)
     : options_(options),
       sensor_(camera, options.effects),
-      scene_(world, prototypes, sensor_.render_camera(), options.scene) {}
+      scene_(world, sensor_.render_camera(), options.scene) {}
 
 cv::Mat FrameRenderer::Render(const std::vector<SE3>& T_world_cam_exposure,
                               const Appearance& appearance,

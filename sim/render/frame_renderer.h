@@ -22,7 +22,6 @@ struct RenderOptions {
 class FrameRenderer {
  public:
   FrameRenderer(const World& world,
-                const std::vector<RenderChunk>& prototypes,
                 const PinholeRadtanCamera& camera,
                 const RenderOptions& options);
 

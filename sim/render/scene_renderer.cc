@@ -109,7 +109,6 @@ Eigen::Matrix4d ClipFromCamera(const PinholeRadtanCamera& c, double near_m, doub
 }  // namespace
 
 SceneRenderer::SceneRenderer(const World& world,
-                             const std::vector<RenderChunk>& prototypes,
                              const PinholeRadtanCamera& pinhole,
                              const SceneRenderOptions& options)
     : camera_(pinhole), options_(options), context_(options.threads) {
@@ -129,9 +128,9 @@ SceneRenderer::SceneRenderer(const World& world,
     chunks_.emplace_back();
     Upload(chunk, &chunks_.back());
   }
-  for (const RenderChunk& chunk : prototypes) {
+  for (const VehiclePrototype& vehicle : VehiclePrototypes()) {
     prototypes_.emplace_back();
-    Upload(chunk, &prototypes_.back());
+    Upload(BuildPrototypeChunk(vehicle.body, vehicle.glass), &prototypes_.back());
   }
 
   // Textures: one array of equal-sized sRGB layers with mipmaps; layer 0 is white.

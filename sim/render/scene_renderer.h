@@ -11,6 +11,7 @@
 #include "sim/render/appearance.h"
 #include "sim/render/gl_context.h"
 #include "sim/render/render_mesh.h"
+#include "sim/trajectory/traffic.h"
 #include "sim/world/world.h"
 
 namespace semroad::sim {
@@ -26,23 +27,14 @@ struct SceneRenderOptions {
   std::string Check() const;
 };
 
-/// A moving object drawn and ray cast in one frame: a prototype mesh at a pose, with its own
-/// body colour.
-struct DynamicObject {
-  int prototype = 0;  // index into the prototypes given to the renderer
-  int instance_id = 0;
-  SE3 T_world_object = SE3::Identity();
-  Eigen::Vector3f color = Eigen::Vector3f::Ones();
-};
-
 /// Draws the world through an ideal pinhole camera (no distortion) into linear radiance, with
 /// shadow mapping, sky, fog and night lights, on OSMesa. The world's meshes are uploaded once.
 /// Not thread-safe: one renderer per thread, and every renderer of a process uses the same
 /// thread count.
 class SceneRenderer {
  public:
+  /// Uploads the world and the traffic's VehiclePrototypes().
   SceneRenderer(const World& world,
-                const std::vector<RenderChunk>& prototypes,
                 const PinholeRadtanCamera& pinhole,
                 const SceneRenderOptions& options);
   ~SceneRenderer();

@@ -335,6 +335,22 @@ RouteOptions ReadRoute(MapReader m) {
   return r;
 }
 
+void ReadRender(MapReader m, Scenario* s) {
+  RenderOptions& r = s->render;
+  r.scene.threads = m.Integer("threads", r.scene.threads, 1, 16);
+  s->labels.threads = r.scene.threads;
+  r.scene.shadow_map_px = m.Integer("shadow_map_px", r.scene.shadow_map_px, 0, 8192);
+  r.scene.draw_distance_m = m.Number("draw_distance_m", r.scene.draw_distance_m, 20, 5000);
+  r.effects.read_noise_dn = m.Number("read_noise_dn", r.effects.read_noise_dn, 0, 50);
+  r.effects.vignetting = m.Number("vignetting", r.effects.vignetting, 0, 0.9);
+  r.effects.motion_blur_samples =
+      m.Integer("motion_blur_samples", r.effects.motion_blur_samples, 1, 32);
+  r.effects.exposure_time_s = m.Number("exposure_time_s", r.effects.exposure_time_s, 0, 0.1);
+  s->labels.max_range_m = m.Number("label_range_m", s->labels.max_range_m, 5, 500);
+  m.Finish();
+  if (const std::string problem = r.Check(); !problem.empty()) m.Fail(m.node(), "render", problem);
+}
+
 DriveOptions ReadDrive(MapReader m) {
   DriveOptions d;
   d.name = m.String("name", "", true);
@@ -388,6 +404,7 @@ Result<Scenario> ParseScenario(const std::string& yaml_text, const std::string& 
     s.name = m.String("name", "", true);
     s.world = ReadWorld(m.Map("world"));
     ReadRig(m.Map("rig"), &s);
+    ReadRender(m.Map("render"), &s);
     const std::vector<MapReader> route_nodes = m.List("routes", true);
     for (const MapReader& r : route_nodes) s.routes.push_back(ReadRoute(r));
     const std::vector<MapReader> drive_nodes = m.List("drives", true);

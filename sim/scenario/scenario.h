@@ -8,7 +8,9 @@
 #include "sensors/gnss.h"
 #include "sensors/imu.h"
 #include "sensors/rig.h"
+#include "sim/raycast/frame_labels.h"
 #include "sim/render/appearance.h"
+#include "sim/render/frame_renderer.h"
 #include "sim/trajectory/route.h"
 #include "sim/trajectory/trajectory.h"
 #include "sim/world/world.h"
@@ -45,6 +47,8 @@ struct Scenario {
   sensors::ConsumerGpsOptions gps;
   std::vector<RouteOptions> routes;
   std::vector<DriveOptions> drives;
+  RenderOptions render;  // how frames are rendered
+  LabelOptions labels;   // and labelled
 
   const RouteOptions* FindRoute(const std::string& name) const;
   const DriveOptions* FindDrive(const std::string& name) const;
