@@ -1,6 +1,7 @@
 add_library(semroad_sim
   assets/scene_assets.cc
   assets/textures.cc
+  oracle/oracle_detector.cc
   raycast/frame_labels.cc
   raycast/label_overlay.cc
   raycast/ray_scene.cc
@@ -38,6 +39,8 @@ target_link_libraries(semroad_sim
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test
     assets/scene_assets_test.cc
+    oracle/oracle_detector_test.cc
+    render/render_test.cc
     scenario/scenario_test.cc
     scenario/simulate_job_test.cc
     trajectory/trajectory_test.cc

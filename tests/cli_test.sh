@@ -20,10 +20,30 @@ done
 "$semroad" world "$src/scenarios/town_loop.yaml" --out "$work/again" > /dev/null 2>&1
 diff -r "$work/town_loop" "$work/again" > /dev/null || fail "two runs of town_loop differ"
 
-# Datasets: written, read back by the core's reader, byte-identical from run to run.
-"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/sim_a" > /dev/null 2>&1 || fail "simulate"
-"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/sim_b" > /dev/null 2>&1 || fail "simulate again"
+# Datasets: written, read back by the core's reader, byte-identical from run to run (sensors of
+# every drive without frames; then rendered frames, labels and instance images of a short drive).
+"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/sim_a" --frames none > /dev/null 2>&1 || fail "simulate"
+"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/sim_b" --frames none > /dev/null 2>&1 || fail "simulate again"
 diff -r "$work/sim_a" "$work/sim_b" > /dev/null || fail "two simulations of town_loop differ"
+for run in a b; do
+  "$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/frames_$run" --drives loc_summer \
+    --max-seconds 1.5 > "$work/frames_$run.log" 2>&1 || { cat "$work/frames_$run.log"; fail "simulate with frames"; }
+done
+diff -r "$work/frames_a" "$work/frames_b" > /dev/null || fail "two renderings of loc_summer differ"
+cam0="$work/frames_a/loc_summer/mav0/cam0"
+frames=$(($(wc -l < "$cam0/data.csv") - 1))
+[ "$frames" -eq 16 ] || fail "expected 16 frames in 1.5 s at 10 Hz, got $frames"
+for sub in data instances labels; do
+  [ "$(ls "$cam0/$sub" | wc -l)" -eq "$frames" ] || fail "cam0/$sub: not one file per frame"
+done
+grep -q '"format":"semroad-labels"' "$cam0/labels/$(ls "$cam0/labels" | head -1)" || fail "labels format"
+"$semroad" render "$src/scenarios/town_loop.yaml" --drive map_summer --time 40 --out "$work/still/f.png" \
+  --contact-sheet yes > /dev/null 2>&1 || fail "render"
+for f in f.png f_labels.png f.json f_contact_sheet.png; do [ -s "$work/still/$f" ] || fail "render: $f missing"; done
+if "$semroad" render "$src/scenarios/town_loop.yaml" --drive nowhere --time 1 --out "$work/x.png" 2> "$work/render.err"; then
+  fail "render of an unknown drive accepted"
+fi
+grep -q "no drive named 'nowhere'" "$work/render.err" || { cat "$work/render.err"; fail "render error message"; }
 "$semroad" dataset-info "$work/sim_a/map_summer" > "$work/info.txt" || fail "dataset-info"
 grep -q "gnss0: .* (rtk)" "$work/info.txt" || { cat "$work/info.txt"; fail "mapping drive without RTK"; }
 "$semroad" dataset-info "$work/sim_a/loc_summer" | grep -q "(consumer)" || fail "localization drive without consumer GPS"

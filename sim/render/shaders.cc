@@ -127,8 +127,10 @@ void main() {
     snow_can_lie = false;
   } else if (v_material == kPaintWhite || v_material == kPaintYellow) {
     // Worn paint shows the asphalt through it in blotches.
-    float wear = Fbm2(world.xy * 6.0 + vec2(11.0)) + 0.15 * Noise2(world.xy * 40.0);
-    float worn = smoothstep(1.0 - u_paint_wear - 0.05, 1.0 - u_paint_wear + 0.05, wear);
+    float wear = (Fbm2(world.xy * 6.0 + vec2(11.0)) + 0.15 * Noise2(world.xy * 40.0)) / 1.15;
+    float worn = u_paint_wear > 0.0
+                     ? smoothstep(1.0 - u_paint_wear - 0.05, 1.0 - u_paint_wear + 0.05, wear)
+                     : 0.0;
     albedo = mix(v_color, AsphaltAlbedo(world.xy), 0.85 * worn);
     albedo = mix(albedo, vec3(0.25, 0.24, 0.22), 0.2 * u_snow);  // winter grime
     specular = 0.03 + 0.2 * u_wetness;
@@ -277,7 +279,7 @@ void main() {
     vec2 uv = d.xy / d.z;
     float cloud = smoothstep(0.45, 0.8, 0.6 * Noise(vec3(uv * 2.0, 0.5)) +
                                             0.4 * Noise(vec3(uv * 5.0, 1.5)) + 0.3 * u_cloud_cover);
-    c = mix(c, u_sky_horizon * 1.1 + 0.05 * length(u_sun_radiance), cloud * 0.8);
+    c = mix(c, u_sky_horizon * 1.15, cloud * 0.8);  // lit by the sky
   }
   float sun = dot(d, u_sun_direction);
   c += u_sun_radiance * (smoothstep(0.9995, 0.9998, sun) * 30.0 + pow(max(sun, 0.0), 200.0) * 0.6);

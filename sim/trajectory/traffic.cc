@@ -101,7 +101,7 @@ Traffic::Traffic(const World& world,
     for (double t : frame_times_s) {
       if (v.is_leader) break;
       const SE3 T_world_ego = ego_.Pose(t);
-      const Eigen::Vector3d p = Inverse(T_world_ego) * PoseOf(v, t).translation();
+      const Eigen::Vector3d p = Inverse(T_world_ego) * PoseOf(v, t)->translation();
       const double half_length = VehiclePrototypes()[v.prototype].half_extent_m.x();
       if (std::abs(p.x()) < options.clearance_along_m + half_length &&
           std::abs(p.y()) < options.clearance_across_m) {
@@ -113,13 +113,13 @@ Traffic::Traffic(const World& world,
   }
 }
 
-SE3 Traffic::PoseOf(const TrafficVehicle& v, double t_s) const {
+std::optional<SE3> Traffic::PoseOf(const TrafficVehicle& v, double t_s) const {
   if (v.is_leader) {
     // Ahead on the ego's own route: the ego's pose where it will be `gap` further on.
     const double gap = 22.0 + 8.0 * std::sin(2.0 * M_PI * t_s / 45.0 + v.gap_phase_rad);
     const double target = ego_.Distance(t_s) + gap;
     double lo = t_s, hi = ego_.duration_s();
-    if (ego_.Distance(hi) <= target) return ego_.Pose(hi);
+    if (ego_.Distance(hi) <= target) return std::nullopt;  // it has driven on
     for (int i = 0; i < 40; ++i) {
       const double mid = 0.5 * (lo + hi);
       (ego_.Distance(mid) < target ? lo : hi) = mid;
@@ -146,7 +146,8 @@ std::vector<DynamicObject> Traffic::At(double t_s) const {
   std::vector<DynamicObject> out;
   out.reserve(vehicles_.size());
   for (const TrafficVehicle& v : vehicles_) {
-    out.push_back({v.prototype, v.instance_id, PoseOf(v, t_s), v.color});
+    if (const std::optional<SE3> T = PoseOf(v, t_s))
+      out.push_back({v.prototype, v.instance_id, *T, v.color});
   }
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/geometry/random.h"
@@ -74,7 +75,8 @@ class Traffic {
   const std::vector<TrafficVehicle>& vehicles() const { return vehicles_; }
 
  private:
-  SE3 PoseOf(const TrafficVehicle& v, double t_s) const;
+  /// Empty when the vehicle is not on the road (the leader, once the ego's route has ended).
+  std::optional<SE3> PoseOf(const TrafficVehicle& v, double t_s) const;
 
   const World& world_;
   const Trajectory& ego_;

@@ -1,0 +1,55 @@
+#pragma once
+
+// What a detector reports for one camera frame, in the paper's representation (Sec. II-C):
+// boxes with indexed keypoints for pole objects and ground signs, contour samples with an
+// instance id for lanes, and corner pairs for dashed lanes. Pixels are in the distorted image
+// (PinholeRadtanCamera: (0, 0) is the centre of the top-left pixel). Keypoint indices mean what
+// the world generator's sim/world/keypoints.h says per class.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/semantic_class.h"
+
+namespace semroad {
+
+struct KeypointDetection {
+  int index = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;  // measurement sigma (Eq. 5)
+};
+
+/// A pole object (lamp, sign pole, traffic light) or ground sign.
+struct ObjectDetection {
+  SemanticClass semantic_class = SemanticClass::kStreetLamp;
+  std::array<double, 4> box = {0, 0, 0, 0};  // u_min, v_min, u_max, v_max
+  double score = 1.0;
+  std::vector<KeypointDetection> keypoints;
+};
+
+/// Samples along one contour of a painted line (each line has a left and a right contour).
+struct LaneDetection {
+  int lane_id = 0;  // instance within the frame: samples of one contour share it
+  SemanticClass semantic_class = SemanticClass::kLaneSolid;  // or kLaneDashed
+  std::vector<Eigen::Vector2d> samples;
+  double sigma_px = 0.5;  // measurement sigma of each sample (Eq. 6)
+};
+
+/// The two corners across one end of a dash: index 0 start-left and 1 start-right, or 2
+/// end-right and 3 end-left (the generator's dash corner order).
+struct LaneCornerPair {
+  int lane_id = 0;  // the LaneDetection of the dashed line it lies on, -1 if none
+  std::array<KeypointDetection, 2> corners;
+};
+
+struct FrameDetections {
+  int64_t t_ns = 0;
+  std::vector<ObjectDetection> objects;
+  std::vector<LaneDetection> lanes;
+  std::vector<LaneCornerPair> corner_pairs;
+};
+
+}  // namespace semroad
