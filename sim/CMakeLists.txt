@@ -53,6 +53,8 @@ if(SEMROAD_BUILD_TESTS)
 endif()
 
 if(SEMROAD_BUILD_BENCHMARKS)
-  add_executable(semroad_sim_benchmark world/lane_spline_benchmark.cc world/world_benchmark.cc)
+  add_executable(semroad_sim_benchmark
+    render/render_benchmark.cc world/lane_spline_benchmark.cc world/world_benchmark.cc)
   target_link_libraries(semroad_sim_benchmark PRIVATE semroad_sim benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(semroad_sim_benchmark PRIVATE SEMROAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
