@@ -62,12 +62,14 @@ RayScene::RayScene(const World& world, int threads) {
   const std::string config = "threads=" + std::to_string(threads) + ",set_affinity=0";
   device_ = rtcNewDevice(config.c_str());
   SEMROAD_CHECK(device_ != nullptr) << "Embree: no device (" << config << ")";
-  RTCScene scene = rtcNewScene(Device(device_));
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
-  scene_ = scene;
+  // Two levels: the static world is built once as its own scene and placed in the top scene as
+  // one instance beside the vehicles, so that moving the traffic rebuilds only the top level.
+  RTCScene world_scene = rtcNewScene(Device(device_));
+  rtcSetSceneBuildQuality(world_scene, RTC_BUILD_QUALITY_HIGH);
+  static_scene_ = world_scene;
   const auto add = [&](const Mesh& mesh, int instance_id) {
     if (mesh.empty()) return;
-    const unsigned id = AddMesh(Device(device_), scene, mesh);
+    const unsigned id = AddMesh(Device(device_), world_scene, mesh);
     if (instance_of_geometry_.size() <= id) instance_of_geometry_.resize(id + 1, 0);
     instance_of_geometry_[id] = instance_id;
   };
@@ -83,6 +85,16 @@ RayScene::RayScene(const World& world, int threads) {
     rtcCommitScene(s);
     prototypes_.push_back(s);
   }
+  rtcCommitScene(world_scene);
+  RTCScene scene = rtcNewScene(Device(device_));
+  scene_ = scene;
+  RTCGeometry world_instance = rtcNewGeometry(Device(device_), RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(world_instance, world_scene);
+  const Eigen::Matrix<float, 3, 4> identity = Eigen::Matrix<float, 3, 4>::Identity();
+  rtcSetGeometryTransform(world_instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity.data());
+  rtcCommitGeometry(world_instance);
+  static_instance_ = rtcAttachGeometry(scene, world_instance);
+  rtcReleaseGeometry(world_instance);
   rtcCommitScene(scene);
   const RTCError error = rtcGetDeviceError(Device(device_));
   SEMROAD_CHECK(error == RTC_ERROR_NONE) << "Embree error " << error << " building the scene";
@@ -91,6 +103,7 @@ RayScene::RayScene(const World& world, int threads) {
 RayScene::~RayScene() {
   for (void* s : prototypes_) rtcReleaseScene(Scene(s));
   if (scene_) rtcReleaseScene(Scene(scene_));
+  if (static_scene_) rtcReleaseScene(Scene(static_scene_));
   if (device_) rtcReleaseDevice(Device(device_));
 }
 
@@ -113,6 +126,11 @@ void RayScene::SetDynamicObjects(const std::vector<DynamicObject>& objects) {
   rtcCommitScene(scene);
 }
 
+int RayScene::InstanceOf(unsigned top_geometry, unsigned geometry) const {
+  return top_geometry == static_instance_ ? instance_of_geometry_.at(geometry)
+                                          : instance_of_dynamic_.at(top_geometry);
+}
+
 std::optional<RayScene::Hit> RayScene::Intersect(const Eigen::Vector3d& origin,
                                                  const Eigen::Vector3d& direction,
                                                  double max_distance_m) const {
@@ -121,10 +139,7 @@ std::optional<RayScene::Hit> RayScene::Intersect(const Eigen::Vector3d& origin,
   RTCRayHit r = MakeRay(origin, direction, max_distance_m);
   rtcIntersect1(Scene(scene_), &context, &r);
   if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  const int instance = r.hit.instID[0] != RTC_INVALID_GEOMETRY_ID
-                           ? instance_of_dynamic_.at(r.hit.instID[0])
-                           : instance_of_geometry_.at(r.hit.geomID);
-  return Hit{r.ray.tfar, instance};
+  return Hit{r.ray.tfar, InstanceOf(r.hit.instID[0], r.hit.geomID)};
 }
 
 bool RayScene::Occluded(const Eigen::Vector3d& origin,
@@ -165,22 +180,48 @@ cv::Mat RayScene::InstanceImage(const PinholeRadtanCamera& camera,
   if (distance_m) distance_m->create(camera.height, camera.width, CV_32F);
   const Eigen::Matrix3d R = T_world_cam.linear();
   const Eigen::Vector3d origin = T_world_cam.translation();
+  // Coherent 4x4 packets of primary rays; tiles of rows are dealt out to the threads.
+  constexpr int kTile = 4;
   const auto rows = [&](int first, int step) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    for (int v = first; v < camera.height; v += step) {
-      for (int u = 0; u < camera.width; ++u) {
-        const Eigen::Vector3d d = R * rays_cam_[v * camera.width + u].cast<double>();
-        RTCRayHit r = MakeRay(origin, d, max_distance_m);
-        rtcIntersect1(Scene(scene_), &context, &r);
-        int id = 0;
-        if (r.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-          id = r.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? instance_of_dynamic_[r.hit.instID[0]]
-                                                          : instance_of_geometry_[r.hit.geomID];
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[16];
+    for (int v0 = first * kTile; v0 < camera.height; v0 += step * kTile) {
+      for (int u0 = 0; u0 < camera.width; u0 += kTile) {
+        for (int i = 0; i < 16; ++i) {
+          const int u = u0 + i % kTile, v = v0 + i / kTile;
+          valid[i] = u < camera.width && v < camera.height ? -1 : 0;
+          const Eigen::Vector3d d =
+              valid[i] ? Eigen::Vector3d(R * rays_cam_[v * camera.width + u].cast<double>())
+                       : Eigen::Vector3d::UnitZ();
+          packet.ray.org_x[i] = static_cast<float>(origin.x());
+          packet.ray.org_y[i] = static_cast<float>(origin.y());
+          packet.ray.org_z[i] = static_cast<float>(origin.z());
+          packet.ray.dir_x[i] = static_cast<float>(d.x());
+          packet.ray.dir_y[i] = static_cast<float>(d.y());
+          packet.ray.dir_z[i] = static_cast<float>(d.z());
+          packet.ray.tnear[i] = 0.0f;
+          packet.ray.tfar[i] = static_cast<float>(max_distance_m);
+          packet.ray.mask[i] = 0xFFFFFFFFu;
+          packet.ray.flags[i] = 0;
+          packet.ray.time[i] = 0.0f;
+          packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+          packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
-        ids.at<uint16_t>(v, u) = static_cast<uint16_t>(id);
-        if (distance_m) {
-          distance_m->at<float>(v, u) = id ? r.ray.tfar : std::numeric_limits<float>::infinity();
+        rtcIntersect16(valid, Scene(scene_), &context, &packet);
+        for (int i = 0; i < 16; ++i) {
+          if (!valid[i]) continue;
+          const int u = u0 + i % kTile, v = v0 + i / kTile;
+          const int id = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID
+                             ? InstanceOf(packet.hit.instID[0][i], packet.hit.geomID[i])
+                             : 0;
+          ids.at<uint16_t>(v, u) = static_cast<uint16_t>(id);
+          if (distance_m) {
+            distance_m->at<float>(v, u) =
+                id ? packet.ray.tfar[i] : std::numeric_limits<float>::infinity();
+          }
         }
       }
     }

@@ -49,8 +49,13 @@ class RayScene {
                         cv::Mat* distance_m = nullptr) const;
 
  private:
-  void* device_ = nullptr;         // RTCDevice
-  void* scene_ = nullptr;          // RTCScene: static geometry and the current instances
+  void* device_ = nullptr;  // RTCDevice
+  /// The instance id of a hit: on the static world's instance, by its geometry; else the vehicle.
+  int InstanceOf(unsigned top_geometry, unsigned geometry) const;
+
+  void* scene_ = nullptr;          // RTCScene: the static world's instance and the vehicles
+  void* static_scene_ = nullptr;   // RTCScene: every entity and painted line
+  unsigned static_instance_ = 0;   // its geometry id in scene_
   std::vector<void*> prototypes_;  // RTCScene per vehicle prototype
   std::vector<unsigned> instance_geometries_;
   std::vector<int> instance_of_geometry_;          // static geometry id -> instance id

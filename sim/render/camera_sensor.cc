@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/common/check.h"
+#include "core/geometry/random.h"
 
 namespace semroad::sim {
 
@@ -82,14 +83,14 @@ cv::Mat CameraSensor::Distort(const cv::Mat& pinhole_image, bool nearest) const 
 }
 
 cv::Mat CameraSensor::Expose(const cv::Mat& radiance_pinhole, uint64_t noise_seed) const {
-  SEMROAD_CHECK(radiance_pinhole.type() == CV_32FC3) << "radiance must be CV_32FC3";
+  SEMROAD_CHECK(radiance_pinhole.type() == CV_32FC4) << "radiance must be CV_32FC4 (RGBA)";
   const cv::Mat linear = Distort(radiance_pinhole);
   // Auto exposure on the log-mean luminance of this frame alone (every 4th pixel), so a frame
   // never depends on the ones before it.
   double log_sum = 0.0;
   int count = 0;
   for (int v = 0; v < linear.rows; v += 4) {
-    const cv::Vec3f* row = linear.ptr<cv::Vec3f>(v);
+    const cv::Vec4f* row = linear.ptr<cv::Vec4f>(v);
     const float* gain_row = vignette_.ptr<float>(v);
     for (int u = 0; u < linear.cols; u += 4) {
       const double y = gain_row[u] * (0.2126 * row[u][0] + 0.7152 * row[u][1] + 0.0722 * row[u][2]);
@@ -110,28 +111,34 @@ cv::Mat CameraSensor::Expose(const cv::Mat& radiance_pinhole, uint64_t noise_see
     }
     return lut;
   }();
-  cv::Mat noise(linear.rows, linear.cols * 3, CV_32F);
-  cv::RNG rng(noise_seed);
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
-  const double dn_per_electron = options_.full_well_dn > 0.0 ? 255.0 / options_.full_well_dn : 0.0;
-  const double read_variance = options_.read_noise_dn * options_.read_noise_dn;
+  const float dn_per_electron =
+      options_.full_well_dn > 0.0 ? static_cast<float>(255.0 / options_.full_well_dn) : 0.0f;
+  const float read_variance = static_cast<float>(options_.read_noise_dn * options_.read_noise_dn);
   cv::Mat bgr(linear.size(), CV_8UC3);
-  for (int v = 0; v < linear.rows; ++v) {
-    const cv::Vec3f* in = linear.ptr<cv::Vec3f>(v);
-    const float* vignette = vignette_.ptr<float>(v);
-    const float* n = noise.ptr<float>(v);
-    cv::Vec3b* out = bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < linear.cols; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        // A filmic shoulder, then shot noise (Poisson, Gaussian at these counts) and read noise.
-        const double exposed = in[u][c] * vignette[u] * gain;
-        const double dn = std::min(255.0, 318.75 * exposed / (exposed + 0.6));
-        const double sigma = std::sqrt(dn * dn_per_electron + read_variance);
-        const double noisy = std::clamp(dn + sigma * n[3 * u + c], 0.0, 255.0);
-        out[u][2 - c] = kGamma[static_cast<size_t>(noisy * (kGamma.size() - 1) / 255.0)];
+  // Rows are independent, each with noise from its own seed, so the result is the same for any
+  // number of OpenCV threads.
+  cv::parallel_for_(cv::Range(0, linear.rows), [&](const cv::Range& range) {
+    cv::Mat noise(1, linear.cols * 3, CV_32F);
+    for (int v = range.start; v < range.end; ++v) {
+      cv::RNG rng(MixSeed(noise_seed, static_cast<uint64_t>(v)));
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+      const cv::Vec4f* in = linear.ptr<cv::Vec4f>(v);
+      const float* vignette = vignette_.ptr<float>(v);
+      const float* n = noise.ptr<float>(0);
+      cv::Vec3b* out = bgr.ptr<cv::Vec3b>(v);
+      for (int u = 0; u < linear.cols; ++u) {
+        for (int c = 0; c < 3; ++c) {
+          // A filmic shoulder, then shot noise (Poisson, Gaussian at these counts) and read
+          // noise.
+          const float exposed = in[u][c] * vignette[u] * static_cast<float>(gain);
+          const float dn = std::min(255.0f, 318.75f * exposed / (exposed + 0.6f));
+          const float sigma = std::sqrt(dn * dn_per_electron + read_variance);
+          const float noisy = std::clamp(dn + sigma * n[3 * u + c], 0.0f, 255.0f);
+          out[u][2 - c] = kGamma[static_cast<size_t>(noisy * (kGamma.size() - 1) / 255.0f)];
+        }
       }
     }
-  }
+  });
   return bgr;
 }
 

@@ -38,8 +38,8 @@ class CameraSensor {
   /// are sampled bilinearly (or nearest for labels).
   cv::Mat Distort(const cv::Mat& pinhole_image, bool nearest = false) const;
 
-  /// The 8-bit BGR frame of linear RGB radiance (CV_32FC3, pinhole): distortion, vignetting,
-  /// auto exposure, shot and read noise from `noise_seed`, sRGB gamma, quantization.
+  /// The 8-bit BGR frame of linear RGBA radiance (CV_32FC4, pinhole; alpha unused): distortion,
+  /// vignetting, auto exposure, shot and read noise from `noise_seed`, sRGB gamma, quantization.
   cv::Mat Expose(const cv::Mat& radiance_pinhole, uint64_t noise_seed) const;
 
  private:

@@ -22,13 +22,10 @@ cv::Mat FrameRenderer::Render(const std::vector<SE3>& T_world_cam_exposure,
                               uint64_t noise_seed) {
   SEMROAD_CHECK(!T_world_cam_exposure.empty()) << "no camera pose";
   cv::Mat sum, radiance;
-  for (const SE3& T_world_cam : T_world_cam_exposure) {
-    scene_.Render(T_world_cam, appearance, objects, &radiance);
-    if (sum.empty()) {
-      sum = radiance.clone();
-    } else {
-      sum += radiance;
-    }
+  scene_.Render(T_world_cam_exposure.front(), appearance, objects, &sum);
+  for (size_t i = 1; i < T_world_cam_exposure.size(); ++i) {
+    scene_.Render(T_world_cam_exposure[i], appearance, objects, &radiance);
+    sum += radiance;
   }
   if (T_world_cam_exposure.size() > 1) sum /= static_cast<double>(T_world_cam_exposure.size());
   return sensor_.Expose(sum, noise_seed);

@@ -1,40 +1,106 @@
-// Rendering plus labelling, frames per second, on town_loop's loc_summer drive (traffic 0.5,
-// shadows on). Args: the camera's resolution scale in percent (50: 640x400, 100: 1280x800).
-// Pin to two cores to measure what CI has: taskset -c 0,1 build/bin/semroad_sim_benchmark
-//   --benchmark_filter=Render
+// Rendering plus labelling on town_loop's loc_summer drive (traffic 0.5, shadows on), whole
+// frames and by stage. Arg: the camera's resolution scale in percent (50: 640x400, 100:
+// 1280x800). Pin to two cores to measure what CI has:
+//   taskset -c 0,1 build/bin/semroad_sim_benchmark --benchmark_filter=Render
 
 #include <benchmark/benchmark.h>
 
+#include <memory>
+
+#include "sensors/rig.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
-#include "sensors/rig.h"
 
 namespace semroad::sim {
 namespace {
 
-void BM_RenderAndLabel(benchmark::State& state) {
-  Scenario scenario = LoadScenario(std::string(SEMROAD_SOURCE_DIR) + "/scenarios/town_loop.yaml").value();
-  scenario.rig.camera = sensors::Ar0144Camera().Scaled(state.range(0) / 100.0);
-  const World world = GenerateWorld(scenario.world);
-  const DriveOptions& drive = *scenario.FindDrive("loc_summer");
-  const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
+// The drive and a frame maker for one resolution, built once per benchmark run.
+struct Setup {
+  explicit Setup(int percent)
+      : scenario(
+            LoadScenario(std::string(SEMROAD_SOURCE_DIR) + "/scenarios/town_loop.yaml").value()) {
+    scenario.rig.camera = sensors::Ar0144Camera().Scaled(percent / 100.0);
+    world = GenerateWorld(scenario.world);
+    const DriveOptions& drive = *scenario.FindDrive("loc_summer");
+    trajectory = std::make_unique<Trajectory>(DriveTrajectory(scenario, world, drive).value());
+    for (double t = 0.0; t < trajectory->duration_s(); t += 0.1) times.push_back(t);
+    maker = std::make_unique<FrameMaker>(scenario, world);
+    maker->StartDrive(drive, *trajectory, times);
+    maker->Make(times[10], 0, 0);  // compiles the shaders
+  }
+  double Time(size_t k) const { return times[(100 + k) % times.size()]; }
+  SE3 Camera(size_t k) const { return trajectory->Pose(Time(k)) * scenario.rig.T_body_cam; }
+
+  Scenario scenario;
+  World world;
+  std::unique_ptr<Trajectory> trajectory;
   std::vector<double> times;
-  for (double t = 0.0; t < trajectory.duration_s(); t += 0.1) times.push_back(t);
-  FrameMaker maker(scenario, world);
-  maker.StartDrive(drive, trajectory, times);
-  maker.Make(times[10], 0, 0);  // compiles the shaders
+  std::unique_ptr<FrameMaker> maker;
+};
+
+void Finish(benchmark::State& state, const Setup& s, size_t frames) {
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(s.scenario.rig.camera.width) + "x" +
+                 std::to_string(s.scenario.rig.camera.height));
+}
+
+void BM_RenderAndLabel(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
   size_t k = 0;
   for (auto _ : state) {
-    const double t = times[(100 + k) % times.size()];
-    RenderedFrame frame = maker.Make(t, kDriveEpochNs + static_cast<int64_t>(t * 1e9), k);
+    RenderedFrame frame = s.maker->Make(s.Time(k), kDriveEpochNs, k);
     benchmark::DoNotOptimize(frame.image.data);
     ++k;
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
-  state.SetLabel(std::to_string(scenario.rig.camera.width) + "x" + std::to_string(scenario.rig.camera.height));
+  Finish(state, s, k);
 }
-BENCHMARK(BM_RenderAndLabel)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+
+// Stages: rasterizing the pinhole radiance, the lens and sensor, the Embree instance image.
+void BM_RenderStageScene(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  size_t k = 0;
+  cv::Mat radiance;
+  for (auto _ : state) {
+    s.maker->renderer().scene().Render(s.Camera(k), s.maker->appearance(),
+                                       s.maker->TrafficAt(s.Time(k)), &radiance);
+    ++k;
+  }
+  Finish(state, s, k);
+}
+
+void BM_RenderStageSensor(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  cv::Mat radiance;
+  s.maker->renderer().scene().Render(s.Camera(0), s.maker->appearance(), {}, &radiance);
+  size_t k = 0;
+  for (auto _ : state) {
+    cv::Mat image = s.maker->renderer().sensor().Expose(radiance, k);
+    benchmark::DoNotOptimize(image.data);
+    ++k;
+  }
+  Finish(state, s, k);
+}
+
+void BM_RenderStageInstances(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  size_t k = 0;
+  for (auto _ : state) {
+    cv::Mat ids = s.maker->ray_scene().InstanceImage(s.scenario.rig.camera, s.Camera(k), 80.0,
+                                                     s.scenario.labels.threads);
+    benchmark::DoNotOptimize(ids.data);
+    ++k;
+  }
+  Finish(state, s, k);
+}
+
+#define SEMROAD_RENDER_BENCHMARK(name) \
+  BENCHMARK(name)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)
+SEMROAD_RENDER_BENCHMARK(BM_RenderAndLabel);
+SEMROAD_RENDER_BENCHMARK(BM_RenderStageScene);
+SEMROAD_RENDER_BENCHMARK(BM_RenderStageSensor);
+SEMROAD_RENDER_BENCHMARK(BM_RenderStageInstances);
 
 }  // namespace
 }  // namespace semroad::sim

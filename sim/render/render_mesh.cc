@@ -104,6 +104,8 @@ Material MaterialOf(const Entity& e, const Eigen::Vector3d& centroid, double bas
   }
 }
 
+void GroupTriangles(RenderChunk* chunk);
+
 class ChunkBuilder {
  public:
   explicit ChunkBuilder(double size_m) : size_m_(size_m) {}
@@ -145,7 +147,10 @@ class ChunkBuilder {
 
   std::vector<RenderChunk> Finish() {
     std::vector<RenderChunk> out;
-    for (auto& [cell, c] : cells_) out.push_back(std::move(c.chunk));
+    for (auto& [cell, c] : cells_) {
+      GroupTriangles(&c.chunk);
+      out.push_back(std::move(c.chunk));
+    }
     return out;
   }
 
@@ -179,7 +184,43 @@ class ChunkBuilder {
   std::map<std::pair<int64_t, int64_t>, Cell> cells_;  // ordered: a fixed chunk order
 };
 
+// Orders the triangles by material group (a material is the same on all three vertices).
+void GroupTriangles(RenderChunk* chunk) {
+  std::array<std::vector<uint32_t>, kMaterialGroups> groups;
+  for (size_t t = 0; t < chunk->indices.size(); t += 3) {
+    const auto m =
+        static_cast<Material>(static_cast<int>(chunk->vertices[chunk->indices[t]].material));
+    std::vector<uint32_t>& to = groups[MaterialGroup(m)];
+    to.insert(to.end(), chunk->indices.begin() + t, chunk->indices.begin() + t + 3);
+  }
+  chunk->indices.clear();
+  for (int g = 0; g < kMaterialGroups; ++g) {
+    chunk->group_first[g] = chunk->indices.size();
+    chunk->indices.insert(chunk->indices.end(), groups[g].begin(), groups[g].end());
+  }
+  chunk->group_first[kMaterialGroups] = chunk->indices.size();
+}
+
 }  // namespace
+
+int MaterialGroup(Material m) {
+  switch (m) {
+    case Material::kAsphalt:
+      return 0;
+    case Material::kPaintWhite:
+    case Material::kPaintYellow:
+      return 1;
+    case Material::kTerrain:
+      return 2;
+    case Material::kSignFace:
+    case Material::kFacade:
+      return 3;
+    case Material::kFoliage:
+      return kFoliageGroup;
+    default:
+      return kPlainGroup;
+  }
+}
 
 int TextureLayer(const std::string& texture) {
   const std::vector<std::string> names = TextureNames();
@@ -229,6 +270,7 @@ RenderChunk BuildPrototypeChunk(const Mesh& body, const Mesh& glass) {
   };
   add(body, Material::kCarBody);
   add(glass, Material::kCarGlass);
+  GroupTriangles(&chunk);
   return chunk;
 }
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,6 +37,15 @@ enum class Material : int {
   kSignalHead = 16,
 };
 
+/// Materials are drawn in groups, each by its own shader program: 0 asphalt, 1 paint, 2 terrain,
+/// 3 textured (sign faces, facades), 4 plain objects, 5 foliage (last: it may discard).
+inline constexpr int kMaterialGroups = 6;
+inline constexpr int kPlainGroup = 4;
+inline constexpr int kFoliageGroup = 5;
+/// Groups 0 to 2 are the ground: they receive shadows but cast none worth drawing.
+inline constexpr int kFirstCasterGroup = 3;
+int MaterialGroup(Material m);
+
 /// One vertex as the GPU reads it.
 struct RenderVertex {
   float position[3];  // relative to the chunk (or prototype) origin, metres
@@ -50,7 +60,8 @@ struct RenderChunk {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // world position of the local origin
   Eigen::AlignedBox3d bounds;                        // world
   std::vector<RenderVertex> vertices;
-  std::vector<uint32_t> indices;
+  std::vector<uint32_t> indices;  // grouped by material group, in group order
+  std::array<size_t, kMaterialGroups + 1> group_first{};  // index ranges of the groups
 };
 
 /// The textures as array layers: layer 0 is plain white, then TextureNames() in order.

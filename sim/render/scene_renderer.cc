@@ -31,6 +31,7 @@ struct SceneRenderer::GpuMesh {
   Eigen::AlignedBox3d bounds;
   unsigned vao = 0, vbo = 0, ibo = 0;
   int index_count = 0;
+  std::array<size_t, kMaterialGroups + 1> group_first{};
 };
 
 namespace {
@@ -90,16 +91,17 @@ Eigen::Matrix4d Translation(const Eigen::Vector3d& t) {
 }
 
 // OpenGL clip coordinates from the camera frame (x right, y down, z forward) for pinhole
-// intrinsics whose pixel (0, 0) is the centre of the top-left pixel. Rows come back bottom-up
-// from glReadPixels and are flipped.
+// intrinsics whose pixel (0, 0) is the centre of the top-left pixel. The image's top row is
+// framebuffer row 0, so glReadPixels returns rows in image order.
 Eigen::Matrix4d ClipFromCamera(const PinholeRadtanCamera& c, double near_m, double far_m) {
   const double w = c.width, h = c.height;
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
-  // x_ndc = (2 fx / W) x / z + 2 (cx + 0.5) / W - 1 and y_ndc = 1 - 2 (v + 0.5) / H.
+  // x_ndc = 2 (u + 0.5) / W - 1 and y_ndc = 2 (v + 0.5) / H - 1 for u = fx x / z + cx and
+  // v = fy y / z + cy.
   p(0, 0) = 2.0 * c.fx / w;
   p(0, 2) = 2.0 * (c.cx + 0.5) / w - 1.0;
-  p(1, 1) = -2.0 * c.fy / h;
-  p(1, 2) = 1.0 - 2.0 * (c.cy + 0.5) / h;
+  p(1, 1) = 2.0 * c.fy / h;
+  p(1, 2) = 2.0 * (c.cy + 0.5) / h - 1.0;
   p(2, 2) = (far_m + near_m) / (far_m - near_m);
   p(2, 3) = -2.0 * far_m * near_m / (far_m - near_m);
   p(3, 2) = 1.0;
@@ -120,7 +122,10 @@ SceneRenderer::SceneRenderer(const World& world,
       if (k.index == 2) lamps_world_.push_back(k.p_world);
     }
   }
-  scene_program_ = Link(shaders::kSceneVertex, shaders::kSceneFragment);
+  for (int g = 0; g < kMaterialGroups; ++g) {
+    scene_programs_[g] = Link(shaders::kSceneVertex,
+                              (shaders::SceneFragmentHeader(g) + shaders::kSceneFragment).c_str());
+  }
   shadow_program_ = Link(shaders::kShadowVertex, shaders::kShadowFragment);
   sky_program_ = Link(shaders::kSkyVertex, shaders::kSkyFragment);
 
@@ -161,7 +166,7 @@ SceneRenderer::SceneRenderer(const World& world,
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   glGenRenderbuffers(1, &color_buffer_);
   glBindRenderbuffer(GL_RENDERBUFFER, color_buffer_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA16F, camera_.width, camera_.height);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, camera_.width, camera_.height);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_buffer_);
   glGenRenderbuffers(1, &depth_buffer_);
   glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer_);
@@ -209,7 +214,7 @@ SceneRenderer::~SceneRenderer() {
   glDeleteFramebuffers(1, &shadow_framebuffer_);
   glDeleteRenderbuffers(1, &color_buffer_);
   glDeleteRenderbuffers(1, &depth_buffer_);
-  glDeleteProgram(scene_program_);
+  for (unsigned p : scene_programs_) glDeleteProgram(p);
   glDeleteProgram(shadow_program_);
   glDeleteProgram(sky_program_);
 }
@@ -218,6 +223,7 @@ void SceneRenderer::Upload(const RenderChunk& chunk, GpuMesh* out) {
   out->origin = chunk.origin;
   out->bounds = chunk.bounds;
   out->index_count = static_cast<int>(chunk.indices.size());
+  out->group_first = chunk.group_first;
   glGenVertexArrays(1, &out->vao);
   glBindVertexArray(out->vao);
   glGenBuffers(1, &out->vbo);
@@ -297,9 +303,14 @@ void SceneRenderer::DrawShadows(const SE3& T_world_cam,
   const Eigen::Vector3d center_world = camera_world + center_rel;
   for (const GpuMesh& m : chunks_) {
     if (m.bounds.exteriorDistance(center_world) > 1.5 * half) continue;
+    // Casters only: the flat ground fills the map but shadows nothing.
+    const size_t first = m.group_first[kFirstCasterGroup];
+    const size_t count = m.group_first[kMaterialGroups] - first;
+    if (count == 0) continue;
     SetMatrix(shadow_program_, "u_clip_from_local", light * Translation(m.origin - camera_world));
     glBindVertexArray(m.vao);
-    glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+    glDrawElements(GL_TRIANGLES, static_cast<int>(count), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(first * sizeof(uint32_t)));
   }
   for (const DynamicObject& o : objects) {
     const GpuMesh& m = prototypes_.at(o.prototype);
@@ -312,29 +323,12 @@ void SceneRenderer::DrawShadows(const SE3& T_world_cam,
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
 
-void SceneRenderer::Render(const SE3& T_world_cam,
-                           const Appearance& appearance,
-                           const std::vector<DynamicObject>& objects,
-                           cv::Mat* radiance,
-                           cv::Mat* depth_m) {
-  SEMROAD_CHECK(radiance != nullptr) << "no output image";
-  context_.MakeCurrent();
-  const SE3 T_cam_world = Inverse(T_world_cam);
+void SceneRenderer::SetFrameUniforms(unsigned p,
+                                     const SE3& T_world_cam,
+                                     const Appearance& appearance,
+                                     bool shadows,
+                                     const Eigen::Matrix4d& shadow_from_rel) {
   const Eigen::Vector3d camera_world = T_world_cam.translation();
-  const bool shadows = options_.shadow_map_px > 0 && appearance.sun_radiance.maxCoeff() > 0.0f &&
-                       appearance.sun_direction_world.z() > 0.02;
-  Eigen::Matrix4d shadow_from_rel = Eigen::Matrix4d::Identity();
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  if (shadows) DrawShadows(T_world_cam, appearance, objects, &shadow_from_rel);
-
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glViewport(0, 0, camera_.width, camera_.height);
-  glClearColor(0, 0, 0, 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  const unsigned p = scene_program_;
-  glUseProgram(p);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D_ARRAY, textures_);
   SetInt(p, "u_textures", 0);
@@ -384,10 +378,31 @@ void SceneRenderer::Render(const SE3& T_world_cam,
     SetVector(p, "u_headlight_direction",
               Eigen::Vector3d(R * Eigen::Vector3d(0, 0.06, 1).normalized()));
   }
+}
+
+void SceneRenderer::Render(const SE3& T_world_cam,
+                           const Appearance& appearance,
+                           const std::vector<DynamicObject>& objects,
+                           cv::Mat* radiance,
+                           cv::Mat* depth_m) {
+  SEMROAD_CHECK(radiance != nullptr) << "no output image";
+  context_.MakeCurrent();
+  const SE3 T_cam_world = Inverse(T_world_cam);
+  const Eigen::Vector3d camera_world = T_world_cam.translation();
+  const bool shadows = options_.shadow_map_px > 0 && appearance.sun_radiance.maxCoeff() > 0.0f &&
+                       appearance.sun_direction_world.z() > 0.02;
+  Eigen::Matrix4d shadow_from_rel = Eigen::Matrix4d::Identity();
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  if (shadows) DrawShadows(T_world_cam, appearance, objects, &shadow_from_rel);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glViewport(0, 0, camera_.width, camera_.height);
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const Eigen::Matrix4d clip_from_cam = ClipFromCamera(camera_, options_.near_m, options_.far_m);
   const Eigen::Matrix4d clip_from_world = clip_from_cam * T_cam_world.matrix();
-  SetInt(p, "u_tinted", 0);
   // Front to back, so that early depth tests skip hidden fragments.
   std::vector<std::pair<double, const GpuMesh*>> visible;
   for (const GpuMesh& m : chunks_) {
@@ -395,23 +410,34 @@ void SceneRenderer::Render(const SE3& T_world_cam,
   }
   std::stable_sort(visible.begin(), visible.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [distance, mesh] : visible) {
-    const GpuMesh& m = *mesh;
-    SetMatrix(p, "u_clip_from_local", clip_from_world * Translation(m.origin));
-    SetMatrix(p, "u_rel_from_local", Translation(m.origin - camera_world));
-    glBindVertexArray(m.vao);
-    glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
-  }
-  SetInt(p, "u_tinted", 1);
-  for (const DynamicObject& o : objects) {
-    const GpuMesh& m = prototypes_.at(o.prototype);
-    SE3 T_rel_object = o.T_world_object;
-    T_rel_object.translation() -= camera_world;
-    SetMatrix(p, "u_clip_from_local", clip_from_world * o.T_world_object.matrix());
-    SetMatrix(p, "u_rel_from_local", T_rel_object.matrix());
-    SetVector(p, "u_tint", o.color);
-    glBindVertexArray(m.vao);
-    glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+  // Group by group (foliage last: it may discard); traffic with the plain objects.
+  for (int g = 0; g < kMaterialGroups; ++g) {
+    const unsigned p = scene_programs_[g];
+    glUseProgram(p);
+    SetFrameUniforms(p, T_world_cam, appearance, shadows, shadow_from_rel);
+    SetInt(p, "u_tinted", 0);
+    for (const auto& [distance, mesh] : visible) {
+      const GpuMesh& m = *mesh;
+      const size_t first = m.group_first[g], count = m.group_first[g + 1] - first;
+      if (count == 0) continue;
+      SetMatrix(p, "u_clip_from_local", clip_from_world * Translation(m.origin));
+      SetMatrix(p, "u_rel_from_local", Translation(m.origin - camera_world));
+      glBindVertexArray(m.vao);
+      glDrawElements(GL_TRIANGLES, static_cast<int>(count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+    }
+    if (g != kPlainGroup) continue;
+    SetInt(p, "u_tinted", 1);
+    for (const DynamicObject& o : objects) {
+      const GpuMesh& m = prototypes_.at(o.prototype);
+      SE3 T_rel_object = o.T_world_object;
+      T_rel_object.translation() -= camera_world;
+      SetMatrix(p, "u_clip_from_local", clip_from_world * o.T_world_object.matrix());
+      SetMatrix(p, "u_rel_from_local", T_rel_object.matrix());
+      SetVector(p, "u_tint", o.color);
+      glBindVertexArray(m.vao);
+      glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+    }
   }
   // The sky last, at the far plane, where nothing was drawn (saves shading hidden pixels).
   glDepthFunc(GL_LEQUAL);
@@ -437,14 +463,13 @@ void SceneRenderer::Render(const SE3& T_world_cam,
 
   CheckGl("SceneRenderer::Render");
 
-  radiance->create(camera_.height, camera_.width, CV_32FC3);
+  // RGBA floats as stored: glReadPixels copies them without conversion.
+  radiance->create(camera_.height, camera_.width, CV_32FC4);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, camera_.width, camera_.height, GL_RGB, GL_FLOAT, radiance->data);
-  cv::flip(*radiance, *radiance, 0);
+  glReadPixels(0, 0, camera_.width, camera_.height, GL_RGBA, GL_FLOAT, radiance->data);
   if (depth_m != nullptr) {
     cv::Mat d(camera_.height, camera_.width, CV_32F);
     glReadPixels(0, 0, camera_.width, camera_.height, GL_DEPTH_COMPONENT, GL_FLOAT, d.data);
-    cv::flip(d, d, 0);
     const double n = options_.near_m, f = options_.far_m;
     depth_m->create(d.size(), CV_32F);
     for (int r = 0; r < d.rows; ++r) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -44,7 +45,7 @@ class SceneRenderer {
   const PinholeRadtanCamera& camera() const { return camera_; }
   std::string Description() const { return context_.Description(); }
 
-  /// Renders one frame seen from T_world_cam. `radiance` receives linear RGB as CV_32FC3, top
+  /// Renders one frame seen from T_world_cam. `radiance` receives linear RGBA as CV_32FC4, top
   /// row first; `depth_m`, if given, the depth along the optical axis (CV_32F, +inf on sky).
   void Render(const SE3& T_world_cam,
               const Appearance& appearance,
@@ -60,6 +61,12 @@ class SceneRenderer {
                    const std::vector<DynamicObject>& objects,
                    Eigen::Matrix4d* shadow_from_rel);
   bool Visible(const GpuMesh& mesh, const SE3& T_cam_world) const;
+  /// Sets the uniforms of a colour pass program for one frame.
+  void SetFrameUniforms(unsigned program,
+                        const SE3& T_world_cam,
+                        const Appearance& appearance,
+                        bool shadows,
+                        const Eigen::Matrix4d& shadow_from_rel);
 
   PinholeRadtanCamera camera_;
   SceneRenderOptions options_;
@@ -67,7 +74,8 @@ class SceneRenderer {
   std::vector<GpuMesh> chunks_;
   std::vector<GpuMesh> prototypes_;
   std::vector<Eigen::Vector3d> lamps_world_;
-  unsigned scene_program_ = 0, shadow_program_ = 0, sky_program_ = 0;
+  std::array<unsigned, kMaterialGroups> scene_programs_{};  // one per material group
+  unsigned shadow_program_ = 0, sky_program_ = 0;
   unsigned framebuffer_ = 0, color_buffer_ = 0, depth_buffer_ = 0;
   unsigned shadow_framebuffer_ = 0, shadow_texture_ = 0;
   unsigned textures_ = 0, empty_vao_ = 0;

@@ -1,6 +1,14 @@
 #include "sim/render/shaders.h"
 
+#include "sim/render/render_mesh.h"
+
 namespace semroad::sim::shaders {
+
+std::string SceneFragmentHeader(int group) {
+  return std::string("#version 450 core\n") +
+         (group == kFoliageGroup ? "" : "layout(early_fragment_tests) in;\n") + "#define GROUP " +
+         std::to_string(group) + "\n";
+}
 
 // Positions arrive relative to their chunk's origin; `rel` is relative to the camera's position,
 // so that every float stays small. Procedural patterns use world coordinates (rel + camera).
@@ -33,7 +41,7 @@ void main() {
 }
 )";
 
-const char* const kSceneFragment = R"(#version 450 core
+const char* const kSceneFragment = R"(
 in vec3 v_rel;
 in vec3 v_normal;
 in vec2 v_uv;
@@ -107,7 +115,7 @@ vec3 AsphaltAlbedo(vec2 xy) {
   float grain = Hash2(floor(xy * 25.0)) - 0.5;  // 4 cm aggregate
   float stains = 0.6 * Noise2(xy * 0.35 + vec2(3.0)) + 0.4 * Noise2(xy * 1.3);
   float patch_ = step(0.72, Hash2(floor(xy / vec2(7.0, 4.0))));
-  float a = 0.085 + 0.025 * grain + 0.05 * (stains - 0.5) + 0.03 * patch_;
+  float a = 0.085 + 0.025 * grain + 0.05 * (stains - 0.5) + 0.012 * patch_;
   return vec3(a, a, a * 1.05);
 }
 
@@ -120,12 +128,15 @@ void main() {
   float shininess = 16.0;
   bool snow_can_lie = true;
 
-  if (v_material == kAsphalt) {
-    albedo = AsphaltAlbedo(world.xy);
-    specular = 0.02 + 0.25 * u_wetness;
-    shininess = 40.0;
-    snow_can_lie = false;
-  } else if (v_material == kPaintWhite || v_material == kPaintYellow) {
+  // One program per group of materials (sim/render/render_mesh.h): llvmpipe runs every branch
+  // of a shader under a mask, so each program carries only its own materials' code.
+#if GROUP == 0
+  albedo = AsphaltAlbedo(world.xy);
+  specular = 0.02 + 0.25 * u_wetness;
+  shininess = 40.0;
+  snow_can_lie = false;
+#elif GROUP == 1
+  {
     // Worn paint shows the asphalt through it in blotches.
     float wear = (Fbm2(world.xy * 6.0 + vec2(11.0)) + 0.15 * Noise2(world.xy * 40.0)) / 1.15;
     float worn = u_paint_wear > 0.0
@@ -136,12 +147,16 @@ void main() {
     specular = 0.03 + 0.2 * u_wetness;
     shininess = 30.0;
     snow_can_lie = false;
-  } else if (v_material == kTerrain) {
+  }
+#elif GROUP == 2
+  {
     float v = Fbm2(world.xy * 0.25);
     vec3 summer = v_color * (0.7 + 0.6 * v) + vec3(0.02, 0.0, 0.0) * Noise2(world.xy * 3.0);
     vec3 autumn = vec3(0.22, 0.17, 0.07) * (0.7 + 0.6 * v);
     albedo = mix(summer, autumn, u_autumn);
-  } else if (v_material == kFoliage) {
+  }
+#elif GROUP == 5
+  {
     float leaf = Noise(world * 2.7);
     // Bare crowns: most of the crown is gone, what remains are grey-brown branches.
     if (leaf > 1.0 - 0.8 * u_bare_trees) discard;
@@ -149,12 +164,14 @@ void main() {
     vec3 autumn = mix(vec3(0.55, 0.20, 0.03), vec3(0.60, 0.42, 0.04), hue);
     albedo = mix(v_color * (0.7 + 0.6 * leaf), autumn, u_autumn);
     albedo = mix(albedo, vec3(0.12, 0.09, 0.07), u_bare_trees * (1.0 - u_autumn));
-  } else if (v_material == kConifer) {
+  }
+#elif GROUP == 3
+  albedo = texture(u_textures, vec3(v_uv, v_layer)).rgb;
+  snow_can_lie = false;
+  if (v_material == kSignFace) specular = 0.05;
+#else
+  if (v_material == kConifer) {
     albedo = v_color * (0.75 + 0.5 * Noise(world * 3.0));
-  } else if (v_material == kSignFace || v_material == kFacade) {
-    albedo = texture(u_textures, vec3(v_uv, v_layer)).rgb;
-    snow_can_lie = false;
-    if (v_material == kSignFace) specular = 0.05;
   } else if (v_material == kCarBody) {
     if (u_tinted == 1) albedo = u_tint;
     specular = 0.15;
@@ -166,6 +183,7 @@ void main() {
   } else if (v_material == kMetal) {
     specular = 0.08;
   }
+#endif
   if (snow_can_lie && u_snow > 0.0) {
     float cover = u_snow * smoothstep(0.35, 0.75, n.z + 0.3 * (Noise2(world.xy * 1.7 + world.z) - 0.5));
     albedo = mix(albedo, vec3(0.82, 0.84, 0.88), cover);
