@@ -10,12 +10,13 @@ add_library(semroad_core
   geometry/se3.cc
   io/csv.cc
   io/dataset.cc
+  io/frame_labels.cc
   io/messages.cc
   mapping/spline_initialization.cc
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp)
+target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test

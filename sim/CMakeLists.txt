@@ -2,7 +2,7 @@ add_library(semroad_sim
   assets/scene_assets.cc
   assets/textures.cc
   oracle/oracle_detector.cc
-  raycast/frame_labels.cc
+  raycast/labeler.cc
   raycast/label_overlay.cc
   raycast/ray_scene.cc
   render/appearance.cc

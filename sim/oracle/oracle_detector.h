@@ -5,7 +5,7 @@
 
 #include "core/geometry/random.h"
 #include "core/perception/detector.h"
-#include "sim/raycast/frame_labels.h"
+#include "sim/raycast/labeler.h"
 
 namespace semroad::sim {
 

@@ -2,7 +2,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "sim/raycast/frame_labels.h"
+#include "sim/raycast/labeler.h"
 
 namespace semroad::sim {
 

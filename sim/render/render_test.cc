@@ -2,7 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "sim/raycast/frame_labels.h"
+#include "sim/raycast/labeler.h"
 #include "sim/render/frame_renderer.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
@@ -258,10 +258,11 @@ TEST_F(TownFrames, LabelsRoundTripThroughJson) {
   const Result<FrameLabels> back = ParseLabels(json, "frame.json");
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(LabelsToJson(back.value()), json);
-  const Result<FrameLabels> broken = ParseLabels(R"({"format": "semroad-labels", "version": 1,
+  const Result<FrameLabels> broken =
+      ParseLabels(R"({"format": "semroad-labels", "version": 1, "appearance": "rain",
       "t_ns": 1, "width": 2, "height": 2, "objects": [{"instance_id": "x"}], "lanes": [],
       "corners": [], "others": []})",
-                                                 "frame.json");
+                  "frame.json");
   ASSERT_FALSE(broken.ok());
   EXPECT_NE(broken.error().message.find("frame.json: objects[0]"), std::string::npos)
       << broken.error().message;

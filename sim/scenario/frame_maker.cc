@@ -49,6 +49,7 @@ RenderedFrame FrameMaker::Make(double t_s, int64_t t_ns, uint64_t frame_index) {
   ray_scene_.SetDynamicObjects(objects);
   frame.labels = ComputeLabels(world_, ray_scene_, objects, scenario_.rig.camera, exposure.back(),
                                t_ns, scenario_.labels, &frame.instances);
+  frame.labels.appearance = SeasonName(appearance_.season);
   return frame;
 }
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/raycast/frame_labels.h"
+#include "sim/raycast/labeler.h"
 #include "sim/raycast/ray_scene.h"
 #include "sim/render/frame_renderer.h"
 #include "sim/scenario/scenario.h"

@@ -8,7 +8,7 @@
 #include "sensors/gnss.h"
 #include "sensors/imu.h"
 #include "sensors/rig.h"
-#include "sim/raycast/frame_labels.h"
+#include "sim/raycast/labeler.h"
 #include "sim/render/appearance.h"
 #include "sim/render/frame_renderer.h"
 #include "sim/trajectory/route.h"

@@ -39,7 +39,7 @@ struct SimulateSummary {
 /// `semroad simulate`: one dataset per drive of the scenario's generated world in
 /// `out_dir/<drive>/`, with progress per drive. Rendered frames go to mav0/cam0/data/<ns>.png,
 /// their labels to mav0/cam0/labels/<ns>.json and instance ids to mav0/cam0/instances/<ns>.png
-/// (sim/raycast/frame_labels.h).
+/// (sim/raycast/labeler.h).
 Result<SimulateSummary> RunSimulateJob(const Scenario& scenario,
                                        const World& world,
                                        const std::string& out_dir,

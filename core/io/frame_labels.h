@@ -5,12 +5,13 @@
 // mav0/cam0/labels/<t_ns>.json, with the instance-id image as mav0/cam0/instances/<t_ns>.png
 // (16-bit, 0 = sky or nothing). Pixel coordinates are those of the distorted camera image
 // (PinholeRadtanCamera: (0, 0) is the centre of the top-left pixel). JSON layout:
-//   {"format": "semroad-labels", "version": 1, "t_ns": ..., "width": W, "height": H,
+//   {"format": "semroad-labels", "version": 1, "t_ns": ..., "appearance": "summer", "width": W,
+//    "height": H,
 //    "objects": [{"instance_id", "class", "subtype", "distance_m", "visible_px",
 //                 "box": [u_min, v_min, u_max, v_max],          // of the visible pixels
 //                 "keypoints": [{"index", "u", "v", "depth_m", "visible"}]}],
 //    "lanes":   [{"instance_id", "class", "yellow", "side": "left"|"right",
-//                 "samples": [[u, v, depth_m, visible], ...]}],  // along +s, 0.5 m apart
+//                 "samples": [[index, u, v, depth_m, visible], ...]}],  // index along +s, 0.5 m apart
 //    "corners": [{"lane_id", "dash", "corner", "u", "v", "depth_m", "visible"}],
 //    "others":  [{"instance_id", "class", "distance_m", "visible_px", "box"}]}
 // `objects` are the pole objects and ground signs (keypoints indexed as in
@@ -21,23 +22,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 #include "core/common/result.h"
 #include "core/common/semantic_class.h"
-#include "sim/raycast/ray_scene.h"
 
-namespace semroad::sim {
-
-struct LabelOptions {
-  double max_range_m = 80.0;      // entities and samples further away are not labelled
-  double epsilon_m = 0.03;        // occlusion rays stop this short of the point
-  double own_tolerance_m = 0.30;  // a hit on the point's own object this close still sees it
-  int threads = 2;                // for the instance image
-  std::string Check() const;
-};
+namespace semroad {
 
 struct KeypointLabel {
   int index = 0;
@@ -73,6 +64,7 @@ struct CornerLabel {
 
 struct FrameLabels {
   int64_t t_ns = 0;
+  std::string appearance;  // the appearance preset the frame was rendered in ("summer", ...)
   int width = 0, height = 0;
   std::vector<ObjectLabel> objects;
   std::vector<LaneLabel> lanes;
@@ -83,20 +75,9 @@ struct FrameLabels {
 /// True for the classes labelled with keypoints (pole objects and ground signs).
 bool HasKeypoints(SemanticClass c);
 
-/// Labels one frame: casts the instance image (returned in `instances` if given), then one ray
-/// per keypoint, lane sample and dash corner. `objects` must be the traffic placed in `scene`.
-FrameLabels ComputeLabels(const World& world,
-                          const RayScene& scene,
-                          const std::vector<DynamicObject>& objects,
-                          const PinholeRadtanCamera& camera,
-                          const SE3& T_world_cam,
-                          int64_t t_ns,
-                          const LabelOptions& options,
-                          cv::Mat* instances = nullptr);
-
 /// The JSON text above (compact, pixel coordinates to 1/1000 px).
 std::string LabelsToJson(const FrameLabels& labels);
 /// Reads it back; errors name `source` and the field.
 Result<FrameLabels> ParseLabels(const std::string& text, const std::string& source);
 
-}  // namespace semroad::sim
+}  // namespace semroad
