@@ -1,6 +1,7 @@
 add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
+  eval/perception_eval.cc
   geometry/catmull_rom.cc
   geometry/curve_projection.cc
   geometry/geodesy.cc
@@ -16,12 +17,13 @@ add_library(semroad_core
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
     geometry/catmull_rom_test.cc
     estimation/factors/spline_observation_factor_test.cc
+    eval/perception_eval_test.cc
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc
     geometry/ground_plane_test.cc

@@ -37,6 +37,17 @@ for sub in data instances labels; do
   [ "$(ls "$cam0/$sub" | wc -l)" -eq "$frames" ] || fail "cam0/$sub: not one file per frame"
 done
 grep -q '"format":"semroad-labels"' "$cam0/labels/$(ls "$cam0/labels" | head -1)" || fail "labels format"
+# Perception evaluation with the oracle detector on those frames.
+"$semroad" eval-perception "$work/frames_a" --detector oracle --out "$work/eval" > "$work/eval.log" 2>&1 \
+  || { cat "$work/eval.log"; fail "eval-perception"; }
+for f in results.json table.md error_histogram_poles.png error_histogram_lane_samples.png; do
+  [ -s "$work/eval/$f" ] || fail "eval-perception: $f missing"
+done
+grep -q '"lane_samples"' "$work/eval/results.json" || fail "eval-perception: results.json without lane samples"
+if "$semroad" eval-perception "$work/sim_a" --detector oracle --out "$work/eval_none" 2> "$work/eval.err"; then
+  fail "eval-perception without labels accepted"
+fi
+grep -q "no labels for this frame" "$work/eval.err" || { cat "$work/eval.err"; fail "eval-perception error message"; }
 "$semroad" render "$src/scenarios/town_loop.yaml" --drive map_summer --time 40 --out "$work/still/f.png" \
   --contact-sheet yes > /dev/null 2>&1 || fail "render"
 for f in f.png f_labels.png f.json f_contact_sheet.png; do [ -s "$work/still/$f" ] || fail "render: $f missing"; done

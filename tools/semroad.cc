@@ -5,12 +5,16 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/common/file_io.h"
+#include "core/eval/perception_eval.h"
 #include "core/io/dataset.h"
 #include "sim/assets/scene_assets.h"
+#include "sim/oracle/oracle_detector.h"
 #include "sim/scenario/render_job.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/simulate_job.h"
@@ -34,6 +38,11 @@ usage:
                                           the place under every appearance preset
   semroad run SCENARIO.yaml --out DIR     the main job (so far: world into DIR/world, datasets
                                           into DIR/datasets)
+  semroad eval-perception DATASET_DIR --detector oracle --out DIR
+                                          perception quality against the labels (the paper's
+                                          Table I, per appearance preset, error histograms,
+                                          results.json); DATASET_DIR is a dataset or a folder of
+                                          them
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
   semroad scenes --out DIR                write the textures and the object catalog (scenes/)
   semroad help                            this text
@@ -211,6 +220,37 @@ int DatasetInfo(int argc, char** argv) {
   return 0;
 }
 
+int EvalPerception(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2, {"detector", "out"});
+  if (!args || args->positional.size() != 1 || !args->options.count("out")) {
+    std::cerr << "usage: semroad eval-perception DATASET_DIR --detector oracle --out DIR\n";
+    return 2;
+  }
+  const std::string detector =
+      args->options.count("detector") ? args->options.at("detector") : "image";
+  if (detector != "oracle") {
+    std::cerr << "semroad: --detector " << detector
+              << ": only the oracle detector exists so far (the image detector is issue 6's "
+                 "next step)\n";
+    return 2;
+  }
+  const auto make = [](const std::string& dataset) -> std::unique_ptr<semroad::Detector> {
+    return std::make_unique<semroad::sim::OracleDetector>(dataset, semroad::sim::OracleOptions{});
+  };
+  const std::string out = args->options.at("out");
+  const auto summary =
+      semroad::RunPerceptionEval(args->positional[0], detector, make, {}, out, std::cerr);
+  if (!summary.ok()) {
+    std::cerr << "semroad: " << summary.error().message << "\n";
+    return 1;
+  }
+  const auto table = semroad::ReadFile(out + "/table.md");
+  if (table.ok()) std::cout << table.value();
+  std::printf("%d datasets, %d frames: wrote %s/results.json, table.md, error_histogram_*.png\n",
+              summary->datasets, summary->frames, out.c_str());
+  return 0;
+}
+
 int Scenes(int argc, char** argv) {
   const auto args = ParseArgs(argc, argv, 2, {"out"});
   if (!args || !args->positional.empty() || !args->options.count("out")) {
@@ -289,6 +329,7 @@ int main(int argc, char** argv) {
     }
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);
+    if (command == "eval-perception") return EvalPerception(argc, argv);
   } catch (const std::exception& e) {
     // A broken invariant: report it rather than abort without a word.
     std::cerr << "semroad: internal error: " << e.what() << "\n";

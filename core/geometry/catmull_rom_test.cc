@@ -102,7 +102,9 @@ TEST(CatmullRom, ClosestPointMatchesBruteForce) {
       EXPECT_NEAR(c.distance_m, bd, 1e-6)
           << "curve " << curve << " point " << i;  // the 1e-6 m
       EXPECT_LE(c.distance_m, bd + 1e-9);
-      if (c.second_t) EXPECT_GE(c.second_distance_m, c.distance_m);
+      if (c.second_t) {
+        EXPECT_GE(c.second_distance_m, c.distance_m);
+      }
       ++compared;
     }
   }

@@ -15,6 +15,8 @@ class Detector {
   virtual ~Detector() = default;
   /// `image_bgr` is the 8-bit colour frame taken at `t_ns`.
   virtual Result<FrameDetections> Detect(int64_t t_ns, const cv::Mat& image_bgr) = 0;
+  /// False when Detect ignores the image (the oracle), so callers can skip decoding it.
+  virtual bool NeedsImage() const { return true; }
 };
 
 }  // namespace semroad

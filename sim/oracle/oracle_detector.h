@@ -43,6 +43,7 @@ class OracleDetector : public Detector {
   OracleDetector(std::string dataset_dir, const OracleOptions& options);
 
   Result<FrameDetections> Detect(int64_t t_ns, const cv::Mat& image_bgr) override;
+  bool NeedsImage() const override { return false; }
   /// The same from labels already in memory.
   FrameDetections FromLabels(const FrameLabels& labels) const;
 

@@ -1,0 +1,429 @@
+#include "core/eval/perception_eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/check.h"
+#include "core/common/file_io.h"
+#include "core/io/dataset.h"
+
+namespace semroad {
+namespace {
+
+// IoU of two boxes each grown by `margin` pixels: the box of a thin pole is a few pixels wide,
+// and one pixel of box error must not decide whether it was found.
+double Iou(std::array<double, 4> a, std::array<double, 4> b, double margin) {
+  for (std::array<double, 4>* box : {&a, &b}) {
+    (*box)[0] -= margin;
+    (*box)[1] -= margin;
+    (*box)[2] += margin;
+    (*box)[3] += margin;
+  }
+  const double w = std::min(a[2], b[2]) - std::max(a[0], b[0]) + 1.0;
+  const double h = std::min(a[3], b[3]) - std::max(a[1], b[1]) + 1.0;
+  if (w <= 0.0 || h <= 0.0) return 0.0;
+  const double area_a = (a[2] - a[0] + 1.0) * (a[3] - a[1] + 1.0);
+  const double area_b = (b[2] - b[0] + 1.0) * (b[3] - b[1] + 1.0);
+  return w * h / (area_a + area_b - w * h);
+}
+
+double SegmentDistance(const Eigen::Vector2d& p,
+                       const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t =
+      ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// Distance from a point to a set of polylines (a single point counts as a polyline).
+double PolylineDistance(const Eigen::Vector2d& p,
+                        const std::vector<std::vector<Eigen::Vector2d>>& lines) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& line : lines) {
+    if (line.size() == 1) best = std::min(best, (line[0] - p).norm());
+    for (size_t i = 1; i < line.size(); ++i)
+      best = std::min(best, SegmentDistance(p, line[i - 1], line[i]));
+  }
+  return best;
+}
+
+void AddFrame(const FrameLabels& labels,
+              const FrameDetections& detections,
+              const PerceptionEvalOptions& options,
+              GroupTable* table) {
+  // Objects: greedy matching by IoU within a class, highest first.
+  std::vector<const ObjectLabel*> truths, ignored;
+  for (const ObjectLabel& o : labels.objects) {
+    const int visible = static_cast<int>(std::count_if(
+        o.keypoints.begin(), o.keypoints.end(), [](const KeypointLabel& k) { return k.visible; }));
+    (o.visible_px >= options.min_visible_px && visible >= options.min_visible_keypoints ? truths
+                                                                                        : ignored)
+        .push_back(&o);
+  }
+  const auto box_of = [](const ObjectLabel& o) {
+    return std::array<double, 4>{static_cast<double>(o.box[0]), static_cast<double>(o.box[1]),
+                                 static_cast<double>(o.box[2]), static_cast<double>(o.box[3])};
+  };
+  struct Pair {
+    double iou;
+    size_t truth, detection;
+  };
+  std::vector<Pair> pairs;
+  for (size_t t = 0; t < truths.size(); ++t) {
+    for (size_t d = 0; d < detections.objects.size(); ++d) {
+      if (detections.objects[d].semantic_class != truths[t]->semantic_class) continue;
+      const double iou = Iou(box_of(*truths[t]), detections.objects[d].box, options.box_margin_px);
+      if (iou >= options.min_box_iou) pairs.push_back({iou, t, d});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
+  std::vector<bool> truth_used(truths.size(), false),
+      detection_used(detections.objects.size(), false);
+  for (const Pair& p : pairs) {
+    if (truth_used[p.truth] || detection_used[p.detection]) continue;
+    truth_used[p.truth] = detection_used[p.detection] = true;
+    const ObjectLabel& truth = *truths[p.truth];
+    GroupStats& g = (*table)[static_cast<int>(GroupOfClass(truth.semantic_class))];
+    g.true_positives += 1;
+    for (const KeypointDetection& k : detections.objects[p.detection].keypoints) {
+      for (const KeypointLabel& l : truth.keypoints) {
+        if (l.index == k.index && l.visible) g.errors_px.push_back((k.pixel - l.pixel).norm());
+      }
+    }
+  }
+  for (size_t t = 0; t < truths.size(); ++t) {
+    if (!truth_used[t])
+      (*table)[static_cast<int>(GroupOfClass(truths[t]->semantic_class))].false_negatives += 1;
+  }
+  for (size_t d = 0; d < detections.objects.size(); ++d) {
+    if (detection_used[d]) continue;
+    // Detections of things too small or hidden to ask for count neither way.
+    const ObjectDetection& det = detections.objects[d];
+    const bool on_ignored = std::any_of(ignored.begin(), ignored.end(), [&](const ObjectLabel* o) {
+      return o->semantic_class == det.semantic_class &&
+             Iou(box_of(*o), det.box, options.box_margin_px) >= options.min_box_iou;
+    });
+    if (!on_ignored)
+      (*table)[static_cast<int>(GroupOfClass(det.semantic_class))].false_positives += 1;
+  }
+
+  // Lane samples: the labelled contours' visible runs against the detected polylines.
+  std::vector<std::vector<Eigen::Vector2d>> truth_lines, detected_lines;
+  for (const LaneLabel& l : labels.lanes) {
+    std::vector<Eigen::Vector2d> run;
+    int last = -2;
+    const auto flush = [&] {
+      if (static_cast<int>(run.size()) >= options.min_lane_samples) truth_lines.push_back(run);
+      run.clear();
+    };
+    for (const KeypointLabel& s : l.samples) {
+      if (!s.visible || s.index != last + 1) flush();
+      if (s.visible) run.push_back(s.pixel);
+      last = s.visible ? s.index : -2;
+    }
+    flush();
+  }
+  for (const LaneDetection& d : detections.lanes) detected_lines.push_back(d.samples);
+  GroupStats& lanes = (*table)[static_cast<int>(PerceptionGroup::kLaneSamples)];
+  for (const auto& line : detected_lines) {
+    for (const Eigen::Vector2d& p : line) {
+      const double e = PolylineDistance(p, truth_lines);
+      if (e <= options.match_px) {
+        lanes.true_positives += 1;
+        lanes.errors_px.push_back(e);
+      } else {
+        lanes.false_positives += 1;
+      }
+    }
+  }
+  for (const auto& line : truth_lines) {
+    for (const Eigen::Vector2d& p : line) {
+      if (PolylineDistance(p, detected_lines) > options.match_px) lanes.false_negatives += 1;
+    }
+  }
+
+  // Corners: the labelled pairs (both corners of a dash end in view) against the detected ones.
+  std::vector<Eigen::Vector2d> truth_corners;
+  for (const CornerLabel& a : labels.corners) {
+    if (!a.point.visible) continue;
+    const int partner = a.corner == 0 ? 1 : a.corner == 1 ? 0 : a.corner == 2 ? 3 : 2;
+    const bool pair =
+        std::any_of(labels.corners.begin(), labels.corners.end(), [&](const CornerLabel& b) {
+          return b.lane_id == a.lane_id && b.dash == a.dash && b.corner == partner &&
+                 b.point.visible;
+        });
+    if (pair) truth_corners.push_back(a.point.pixel);
+  }
+  GroupStats& corners = (*table)[static_cast<int>(PerceptionGroup::kLaneCorners)];
+  std::vector<bool> corner_used(truth_corners.size(), false);
+  for (const LaneCornerPair& pair : detections.corner_pairs) {
+    for (const KeypointDetection& k : pair.corners) {
+      double best = options.match_px;
+      int best_i = -1;
+      for (size_t i = 0; i < truth_corners.size(); ++i) {
+        const double e = (truth_corners[i] - k.pixel).norm();
+        if (!corner_used[i] && e <= best) {
+          best = e;
+          best_i = static_cast<int>(i);
+        }
+      }
+      if (best_i < 0) {
+        corners.false_positives += 1;
+      } else {
+        corner_used[best_i] = true;
+        corners.true_positives += 1;
+        corners.errors_px.push_back(best);
+      }
+    }
+  }
+  corners.false_negatives += std::count(corner_used.begin(), corner_used.end(), false);
+}
+
+cv::Mat Histogram(const GroupStats& g, const std::string& title) {
+  constexpr int kBins = 24;
+  constexpr double kBinPx = 0.25;
+  std::array<int64_t, kBins + 1> counts{};  // the last bin holds everything beyond 6 px
+  for (double e : g.errors_px) counts[std::min(kBins, static_cast<int>(e / kBinPx))] += 1;
+  const int64_t peak = std::max<int64_t>(1, *std::max_element(counts.begin(), counts.end()));
+  const int width = 640, height = 360, left = 60, bottom = 50, top = 40;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar::all(255));
+  const double bar = (width - left - 20.0) / (kBins + 1);
+  for (int b = 0; b <= kBins; ++b) {
+    const int h = static_cast<int>((height - bottom - top) * counts[b] / static_cast<double>(peak));
+    cv::rectangle(image, cv::Point(left + static_cast<int>(b * bar) + 1, height - bottom - h),
+                  cv::Point(left + static_cast<int>((b + 1) * bar) - 1, height - bottom),
+                  b == kBins ? cv::Scalar(80, 80, 200) : cv::Scalar(180, 120, 40), cv::FILLED);
+  }
+  cv::line(image, {left, height - bottom}, {width - 20, height - bottom}, cv::Scalar::all(0));
+  for (int px = 0; px <= 6; ++px) {
+    const int x = left + static_cast<int>(px / kBinPx * bar);
+    cv::putText(image, std::to_string(px), {x - 4, height - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX,
+                0.45, cv::Scalar::all(0), 1, cv::LINE_AA);
+  }
+  cv::putText(image, "pixel error (last bar: > 6 px)", {left + 150, height - 12},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar::all(0), 1, cv::LINE_AA);
+  char caption[160];
+  std::snprintf(caption, sizeof(caption), "%s: %zu errors, median %.3f px, mean %.3f px",
+                title.c_str(), g.errors_px.size(), g.median_error_px(), g.mean_error_px());
+  cv::putText(image, caption, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar::all(0), 1,
+              cv::LINE_AA);
+  cv::putText(image, std::to_string(peak), {5, top + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar::all(0), 1, cv::LINE_AA);
+  return image;
+}
+
+}  // namespace
+
+const char* PerceptionGroupName(PerceptionGroup g) {
+  static const char* kNames[] = {"poles", "signs", "ground", "lane_samples", "lane_corners"};
+  return kNames[static_cast<int>(g)];
+}
+
+PerceptionGroup GroupOfClass(SemanticClass c) {
+  switch (c) {
+    case SemanticClass::kStreetLamp:
+    case SemanticClass::kTrafficLight:
+      return PerceptionGroup::kPoles;
+    case SemanticClass::kSignPole:
+      return PerceptionGroup::kSigns;
+    case SemanticClass::kLaneSolid:
+    case SemanticClass::kLaneDashed:
+      return PerceptionGroup::kLaneSamples;
+    default:
+      return PerceptionGroup::kGround;
+  }
+}
+
+std::string PerceptionEvalOptions::Check() const {
+  if (min_visible_px < 0 || min_visible_keypoints < 0) return "minimum sizes: expected >= 0";
+  if (min_lane_samples < 2) return "min_lane_samples: expected >= 2";
+  if (!(min_box_iou > 0.0 && min_box_iou <= 1.0)) return "min_box_iou: expected in (0, 1]";
+  if (!(match_px > 0.0)) return "match_px: expected > 0";
+  return "";
+}
+
+double GroupStats::precision() const {
+  const int64_t n = true_positives + false_positives;
+  return n > 0 ? static_cast<double>(true_positives) / n : std::nan("");
+}
+double GroupStats::recall() const {
+  const int64_t n = true_positives + false_negatives;
+  return n > 0 ? static_cast<double>(true_positives) / n : std::nan("");
+}
+double GroupStats::mean_error_px() const {
+  if (errors_px.empty()) return std::nan("");
+  return std::accumulate(errors_px.begin(), errors_px.end(), 0.0) / errors_px.size();
+}
+double GroupStats::median_error_px() const {
+  if (errors_px.empty()) return std::nan("");
+  std::vector<double> e = errors_px;
+  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+  return e[e.size() / 2];
+}
+void GroupStats::Merge(const GroupStats& o) {
+  true_positives += o.true_positives;
+  false_positives += o.false_positives;
+  false_negatives += o.false_negatives;
+  errors_px.insert(errors_px.end(), o.errors_px.begin(), o.errors_px.end());
+}
+
+PerceptionEvaluator::PerceptionEvaluator(const PerceptionEvalOptions& options) : options_(options) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+}
+
+void PerceptionEvaluator::Add(const FrameLabels& labels, const FrameDetections& detections) {
+  GroupTable frame;
+  AddFrame(labels, detections, options_, &frame);
+  GroupTable& preset = by_appearance_[labels.appearance.empty() ? "unknown" : labels.appearance];
+  for (int g = 0; g < kPerceptionGroups; ++g) {
+    overall_[g].Merge(frame[g]);
+    preset[g].Merge(frame[g]);
+  }
+  frames_ += 1;
+}
+
+std::string PerceptionTableMarkdown(const PerceptionEvaluator& e, const std::string& title) {
+  std::string out = "# " + title + "\n\n";
+  const auto table = [&](const GroupTable& t, const std::string& heading) {
+    out += "## " + heading +
+           "\n\n| | poles | signs | ground | lane samples | lane corners "
+           "|\n|---|---|---|---|---|---|\n";
+    const auto row = [&](const char* name, auto value, const char* format) {
+      out += std::string("| ") + name;
+      for (const GroupStats& g : t) {
+        char cell[32];
+        const double v = value(g);
+        std::snprintf(cell, sizeof(cell), std::isnan(v) ? " | -" : format, v);
+        out += cell;
+      }
+      out += " |\n";
+    };
+    row(
+        "precision %", [](const GroupStats& g) { return 100.0 * g.precision(); }, " | %.1f");
+    row(
+        "recall %", [](const GroupStats& g) { return 100.0 * g.recall(); }, " | %.1f");
+    row(
+        "mean px error", [](const GroupStats& g) { return g.mean_error_px(); }, " | %.3f");
+    row(
+        "median px error", [](const GroupStats& g) { return g.median_error_px(); }, " | %.3f");
+    row(
+        "true positives", [](const GroupStats& g) { return static_cast<double>(g.true_positives); },
+        " | %.0f");
+    out += "\n";
+  };
+  table(e.overall(), "All frames (" + std::to_string(e.frames()) + ")");
+  for (const auto& [preset, t] : e.by_appearance()) table(t, preset);
+  return out;
+}
+
+std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::string& detector) {
+  nlohmann::json j;
+  j["detector"] = detector;
+  j["frames"] = e.frames();
+  const auto groups = [](const GroupTable& t) {
+    nlohmann::json out;
+    for (int g = 0; g < kPerceptionGroups; ++g) {
+      const GroupStats& s = t[g];
+      const auto number = [](double v) {
+        return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
+      };
+      out[PerceptionGroupName(static_cast<PerceptionGroup>(g))] = {
+          {"precision", number(s.precision())},
+          {"recall", number(s.recall())},
+          {"mean_px_error", number(s.mean_error_px())},
+          {"median_px_error", number(s.median_error_px())},
+          {"true_positives", s.true_positives},
+          {"false_positives", s.false_positives},
+          {"false_negatives", s.false_negatives}};
+    }
+    return out;
+  };
+  j["overall"] = groups(e.overall());
+  for (const auto& [preset, t] : e.by_appearance()) j["by_appearance"][preset] = groups(t);
+  return j.dump(2) + "\n";
+}
+
+Result<PerceptionEvalSummary> RunPerceptionEval(
+    const std::string& dataset_dir,
+    const std::string& detector_name,
+    const std::function<std::unique_ptr<Detector>(const std::string& dataset)>& make_detector,
+    const PerceptionEvalOptions& options,
+    const std::string& out_dir,
+    std::ostream& progress) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> datasets;
+  std::error_code ec;
+  if (fs::is_directory(dataset_dir + "/mav0", ec)) {
+    datasets.push_back(dataset_dir);
+  } else if (fs::is_directory(dataset_dir, ec)) {
+    for (const auto& entry : fs::directory_iterator(dataset_dir, ec)) {
+      if (fs::is_directory(entry.path() / "mav0")) datasets.push_back(entry.path().string());
+    }
+    std::sort(datasets.begin(), datasets.end());
+  }
+  if (datasets.empty())
+    return Error{dataset_dir + ": no dataset (a folder holding mav0/) here or below"};
+  PerceptionEvaluator evaluator(options);
+  PerceptionEvalSummary summary;
+  for (size_t i = 0; i < datasets.size(); ++i) {
+    Result<Dataset> dataset = ReadDataset(datasets[i]);
+    if (!dataset.ok()) return dataset.error();
+    std::unique_ptr<Detector> detector = make_detector(datasets[i]);
+    const std::string labels_dir = datasets[i] + "/mav0/cam0/labels/";
+    progress << "[" << i + 1 << "/" << datasets.size() << "] " << datasets[i] << ": "
+             << dataset->frames.size() << " frames" << std::flush;
+    for (const CameraFrame& f : dataset->frames) {
+      const std::string label_path = labels_dir + std::to_string(f.t_ns) + ".json";
+      Result<std::string> text = ReadFile(label_path);
+      if (!text.ok())
+        return Error{label_path + ": no labels for this frame (render the dataset with frames)"};
+      Result<FrameLabels> labels = ParseLabels(text.value(), label_path);
+      if (!labels.ok()) return labels.error();
+      cv::Mat image;
+      if (detector->NeedsImage()) {
+        const std::string image_path = datasets[i] + "/mav0/cam0/data/" + f.filename;
+        image = cv::imread(image_path, cv::IMREAD_COLOR);
+        if (image.empty()) return Error{image_path + ": cannot read the frame"};
+      }
+      Result<FrameDetections> detections = detector->Detect(f.t_ns, image);
+      if (!detections.ok()) return detections.error();
+      evaluator.Add(labels.value(), detections.value());
+    }
+    progress << std::endl;
+    summary.datasets += 1;
+  }
+  summary.frames = evaluator.frames();
+  fs::create_directories(out_dir, ec);
+  if (ec) return Error{out_dir + ": cannot create folder: " + ec.message()};
+  if (Status s = WriteFileAtomic(out_dir + "/results.json",
+                                 PerceptionResultsJson(evaluator, detector_name));
+      !s.ok())
+    return s.error();
+  if (Status s = WriteFileAtomic(
+          out_dir + "/table.md",
+          PerceptionTableMarkdown(evaluator, "Perception: " + detector_name + " detector"));
+      !s.ok())
+    return s.error();
+  for (int g = 0; g < kPerceptionGroups; ++g) {
+    const char* name = PerceptionGroupName(static_cast<PerceptionGroup>(g));
+    std::vector<unsigned char> png;
+    cv::imencode(".png", Histogram(evaluator.overall()[g], name), png);
+    if (Status s = WriteFileAtomic(out_dir + "/error_histogram_" + name + ".png",
+                                   std::string(png.begin(), png.end()));
+        !s.ok())
+      return s.error();
+  }
+  return summary;
+}
+
+}  // namespace semroad

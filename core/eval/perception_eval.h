@@ -1,0 +1,97 @@
+#pragma once
+
+// Perception quality against ground-truth labels: the columns of the paper's Table I (poles,
+// signs, ground signs, lane samples, lane corners) with precision, recall and pixel errors,
+// overall and per appearance preset.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/io/frame_labels.h"
+#include "core/perception/detector.h"
+
+namespace semroad {
+
+/// Table I's columns.
+enum class PerceptionGroup { kPoles, kSigns, kGround, kLaneSamples, kLaneCorners };
+inline constexpr int kPerceptionGroups = 5;
+const char* PerceptionGroupName(PerceptionGroup g);  // "poles", "signs", ...
+/// The column of an object class: lamps and traffic lights are poles, sign poles are signs,
+/// painted arrows, diamonds, stop lines and crosswalks are ground signs.
+PerceptionGroup GroupOfClass(SemanticClass c);
+
+struct PerceptionEvalOptions {
+  // What a detector can be asked to find (smaller or more hidden things count neither way).
+  int min_visible_px = 30;
+  int min_visible_keypoints = 2;
+  int min_lane_samples = 4;    // consecutive visible samples of a contour
+  double min_box_iou = 0.5;    // a detection and a label of the same class match above this
+  double box_margin_px = 3.0;  // both boxes grown by this before the IoU (thin poles)
+  double match_px = 3.0;       // lane samples and corners match within this distance
+  std::string Check() const;
+};
+
+/// Counts and pixel errors of one group.
+struct GroupStats {
+  int64_t true_positives = 0, false_positives = 0, false_negatives = 0;
+  std::vector<double> errors_px;  // keypoint, sample or corner errors of the true positives
+  double precision() const;
+  double recall() const;
+  double mean_error_px() const;
+  double median_error_px() const;
+  void Merge(const GroupStats& other);
+};
+
+using GroupTable = std::array<GroupStats, kPerceptionGroups>;
+
+/// Accumulates frames of detections against their labels.
+class PerceptionEvaluator {
+ public:
+  explicit PerceptionEvaluator(const PerceptionEvalOptions& options = {});
+
+  /// Matches one frame's detections with its labels (same t_ns).
+  void Add(const FrameLabels& labels, const FrameDetections& detections);
+
+  const GroupTable& overall() const { return overall_; }
+  /// Per appearance preset, as the labels name it.
+  const std::map<std::string, GroupTable>& by_appearance() const { return by_appearance_; }
+  int frames() const { return frames_; }
+
+ private:
+  PerceptionEvalOptions options_;
+  GroupTable overall_;
+  std::map<std::string, GroupTable> by_appearance_;
+  int frames_ = 0;
+};
+
+/// The paper's Table I for these results, as Markdown (overall, then per preset).
+std::string PerceptionTableMarkdown(const PerceptionEvaluator& e, const std::string& title);
+/// results.json: per group and per preset, precision, recall (fractions), mean and median pixel
+/// errors, counts.
+std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::string& detector);
+
+struct PerceptionEvalSummary {
+  int datasets = 0;
+  int frames = 0;
+};
+
+/// `semroad eval-perception`: every dataset under `dataset_dir` (the folder itself if it holds
+/// mav0/, else its subfolders that do), each frame through the detector `make_detector` builds
+/// for that dataset, compared with the labels in mav0/cam0/labels/. Writes results.json,
+/// table.md and error_histogram_<group>.png into `out_dir`.
+Result<PerceptionEvalSummary> RunPerceptionEval(
+    const std::string& dataset_dir,
+    const std::string& detector_name,
+    const std::function<std::unique_ptr<Detector>(const std::string& dataset)>& make_detector,
+    const PerceptionEvalOptions& options,
+    const std::string& out_dir,
+    std::ostream& progress);
+
+}  // namespace semroad

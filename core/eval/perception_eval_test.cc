@@ -1,0 +1,112 @@
+#include "core/eval/perception_eval.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace semroad {
+namespace {
+
+// One frame: a lamp, a sign pole, an arrow (all detectable), a tiny far lamp (not detectable),
+// a dashed lane contour of 10 samples and one pair of dash corners.
+FrameLabels Labels() {
+  FrameLabels l;
+  l.t_ns = 7;
+  l.appearance = "winter";
+  l.width = 640;
+  l.height = 400;
+  const auto object = [&](int id, SemanticClass c, std::array<int, 4> box, int px) {
+    ObjectLabel o;
+    o.instance_id = id;
+    o.semantic_class = c;
+    o.box = box;
+    o.visible_px = px;
+    for (int k = 0; k < 3; ++k) {
+      o.keypoints.push_back({k, Eigen::Vector2d(box[0] + 2.0 * k, box[1] + 3.0 * k), 10.0, true});
+    }
+    l.objects.push_back(o);
+  };
+  object(1, SemanticClass::kStreetLamp, {100, 50, 120, 250}, 900);
+  object(2, SemanticClass::kSignPole, {300, 80, 330, 200}, 800);
+  object(3, SemanticClass::kArrowStraight, {200, 300, 260, 330}, 1200);
+  object(4, SemanticClass::kStreetLamp, {500, 150, 501, 160}, 12);  // too small to ask for
+  LaneLabel lane;
+  lane.instance_id = 9;
+  lane.semantic_class = SemanticClass::kLaneDashed;
+  for (int i = 0; i < 10; ++i)
+    lane.samples.push_back({i, Eigen::Vector2d(400.0 + 5 * i, 390.0 - 10 * i), 5.0, true});
+  l.lanes.push_back(lane);
+  l.corners.push_back({9, 0, 0, {0, Eigen::Vector2d(410, 370), 5.0, true}});
+  l.corners.push_back({9, 0, 1, {1, Eigen::Vector2d(420, 370), 5.0, true}});
+  return l;
+}
+
+// Detections that match the labels exactly, as a perfect detector would report them.
+FrameDetections Perfect(const FrameLabels& l) {
+  FrameDetections d;
+  d.t_ns = l.t_ns;
+  for (const ObjectLabel& o : l.objects) {
+    if (o.visible_px < 30) continue;
+    ObjectDetection det;
+    det.semantic_class = o.semantic_class;
+    det.box = {1.0 * o.box[0], 1.0 * o.box[1], 1.0 * o.box[2], 1.0 * o.box[3]};
+    for (const KeypointLabel& k : o.keypoints) det.keypoints.push_back({k.index, k.pixel, 1.0});
+    d.objects.push_back(det);
+  }
+  LaneDetection lane;
+  for (const KeypointLabel& s : l.lanes[0].samples) lane.samples.push_back(s.pixel);
+  d.lanes.push_back(lane);
+  LaneCornerPair pair;
+  pair.corners = {KeypointDetection{0, l.corners[0].point.pixel, 1.0},
+                  KeypointDetection{1, l.corners[1].point.pixel, 1.0}};
+  d.corner_pairs.push_back(pair);
+  return d;
+}
+
+TEST(PerceptionEvalTest, APerfectDetectorScoresOneAndZeroError) {
+  PerceptionEvaluator e;
+  const FrameLabels l = Labels();
+  e.Add(l, Perfect(l));
+  for (int g = 0; g < kPerceptionGroups; ++g) {
+    EXPECT_EQ(e.overall()[g].precision(), 1.0)
+        << PerceptionGroupName(static_cast<PerceptionGroup>(g));
+    EXPECT_EQ(e.overall()[g].recall(), 1.0) << PerceptionGroupName(static_cast<PerceptionGroup>(g));
+    EXPECT_EQ(e.overall()[g].median_error_px(), 0.0);
+  }
+  EXPECT_EQ(e.overall()[static_cast<int>(PerceptionGroup::kPoles)].true_positives,
+            1);  // not the tiny lamp
+  ASSERT_EQ(e.by_appearance().count("winter"), 1u);
+}
+
+TEST(PerceptionEvalTest, MissesPhantomsWrongClassesAndOffsetsAreCounted) {
+  PerceptionEvaluator e;
+  const FrameLabels l = Labels();
+  FrameDetections d = Perfect(l);
+  d.objects[1].semantic_class = SemanticClass::kTrafficLight;  // the sign reported as a pole
+  d.objects.erase(d.objects.begin() + 2);                      // the arrow missed
+  ObjectDetection phantom = d.objects[0];
+  phantom.box = {10, 10, 30, 30};
+  d.objects.push_back(phantom);                                // a lamp where there is none
+  for (Eigen::Vector2d& p : d.lanes[0].samples) p.x() += 1.0;  // samples 1 px off (0.89 px normal)
+  d.lanes[0].samples.push_back(Eigen::Vector2d(100, 100));     // a stray sample
+  e.Add(l, d);
+  const GroupTable& t = e.overall();
+  const GroupStats& poles = t[static_cast<int>(PerceptionGroup::kPoles)];
+  EXPECT_EQ(poles.true_positives, 1);
+  EXPECT_EQ(poles.false_positives, 2);  // the phantom and the sign taken for a traffic light
+  const GroupStats& signs = t[static_cast<int>(PerceptionGroup::kSigns)];
+  EXPECT_EQ(signs.false_negatives, 1);
+  EXPECT_EQ(t[static_cast<int>(PerceptionGroup::kGround)].recall(), 0.0);
+  const GroupStats& lanes = t[static_cast<int>(PerceptionGroup::kLaneSamples)];
+  EXPECT_EQ(lanes.true_positives, 10);
+  EXPECT_EQ(lanes.false_positives, 1);
+  EXPECT_EQ(lanes.false_negatives, 0);
+  // Distance to the labelled polyline (slope 2:1 down-right): 1 px across is 2 / sqrt(5) px off.
+  EXPECT_NEAR(lanes.median_error_px(), 2.0 / std::sqrt(5.0), 1e-9);
+  const std::string json = PerceptionResultsJson(e, "test");
+  EXPECT_NE(json.find("\"median_px_error\""), std::string::npos);
+  EXPECT_NE(PerceptionTableMarkdown(e, "t").find("| precision %"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace semroad
