@@ -5,6 +5,7 @@
 
 #include "core/common/check.h"
 #include "core/common/file_io.h"
+#include "core/eval/perception_eval.h"
 
 namespace semroad::sim {
 namespace {
@@ -12,32 +13,18 @@ namespace {
 // The paper's median pixel error of a 2D Gaussian: 1.1774 sigma.
 constexpr double kMedianPerSigma = 1.1774;
 
-enum class Group { kPoles, kSigns, kGround };
-
-Group GroupOf(SemanticClass c) {
-  switch (c) {
-    case SemanticClass::kStreetLamp:
-    case SemanticClass::kTrafficLight:
-      return Group::kPoles;
-    case SemanticClass::kSignPole:
-      return Group::kSigns;
-    default:
-      return Group::kGround;
-  }
-}
-
 // Another class of the same group, for confusion.
 SemanticClass Confuse(SemanticClass c, Random& random) {
   static const SemanticClass kGround[] = {SemanticClass::kArrowStraight, SemanticClass::kArrowLeft,
                                           SemanticClass::kArrowRight,    SemanticClass::kDiamond,
                                           SemanticClass::kStopLine,      SemanticClass::kCrosswalk};
-  switch (GroupOf(c)) {
-    case Group::kPoles:
+  switch (GroupOfClass(c)) {
+    case PerceptionGroup::kPoles:
       return c == SemanticClass::kStreetLamp ? SemanticClass::kTrafficLight
                                              : SemanticClass::kStreetLamp;
-    case Group::kSigns:
+    case PerceptionGroup::kSigns:
       return c;
-    case Group::kGround: {
+    default: {
       SemanticClass other = c;
       while (other == c) other = kGround[random.UniformInt(0, 5)];
       return other;
@@ -91,10 +78,10 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
   FrameDetections out;
   out.t_ns = labels.t_ns;
   Random random(MixSeed(options_.seed, static_cast<uint64_t>(labels.t_ns)));
-  const auto group_options = [&](Group g) -> const OracleGroupOptions& {
-    return g == Group::kPoles   ? options_.poles
-           : g == Group::kSigns ? options_.signs
-                                : options_.ground;
+  const auto group_options = [&](PerceptionGroup g) -> const OracleGroupOptions& {
+    return g == PerceptionGroup::kPoles   ? options_.poles
+           : g == PerceptionGroup::kSigns ? options_.signs
+                                          : options_.ground;
   };
 
   for (const ObjectLabel& o : labels.objects) {
@@ -102,7 +89,7 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
         o.keypoints.begin(), o.keypoints.end(), [](const KeypointLabel& k) { return k.visible; }));
     if (o.visible_px < options_.min_visible_px || visible < options_.min_visible_keypoints)
       continue;
-    const Group group = GroupOf(o.semantic_class);
+    const PerceptionGroup group = GroupOfClass(o.semantic_class);
     const OracleGroupOptions& g = group_options(group);
     if (!random.Bernoulli(g.recall)) continue;
     ObjectDetection d;
