@@ -14,6 +14,8 @@ add_library(semroad_core
   io/frame_labels.cc
   io/messages.cc
   mapping/spline_initialization.cc
+  perception/image_detector.cc
+  perception/lane_detector.cc
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})

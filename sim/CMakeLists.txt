@@ -41,6 +41,7 @@ if(SEMROAD_BUILD_TESTS)
     assets/scene_assets_test.cc
     oracle/oracle_detector_test.cc
     render/render_test.cc
+    scenario/perception_test.cc
     scenario/scenario_test.cc
     scenario/simulate_job_test.cc
     trajectory/trajectory_test.cc

@@ -13,6 +13,7 @@
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
 #include "core/io/dataset.h"
+#include "core/perception/image_detector.h"
 #include "sim/assets/scene_assets.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/scenario/render_job.h"
@@ -38,7 +39,7 @@ usage:
                                           the place under every appearance preset
   semroad run SCENARIO.yaml --out DIR     the main job (so far: world into DIR/world, datasets
                                           into DIR/datasets)
-  semroad eval-perception DATASET_DIR --detector oracle --out DIR
+  semroad eval-perception DATASET_DIR [--detector image|oracle] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
                                           results.json); DATASET_DIR is a dataset or a folder of
@@ -223,19 +224,21 @@ int DatasetInfo(int argc, char** argv) {
 int EvalPerception(int argc, char** argv) {
   const auto args = ParseArgs(argc, argv, 2, {"detector", "out"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
-    std::cerr << "usage: semroad eval-perception DATASET_DIR --detector oracle --out DIR\n";
+    std::cerr << "usage: semroad eval-perception DATASET_DIR [--detector image|oracle] --out DIR\n";
     return 2;
   }
   const std::string detector =
       args->options.count("detector") ? args->options.at("detector") : "image";
-  if (detector != "oracle") {
-    std::cerr << "semroad: --detector " << detector
-              << ": only the oracle detector exists so far (the image detector is issue 6's "
-                 "next step)\n";
+  if (detector != "oracle" && detector != "image") {
+    std::cerr << "semroad: --detector: expected image or oracle, got '" << detector << "'\n";
     return 2;
   }
-  const auto make = [](const std::string& dataset) -> std::unique_ptr<semroad::Detector> {
-    return std::make_unique<semroad::sim::OracleDetector>(dataset, semroad::sim::OracleOptions{});
+  const auto make = [&](const semroad::Dataset& dataset) -> std::unique_ptr<semroad::Detector> {
+    if (detector == "oracle") {
+      return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
+                                                            semroad::sim::OracleOptions{});
+    }
+    return std::make_unique<semroad::ImageDetector>(dataset.camera_calibration);
   };
   const std::string out = args->options.at("out");
   const auto summary =

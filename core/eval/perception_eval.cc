@@ -117,21 +117,25 @@ void AddFrame(const FrameLabels& labels,
       (*table)[static_cast<int>(GroupOfClass(det.semantic_class))].false_positives += 1;
   }
 
-  // Lane samples: the labelled contours' visible runs against the detected polylines.
-  std::vector<std::vector<Eigen::Vector2d>> truth_lines, detected_lines;
+  // Lane samples: the labelled contours' visible runs against the detected polylines. Samples
+  // beyond max_depth_m are not asked for, and detections on them count neither way.
+  std::vector<std::vector<Eigen::Vector2d>> truth_lines, far_lines, detected_lines;
   for (const LaneLabel& l : labels.lanes) {
-    std::vector<Eigen::Vector2d> run;
+    std::vector<Eigen::Vector2d> run, far;
     int last = -2;
     const auto flush = [&] {
       if (static_cast<int>(run.size()) >= options.min_lane_samples) truth_lines.push_back(run);
       run.clear();
     };
     for (const KeypointLabel& s : l.samples) {
-      if (!s.visible || s.index != last + 1) flush();
-      if (s.visible) run.push_back(s.pixel);
-      last = s.visible ? s.index : -2;
+      const bool asked = s.visible && s.depth_m <= options.max_depth_m;
+      if (s.visible && !asked) far.push_back(s.pixel);
+      if (!asked || s.index != last + 1) flush();
+      if (asked) run.push_back(s.pixel);
+      last = asked ? s.index : -2;
     }
     flush();
+    if (!far.empty()) far_lines.push_back(far);
   }
   for (const LaneDetection& d : detections.lanes) detected_lines.push_back(d.samples);
   GroupStats& lanes = (*table)[static_cast<int>(PerceptionGroup::kLaneSamples)];
@@ -141,7 +145,7 @@ void AddFrame(const FrameLabels& labels,
       if (e <= options.match_px) {
         lanes.true_positives += 1;
         lanes.errors_px.push_back(e);
-      } else {
+      } else if (PolylineDistance(p, far_lines) > options.match_px) {
         lanes.false_positives += 1;
       }
     }
@@ -153,9 +157,13 @@ void AddFrame(const FrameLabels& labels,
   }
 
   // Corners: the labelled pairs (both corners of a dash end in view) against the detected ones.
-  std::vector<Eigen::Vector2d> truth_corners;
+  std::vector<Eigen::Vector2d> truth_corners, far_corners;
   for (const CornerLabel& a : labels.corners) {
     if (!a.point.visible) continue;
+    if (a.point.depth_m > options.max_depth_m) {
+      far_corners.push_back(a.point.pixel);
+      continue;
+    }
     const int partner = a.corner == 0 ? 1 : a.corner == 1 ? 0 : a.corner == 2 ? 3 : 2;
     const bool pair =
         std::any_of(labels.corners.begin(), labels.corners.end(), [&](const CornerLabel& b) {
@@ -178,7 +186,10 @@ void AddFrame(const FrameLabels& labels,
         }
       }
       if (best_i < 0) {
-        corners.false_positives += 1;
+        const bool on_far = std::any_of(
+            far_corners.begin(), far_corners.end(),
+            [&](const Eigen::Vector2d& c) { return (c - k.pixel).norm() <= options.match_px; });
+        if (!on_far) corners.false_positives += 1;
       } else {
         corner_used[best_i] = true;
         corners.true_positives += 1;
@@ -249,6 +260,7 @@ std::string PerceptionEvalOptions::Check() const {
   if (min_lane_samples < 2) return "min_lane_samples: expected >= 2";
   if (!(min_box_iou > 0.0 && min_box_iou <= 1.0)) return "min_box_iou: expected in (0, 1]";
   if (!(match_px > 0.0)) return "match_px: expected > 0";
+  if (!(max_depth_m > 0.0)) return "max_depth_m: expected > 0";
   return "";
 }
 
@@ -356,7 +368,7 @@ std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::strin
 Result<PerceptionEvalSummary> RunPerceptionEval(
     const std::string& dataset_dir,
     const std::string& detector_name,
-    const std::function<std::unique_ptr<Detector>(const std::string& dataset)>& make_detector,
+    const std::function<std::unique_ptr<Detector>(const Dataset& dataset)>& make_detector,
     const PerceptionEvalOptions& options,
     const std::string& out_dir,
     std::ostream& progress) {
@@ -378,7 +390,7 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
   for (size_t i = 0; i < datasets.size(); ++i) {
     Result<Dataset> dataset = ReadDataset(datasets[i]);
     if (!dataset.ok()) return dataset.error();
-    std::unique_ptr<Detector> detector = make_detector(datasets[i]);
+    std::unique_ptr<Detector> detector = make_detector(dataset.value());
     const std::string labels_dir = datasets[i] + "/mav0/cam0/labels/";
     progress << "[" << i + 1 << "/" << datasets.size() << "] " << datasets[i] << ": "
              << dataset->frames.size() << " frames" << std::flush;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/common/result.h"
+#include "core/io/dataset.h"
 #include "core/io/frame_labels.h"
 #include "core/perception/detector.h"
 
@@ -32,6 +33,7 @@ struct PerceptionEvalOptions {
   int min_visible_px = 30;
   int min_visible_keypoints = 2;
   int min_lane_samples = 4;    // consecutive visible samples of a contour
+  double max_depth_m = 40.0;   // lane samples and corners further away are too thin to ask for
   double min_box_iou = 0.5;    // a detection and a label of the same class match above this
   double box_margin_px = 3.0;  // both boxes grown by this before the IoU (thin poles)
   double match_px = 3.0;       // lane samples and corners match within this distance
@@ -89,7 +91,7 @@ struct PerceptionEvalSummary {
 Result<PerceptionEvalSummary> RunPerceptionEval(
     const std::string& dataset_dir,
     const std::string& detector_name,
-    const std::function<std::unique_ptr<Detector>(const std::string& dataset)>& make_detector,
+    const std::function<std::unique_ptr<Detector>(const Dataset& dataset)>& make_detector,
     const PerceptionEvalOptions& options,
     const std::string& out_dir,
     std::ostream& progress);

@@ -11,7 +11,8 @@
 //                 "box": [u_min, v_min, u_max, v_max],          // of the visible pixels
 //                 "keypoints": [{"index", "u", "v", "depth_m", "visible"}]}],
 //    "lanes":   [{"instance_id", "class", "yellow", "side": "left"|"right",
-//                 "samples": [[index, u, v, depth_m, visible], ...]}],  // index along +s, 0.5 m apart
+//                 "samples": [[index, u, v, depth_m, visible], ...]}],  // index along +s, 0.5 m
+//                 apart; on a dashed line only the samples on its dashes
 //    "corners": [{"lane_id", "dash", "corner", "u", "v", "depth_m", "visible"}],
 //    "others":  [{"instance_id", "class", "distance_m", "visible_px", "box"}]}
 // `objects` are the pole objects and ground signs (keypoints indexed as in

@@ -153,6 +153,16 @@ FrameLabels ComputeLabels(const World& world,
       for (size_t i = 0; i < contour.size(); ++i) {
         if ((contour[i] - camera_world).squaredNorm() > options.max_range_m * options.max_range_m)
           continue;
+        // A dashed line's contour runs through its gaps; only samples on paint are labelled.
+        if (!m.dash_s_m.empty()) {
+          const double s_i =
+              m.s_begin_m + (m.s_end_m - m.s_begin_m) * i / std::max<size_t>(1, contour.size() - 1);
+          const bool on_paint = std::any_of(m.dash_s_m.begin(), m.dash_s_m.end(),
+                                            [&](const std::array<double, 2>& d) {
+                                              return s_i >= d[0] - 1e-6 && s_i <= d[1] + 1e-6;
+                                            });
+          if (!on_paint) continue;
+        }
         if (auto label = visibility.Label(contour[i], static_cast<int>(i), m.instance_id, 0.05))
           lane.samples.push_back(*label);
       }

@@ -1,0 +1,267 @@
+#include "core/perception/lane_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/check.h"
+
+namespace semroad {
+namespace {
+
+// Bilinear grey value at a sub-pixel position (clamped to the image).
+double Sample(const cv::Mat& gray, const Eigen::Vector2d& p) {
+  const double x = std::clamp(p.x(), 0.0, gray.cols - 1.001),
+               y = std::clamp(p.y(), 0.0, gray.rows - 1.001);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const double fx = x - x0, fy = y - y0;
+  const auto at = [&](int r, int c) { return static_cast<double>(gray.at<float>(r, c)); };
+  return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) +
+         fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
+}
+
+// Moves an edge point along `inward` (unit, towards the paint) to the strongest rise of the
+// grey value within +-3 px, with a parabola through the peak for sub-pixel precision.
+Eigen::Vector2d RefineEdge(const cv::Mat& gray,
+                           const Eigen::Vector2d& p,
+                           const Eigen::Vector2d& inward) {
+  constexpr double kStep = 0.25, kReach = 3.0;
+  constexpr int n = static_cast<int>(2 * kReach / kStep) + 1;
+  double values[n + 2];
+  for (int i = 0; i < n + 2; ++i)
+    values[i] = Sample(gray, p + (-kReach + (i - 1) * kStep) * inward);
+  int best = -1;
+  double best_rise = 0.0;
+  double rises[n];
+  for (int i = 0; i < n; ++i) {
+    rises[i] = values[i + 2] - values[i];
+    if (rises[i] > best_rise) {
+      best_rise = rises[i];
+      best = i;
+    }
+  }
+  if (best <= 0 || best >= n - 1) return p;
+  const double a = rises[best - 1], b = rises[best], c = rises[best + 1];
+  const double offset = (a - 2 * b + c) != 0.0 ? 0.5 * (a - c) / (a - 2 * b + c) : 0.0;
+  return p + (-kReach + (best + offset) * kStep) * inward;
+}
+
+}  // namespace
+
+std::string LaneDetectorOptions::Check() const {
+  if (!(near_m > 0.0 && far_m > near_m + 1.0)) return "near_m, far_m: expected 0 < near < far - 1";
+  if (!(half_width_m > 1.0)) return "half_width_m: expected > 1 m";
+  if (!(cell_m > 0.005 && cell_m < 0.5)) return "cell_m: expected 0.005 to 0.5 m";
+  if (!(min_paint_width_m > 0.0 && max_paint_width_m > min_paint_width_m))
+    return "paint widths: expected 0 < min < max";
+  if (!(min_length_m > 0.0 && dashed_max_length_m > min_length_m))
+    return "lengths: expected 0 < min_length < dashed_max_length";
+  if (!(min_contrast_dn > 0.0)) return "min_contrast_dn: expected > 0";
+  if (!(sample_step_m >= cell_m)) return "sample_step_m: expected at least one cell";
+  return "";
+}
+
+LaneDetector::LaneDetector(const PinholeRadtanCamera& camera,
+                           const SE3& T_body_cam,
+                           const LaneDetectorOptions& options)
+    : camera_(camera), T_cam_body_(Inverse(T_body_cam)), options_(options) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  rows_ = static_cast<int>(std::ceil((options.far_m - options.near_m) / options.cell_m));
+  cols_ = static_cast<int>(std::ceil(2.0 * options.half_width_m / options.cell_m));
+  map_x_.create(rows_, cols_, CV_32F);
+  map_y_.create(rows_, cols_, CV_32F);
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      const std::optional<Eigen::Vector2d> px = PixelOfGround(GroundOfCell(r + 0.5, c + 0.5));
+      const bool inside = px && camera_.InImage(*px);
+      map_x_.at<float>(r, c) = inside ? static_cast<float>(px->x()) : -1.0f;
+      map_y_.at<float>(r, c) = inside ? static_cast<float>(px->y()) : -1.0f;
+    }
+  }
+}
+
+Eigen::Vector2d LaneDetector::GroundOfCell(double row, double col) const {
+  return {options_.far_m - row * options_.cell_m, options_.half_width_m - col * options_.cell_m};
+}
+
+std::optional<Eigen::Vector2d> LaneDetector::PixelOfGround(const Eigen::Vector2d& xy) const {
+  return camera_.Project(T_cam_body_ * Eigen::Vector3d(xy.x(), xy.y(), 0.0), nullptr, 0.5);
+}
+
+cv::Mat LaneDetector::GroundView(const cv::Mat& image_bgr) const {
+  cv::Mat view;
+  cv::remap(image_bgr, view, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return view;
+}
+
+void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const {
+  SEMROAD_CHECK(image_bgr.type() == CV_8UC3 && image_bgr.cols == camera_.width &&
+                image_bgr.rows == camera_.height)
+      << "expected a " << camera_.width << "x" << camera_.height << " BGR frame";
+  cv::Mat gray8, gray;
+  cv::cvtColor(image_bgr, gray8, cv::COLOR_BGR2GRAY);
+  gray8.convertTo(gray, CV_32F);
+  cv::Mat ground, ground_hsv;
+  cv::remap(gray8, ground, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::cvtColor(GroundView(image_bgr), ground_hsv, cv::COLOR_BGR2HSV);
+
+  // Paint: brighter than the asphalt beside it, narrower than the top-hat's window.
+  const int window = static_cast<int>(std::ceil(options_.max_paint_width_m / options_.cell_m)) + 1;
+  cv::Mat top_hat, paint;
+  cv::morphologyEx(ground, top_hat, cv::MORPH_TOPHAT,
+                   cv::getStructuringElement(cv::MORPH_RECT, {window, 1}));
+  cv::threshold(top_hat, paint, options_.min_contrast_dn, 255, cv::THRESH_BINARY);
+  cv::Mat labels, stats, centroids;
+  const int components =
+      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
+
+  const int step_rows =
+      std::max(1, static_cast<int>(std::lround(options_.sample_step_m / options_.cell_m)));
+  for (int k = 1; k < components; ++k) {
+    const int top = stats.at<int>(k, cv::CC_STAT_TOP),
+              height = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    const int left = stats.at<int>(k, cv::CC_STAT_LEFT),
+              width = stats.at<int>(k, cv::CC_STAT_WIDTH);
+    const double length_m = height * options_.cell_m;
+    const double mean_width_m = stats.at<int>(k, cv::CC_STAT_AREA) * options_.cell_m / height;
+    if (length_m < options_.min_length_m || mean_width_m < options_.min_paint_width_m ||
+        mean_width_m > options_.max_paint_width_m)
+      continue;
+    // The stripe's edges row by row (cell boundaries), where it is one narrow run.
+    struct Row {
+      int row, first, last;
+    };
+    std::vector<Row> rows;
+    for (int r = top; r < top + height; ++r) {
+      int first = -1, last = -1;
+      for (int c = left; c < left + width; ++c) {
+        if (labels.at<int>(r, c) != k) continue;
+        if (first < 0) first = c;
+        last = c;
+      }
+      if (first >= 0 && (last - first + 1) * options_.cell_m <= options_.max_paint_width_m)
+        rows.push_back({r, first, last});
+    }
+    if (rows.size() < 3) continue;
+    // Paint has one width along a line: a stripe whose rows vary much is something else (an
+    // arrow, a vehicle's edge, a patch of light).
+    std::vector<int> widths;
+    for (const Row& row : rows) widths.push_back(row.last - row.first + 1);
+    std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+    const int median_width = widths[widths.size() / 2];
+    const size_t steady = std::count_if(rows.begin(), rows.end(), [&](const Row& row) {
+      return std::abs(row.last - row.first + 1 - median_width) <= 2;
+    });
+    if (steady < 0.8 * rows.size()) continue;
+    // Paint lies on asphalt: grey (unsaturated) and darker on both sides. Poles seen against
+    // grass, kerbs and vehicles' edges fail this.
+    double side_saturation[2] = {0, 0}, side_value[2] = {0, 0}, paint_value = 0;
+    int side_count[2] = {0, 0}, paint_count = 0;
+    for (const Row& row : rows) {
+      for (int c = row.first; c <= row.last; ++c) {
+        paint_value += ground.at<uint8_t>(row.row, c);
+        ++paint_count;
+      }
+      for (int side = 0; side < 2; ++side) {
+        for (int d = 2; d <= 4; ++d) {
+          const int c = side == 0 ? row.first - d : row.last + d;
+          if (c < 0 || c >= cols_) continue;
+          const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(row.row, c);
+          side_saturation[side] += hsv[1];
+          side_value[side] += ground.at<uint8_t>(row.row, c);
+          ++side_count[side];
+        }
+      }
+    }
+    bool on_asphalt = paint_count > 0;
+    for (int side = 0; side < 2 && on_asphalt; ++side) {
+      on_asphalt = side_count[side] > 0 &&
+                   side_saturation[side] / side_count[side] < options_.max_asphalt_saturation &&
+                   paint_value / paint_count - side_value[side] / side_count[side] >
+                       options_.min_contrast_dn;
+    }
+    if (!on_asphalt) continue;
+    const bool dashed = length_m < options_.dashed_max_length_m;
+    const bool standard_dash = std::any_of(
+        options_.dash_lengths_m.begin(), options_.dash_lengths_m.end(),
+        [&](double l) { return std::abs(length_m - l) <= options_.dash_length_tolerance_m; });
+    const SemanticClass type = dashed ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
+    LaneDetection contours[2];
+    for (LaneDetection& d : contours) {
+      d.semantic_class = type;
+      d.sigma_px = options_.sigma_px;
+    }
+    for (const Row& row : rows) {
+      if ((row.row - top) % step_rows != 0) continue;
+      const Eigen::Vector2d left_edge = GroundOfCell(row.row + 0.5, row.first);
+      const Eigen::Vector2d right_edge = GroundOfCell(row.row + 0.5, row.last + 1.0);
+      const auto centre = PixelOfGround(0.5 * (left_edge + right_edge));
+      for (int side = 0; side < 2; ++side) {
+        const auto p = PixelOfGround(side == 0 ? left_edge : right_edge);
+        if (!p || !centre || !camera_.InImage(*p, 2.0)) continue;
+        const Eigen::Vector2d to_centre = *centre - *p;
+        // Refine along the image direction towards the paint's centre (across the stripe).
+        if (to_centre.norm() < 1e-3) continue;
+        contours[side].samples.push_back(RefineEdge(gray, *p, to_centre.normalized()));
+      }
+    }
+    int ids[2] = {-1, -1};
+    for (int side = 0; side < 2; ++side) {
+      if (contours[side].samples.size() < 3) continue;
+      ids[side] = static_cast<int>(out->lanes.size());
+      contours[side].lane_id = ids[side];
+      out->lanes.push_back(std::move(contours[side]));
+    }
+    if (!dashed || !standard_dash) continue;
+    // Dash ends inside the searched ground (not cut by its borders) give corner pairs.
+    for (const bool near_end : {true, false}) {
+      const Row& row = near_end ? rows.back() : rows.front();
+      // An end cut by the searched area's border or by the image's edge is not a dash's end.
+      const int beyond = near_end ? row.row + 2 : row.row - 2;
+      if (beyond < 0 || beyond >= rows_ || row.first < 2 || row.last > cols_ - 3) continue;
+      if (map_x_.at<float>(beyond, row.first) < 0.0f || map_x_.at<float>(beyond, row.last) < 0.0f)
+        continue;
+      // A gap of bare asphalt beyond the end (half a metre), or the piece is a fragment.
+      bool gap = true;
+      const int reach = static_cast<int>(0.5 / options_.cell_m);
+      for (int d = 2; d <= reach && gap; ++d) {
+        const int r = near_end ? row.row + d : row.row - d;
+        if (r < 0 || r >= rows_) break;
+        for (int c = row.first; c <= row.last && gap; ++c) gap = paint.at<uint8_t>(r, c) == 0;
+      }
+      if (!gap) continue;
+      const double end_row = near_end ? row.row + 1.0 : row.row;
+      if (GroundOfCell(end_row, 0).x() > options_.corner_far_m) continue;
+      const auto a = PixelOfGround(GroundOfCell(end_row, row.first));
+      const auto b = PixelOfGround(GroundOfCell(end_row, row.last + 1.0));
+      if (!a || !b || !camera_.InImage(*a, 8.0) || !camera_.InImage(*b, 8.0)) continue;
+      // The cascaded stage: a 64x64 patch about the pair, corners refined inside it.
+      const Eigen::Vector2d mid = 0.5 * (*a + *b);
+      const cv::Rect patch(static_cast<int>(mid.x()) - 32, static_cast<int>(mid.y()) - 32, 64, 64);
+      const cv::Rect inside = patch & cv::Rect(0, 0, gray8.cols, gray8.rows);
+      if (inside != patch) continue;
+      std::vector<cv::Point2f> corners = {
+          cv::Point2f(static_cast<float>(a->x() - patch.x), static_cast<float>(a->y() - patch.y)),
+          cv::Point2f(static_cast<float>(b->x() - patch.x), static_cast<float>(b->y() - patch.y))};
+      // The search windows of the two corners must not overlap, or both converge on one.
+      const int window = std::min(3, static_cast<int>((*a - *b).norm() / 2.0) - 1);
+      if (window >= 1) {
+        cv::cornerSubPix(
+            gray8(patch), corners, cv::Size(window, window), cv::Size(-1, -1),
+            cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+      }
+      LaneCornerPair pair;
+      pair.lane_id = ids[0];
+      const int index_a = near_end ? 0 : 3, index_b = near_end ? 1 : 2;
+      pair.corners = {
+          KeypointDetection{
+              index_a, {corners[0].x + patch.x, corners[0].y + patch.y}, options_.corner_sigma_px},
+          KeypointDetection{
+              index_b, {corners[1].x + patch.x, corners[1].y + patch.y}, options_.corner_sigma_px}};
+      out->corner_pairs.push_back(pair);
+    }
+  }
+}
+
+}  // namespace semroad

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry/pinhole_camera.h"
+#include "core/geometry/se3.h"
+#include "core/perception/detection.h"
+
+namespace semroad {
+
+/// How painted lines are found (distances on the ground, in the body frame: x forward, y left).
+struct LaneDetectorOptions {
+  double near_m = 4.0, far_m = 32.0;  // ground ahead of the body origin that is searched
+  double half_width_m = 9.0;          // to each side
+  double cell_m = 0.04;               // of the bird's-eye view
+  double max_paint_width_m =
+      0.30;  // wider bright things (crosswalk bars, stop lines) are not lanes
+  double min_paint_width_m = 0.05;
+  double min_length_m = 1.2;         // shorter pieces are not lanes (arrow heads, stains)
+  double dashed_max_length_m = 6.6;  // a whole piece shorter than this is a dash
+  // Dashes are standardized (2 m and 6 m here): only pieces of those lengths, with paint-free
+  // gaps beyond both ends, give corners; other short pieces are fragments.
+  std::vector<double> dash_lengths_m = {2.0, 6.0};
+  double dash_length_tolerance_m = 0.35;
+  double min_contrast_dn = 14.0;         // paint over the asphalt beside it, 8-bit grey
+  double max_asphalt_saturation = 60.0;  // HSV saturation (0-255) of what paint lies on
+  double sample_step_m = 0.5;            // contour samples along x
+  double corner_far_m = 22.0;            // dash corners further ahead are too small to place
+  double sigma_px = 0.524;               // reported per sample (the paper's median, Table I)
+  double corner_sigma_px = 0.717;
+  std::string Check() const;
+};
+
+/// Lane paint from pixels alone: the frame is warped onto the ground plane through the camera's
+/// calibration and mount (a flat road under the vehicle), paint is segmented there as thin
+/// bright stripes (a lateral top-hat), each stripe's left and right edges are sampled every
+/// half metre and refined to sub-pixel precision on the image's gradient, and the ends of
+/// dashes give corner pairs, refined on 64x64 patches with cv::cornerSubPix (Sec. II-C's
+/// cascaded stage).
+class LaneDetector {
+ public:
+  LaneDetector(const PinholeRadtanCamera& camera,
+               const SE3& T_body_cam,
+               const LaneDetectorOptions& options = {});
+
+  /// Appends the lanes and corner pairs of one 8-bit BGR frame.
+  void Detect(const cv::Mat& image_bgr, FrameDetections* out) const;
+
+  /// The bird's-eye view of a frame (for people and tests): rows from far to near, columns from
+  /// left to right.
+  cv::Mat GroundView(const cv::Mat& image_bgr) const;
+  const PinholeRadtanCamera& camera() const { return camera_; }
+
+ private:
+  Eigen::Vector2d GroundOfCell(double row, double col) const;
+  std::optional<Eigen::Vector2d> PixelOfGround(const Eigen::Vector2d& xy) const;
+
+  PinholeRadtanCamera camera_;
+  SE3 T_cam_body_;
+  LaneDetectorOptions options_;
+  int rows_ = 0, cols_ = 0;
+  cv::Mat map_x_, map_y_;  // image pixel of each ground cell
+};
+
+}  // namespace semroad
