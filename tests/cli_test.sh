@@ -44,6 +44,8 @@ for f in results.json table.md error_histogram_poles.png error_histogram_lane_sa
   [ -s "$work/eval/$f" ] || fail "eval-perception: $f missing"
 done
 grep -q '"lane_samples"' "$work/eval/results.json" || fail "eval-perception: results.json without lane samples"
+"$semroad" eval-perception "$work/frames_a" --detector image --out "$work/eval_image" > "$work/eval_image.log" 2>&1 \
+  || { cat "$work/eval_image.log"; fail "eval-perception with the image detector"; }
 if "$semroad" eval-perception "$work/sim_a" --detector oracle --out "$work/eval_none" 2> "$work/eval.err"; then
   fail "eval-perception without labels accepted"
 fi
