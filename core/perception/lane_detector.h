@@ -13,8 +13,8 @@ namespace semroad {
 
 /// How painted lines are found (distances on the ground, in the body frame: x forward, y left).
 struct LaneDetectorOptions {
-  double near_m = 4.0, far_m = 32.0;  // ground ahead of the body origin that is searched
-  double half_width_m = 9.0;          // to each side
+  double near_m = 4.0, far_m = 40.0;  // ground ahead of the body origin that is searched
+  double half_width_m = 12.0;         // to each side
   double cell_m = 0.04;               // of the bird's-eye view
   double max_paint_width_m =
       0.30;  // wider bright things (crosswalk bars, stop lines) are not lanes

@@ -39,7 +39,7 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   // Floors at the detector's measured level on this drive (the 95 % / 90 % are not
   // reached yet), so that a regression shows. Sample errors: the 0.7 px bound.
   EXPECT_GT(samples.precision(), 0.80);
-  EXPECT_GT(samples.recall(), 0.35);
+  EXPECT_GT(samples.recall(), 0.5);
   EXPECT_LT(samples.median_error_px(), 0.7);
   EXPECT_GT(corners.precision(), 0.60);
   EXPECT_LT(corners.median_error_px(), 1.0);
