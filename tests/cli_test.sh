@@ -7,7 +7,7 @@ rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
-for scenario in town_loop hills; do
+for scenario in town_loop hills seasons; do
   "$semroad" world "$src/scenarios/$scenario.yaml" --out "$work/$scenario" > "$work/$scenario.log" 2>&1 \
     || { cat "$work/$scenario.log"; fail "semroad world $scenario"; }
   for f in world.glb topview.png ground_truth/entities.json ground_truth/lanes.json ground_truth/roads.json; do
