@@ -6,6 +6,7 @@ add_library(semroad_core
   geometry/curve_projection.cc
   geometry/geodesy.cc
   geometry/ground_plane.cc
+  geometry/hungarian.cc
   geometry/pinhole_camera.cc
   geometry/random.cc
   geometry/se3.cc
@@ -15,6 +16,7 @@ add_library(semroad_core
   io/messages.cc
   mapping/spline_initialization.cc
   perception/image_detector.cc
+  tracking/ground_reprojection.cc
   perception/lane_detector.cc
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -29,6 +31,8 @@ if(SEMROAD_BUILD_TESTS)
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc
     geometry/ground_plane_test.cc
+    geometry/hungarian_test.cc
+    tracking/ground_reprojection_test.cc
     geometry/pinhole_camera_test.cc
     geometry/random_test.cc
     geometry/se3_test.cc

@@ -1,12 +1,13 @@
 // Rendering plus labelling on town_loop's loc_summer drive (traffic 0.5, shadows on), whole
-// frames and by stage. Arg: the camera's resolution scale in percent (50: 640x400, 100:
-// 1280x800). Pin to two cores to measure what CI has:
+// frames and by stage; and the lane detector on those frames. Arg: the camera's resolution scale in
+// percent (50: 640x400, 100: 1280x800). Pin to two cores to measure what CI has:
 //   taskset -c 0,1 build/bin/semroad_sim_benchmark --benchmark_filter=Render
 
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "core/perception/lane_detector.h"
 #include "sensors/rig.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
@@ -94,6 +95,31 @@ void BM_RenderStageInstances(benchmark::State& state) {
   }
   Finish(state, s, k);
 }
+
+// The lane detector on rendered frames, one thread (what perception costs per frame).
+void BM_LaneDetector(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  std::vector<cv::Mat> frames;
+  for (size_t k = 0; k < 8; ++k)
+    frames.push_back(s.maker->Make(s.Time(20 * k), kDriveEpochNs, k).image);
+  const LaneDetector detector(s.scenario.rig.camera, s.scenario.rig.T_body_cam);
+  cv::setNumThreads(1);
+  size_t k = 0;
+  for (auto _ : state) {
+    FrameDetections out;
+    detector.Detect(frames[k % frames.size()], &out);
+    benchmark::DoNotOptimize(out.lanes.data());
+    ++k;
+  }
+  cv::setNumThreads(-1);
+  Finish(state, s, k);
+}
+BENCHMARK(BM_LaneDetector)
+    ->Arg(50)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 #define SEMROAD_RENDER_BENCHMARK(name) \
   BENCHMARK(name)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)
