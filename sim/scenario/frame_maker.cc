@@ -24,7 +24,7 @@ void FrameMaker::StartDrive(const DriveOptions& drive,
                                        Random(drive.seed).Fork(3));
 }
 
-const std::vector<DynamicObject> FrameMaker::TrafficAt(double t_s) const {
+std::vector<DynamicObject> FrameMaker::TrafficAt(double t_s) const {
   SEMROAD_CHECK(traffic_ != nullptr) << "StartDrive first";
   return traffic_->At(t_s);
 }

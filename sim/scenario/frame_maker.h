@@ -43,7 +43,8 @@ class FrameMaker {
 
   FrameRenderer& renderer() { return renderer_; }
   const RayScene& ray_scene() const { return ray_scene_; }
-  const std::vector<DynamicObject> TrafficAt(double t_s) const;
+  /// The traffic of the current drive at time t.
+  std::vector<DynamicObject> TrafficAt(double t_s) const;
 
  private:
   const Scenario& scenario_;

@@ -51,6 +51,11 @@ Traffic::Traffic(const World& world,
                  Random random)
     : world_(world), ego_(ego) {
   SEMROAD_CHECK(options.density >= 0.0 && options.density <= 1.0) << "density in [0, 1]";
+  int largest_id = 0;
+  for (const Entity& e : world.entities) largest_id = std::max(largest_id, e.instance_id);
+  for (const LaneMarking& m : world.lanes) largest_id = std::max(largest_id, m.instance_id);
+  SEMROAD_CHECK(largest_id < kFirstTrafficInstanceId)
+      << "world instance ids reach the traffic's range (" << kFirstTrafficInstanceId << ")";
   if (options.density <= 0.0) return;
   static const Eigen::Vector3f kPaints[] = {{0.60f, 0.60f, 0.62f}, {0.03f, 0.03f, 0.035f},
                                             {0.50f, 0.05f, 0.03f}, {0.05f, 0.12f, 0.45f},
