@@ -18,10 +18,11 @@ add_library(semroad_core
   perception/image_detector.cc
   tracking/ground_reprojection.cc
   perception/lane_detector.cc
+  perception/point_features.cc
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test

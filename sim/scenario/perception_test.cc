@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
 #include "core/eval/perception_eval.h"
 #include "core/perception/lane_detector.h"
+#include "core/perception/point_features.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
@@ -43,6 +48,104 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   EXPECT_LT(samples.median_error_px(), 0.7);
   EXPECT_GT(corners.precision(), 0.60);
   EXPECT_LT(corners.median_error_px(), 1.0);
+}
+
+TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
+  // Consecutive frames of a drive: corners of the first, their true positions in the second
+  // from the ray-cast depth and the known poses; then KLT tracks and BRISK matches against it.
+  const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
+  const World world = GenerateWorld(scenario.world);
+  const DriveOptions& drive = *scenario.FindDrive("loc_summer");
+  const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
+  const double t0 = 30.0, t1 = 30.1;  // one frame apart at 10 Hz
+  FrameMaker maker(scenario, world);
+  maker.StartDrive(drive, trajectory, {t0, t1});
+  const PinholeRadtanCamera& camera = scenario.rig.camera;
+  const SE3 T_world_cam0 = trajectory.Pose(t0) * scenario.rig.T_body_cam;
+  const SE3 T_cam1_world = Inverse(trajectory.Pose(t1) * scenario.rig.T_body_cam);
+  const RenderedFrame frame0 = maker.Make(t0, kDriveEpochNs, 0);
+  const PointFeatures features = DetectPointFeatures(frame0.image);
+  ASSERT_GT(features.keypoints.size(), 400u);  // about 500 per keyframe (Sec. II-C)
+  EXPECT_EQ(features.descriptors.rows, static_cast<int>(features.keypoints.size()));
+  EXPECT_EQ(features.descriptors.cols, 64);  // BRISK: 512 bits
+  // True positions in frame 1 of the corners on static surfaces (frame 0's traffic is placed).
+  std::vector<std::optional<Eigen::Vector2d>> truth;
+  const auto cast = [&](const Eigen::Vector2d& pixel) {
+    const Eigen::Vector3d ray = T_world_cam0.linear() * camera.Unproject(pixel).normalized();
+    const auto hit = maker.ray_scene().Intersect(T_world_cam0.translation(), ray, 200.0);
+    return std::make_pair(hit, ray);
+  };
+  for (const cv::KeyPoint& k : features.keypoints) {
+    const Eigen::Vector2d pixel(k.pt.x, k.pt.y);
+    const auto [hit, ray] = cast(pixel);
+    // Corners on silhouettes have no single true motion (foreground and background part): keep
+    // those whose neighbourhood lies on the same static surface at nearly the same depth.
+    bool surface = hit && hit->instance_id < kFirstTrafficInstanceId;
+    for (const Eigen::Vector2d& d : {Eigen::Vector2d(2, 0), Eigen::Vector2d(-2, 0),
+                                     Eigen::Vector2d(0, 2), Eigen::Vector2d(0, -2)}) {
+      if (!surface) break;
+      const auto near = cast(pixel + d).first;
+      surface = near && near->instance_id == hit->instance_id &&
+                std::abs(near->distance_m - hit->distance_m) < 0.03 * hit->distance_m;
+    }
+    if (!surface) {
+      truth.push_back(std::nullopt);
+      continue;
+    }
+    truth.push_back(
+        camera.Project(T_cam1_world * (T_world_cam0.translation() + hit->distance_m * ray)));
+  }
+  const RenderedFrame frame1 = maker.Make(t1, kDriveEpochNs + 100000000, 1);
+
+  // KLT (Sec. II-D tracks pole keypoints and GFTT this way).
+  cv::Mat gray0, gray1;
+  cv::cvtColor(frame0.image, gray0, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(frame1.image, gray1, cv::COLOR_BGR2GRAY);
+  std::vector<cv::Point2f> points0, points1;
+  for (const cv::KeyPoint& k : features.keypoints) points0.push_back(k.pt);
+  std::vector<uint8_t> status;
+  std::vector<float> error;
+  cv::calcOpticalFlowPyrLK(gray0, gray1, points0, points1, status, error, cv::Size(21, 21), 3);
+  std::vector<double> klt_errors;
+  int with_truth = 0;
+  for (size_t i = 0; i < points0.size(); ++i) {
+    if (!truth[i] || !camera.InImage(*truth[i])) continue;
+    ++with_truth;
+    if (status[i])
+      klt_errors.push_back((Eigen::Vector2d(points1[i].x, points1[i].y) - *truth[i]).norm());
+  }
+  ASSERT_GT(with_truth, 80);
+  std::sort(klt_errors.begin(), klt_errors.end());
+  const double klt_median = klt_errors[klt_errors.size() / 2];
+  const double within_1px =
+      std::count_if(klt_errors.begin(), klt_errors.end(), [](double e) { return e < 1.0; }) /
+      static_cast<double>(with_truth);
+
+  // BRISK matching between the frames, checked against the same truth.
+  const PointFeatures features1 = DetectPointFeatures(frame1.image);
+  std::vector<cv::DMatch> matches;
+  cv::BFMatcher(cv::NORM_HAMMING, true).match(features.descriptors, features1.descriptors, matches);
+  int checked = 0, correct = 0;
+  for (const cv::DMatch& m : matches) {
+    if (!truth[m.queryIdx]) continue;
+    const cv::Point2f p = features1.keypoints[m.trainIdx].pt;
+    ++checked;
+    correct += (Eigen::Vector2d(p.x, p.y) - *truth[m.queryIdx]).norm() < 2.0;
+  }
+  std::printf(
+      "GFTT %zu, KLT median %.3f px, %.1f %% within 1 px; BRISK %d matches, %.1f %% correct\n",
+      features.keypoints.size(), klt_median, 100.0 * within_1px, checked,
+      100.0 * correct / std::max(1, checked));
+  // KLT on static surfaces: half a pixel median is what Sec. II-D's tracking needs (its gate is
+  // 5 px). The tail is corners on the asphalt's fine procedural grain, which aliases as the
+  // vehicle moves 1.1 m per frame. BRISK between consecutive frames: a random match lands
+  // within 2 px of the truth with probability ~0, so a quarter right shows the descriptors
+  // work; that they are not better is the fragility of conventional points that the paper's
+  // semantic map avoids (measured here, in the note, not assumed).
+  EXPECT_LT(klt_median, 0.5);
+  EXPECT_GT(within_1px, 0.5);
+  EXPECT_GT(checked, 40);
+  EXPECT_GT(static_cast<double>(correct) / checked, 0.25);
 }
 
 }  // namespace
