@@ -121,21 +121,13 @@ void AddFrame(const FrameLabels& labels,
   // beyond max_depth_m are not asked for, and detections on them count neither way.
   std::vector<std::vector<Eigen::Vector2d>> truth_lines, far_lines, detected_lines;
   for (const LaneLabel& l : labels.lanes) {
-    std::vector<Eigen::Vector2d> run, far;
-    int last = -2;
-    const auto flush = [&] {
-      if (static_cast<int>(run.size()) >= options.min_lane_samples) truth_lines.push_back(run);
-      run.clear();
-    };
+    for (auto& run : VisibleRuns(l, options.min_lane_samples, options.max_depth_m))
+      truth_lines.push_back(std::move(run));
+    std::vector<Eigen::Vector2d> far;
     for (const KeypointLabel& s : l.samples) {
-      const bool asked = s.visible && s.depth_m <= options.max_depth_m;
-      if (s.visible && !asked) far.push_back(s.pixel);
-      if (!asked || s.index != last + 1) flush();
-      if (asked) run.push_back(s.pixel);
-      last = asked ? s.index : -2;
+      if (s.visible && s.depth_m > options.max_depth_m) far.push_back(s.pixel);
     }
-    flush();
-    if (!far.empty()) far_lines.push_back(far);
+    if (!far.empty()) far_lines.push_back(std::move(far));
   }
   for (const LaneDetection& d : detections.lanes) detected_lines.push_back(d.samples);
   GroupStats& lanes = (*table)[static_cast<int>(PerceptionGroup::kLaneSamples)];

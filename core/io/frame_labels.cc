@@ -24,20 +24,27 @@ json BoxJson(const std::array<int, 4>& b) { return json::array({b[0], b[1], b[2]
 }  // namespace
 
 bool HasKeypoints(SemanticClass c) {
-  switch (c) {
-    case SemanticClass::kArrowStraight:
-    case SemanticClass::kArrowLeft:
-    case SemanticClass::kArrowRight:
-    case SemanticClass::kDiamond:
-    case SemanticClass::kStopLine:
-    case SemanticClass::kCrosswalk:
-    case SemanticClass::kStreetLamp:
-    case SemanticClass::kSignPole:
-    case SemanticClass::kTrafficLight:
-      return true;
-    default:
-      return false;
+  return IsMapClass(c) && c != SemanticClass::kLaneSolid && c != SemanticClass::kLaneDashed;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> VisibleRuns(const LaneLabel& lane,
+                                                      int min_samples,
+                                                      double max_depth_m) {
+  std::vector<std::vector<Eigen::Vector2d>> runs;
+  std::vector<Eigen::Vector2d> run;
+  const auto flush = [&] {
+    if (static_cast<int>(run.size()) >= min_samples) runs.push_back(run);
+    run.clear();
+  };
+  int last = -2;
+  for (const KeypointLabel& s : lane.samples) {
+    const bool seen = s.visible && s.depth_m <= max_depth_m;
+    if (!seen || s.index != last + 1) flush();
+    if (seen) run.push_back(s.pixel);
+    last = seen ? s.index : -2;
   }
+  flush();
+  return runs;
 }
 
 std::string LabelsToJson(const FrameLabels& labels) {

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,14 @@ struct FrameLabels {
 
 /// True for the classes labelled with keypoints (pole objects and ground signs).
 bool HasKeypoints(SemanticClass c);
+
+/// The visible samples of a lane contour within `max_depth_m`, split where something hides
+/// them (or they leave the range) into runs of consecutive samples; shorter runs than
+/// `min_samples` are dropped.
+std::vector<std::vector<Eigen::Vector2d>> VisibleRuns(
+    const LaneLabel& lane,
+    int min_samples,
+    double max_depth_m = std::numeric_limits<double>::infinity());
 
 /// The JSON text above (compact, pixel coordinates to 1/1000 px).
 std::string LabelsToJson(const FrameLabels& labels);

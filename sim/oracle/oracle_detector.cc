@@ -120,33 +120,22 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
   std::vector<std::pair<int, int>> lane_of_detection;  // (instance id, detection id)
   const OracleGroupOptions& ls = options_.lane_samples;
   for (const LaneLabel& l : labels.lanes) {
-    std::vector<Eigen::Vector2d> run;
-    const auto flush = [&] {
-      if (static_cast<int>(run.size()) >= options_.min_lane_samples) {
-        LaneDetection d;
-        d.lane_id = static_cast<int>(out.lanes.size());
-        d.semantic_class = l.semantic_class;
-        d.sigma_px = ls.sigma_px * kMedianPerSigma;
-        for (const Eigen::Vector2d& p : run) {
-          if (random.Bernoulli(ls.recall)) d.samples.push_back(Noisy(p, ls.sigma_px, random));
-          if (FalsePositive(ls.precision, random)) {
-            // A stray sample off the paint, 5 to 20 px away.
-            const double a = random.Uniform(0.0, 2.0 * M_PI), r = random.Uniform(5.0, 20.0);
-            d.samples.push_back(p + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
-          }
+    for (const std::vector<Eigen::Vector2d>& run : VisibleRuns(l, options_.min_lane_samples)) {
+      LaneDetection d;
+      d.lane_id = static_cast<int>(out.lanes.size());
+      d.semantic_class = l.semantic_class;
+      d.sigma_px = ls.sigma_px * kMedianPerSigma;
+      for (const Eigen::Vector2d& p : run) {
+        if (random.Bernoulli(ls.recall)) d.samples.push_back(Noisy(p, ls.sigma_px, random));
+        if (FalsePositive(ls.precision, random)) {
+          // A stray sample off the paint, 5 to 20 px away.
+          const double a = random.Uniform(0.0, 2.0 * M_PI), r = random.Uniform(5.0, 20.0);
+          d.samples.push_back(p + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
         }
-        lane_of_detection.push_back({l.instance_id, d.lane_id});
-        out.lanes.push_back(std::move(d));
       }
-      run.clear();
-    };
-    int last_index = -2;
-    for (const KeypointLabel& s : l.samples) {
-      if (!s.visible || s.index != last_index + 1) flush();
-      if (s.visible) run.push_back(s.pixel);
-      last_index = s.visible ? s.index : -2;
+      lane_of_detection.push_back({l.instance_id, d.lane_id});
+      out.lanes.push_back(std::move(d));
     }
-    flush();
   }
 
   // Corner pairs: both corners of one end of a dash in view.

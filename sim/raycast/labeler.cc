@@ -114,9 +114,7 @@ FrameLabels ComputeLabels(const World& world,
     o.distance_m = extent.nearest_m;
     if (HasKeypoints(e.semantic_class)) {
       // Ground signs are paint on the road: only their own surface may be that close.
-      const bool pole = e.semantic_class == SemanticClass::kStreetLamp ||
-                        e.semantic_class == SemanticClass::kSignPole ||
-                        e.semantic_class == SemanticClass::kTrafficLight;
+      const bool pole = IsPoleClass(e.semantic_class);
       const double tolerance = pole ? options.own_tolerance_m : 0.05;
       for (const Keypoint& k : e.keypoints) {
         if (auto label = visibility.Label(k.p_world, k.index, e.instance_id, tolerance))

@@ -168,9 +168,7 @@ TEST_F(TownFrames, EmbreeVisibilityAgreesWithTheGlDepthBuffer) {
       total += 1;
     };
     for (const ObjectLabel& o : frame.labels.objects) {
-      const bool pole = o.semantic_class == SemanticClass::kStreetLamp ||
-                        o.semantic_class == SemanticClass::kSignPole ||
-                        o.semantic_class == SemanticClass::kTrafficLight;
+      const bool pole = IsPoleClass(o.semantic_class);
       for (const KeypointLabel& k : o.keypoints) check(k, pole ? 0.35 : 0.1);
     }
     for (const LaneLabel& l : frame.labels.lanes) {

@@ -127,7 +127,9 @@ SceneRenderer::SceneRenderer(const World& world,
                               (shaders::SceneFragmentHeader(g) + shaders::kSceneFragment).c_str());
   }
   shadow_program_ = Link(shaders::kShadowVertex, shaders::kShadowFragment);
-  sky_program_ = Link(shaders::kSkyVertex, shaders::kSkyFragment);
+  sky_program_ = Link(shaders::kSkyVertex, (std::string("#version 450 core\n") +
+                                            shaders::kNoiseFunctions + shaders::kSkyFragment)
+                                               .c_str());
 
   for (const RenderChunk& chunk : BuildRenderChunks(world, options.chunk_size_m)) {
     chunks_.emplace_back();
@@ -161,7 +163,7 @@ SceneRenderer::SceneRenderer(const World& world,
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
 
-  // The colour target: linear radiance in half floats, depth in 32-bit floats.
+  // The colour target: linear radiance and depth in 32-bit floats.
   glGenFramebuffers(1, &framebuffer_);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   glGenRenderbuffers(1, &color_buffer_);

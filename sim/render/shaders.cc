@@ -4,10 +4,27 @@
 
 namespace semroad::sim::shaders {
 
+const char* const kNoiseFunctions = R"(
+float Hash(vec3 p) {
+  p = fract(p * 0.3183099 + vec3(0.71, 0.113, 0.419));
+  p *= 17.0;
+  return fract(p.x * p.y * p.z * (p.x + p.y + p.z));
+}
+float Noise(vec3 x) {
+  vec3 i = floor(x);
+  vec3 f = fract(x);
+  f = f * f * (3.0 - 2.0 * f);
+  return mix(mix(mix(Hash(i), Hash(i + vec3(1, 0, 0)), f.x),
+                 mix(Hash(i + vec3(0, 1, 0)), Hash(i + vec3(1, 1, 0)), f.x), f.y),
+             mix(mix(Hash(i + vec3(0, 0, 1)), Hash(i + vec3(1, 0, 1)), f.x),
+                 mix(Hash(i + vec3(0, 1, 1)), Hash(i + vec3(1, 1, 1)), f.x), f.y), f.z);
+}
+)";
+
 std::string SceneFragmentHeader(int group) {
   return std::string("#version 450 core\n") +
          (group == kFoliageGroup ? "" : "layout(early_fragment_tests) in;\n") + "#define GROUP " +
-         std::to_string(group) + "\n";
+         std::to_string(group) + "\n" + kNoiseFunctions;
 }
 
 // Positions arrive relative to their chunk's origin; `rel` is relative to the camera's position,
@@ -81,11 +98,6 @@ const int kAsphalt = 0, kTerrain = 1, kPaintWhite = 2, kPaintYellow = 3, kMetal 
           kConifer = 11, kFence = 12, kCarBody = 13, kCarGlass = 14, kLampHead = 15,
           kSignalHead = 16;
 
-float Hash(vec3 p) {
-  p = fract(p * 0.3183099 + vec3(0.71, 0.113, 0.419));
-  p *= 17.0;
-  return fract(p.x * p.y * p.z * (p.x + p.y + p.z));
-}
 float Hash2(vec2 p) {
   p = fract(p * vec2(0.3183099, 0.3678794) + vec2(0.71, 0.113));
   p *= 17.0;
@@ -97,15 +109,6 @@ float Noise2(vec2 x) {
   vec2 f = fract(x);
   f = f * f * (3.0 - 2.0 * f);
   return mix(mix(Hash2(i), Hash2(i + vec2(1, 0)), f.x), mix(Hash2(i + vec2(0, 1)), Hash2(i + vec2(1, 1)), f.x), f.y);
-}
-float Noise(vec3 x) {
-  vec3 i = floor(x);
-  vec3 f = fract(x);
-  f = f * f * (3.0 - 2.0 * f);
-  return mix(mix(mix(Hash(i), Hash(i + vec3(1, 0, 0)), f.x),
-                 mix(Hash(i + vec3(0, 1, 0)), Hash(i + vec3(1, 1, 0)), f.x), f.y),
-             mix(mix(Hash(i + vec3(0, 0, 1)), Hash(i + vec3(1, 0, 1)), f.x),
-                 mix(Hash(i + vec3(0, 1, 1)), Hash(i + vec3(1, 1, 1)), f.x), f.y), f.z);
 }
 float Fbm2(vec2 x) {
   return 0.5 * Noise2(x) + 0.3 * Noise2(2.03 * x) + 0.2 * Noise2(4.01 * x);
@@ -260,7 +263,7 @@ void main() {
 }
 )";
 
-const char* const kSkyFragment = R"(#version 450 core
+const char* const kSkyFragment = R"(
 in vec2 v_ndc;
 out vec4 o_radiance;
 uniform mat3 u_world_from_cam;
@@ -271,20 +274,6 @@ uniform vec3 u_sky_zenith;
 uniform vec3 u_sky_horizon;
 uniform vec3 u_ambient_ground;
 uniform float u_cloud_cover;
-float Hash(vec3 p) {
-  p = fract(p * 0.3183099 + vec3(0.71, 0.113, 0.419));
-  p *= 17.0;
-  return fract(p.x * p.y * p.z * (p.x + p.y + p.z));
-}
-float Noise(vec3 x) {
-  vec3 i = floor(x);
-  vec3 f = fract(x);
-  f = f * f * (3.0 - 2.0 * f);
-  return mix(mix(mix(Hash(i), Hash(i + vec3(1, 0, 0)), f.x),
-                 mix(Hash(i + vec3(0, 1, 0)), Hash(i + vec3(1, 1, 0)), f.x), f.y),
-             mix(mix(Hash(i + vec3(0, 0, 1)), Hash(i + vec3(1, 0, 1)), f.x),
-                 mix(Hash(i + vec3(0, 1, 1)), Hash(i + vec3(1, 1, 1)), f.x), f.y), f.z);
-}
 void main() {
   // Camera frame: x right, y down, z forward; NDC y points up.
   vec3 ray_cam = vec3((v_ndc.x - u_inverse_intrinsics.z) * u_inverse_intrinsics.x,

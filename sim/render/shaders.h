@@ -10,13 +10,16 @@ namespace semroad::sim::shaders {
 /// The fragment source is compiled once per material group after SceneFragmentHeader(group).
 extern const char* const kSceneVertex;
 extern const char* const kSceneFragment;
-/// The version line and the group's define; every group but foliage (which discards fragments
-/// of bare crowns) runs early depth tests, so hidden fragments are never shaded.
+/// Value noise (Hash, Noise over vec3) that the scene and sky fragment shaders share.
+extern const char* const kNoiseFunctions;
+/// The version line, the group's define and kNoiseFunctions; every group but foliage (which
+/// discards fragments of bare crowns) runs early depth tests, so hidden fragments are never shaded.
 std::string SceneFragmentHeader(int group);
 /// Depth from the sun for shadow mapping.
 extern const char* const kShadowVertex;
 extern const char* const kShadowFragment;
-/// The sky behind everything, from each pixel's view ray.
+/// The sky behind everything, from each pixel's view ray (after "#version 450 core" and
+/// kNoiseFunctions).
 extern const char* const kSkyVertex;
 extern const char* const kSkyFragment;
 
