@@ -1,6 +1,7 @@
 add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
+  estimation/imu_preintegration.cc
   eval/perception_eval.cc
   geometry/catmull_rom.cc
   geometry/curve_projection.cc
@@ -28,6 +29,7 @@ if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
     geometry/catmull_rom_test.cc
     estimation/factors/spline_observation_factor_test.cc
+    estimation/imu_preintegration_test.cc
     eval/perception_eval_test.cc
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc
