@@ -17,6 +17,7 @@ add_library(semroad_core
   io/messages.cc
   mapping/spline_initialization.cc
   perception/image_detector.cc
+  tracking/frame_motion.cc
   tracking/ground_reprojection.cc
   perception/lane_detector.cc
   perception/point_features.cc

@@ -1,0 +1,87 @@
+// The tracking front end (core/tracking) on simulated drives, against their ground truth.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/io/dataset.h"
+#include "core/tracking/frame_motion.h"
+#include "sensors/dataset_writer.h"
+#include "sim/scenario/simulate_job.h"
+#include "sim/scenario/world_job.h"
+#include "tests/test_support.h"
+
+namespace semroad::sim {
+namespace {
+
+// The sensor streams of a drive (no frames rendered), written and read back as core reads them.
+struct SimulatedDataset {
+  sensors::DatasetContent content;
+  Dataset dataset;
+};
+
+SimulatedDataset SimulateStreams(const std::string& drive_name) {
+  const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
+  const World world = GenerateWorld(scenario.world);
+  const DriveOptions& drive = *scenario.FindDrive(drive_name);
+  SimulatedDataset s;
+  s.content =
+      SimulateDrive(scenario, world, drive, DriveTrajectory(scenario, world, drive).value());
+  const std::string dir = ::testing::TempDir() + "/semroad_tracking_" + drive_name;
+  std::filesystem::remove_all(dir);
+  SEMROAD_CHECK(sensors::WriteDataset(s.content, dir).ok());
+  s.dataset = ReadDataset(dir).value();
+  return s;
+}
+
+struct MotionErrors {
+  std::vector<double> rotation_deg, translation_m;
+  double Max(const std::vector<double>& v) const { return *std::max_element(v.begin(), v.end()); }
+};
+
+MotionErrors FrameMotionErrors(const SimulatedDataset& s) {
+  const FrameMotion motion(s.dataset);
+  MotionErrors e;
+  const auto& poses = s.content.camera_poses;
+  for (size_t i = 0; i + 1 < poses.size(); ++i) {
+    const auto T = motion.CameraMotion(poses[i].first, poses[i + 1].first);
+    if (!T.ok()) continue;  // the first and last seconds lack a GNSS window
+    const SE3 truth = Inverse(poses[i + 1].second) * poses[i].second;
+    e.rotation_deg.push_back(RotationAngle(T.value().linear(), truth.linear()) * 180.0 / M_PI);
+    e.translation_m.push_back((T.value().translation() - truth.translation()).norm());
+  }
+  return e;
+}
+
+TEST(FrameMotionTest, ImuAndGnssGiveTheCameraMotionBetweenFrames) {
+  // map_summer carries RTK at 10 Hz, loc_turns a consumer receiver at 1 Hz.
+  struct Case {
+    std::string drive;
+    double max_translation_m, median_translation_m;
+  };
+  // A ground pixel 10 m ahead moves by about 6 px per metre of translation error (23 px at
+  // 5 m), against the 5 px gate of Sec. II-D. With RTK the parabola through the fixes is good
+  // to a few cm/s except for a second after a change of acceleration (measured max 5.8 cm per
+  // frame). The consumer receiver's 1 Hz fixes need a 5 s window (measured median 2.1 cm,
+  // max 15.9 cm, which a reprojected pixel at 5 m feels as 3.7 px).
+  for (const Case& c : {Case{"map_summer", 0.07, 0.01}, Case{"loc_turns", 0.2, 0.03}}) {
+    const std::string& drive = c.drive;
+    const SimulatedDataset s = SimulateStreams(drive);
+    MotionErrors e = FrameMotionErrors(s);
+    ASSERT_GT(e.rotation_deg.size(), 0.9 * s.content.camera_poses.size()) << drive;
+    // Over one 0.1 s frame interval, the uncorrected gyro bias (0.5 deg/s, 1 sigma, at turn-on)
+    // turns by 0.05 deg, under a pixel at 640x400 (8 px/deg); measured max 0.13 deg.
+    constexpr double kMaxRotationDeg = 0.15;
+    EXPECT_LT(e.Max(e.rotation_deg), kMaxRotationDeg) << drive;
+    EXPECT_LT(e.Max(e.translation_m), c.max_translation_m) << drive;
+    std::sort(e.translation_m.begin(), e.translation_m.end());
+    EXPECT_LT(e.translation_m[e.translation_m.size() / 2], c.median_translation_m) << drive;
+    printf("%s: max rotation %.4f deg, translation median %.4f max %.4f m\n", drive.c_str(),
+           e.Max(e.rotation_deg), e.translation_m[e.translation_m.size() / 2],
+           e.translation_m.back());
+  }
+}
+
+}  // namespace
+}  // namespace semroad::sim
