@@ -3,6 +3,7 @@ add_library(semroad_core
   common/semantic_class.cc
   estimation/imu_preintegration.cc
   eval/perception_eval.cc
+  eval/tracking_eval.cc
   geometry/catmull_rom.cc
   geometry/curve_projection.cc
   geometry/geodesy.cc
@@ -18,6 +19,7 @@ add_library(semroad_core
   mapping/spline_initialization.cc
   perception/image_detector.cc
   tracking/frame_motion.cc
+  tracking/frame_tracker.cc
   tracking/ground_reprojection.cc
   perception/lane_detector.cc
   perception/point_features.cc
@@ -36,6 +38,7 @@ if(SEMROAD_BUILD_TESTS)
     geometry/geodesy_test.cc
     geometry/ground_plane_test.cc
     geometry/hungarian_test.cc
+    tracking/frame_tracker_test.cc
     tracking/ground_reprojection_test.cc
     geometry/pinhole_camera_test.cc
     geometry/random_test.cc

@@ -13,7 +13,11 @@
 
 #include "core/common/check.h"
 #include "core/common/file_io.h"
+#include "core/eval/tracking_eval.h"
+#include "core/geometry/polyline.h"
 #include "core/io/dataset.h"
+#include "core/tracking/frame_motion.h"
+#include "core/tracking/frame_tracker.h"
 
 namespace semroad {
 namespace {
@@ -35,44 +39,42 @@ double Iou(std::array<double, 4> a, std::array<double, 4> b, double margin) {
   return w * h / (area_a + area_b - w * h);
 }
 
-double SegmentDistance(const Eigen::Vector2d& p,
-                       const Eigen::Vector2d& a,
-                       const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double t =
-      ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
 // Distance from a point to a set of polylines (a single point counts as a polyline).
-double PolylineDistance(const Eigen::Vector2d& p,
-                        const std::vector<std::vector<Eigen::Vector2d>>& lines) {
+double PolylinesDistance(const Eigen::Vector2d& p,
+                         const std::vector<std::vector<Eigen::Vector2d>>& lines) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& line : lines) {
-    if (line.size() == 1) best = std::min(best, (line[0] - p).norm());
-    for (size_t i = 1; i < line.size(); ++i)
-      best = std::min(best, SegmentDistance(p, line[i - 1], line[i]));
-  }
+  for (const auto& line : lines) best = std::min(best, PolylineDistance(p, line));
   return best;
 }
 
-void AddFrame(const FrameLabels& labels,
-              const FrameDetections& detections,
-              const PerceptionEvalOptions& options,
-              GroupTable* table) {
-  // Objects: greedy matching by IoU within a class, highest first.
-  std::vector<const ObjectLabel*> truths, ignored;
+// Objects worth asking for and those too small or hidden to count either way.
+struct ObjectTruths {
+  std::vector<const ObjectLabel*> asked, ignored;
+};
+
+ObjectTruths SplitObjectLabels(const FrameLabels& labels, const PerceptionEvalOptions& options) {
+  ObjectTruths out;
   for (const ObjectLabel& o : labels.objects) {
     const int visible = static_cast<int>(std::count_if(
         o.keypoints.begin(), o.keypoints.end(), [](const KeypointLabel& k) { return k.visible; }));
-    (o.visible_px >= options.min_visible_px && visible >= options.min_visible_keypoints ? truths
-                                                                                        : ignored)
+    (o.visible_px >= options.min_visible_px && visible >= options.min_visible_keypoints
+         ? out.asked
+         : out.ignored)
         .push_back(&o);
   }
-  const auto box_of = [](const ObjectLabel& o) {
-    return std::array<double, 4>{static_cast<double>(o.box[0]), static_cast<double>(o.box[1]),
-                                 static_cast<double>(o.box[2]), static_cast<double>(o.box[3])};
-  };
+  return out;
+}
+
+std::array<double, 4> BoxOf(const ObjectLabel& o) {
+  return {static_cast<double>(o.box[0]), static_cast<double>(o.box[1]),
+          static_cast<double>(o.box[2]), static_cast<double>(o.box[3])};
+}
+
+// Greedy matching by IoU within a class, highest first: for each asked label, its detection or
+// -1.
+std::vector<int> MatchObjects(const std::vector<const ObjectLabel*>& truths,
+                              const FrameDetections& detections,
+                              const PerceptionEvalOptions& options) {
   struct Pair {
     double iou;
     size_t truth, detection;
@@ -81,28 +83,45 @@ void AddFrame(const FrameLabels& labels,
   for (size_t t = 0; t < truths.size(); ++t) {
     for (size_t d = 0; d < detections.objects.size(); ++d) {
       if (detections.objects[d].semantic_class != truths[t]->semantic_class) continue;
-      const double iou = Iou(box_of(*truths[t]), detections.objects[d].box, options.box_margin_px);
+      const double iou = Iou(BoxOf(*truths[t]), detections.objects[d].box, options.box_margin_px);
       if (iou >= options.min_box_iou) pairs.push_back({iou, t, d});
     }
   }
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
-  std::vector<bool> truth_used(truths.size(), false),
-      detection_used(detections.objects.size(), false);
+  std::vector<int> match(truths.size(), -1);
+  std::vector<bool> detection_used(detections.objects.size(), false);
   for (const Pair& p : pairs) {
-    if (truth_used[p.truth] || detection_used[p.detection]) continue;
-    truth_used[p.truth] = detection_used[p.detection] = true;
-    const ObjectLabel& truth = *truths[p.truth];
+    if (match[p.truth] >= 0 || detection_used[p.detection]) continue;
+    match[p.truth] = static_cast<int>(p.detection);
+    detection_used[p.detection] = true;
+  }
+  return match;
+}
+
+void AddFrame(const FrameLabels& labels,
+              const FrameDetections& detections,
+              const PerceptionEvalOptions& options,
+              GroupTable* table) {
+  const ObjectTruths split = SplitObjectLabels(labels, options);
+  const std::vector<const ObjectLabel*>& truths = split.asked;
+  const std::vector<const ObjectLabel*>& ignored = split.ignored;
+  const std::vector<int> match = MatchObjects(truths, detections, options);
+  std::vector<bool> detection_used(detections.objects.size(), false);
+  for (size_t t = 0; t < truths.size(); ++t) {
+    if (match[t] < 0) continue;
+    detection_used[match[t]] = true;
+    const ObjectLabel& truth = *truths[t];
     GroupStats& g = (*table)[static_cast<int>(GroupOfClass(truth.semantic_class))];
     g.true_positives += 1;
-    for (const KeypointDetection& k : detections.objects[p.detection].keypoints) {
+    for (const KeypointDetection& k : detections.objects[match[t]].keypoints) {
       for (const KeypointLabel& l : truth.keypoints) {
         if (l.index == k.index && l.visible) g.errors_px.push_back((k.pixel - l.pixel).norm());
       }
     }
   }
   for (size_t t = 0; t < truths.size(); ++t) {
-    if (!truth_used[t])
+    if (match[t] < 0)
       (*table)[static_cast<int>(GroupOfClass(truths[t]->semantic_class))].false_negatives += 1;
   }
   for (size_t d = 0; d < detections.objects.size(); ++d) {
@@ -111,7 +130,7 @@ void AddFrame(const FrameLabels& labels,
     const ObjectDetection& det = detections.objects[d];
     const bool on_ignored = std::any_of(ignored.begin(), ignored.end(), [&](const ObjectLabel* o) {
       return o->semantic_class == det.semantic_class &&
-             Iou(box_of(*o), det.box, options.box_margin_px) >= options.min_box_iou;
+             Iou(BoxOf(*o), det.box, options.box_margin_px) >= options.min_box_iou;
     });
     if (!on_ignored)
       (*table)[static_cast<int>(GroupOfClass(det.semantic_class))].false_positives += 1;
@@ -133,18 +152,18 @@ void AddFrame(const FrameLabels& labels,
   GroupStats& lanes = (*table)[static_cast<int>(PerceptionGroup::kLaneSamples)];
   for (const auto& line : detected_lines) {
     for (const Eigen::Vector2d& p : line) {
-      const double e = PolylineDistance(p, truth_lines);
+      const double e = PolylinesDistance(p, truth_lines);
       if (e <= options.match_px) {
         lanes.true_positives += 1;
         lanes.errors_px.push_back(e);
-      } else if (PolylineDistance(p, far_lines) > options.match_px) {
+      } else if (PolylinesDistance(p, far_lines) > options.match_px) {
         lanes.false_positives += 1;
       }
     }
   }
   for (const auto& line : truth_lines) {
     for (const Eigen::Vector2d& p : line) {
-      if (PolylineDistance(p, detected_lines) > options.match_px) lanes.false_negatives += 1;
+      if (PolylinesDistance(p, detected_lines) > options.match_px) lanes.false_negatives += 1;
     }
   }
 
@@ -225,6 +244,24 @@ cv::Mat Histogram(const GroupStats& g, const std::string& title) {
   return image;
 }
 
+// Lane stripes are numbered line * kStripesPerLine + the index of the dash's far end.
+constexpr int64_t kStripesPerLine = 1000000;
+
+// JSON null for NaN (no data), else the number.
+nlohmann::json Number(double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); }
+
+// The distance driven between two times, from the ground-truth states (0 without them).
+double DistanceDriven(const Dataset& d, int64_t t0_ns, int64_t t1_ns) {
+  const auto at = [&](int64_t t) {
+    const auto it =
+        std::lower_bound(d.ground_truth.begin(), d.ground_truth.end(), t,
+                         [](const GroundTruthState& s, int64_t time) { return s.t_ns < time; });
+    return it == d.ground_truth.end() ? d.ground_truth.back().p_world_imu : it->p_world_imu;
+  };
+  if (d.ground_truth.empty()) return 0.0;
+  return (at(t1_ns) - at(t0_ns)).norm();
+}
+
 }  // namespace
 
 const char* PerceptionGroupName(PerceptionGroup g) {
@@ -285,6 +322,94 @@ PerceptionEvaluator::PerceptionEvaluator(const PerceptionEvalOptions& options) :
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
 }
 
+DetectionTruthIds TruthIdsOf(const FrameLabels& labels,
+                             const FrameDetections& detections,
+                             const PerceptionEvalOptions& options) {
+  DetectionTruthIds ids;
+  ids.objects.assign(detections.objects.size(), -1);
+  const ObjectTruths split = SplitObjectLabels(labels, options);
+  const std::vector<int> match = MatchObjects(split.asked, detections, options);
+  for (size_t t = 0; t < match.size(); ++t) {
+    if (match[t] >= 0) ids.objects[match[t]] = split.asked[t]->instance_id;
+  }
+
+  // Lanes: the painted stripe (the line, and for dashed lines the dash) with the most samples
+  // within match_px. The two contours of one line count as one: far away or seen at a grazing
+  // angle they lie closer than match_px, and no judge can tell them apart. A dash is a run of
+  // consecutive sample indices in the label, which lists the dash's samples whether they are
+  // visible or not.
+  std::vector<std::pair<int64_t, std::vector<Eigen::Vector2d>>> stripes;
+  for (const LaneLabel& l : labels.lanes) {
+    // A dash is named by the index of its far end: the near end's samples leave the list once
+    // they pass behind the camera, the far end's only beyond the label range.
+    const bool dashed = l.semantic_class == SemanticClass::kLaneDashed;
+    for (size_t first = 0; first < l.samples.size();) {
+      size_t last = first;
+      while (dashed && last + 1 < l.samples.size() &&
+             l.samples[last + 1].index == l.samples[last].index + 1)
+        ++last;
+      if (!dashed) last = l.samples.size() - 1;
+      const int64_t id = static_cast<int64_t>(l.instance_id) * kStripesPerLine +
+                         (dashed ? l.samples[last].index : 0);
+      std::vector<Eigen::Vector2d> pixels;
+      for (size_t k = first; k <= last; ++k) {
+        // Beyond max_depth_m the two contours of one line merge into a pixel or two.
+        const KeypointLabel& sample = l.samples[k];
+        if (sample.visible && sample.depth_m <= options.max_depth_m) pixels.push_back(sample.pixel);
+      }
+      if (!pixels.empty()) stripes.push_back({id, std::move(pixels)});
+      first = last + 1;
+    }
+  }
+  for (const LaneDetection& d : detections.lanes) {
+    std::map<int64_t, int> votes;
+    for (const Eigen::Vector2d& p : d.samples) {
+      // A sample within match_px of two stripes (lines converging far away) names neither.
+      int64_t near_id = -1;
+      bool ambiguous = false;
+      for (const auto& [id, line] : stripes) {
+        if (PolylineDistance(p, line) > options.match_px || id == near_id) continue;
+        ambiguous = near_id >= 0;
+        near_id = id;
+        if (ambiguous) break;
+      }
+      if (near_id >= 0 && !ambiguous) votes[near_id] += 1;
+    }
+    // The line the most samples voted for, and every stripe of it they lie on.
+    int64_t id = -1;
+    int most = 0;
+    for (const auto& [key, n] : votes) {
+      if (n > most) {
+        most = n;
+        id = key;
+      }
+    }
+    std::vector<int64_t> stripes_of_line;
+    for (const auto& [key, n] : votes) {
+      if (id >= 0 && key / kStripesPerLine == id / kStripesPerLine) stripes_of_line.push_back(key);
+    }
+    ids.lanes.push_back(id >= 0 ? id / kStripesPerLine : -1);
+    ids.lane_stripes.push_back(std::move(stripes_of_line));
+  }
+
+  // Corner pairs: the dash end of the labelled corner near the pair's first corner, unless
+  // corners of two dash ends lie that near (dashes far away).
+  for (const LaneCornerPair& pair : detections.corner_pairs) {
+    int64_t id = -1;
+    bool ambiguous = false;
+    for (const CornerLabel& c : labels.corners) {
+      const double e = (c.point.pixel - pair.corners[0].pixel).norm();
+      if (!c.point.visible || c.point.depth_m > options.max_depth_m || e > options.match_px)
+        continue;
+      const int64_t end = 2 * (static_cast<int64_t>(c.lane_id) * 100000 + c.dash) + (c.corner >= 2);
+      ambiguous = ambiguous || (id >= 0 && id != end);
+      id = end;
+    }
+    ids.corner_pairs.push_back(ambiguous ? -1 : id);
+  }
+  return ids;
+}
+
 void PerceptionEvaluator::Add(const FrameLabels& labels, const FrameDetections& detections) {
   GroupTable frame;
   AddFrame(labels, detections, options_, &frame);
@@ -330,7 +455,9 @@ std::string PerceptionTableMarkdown(const PerceptionEvaluator& e, const std::str
   return out;
 }
 
-std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::string& detector) {
+std::string PerceptionResultsJson(const PerceptionEvaluator& e,
+                                  const TrackingEvaluator* tracking,
+                                  const std::string& detector) {
   nlohmann::json j;
   j["detector"] = detector;
   j["frames"] = e.frames();
@@ -338,14 +465,11 @@ std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::strin
     nlohmann::json out;
     for (int g = 0; g < kPerceptionGroups; ++g) {
       const GroupStats& s = t[g];
-      const auto number = [](double v) {
-        return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
-      };
       out[PerceptionGroupName(static_cast<PerceptionGroup>(g))] = {
-          {"precision", number(s.precision())},
-          {"recall", number(s.recall())},
-          {"mean_px_error", number(s.mean_error_px())},
-          {"median_px_error", number(s.median_error_px())},
+          {"precision", Number(s.precision())},
+          {"recall", Number(s.recall())},
+          {"mean_px_error", Number(s.mean_error_px())},
+          {"median_px_error", Number(s.median_error_px())},
           {"true_positives", s.true_positives},
           {"false_positives", s.false_positives},
           {"false_negatives", s.false_negatives}};
@@ -354,6 +478,18 @@ std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::strin
   };
   j["overall"] = groups(e.overall());
   for (const auto& [preset, t] : e.by_appearance()) j["by_appearance"][preset] = groups(t);
+  if (tracking != nullptr) {
+    j["tracking"]["distance_m"] = tracking->distance_m();
+    for (int g = 0; g < kPerceptionGroups; ++g) {
+      const TrackingStats& s = tracking->table()[g];
+      const auto group = static_cast<PerceptionGroup>(g);
+      j["tracking"][PerceptionGroupName(group)] = {
+          {"association_precision", Number(s.association_precision())},
+          {"links", s.links},
+          {"id_switches", s.id_switches},
+          {"id_switches_per_100m", Number(tracking->IdSwitchesPer100m(group))}};
+    }
+  }
   return j.dump(2) + "\n";
 }
 
@@ -378,6 +514,7 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
   if (datasets.empty())
     return Error{dataset_dir + ": no dataset (a folder holding mav0/) here or below"};
   PerceptionEvaluator evaluator(options);
+  TrackingEvaluator tracking(options);
   PerceptionEvalSummary summary;
   for (size_t i = 0; i < datasets.size(); ++i) {
     Result<Dataset> dataset = ReadDataset(datasets[i]);
@@ -386,6 +523,12 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
     const std::string labels_dir = datasets[i] + "/mav0/cam0/labels/";
     progress << "[" << i + 1 << "/" << datasets.size() << "] " << datasets[i] << ": "
              << dataset->frames.size() << " frames" << std::flush;
+    const FrameMotion motion(dataset.value());
+    FrameTracker tracker(dataset->camera_calibration.camera,
+                         GroundPlaneFromExtrinsics(dataset->camera_calibration.T_body_cam));
+    tracking.StartDrive();
+    bool track = true;
+    int64_t prev_t_ns = -1;
     for (const CameraFrame& f : dataset->frames) {
       const std::string label_path = labels_dir + std::to_string(f.t_ns) + ".json";
       Result<std::string> text = ReadFile(label_path);
@@ -393,15 +536,33 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
         return Error{label_path + ": no labels for this frame (render the dataset with frames)"};
       Result<FrameLabels> labels = ParseLabels(text.value(), label_path);
       if (!labels.ok()) return labels.error();
+      // The tracker follows pole keypoints and corners by optical flow, so it needs the image
+      // even when the detector does not.
+      const std::string image_path = datasets[i] + "/mav0/cam0/data/" + f.filename;
       cv::Mat image;
-      if (detector->NeedsImage()) {
-        const std::string image_path = datasets[i] + "/mav0/cam0/data/" + f.filename;
+      if (detector->NeedsImage() || track) {
         image = cv::imread(image_path, cv::IMREAD_COLOR);
-        if (image.empty()) return Error{image_path + ": cannot read the frame"};
+        if (image.empty() && detector->NeedsImage())
+          return Error{image_path + ": cannot read the frame"};
+        if (image.empty()) {
+          progress << " (no images: tracking not judged)";
+          track = false;
+        }
       }
       Result<FrameDetections> detections = detector->Detect(f.t_ns, image);
       if (!detections.ok()) return detections.error();
       evaluator.Add(labels.value(), detections.value());
+      if (!track) continue;
+      SE3 T_cam_prevcam = SE3::Identity();
+      double distance_m = 0.0;
+      if (prev_t_ns >= 0) {
+        const Result<SE3> T = motion.CameraMotion(prev_t_ns, f.t_ns);
+        if (T.ok()) T_cam_prevcam = T.value();
+        distance_m = DistanceDriven(dataset.value(), prev_t_ns, f.t_ns);
+      }
+      prev_t_ns = f.t_ns;
+      const TrackedFrame tracked = tracker.Track(image, detections.value(), T_cam_prevcam);
+      tracking.Add(labels.value(), tracked.detections, distance_m);
     }
     progress << std::endl;
     summary.datasets += 1;
@@ -410,12 +571,13 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
   fs::create_directories(out_dir, ec);
   if (ec) return Error{out_dir + ": cannot create folder: " + ec.message()};
   if (Status s = WriteFileAtomic(out_dir + "/results.json",
-                                 PerceptionResultsJson(evaluator, detector_name));
+                                 PerceptionResultsJson(evaluator, &tracking, detector_name));
       !s.ok())
     return s.error();
   if (Status s = WriteFileAtomic(
           out_dir + "/table.md",
-          PerceptionTableMarkdown(evaluator, "Perception: " + detector_name + " detector"));
+          PerceptionTableMarkdown(evaluator, "Perception: " + detector_name + " detector") +
+              TrackingTableMarkdown(tracking));
       !s.ok())
     return s.error();
   for (int g = 0; g < kPerceptionGroups; ++g) {

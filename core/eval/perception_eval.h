@@ -53,6 +53,19 @@ struct GroupStats {
 
 using GroupTable = std::array<GroupStats, kPerceptionGroups>;
 
+/// The ground-truth identity of each detection of a frame, to judge tracks with: the label
+/// instance an object matched; the painted line most of a lane's samples lie on (either of its
+/// contours), with the stripes of that line they lie on (its dashes, or the whole of a solid
+/// line); the dash end (lane, dash, start or end) of the labelled corners near a corner pair's
+/// first corner. -1 where none, or where two lie within match_px (too crowded to judge).
+struct DetectionTruthIds {
+  std::vector<int64_t> objects, lanes, corner_pairs;
+  std::vector<std::vector<int64_t>> lane_stripes;  // sorted
+};
+DetectionTruthIds TruthIdsOf(const FrameLabels& labels,
+                             const FrameDetections& detections,
+                             const PerceptionEvalOptions& options);
+
 /// Accumulates frames of detections against their labels.
 class PerceptionEvaluator {
  public:
@@ -75,9 +88,12 @@ class PerceptionEvaluator {
 
 /// The paper's Table I for these results, as Markdown (overall, then per preset).
 std::string PerceptionTableMarkdown(const PerceptionEvaluator& e, const std::string& title);
+class TrackingEvaluator;
 /// results.json: per group and per preset, precision, recall (fractions), mean and median pixel
-/// errors, counts.
-std::string PerceptionResultsJson(const PerceptionEvaluator& e, const std::string& detector);
+/// errors, counts; with `tracking`, its association precision and id switches per group.
+std::string PerceptionResultsJson(const PerceptionEvaluator& e,
+                                  const TrackingEvaluator* tracking,
+                                  const std::string& detector);
 
 struct PerceptionEvalSummary {
   int datasets = 0;
@@ -86,8 +102,9 @@ struct PerceptionEvalSummary {
 
 /// `semroad eval-perception`: every dataset under `dataset_dir` (the folder itself if it holds
 /// mav0/, else its subfolders that do), each frame through the detector `make_detector` builds
-/// for that dataset, compared with the labels in mav0/cam0/labels/. Writes results.json,
-/// table.md and error_histogram_<group>.png into `out_dir`.
+/// for that dataset, compared with the labels in mav0/cam0/labels/, and through the tracker
+/// (core/tracking) when the dataset has images. Writes results.json, table.md (with the
+/// tracking table) and error_histogram_<group>.png into `out_dir`.
 Result<PerceptionEvalSummary> RunPerceptionEval(
     const std::string& dataset_dir,
     const std::string& detector_name,

@@ -103,7 +103,7 @@ TEST(PerceptionEvalTest, MissesPhantomsWrongClassesAndOffsetsAreCounted) {
   EXPECT_EQ(lanes.false_negatives, 0);
   // Distance to the labelled polyline (slope 2:1 down-right): 1 px across is 2 / sqrt(5) px off.
   EXPECT_NEAR(lanes.median_error_px(), 2.0 / std::sqrt(5.0), 1e-9);
-  const std::string json = PerceptionResultsJson(e, "test");
+  const std::string json = PerceptionResultsJson(e, nullptr, "test");
   EXPECT_NE(json.find("\"median_px_error\""), std::string::npos);
   EXPECT_NE(PerceptionTableMarkdown(e, "t").find("| precision %"), std::string::npos);
 }

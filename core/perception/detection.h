@@ -28,6 +28,7 @@ struct ObjectDetection {
   std::array<double, 4> box = {0, 0, 0, 0};  // u_min, v_min, u_max, v_max
   double score = 1.0;
   std::vector<KeypointDetection> keypoints;
+  int track_id = -1;  // set by the tracker (core/tracking); -1 before tracking
 };
 
 /// Samples along one contour of a painted line (each line has a left and a right contour).
@@ -36,6 +37,7 @@ struct LaneDetection {
   SemanticClass semantic_class = SemanticClass::kLaneSolid;  // or kLaneDashed
   std::vector<Eigen::Vector2d> samples;
   double sigma_px = 0.5;  // measurement sigma of each sample (Eq. 6)
+  int track_id = -1;      // set by the tracker
 };
 
 /// The two corners across one end of a dash: index 0 start-left and 1 start-right, or 2
@@ -43,6 +45,7 @@ struct LaneDetection {
 struct LaneCornerPair {
   int lane_id = 0;  // the LaneDetection of the dashed line it lies on, -1 if none
   std::array<KeypointDetection, 2> corners;
+  int track_id = -1;  // set by the tracker
 };
 
 struct FrameDetections {

@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/eval/tracking_eval.h"
 #include "core/io/dataset.h"
 #include "core/tracking/frame_motion.h"
+#include "core/tracking/frame_tracker.h"
 #include "sensors/dataset_writer.h"
+#include "sim/oracle/oracle_detector.h"
+#include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
 #include "tests/test_support.h"
@@ -81,6 +85,52 @@ TEST(FrameMotionTest, ImuAndGnssGiveTheCameraMotionBetweenFrames) {
            e.Max(e.rotation_deg), e.translation_m[e.translation_m.size() / 2],
            e.translation_m.back());
   }
+}
+
+TEST(FrameTrackerTest, OracleDetectionsKeepTheirIdentityOnARenderedDrive) {
+  // Six seconds of map_summer at 10 Hz (14 s to 20 s: lamps, a sign pole, ground signs, solid
+  // and dashed lines), rendered; detections from the oracle with the paper's Table I noise, so
+  // association is judged on realistic pixels.
+  const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
+  const World world = GenerateWorld(scenario.world);
+  const DriveOptions& drive = *scenario.FindDrive("map_summer");
+  const SimulatedDataset s = SimulateStreams("map_summer");
+  constexpr size_t kFirst = 140, kFrames = 60;
+  std::vector<double> times;
+  for (size_t k = kFirst; k < kFirst + kFrames; ++k)
+    times.push_back(SecondsFromNs(s.dataset.frames[k].t_ns - kDriveEpochNs));
+  const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
+  FrameMaker maker(scenario, world);
+  maker.StartDrive(drive, trajectory, times);  // keeps a reference to the trajectory
+  const OracleDetector oracle("", OracleOptions{});
+  const FrameMotion motion(s.dataset);
+  FrameTracker tracker(s.dataset.camera_calibration.camera,
+                       GroundPlaneFromExtrinsics(s.dataset.camera_calibration.T_body_cam));
+  TrackingEvaluator evaluator;
+  size_t min_points = 1000;
+  for (size_t k = 0; k < kFrames; ++k) {
+    const int64_t t_ns = s.dataset.frames[kFirst + k].t_ns;
+    const RenderedFrame frame = maker.Make(times[k], t_ns, kFirst + k);
+    const SE3 T = k == 0 ? SE3::Identity()
+                         : motion.CameraMotion(s.dataset.frames[kFirst + k - 1].t_ns, t_ns).value();
+    const TrackedFrame tracked = tracker.Track(frame.image, oracle.FromLabels(frame.labels), T);
+    evaluator.Add(frame.labels, tracked.detections, 1.0);
+    if (k > 0) min_points = std::min(min_points, tracked.points.size());
+  }
+  // The issue asks for 99 % association precision (measured here: 100 % for objects and
+  // corners, 99.1 % for lanes). Every group must have been followed at all.
+  constexpr double kMinPrecision = 0.99;
+  for (int g = 0; g < kPerceptionGroups; ++g) {
+    const TrackingStats& stats = evaluator.table()[g];
+    const char* name = PerceptionGroupName(static_cast<PerceptionGroup>(g));
+    printf("%s: %lld links, precision %.4f, %lld id switches\n", name,
+           static_cast<long long>(stats.links), stats.association_precision(),
+           static_cast<long long>(stats.id_switches));
+    EXPECT_GT(stats.links, 20) << name;
+    EXPECT_GE(stats.association_precision(), kMinPrecision) << name;
+  }
+  // GFTT corners are topped up to the tracker's floor every frame.
+  EXPECT_GE(min_points, static_cast<size_t>(TrackerOptions{}.min_points));
 }
 
 }  // namespace
