@@ -1,13 +1,16 @@
 // Rendering plus labelling on town_loop's loc_summer drive (traffic 0.5, shadows on), whole
-// frames and by stage; and the lane detector on those frames. Arg: the camera's resolution scale in
-// percent (50: 640x400, 100: 1280x800). Pin to two cores to measure what CI has:
+// frames and by stage; and the lane detector, and detection plus tracking, on those frames. Arg:
+// the camera's resolution scale in percent (50: 640x400, 100: 1280x800). Pin to two cores to
+// measure what CI has:
 //   taskset -c 0,1 build/bin/semroad_sim_benchmark --benchmark_filter=Render
 
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "core/perception/image_detector.h"
 #include "core/perception/lane_detector.h"
+#include "core/tracking/frame_tracker.h"
 #include "sensors/rig.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
@@ -120,6 +123,38 @@ BENCHMARK(BM_LaneDetector)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
+
+// Detection and tracking of consecutive frames on one thread: what the front end of Sec.
+// II-C/D costs per frame (the paper: 42 ms on a GPU). The camera motion comes from the true
+// trajectory; its own cost (an IMU preintegration) is negligible beside these.
+void BM_DetectAndTrack(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  constexpr size_t kFrames = 30;
+  std::vector<cv::Mat> frames;
+  for (size_t k = 0; k < kFrames; ++k)
+    frames.push_back(s.maker->Make(s.Time(k), kDriveEpochNs, k).image);
+  ImageDetector detector(CameraCalibration{s.scenario.rig.T_body_cam, 10.0, s.scenario.rig.camera});
+  const GroundPlane ground = GroundPlaneFromExtrinsics(s.scenario.rig.T_body_cam);
+  auto tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground);
+  cv::setNumThreads(1);
+  size_t k = 0;
+  for (auto _ : state) {
+    const size_t i = k % kFrames;
+    if (i == 0 && k > 0) {
+      state.PauseTiming();  // the drive starts over: a new tracker
+      tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground);
+      state.ResumeTiming();
+    }
+    const SE3 T_cam_prevcam = i == 0 ? SE3::Identity() : Inverse(s.Camera(i)) * s.Camera(i - 1);
+    FrameDetections detections = detector.Detect(0, frames[i]).value();
+    const TrackedFrame tracked = tracker->Track(frames[i], std::move(detections), T_cam_prevcam);
+    benchmark::DoNotOptimize(tracked.points.data());
+    ++k;
+  }
+  cv::setNumThreads(-1);
+  Finish(state, s, k);
+}
+BENCHMARK(BM_DetectAndTrack)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 #define SEMROAD_RENDER_BENCHMARK(name) \
   BENCHMARK(name)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)
