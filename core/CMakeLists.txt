@@ -31,6 +31,7 @@ target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
     geometry/catmull_rom_test.cc
+    estimation/factors/factors_test.cc
     estimation/factors/spline_observation_factor_test.cc
     estimation/imu_preintegration_test.cc
     eval/perception_eval_test.cc
@@ -44,6 +45,6 @@ if(SEMROAD_BUILD_TESTS)
     geometry/random_test.cc
     geometry/se3_test.cc
   )
-  target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gtest_main)
+  target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gmock GTest::gtest_main)
   gtest_discover_tests(semroad_core_test DISCOVERY_TIMEOUT 60)
 endif()

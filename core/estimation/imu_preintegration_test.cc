@@ -6,33 +6,18 @@
 
 #include "core/geometry/random.h"
 #include "core/geometry/se3.h"
+#include "tests/analytic_motion.h"
 
 namespace semroad {
 namespace {
 
-// An analytic motion: constant body rate, a position with non-zero acceleration and jerk. The
-// IMU readings are its exact rate and specific force, so the truth does not come from any
-// integrator.
-const Eigen::Vector3d kOmega(0.05, -0.08, 0.3);  // rad/s in the IMU frame
-const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);
-Eigen::Matrix3d R(double t) { return ExpSO3(Eigen::Vector3d(0.1, 0.0, 0.5)) * ExpSO3(kOmega * t); }
-Eigen::Vector3d P(double t) {
-  return {10.0 * t + std::sin(t), 2.0 * std::cos(0.7 * t), 0.3 * t * t};
-}
-Eigen::Vector3d V(double t) { return {10.0 + std::cos(t), -1.4 * std::sin(0.7 * t), 0.6 * t}; }
-Eigen::Vector3d A(double t) { return {-std::sin(t), -0.98 * std::cos(0.7 * t), 0.6}; }
-
+const testing::AnalyticMotion kMotion;
+const Eigen::Vector3d kGravity = kMotion.g_world;
+Eigen::Matrix3d R(double t) { return kMotion.R(t); }
+Eigen::Vector3d P(double t) { return kMotion.P(t); }
+Eigen::Vector3d V(double t) { return kMotion.V(t); }
 std::vector<ImuMeasurement> Samples(double t_end_s, double rate_hz) {
-  std::vector<ImuMeasurement> imu;
-  for (int k = 0; k <= static_cast<int>(t_end_s * rate_hz); ++k) {
-    const double t = k / rate_hz;
-    ImuMeasurement m;
-    m.t_ns = static_cast<int64_t>(std::llround(t * 1e9));
-    m.gyro_rad_s = kOmega;
-    m.accel_mps2 = R(t).transpose() * (A(t) - kGravity);
-    imu.push_back(m);
-  }
-  return imu;
+  return kMotion.Samples(t_end_s, rate_hz);
 }
 
 TEST(ImuPreintegrationTest, PredictsTheAnalyticMotion) {

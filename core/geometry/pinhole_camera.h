@@ -54,4 +54,19 @@ bool ProjectRadtan(const PinholeRadtanCamera& c,
   return true;
 }
 
+/// The reprojection residual of Eq. 5 and 6, (observed - pi(p_cam)) * sqrt_info, into
+/// residual[0..1]; false behind the camera.
+template <typename T>
+bool ReprojectionResidual(const PinholeRadtanCamera& c,
+                          const Eigen::Matrix<T, 3, 1>& p_cam,
+                          const Eigen::Vector2d& observed,
+                          double sqrt_info,
+                          T* residual) {
+  Eigen::Matrix<T, 2, 1> projected;
+  if (!ProjectRadtan(c, p_cam, &projected)) return false;
+  residual[0] = (T(observed.x()) - projected.x()) * sqrt_info;
+  residual[1] = (T(observed.y()) - projected.y()) * sqrt_info;
+  return true;
+}
+
 }  // namespace semroad

@@ -43,11 +43,7 @@ class SplineObservationFactor {
     const Eigen::Matrix<T, 3, 1> point_world =
         CatmullRomPoint(c0, c1, c2, c3, T(t[0] - double(segment_)), tension_);
     const Eigen::Matrix<T, 3, 1> point_cam = q.conjugate() * (point_world - p);
-    Eigen::Matrix<T, 2, 1> projected;
-    if (!ProjectRadtan(camera_, point_cam, &projected)) return false;
-    residual[0] = (T(pixel_.x()) - projected.x()) * sqrt_info_;
-    residual[1] = (T(pixel_.y()) - projected.y()) * sqrt_info_;
-    return true;
+    return ReprojectionResidual(camera_, point_cam, pixel_, sqrt_info_, residual);
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& pixel,

@@ -1,0 +1,356 @@
+// The factors of Sec. II-F: zero at the truth, Jacobians against numeric differentiation, and
+// small problems that converge to the truth from perturbed starts.
+
+#include <ceres/ceres.h>
+#include <ceres/manifold_test_utils.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "core/estimation/factors/gnss_factor.h"
+#include "core/estimation/factors/imu_factor.h"
+#include "core/estimation/factors/point_factors.h"
+#include "core/estimation/manifolds.h"
+#include "core/geometry/random.h"
+#include "tests/analytic_motion.h"
+#include "tests/test_camera.h"
+
+namespace semroad {
+namespace {
+
+// A pose as the two blocks the factors take.
+struct PoseBlocks {
+  Eigen::Quaterniond q;
+  Eigen::Vector3d p;
+  explicit PoseBlocks(const SE3& T) : q(T.linear()), p(T.translation()) {}
+  SE3 ToSE3() const { return MakeSE3(q, p); }
+};
+
+// Checks a factor's autodiff Jacobians against central differences of the same functor at
+// `blocks` (ambient coordinates; the manifolds only map them to tangent spaces).
+template <typename Functor, int kResiduals, int... kBlocks>
+void ExpectJacobiansMatch(const Functor& functor, const std::vector<double*>& blocks) {
+  ceres::AutoDiffCostFunction<Functor, kResiduals, kBlocks...> autodiff(new Functor(functor));
+  ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, kResiduals, kBlocks...> numeric(
+      new Functor(functor));
+  const std::vector<int> sizes = {kBlocks...};
+  std::vector<Eigen::MatrixXd> J(sizes.size()), N(sizes.size());
+  std::vector<double*> j_ptr, n_ptr;
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    J[b].resize(kResiduals, sizes[b]);
+    N[b].resize(kResiduals, sizes[b]);
+    j_ptr.push_back(J[b].data());
+    n_ptr.push_back(N[b].data());
+  }
+  // Ceres fills row-major Jacobians; the comparison does not care about the layout.
+  Eigen::Matrix<double, kResiduals, 1> r, r_numeric;
+  ASSERT_TRUE(autodiff.Evaluate(blocks.data(), r.data(), j_ptr.data()));
+  ASSERT_TRUE(numeric.Evaluate(blocks.data(), r_numeric.data(), n_ptr.data()));
+  // Central differences agree with exact derivatives to about 1e-8 of each block's largest
+  // entry; 1e-6 flags a wrong derivative by orders of magnitude.
+  constexpr double kRelativePrecision = 1e-6;
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    const double scale = std::max(1.0, J[b].cwiseAbs().maxCoeff());
+    EXPECT_LT((J[b] - N[b]).cwiseAbs().maxCoeff(), kRelativePrecision * scale)
+        << "block " << b << "\nautodiff:\n"
+        << J[b] << "\nnumeric:\n"
+        << N[b];
+  }
+}
+
+TEST(PlaneManifoldTest, InvariantsHold) {
+  const PlaneManifold manifold;
+  Random random(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    ceres::Vector x(4), y(4), delta(3);
+    for (int i = 0; i < 4; ++i) {
+      x[i] = random.Gaussian(1.0);
+      y[i] = random.Gaussian(1.0);
+    }
+    x.head(3).normalize();
+    y.head(3).normalize();
+    for (int i = 0; i < 3; ++i) delta[i] = random.Gaussian(0.3);
+    // Ceres's own tolerance for its sphere manifold tests.
+    constexpr double kTolerance = 1e-9;
+    using namespace ceres;  // NOLINT: the macro names Ceres's matchers unqualified
+    EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(manifold, x, delta, y, kTolerance);
+  }
+}
+
+TEST(PlaneManifoldTest, BlockRoundTripsEquationOne) {
+  GroundPlane G;
+  G.theta_rad = -1.3;
+  G.phi_rad = 0.4;
+  G.d_m = 1.5;
+  const Eigen::Vector4d block = PlaneBlock(G);
+  const GroundPlane back = PlaneFromBlock(block.data());
+  EXPECT_NEAR(back.theta_rad, G.theta_rad, 1e-12);
+  EXPECT_NEAR(back.phi_rad, G.phi_rad, 1e-12);
+  EXPECT_NEAR(back.d_m, G.d_m, 1e-12);
+}
+
+// --- IMU and GNSS --------------------------------------------------------------------------
+
+struct ImuScene {
+  testing::AnalyticMotion motion;
+  std::vector<ImuMeasurement> imu = motion.Samples(3.0, 200.0);
+  SE3 T_cam_imu = MakeSE3(Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(1.2, -1.2, 1.2))),
+                          Eigen::Vector3d(0.1, -0.4, 0.2));
+  Eigen::Vector3d p_cam_antenna{0.3, -1.1, -0.5};
+  SE3 T_world_imu(double t) const { return MakeSE3(Eigen::Quaterniond(motion.R(t)), motion.P(t)); }
+  SE3 T_world_cam(double t) const { return T_world_imu(t) * Inverse(T_cam_imu); }
+  Eigen::Matrix<double, 9, 1> Motion(double t) const {
+    Eigen::Matrix<double, 9, 1> m = Eigen::Matrix<double, 9, 1>::Zero();
+    m.head<3>() = motion.V(t);
+    return m;
+  }
+  ImuPreintegration Pre(double t0, double t1) const {
+    return PreintegrateImu(imu, std::llround(t0 * 1e9), std::llround(t1 * 1e9), {0, 0, 0},
+                           {0, 0, 0}, ImuNoise{})
+        .value();
+  }
+};
+
+constexpr double kGyroWalk = 2e-5, kAccelWalk = 1e-4;
+
+TEST(ImuFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
+  const ImuScene s;
+  const ImuFactor functor(s.Pre(0.5, 0.9), s.motion.g_world, s.T_cam_imu, kGyroWalk, kAccelWalk);
+  std::unique_ptr<ceres::CostFunction> f(
+      ImuFactor::Create(s.Pre(0.5, 0.9), s.motion.g_world, s.T_cam_imu, kGyroWalk, kAccelWalk));
+  PoseBlocks a(s.T_world_cam(0.5)), b(s.T_world_cam(0.9));
+  Eigen::Matrix<double, 9, 1> ma = s.Motion(0.5), mb = s.Motion(0.9);
+  std::vector<double*> blocks = {a.q.coeffs().data(), a.p.data(), ma.data(),
+                                 b.q.coeffs().data(), b.p.data(), mb.data()};
+  Eigen::Matrix<double, 15, 1> r;
+  ASSERT_TRUE(f->Evaluate(blocks.data(), r.data(), nullptr));
+  // The trapezoid preintegration is good to 1e-6 m over this interval; weighted by its
+  // covariance (a few mm) that is well under a hundredth of a sigma.
+  constexpr double kMaxWhitenedResidual = 0.05;
+  EXPECT_LT(r.norm(), kMaxWhitenedResidual);
+  // Away from the truth, with biases, so every Jacobian term is exercised.
+  ma.segment<3>(3) << 0.01, -0.02, 0.005;
+  ma.segment<3>(6) << 0.1, 0.05, -0.2;
+  b.p += Eigen::Vector3d(0.2, -0.1, 0.05);
+  b.q = b.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.02, 0.01, -0.03)));
+  ExpectJacobiansMatch<ImuFactor, 15, 4, 3, 9, 4, 3, 9>(functor, blocks);
+}
+
+TEST(GnssFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
+  const ImuScene s;
+  const SE3 T = s.T_world_cam(1.0);
+  const Eigen::Vector3d fix = T * s.p_cam_antenna;
+  Eigen::Matrix3d cov;
+  cov << 4e-4, 1e-5, 0, 1e-5, 4e-4, 2e-5, 0, 2e-5, 9e-4;
+  std::unique_ptr<ceres::CostFunction> f(GnssFactor::Create(fix, cov, s.p_cam_antenna));
+  PoseBlocks pose(T);
+  std::vector<double*> blocks = {pose.q.coeffs().data(), pose.p.data()};
+  Eigen::Vector3d r;
+  ASSERT_TRUE(f->Evaluate(blocks.data(), r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-9);
+  // A 2 cm error along east reads as 2 cm over the east sigma (2 cm): about one.
+  pose.p.x() += 0.02;
+  ASSERT_TRUE(f->Evaluate(blocks.data(), r.data(), nullptr));
+  EXPECT_NEAR(r.norm(), 1.0, 0.01);
+  pose.q = pose.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.05, -0.02, 0.1)));
+  ExpectJacobiansMatch<GnssFactor, 3, 4, 3>(GnssFactor(fix, cov, s.p_cam_antenna), blocks);
+}
+
+TEST(ImuGnssProblemTest, ConvergesToTheTruthFromAPerturbedStart) {
+  // Eleven keyframes over 2.5 s, IMU factors between them, a GNSS fix (2 cm) at each, the first
+  // pose held. Positions, orientations, velocities and biases start perturbed.
+  const ImuScene s;
+  constexpr int kFrames = 11;
+  const double dt = 0.25;
+  std::vector<PoseBlocks> poses;
+  std::vector<Eigen::Matrix<double, 9, 1>> motions;
+  Random random(5);
+  for (int k = 0; k < kFrames; ++k) {
+    PoseBlocks pose(s.T_world_cam(k * dt));
+    Eigen::Matrix<double, 9, 1> m = s.Motion(k * dt);
+    if (k > 0) {
+      for (int i = 0; i < 3; ++i) {
+        pose.p[i] += random.Gaussian(0.3);
+        m[i] += random.Gaussian(0.5);
+        m[3 + i] += random.Gaussian(0.005);
+        m[6 + i] += random.Gaussian(0.05);
+      }
+      pose.q = pose.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(
+                            random.Gaussian(0.03), random.Gaussian(0.03), random.Gaussian(0.03))));
+    }
+    poses.push_back(pose);
+    motions.push_back(m);
+  }
+  ceres::Problem problem;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * 4e-4;
+  for (int k = 0; k < kFrames; ++k) {
+    problem.AddParameterBlock(poses[k].q.coeffs().data(), 4, new ceres::EigenQuaternionManifold);
+    const Eigen::Vector3d fix = s.T_world_cam(k * dt) * s.p_cam_antenna;
+    problem.AddResidualBlock(GnssFactor::Create(fix, cov, s.p_cam_antenna), nullptr,
+                             poses[k].q.coeffs().data(), poses[k].p.data());
+    if (k == 0) continue;
+    problem.AddResidualBlock(ImuFactor::Create(s.Pre((k - 1) * dt, k * dt), s.motion.g_world,
+                                               s.T_cam_imu, kGyroWalk, kAccelWalk),
+                             nullptr, poses[k - 1].q.coeffs().data(), poses[k - 1].p.data(),
+                             motions[k - 1].data(), poses[k].q.coeffs().data(), poses[k].p.data(),
+                             motions[k].data());
+  }
+  problem.SetParameterBlockConstant(poses[0].q.coeffs().data());
+  problem.SetParameterBlockConstant(poses[0].p.data());
+  ceres::Solver::Options options;
+  options.max_num_iterations = 50;
+  options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+  // Exact fixes and exact IMU data: what is left is the preintegration's 1e-6 m.
+  constexpr double kPosTolM = 1e-4, kRotTolRad = 1e-5, kVelTolMps = 1e-3;
+  for (int k = 0; k < kFrames; ++k) {
+    const SE3 truth = s.T_world_cam(k * dt);
+    EXPECT_LT((poses[k].p - truth.translation()).norm(), kPosTolM) << "frame " << k;
+    EXPECT_LT(RotationAngle(poses[k].q.toRotationMatrix(), truth.linear()), kRotTolRad);
+    EXPECT_LT((motions[k].head<3>() - s.motion.V(k * dt)).norm(), kVelTolMps) << "frame " << k;
+  }
+}
+
+// --- Points and planes ---------------------------------------------------------------------
+
+// A level camera 1.5 m above the road, looking along world x, moving forward 1 m per frame.
+SE3 GroundCamera(int k) {
+  Eigen::Matrix3d R_world_cam;
+  R_world_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return MakeSE3(Eigen::Quaterniond(R_world_cam), Eigen::Vector3d(k * 1.0, 0.0, 1.5));
+}
+
+Eigen::Vector3d BearingOf(const SE3& T_world_cam, const Eigen::Vector3d& p_world) {
+  const Eigen::Vector3d p_cam = Inverse(T_world_cam) * p_world;
+  return p_cam / p_cam.z();
+}
+
+TEST(PointFactorsTest, ZeroAtTheTruthAndJacobiansMatch) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  const SE3 Ta = GroundCamera(0), Tc = GroundCamera(2);
+  const Eigen::Vector3d P(12.0, 1.5, 0.0);  // on the road, 12 m ahead
+  const Eigen::Vector3d bearing = BearingOf(Ta, P);
+  double rho = 1.0 / (Inverse(Ta) * P).z();
+  PoseBlocks a(Ta), c(Tc);
+
+  const Eigen::Vector2d pixel = camera.Project(Inverse(Tc) * P).value();
+  std::unique_ptr<ceres::CostFunction> reprojection(
+      PointReprojectionFactor::Create(bearing, pixel, 0.8, camera));
+  std::vector<double*> blocks = {a.q.coeffs().data(), a.p.data(), c.q.coeffs().data(), c.p.data(),
+                                 &rho};
+  Eigen::Vector2d r2;
+  ASSERT_TRUE(reprojection->Evaluate(blocks.data(), r2.data(), nullptr));
+  EXPECT_LT(r2.norm(), 1e-9);
+
+  // The road plane in camera c's frame: y = 1.5 (camera y points down).
+  Eigen::Vector4d G_c = PlaneBlock(GroundPlane::FromNormalOffset({0, 1, 0}, -1.5));
+  std::unique_ptr<ceres::CostFunction> ground(GroundCoplanarFactor::Create(bearing));
+  std::vector<double*> ground_blocks = {G_c.data(),          c.q.coeffs().data(), c.p.data(),
+                                        a.q.coeffs().data(), a.p.data(),          &rho};
+  double r1 = 1.0;
+  ASSERT_TRUE(ground->Evaluate(ground_blocks.data(), &r1, nullptr));
+  EXPECT_NEAR(r1, 0.0, 1e-9);
+  Eigen::Vector4d G_a = G_c;
+  std::unique_ptr<ceres::CostFunction> anchored(GroundAnchorCoplanarFactor::Create(bearing));
+  std::vector<double*> anchored_blocks = {G_a.data(), &rho};
+  ASSERT_TRUE(anchored->Evaluate(anchored_blocks.data(), &r1, nullptr));
+  EXPECT_NEAR(r1, 0.0, 1e-9);
+
+  // A pole at (12, 1.5): the vertical plane through it facing the x axis, x - 12 = 0.
+  Eigen::Vector2d V(0.0, -12.0);
+  std::unique_ptr<ceres::CostFunction> vertical(VerticalCoplanarFactor::Create(bearing));
+  std::vector<double*> vertical_blocks = {V.data(), a.q.coeffs().data(), a.p.data(), &rho};
+  ASSERT_TRUE(vertical->Evaluate(vertical_blocks.data(), &r1, nullptr));
+  EXPECT_NEAR(r1, 0.0, 1e-9);
+
+  // Jacobians away from the truth.
+  rho *= 1.1;
+  c.p += Eigen::Vector3d(0.1, -0.05, 0.02);
+  c.q = c.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.01, -0.02, 0.01)));
+  G_c.head<3>() = (G_c.head<3>() + Eigen::Vector3d(0.02, 0.0, -0.03)).normalized();
+  V << 0.1, -11.5;
+  ExpectJacobiansMatch<PointReprojectionFactor, 2, 4, 3, 4, 3, 1>(
+      PointReprojectionFactor(bearing, pixel, 0.8, camera), blocks);
+  ExpectJacobiansMatch<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 1>(GroundCoplanarFactor(bearing),
+                                                                  ground_blocks);
+  ExpectJacobiansMatch<GroundAnchorCoplanarFactor, 1, 4, 1>(GroundAnchorCoplanarFactor(bearing),
+                                                            anchored_blocks);
+  ExpectJacobiansMatch<VerticalCoplanarFactor, 1, 2, 4, 3, 1>(VerticalCoplanarFactor(bearing),
+                                                              vertical_blocks);
+}
+
+TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
+  // Five known camera poses see 30 road points (a ground sign's keypoints and lane corners);
+  // each camera has its own ground plane. Inverse depths (+-30 %) and planes (3 deg, 10 cm)
+  // start perturbed; exact reprojections and the coplanar priors of Eq. 7 bring them back.
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  Random random(9);
+  constexpr int kCameras = 5, kPoints = 30;
+  std::vector<PoseBlocks> poses;
+  for (int k = 0; k < kCameras; ++k) poses.emplace_back(GroundCamera(k));
+  std::vector<Eigen::Vector3d> truth, bearings;
+  std::vector<double> rho;
+  for (int i = 0; i < kPoints; ++i) {
+    truth.emplace_back(random.Uniform(8.0, 25.0), random.Uniform(-4.0, 4.0), 0.0);
+    bearings.push_back(BearingOf(GroundCamera(0), truth.back()));
+    rho.push_back(1.0 / (Inverse(GroundCamera(0)) * truth.back()).z() * random.Uniform(0.7, 1.3));
+  }
+  std::vector<Eigen::Vector4d> planes;
+  for (int k = 0; k < kCameras; ++k) {
+    Eigen::Vector4d G = PlaneBlock(GroundPlane::FromNormalOffset({0, 1, 0}, -1.5));
+    G.head<3>() = (G.head<3>() + Eigen::Vector3d(random.Gaussian(0.05), 0.0, random.Gaussian(0.05)))
+                      .normalized();
+    G[3] += random.Gaussian(0.1);
+    planes.push_back(G);
+  }
+  ceres::Problem problem;
+  for (int k = 0; k < kCameras; ++k) {
+    problem.AddParameterBlock(poses[k].q.coeffs().data(), 4, new ceres::EigenQuaternionManifold);
+    problem.SetParameterBlockConstant(poses[k].q.coeffs().data());
+    problem.AddParameterBlock(poses[k].p.data(), 3);
+    problem.SetParameterBlockConstant(poses[k].p.data());
+    problem.AddParameterBlock(planes[k].data(), 4, new PlaneManifold);
+  }
+  ceres::LossFunction* cauchy = new ceres::CauchyLoss(1.0);  // Sec. II-F: every semantic factor
+  for (int i = 0; i < kPoints; ++i) {
+    problem.AddResidualBlock(GroundAnchorCoplanarFactor::Create(bearings[i]), cauchy,
+                             planes[0].data(), &rho[i]);
+    for (int k = 1; k < kCameras; ++k) {
+      const auto pixel = camera.Project(Inverse(GroundCamera(k)) * truth[i]);
+      if (!pixel || !camera.InImage(*pixel)) continue;
+      problem.AddResidualBlock(PointReprojectionFactor::Create(bearings[i], *pixel, 0.5, camera),
+                               cauchy, poses[0].q.coeffs().data(), poses[0].p.data(),
+                               poses[k].q.coeffs().data(), poses[k].p.data(), &rho[i]);
+      problem.AddResidualBlock(GroundCoplanarFactor::Create(bearings[i]), cauchy, planes[k].data(),
+                               poses[k].q.coeffs().data(), poses[k].p.data(),
+                               poses[0].q.coeffs().data(), poses[0].p.data(), &rho[i]);
+    }
+  }
+  ceres::Solver::Options options;
+  options.num_threads = 1;
+  options.max_num_iterations = 100;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+  // Exact data: what is left is the solver's tolerance, far under a millimetre (a wrong factor
+  // leaves decimetres: forward motion triangulates weakly).
+  constexpr double kPointTolM = 1e-4;
+  for (int i = 0; i < kPoints; ++i) {
+    const Eigen::Vector3d P =
+        InverseDepthPoint(poses[0].q.coeffs().data(), poses[0].p.data(), bearings[i], &rho[i]);
+    EXPECT_LT((P - truth[i]).norm(), kPointTolM) << "point " << i;
+  }
+  for (int k = 0; k < kCameras; ++k) {
+    const GroundPlane G = PlaneFromBlock(planes[k].data());
+    const double angle_deg =
+        std::acos(std::min(1.0, G.Normal().dot(Eigen::Vector3d(0, 1, 0)))) * 180.0 / M_PI;
+    // Thirty exact points on each plane fix it far within the 0.3 deg and 3 cm.
+    EXPECT_LT(angle_deg, 0.01) << "camera " << k;
+    EXPECT_NEAR(G.d_m, -1.5, 1e-3) << "camera " << k;
+  }
+}
+
+}  // namespace
+}  // namespace semroad
