@@ -1,6 +1,8 @@
 add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
+  estimation/gnss_inertial.cc
+  estimation/gnss_track.cc
   estimation/imu_preintegration.cc
   eval/perception_eval.cc
   eval/tracking_eval.cc

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/common/result.h"
+#include "core/estimation/gnss_track.h"
 #include "core/estimation/imu_preintegration.h"
 #include "core/io/dataset.h"
 
@@ -25,17 +26,10 @@ struct ImuKinematics {
 ///   R = dR,  p = v dt + g dt^2 / 2 + dp   (Forster Eq. 33 seen from the IMU frame at t0).
 SE3 RelativeImuMotion(const ImuPreintegration& pre, const ImuKinematics& at_t0);
 
-struct FrameMotionOptions {
-  double speed_window_s = 2.0;  // GNSS fixes within +-half of it: velocity by a parabola fit
-  int min_fixes = 5;            // the window grows to hold this many (1 Hz receivers)...
-  double max_reach_s = 3.0;     // ...up to this far from the frame time
-  std::string Check() const;
-};
-
 /// Camera motion between frames of one dataset.
 class FrameMotion {
  public:
-  FrameMotion(const Dataset& dataset, const FrameMotionOptions& options = {});
+  FrameMotion(const Dataset& dataset, const GnssTrackOptions& gnss = {});
 
   /// The kinematics at t_ns without an estimator: speed and acceleration along the path from a
   /// least-squares parabola through the GNSS positions around t, the velocity directed along
@@ -51,12 +45,10 @@ class FrameMotion {
   Result<SE3> CameraMotion(int64_t t0_ns, int64_t t1_ns) const;
 
  private:
-  FrameMotionOptions options_;
+  GnssTrack gnss_;
   std::vector<ImuMeasurement> imu_;
   ImuNoise noise_;
   SE3 T_body_imu_, T_body_cam_;
-  std::vector<int64_t> gnss_t_ns_;
-  std::vector<Eigen::Vector3d> gnss_enu_;
 };
 
 }  // namespace semroad

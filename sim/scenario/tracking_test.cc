@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
 
 #include "core/eval/tracking_eval.h"
 #include "core/io/dataset.h"
@@ -14,29 +13,15 @@
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
+#include "tests/simulated_dataset.h"
 #include "tests/test_support.h"
 
 namespace semroad::sim {
 namespace {
 
-// The sensor streams of a drive (no frames rendered), written and read back as core reads them.
-struct SimulatedDataset {
-  sensors::DatasetContent content;
-  Dataset dataset;
-};
-
-SimulatedDataset SimulateStreams(const std::string& drive_name) {
-  const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
-  const World world = GenerateWorld(scenario.world);
-  const DriveOptions& drive = *scenario.FindDrive(drive_name);
-  SimulatedDataset s;
-  s.content =
-      SimulateDrive(scenario, world, drive, DriveTrajectory(scenario, world, drive).value());
-  const std::string dir = ::testing::TempDir() + "/semroad_tracking_" + drive_name;
-  std::filesystem::remove_all(dir);
-  SEMROAD_CHECK(sensors::WriteDataset(s.content, dir).ok());
-  s.dataset = ReadDataset(dir).value();
-  return s;
+using testing::SimulatedDataset;
+SimulatedDataset SimulateStreams(const std::string& drive) {
+  return testing::SimulateStreams("scenarios/town_loop.yaml", drive);
 }
 
 struct MotionErrors {
