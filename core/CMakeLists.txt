@@ -1,6 +1,7 @@
 add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
+  estimation/batch_solve.cc
   estimation/gnss_inertial.cc
   estimation/gnss_track.cc
   estimation/imu_preintegration.cc
@@ -18,6 +19,7 @@ add_library(semroad_core
   io/dataset.cc
   io/frame_labels.cc
   io/messages.cc
+  mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
   perception/image_detector.cc
   tracking/frame_motion.cc

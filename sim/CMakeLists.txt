@@ -45,6 +45,7 @@ if(SEMROAD_BUILD_TESTS)
     scenario/scenario_test.cc
     scenario/simulate_job_test.cc
     scenario/estimation_test.cc
+    scenario/mapping_test.cc
     scenario/tracking_test.cc
     trajectory/trajectory_test.cc
     world/lane_spline_test.cc

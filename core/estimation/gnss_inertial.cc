@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/common/check.h"
+#include "core/estimation/batch_solve.h"
 #include "core/estimation/factors/gnss_factor.h"
 #include "core/estimation/factors/imu_factor.h"
 #include "core/estimation/imu_preintegration.h"
@@ -159,20 +160,11 @@ Result<GnssInertialSummary> RefineGnssInertial(const Dataset& dataset,
   ceres::Problem problem;
   Result<GnssInertialSummary> summary = AddGnssInertialFactors(dataset, options, states, &problem);
   if (!summary.ok()) return summary;
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.max_num_iterations = options.max_iterations;
-  solver.num_threads = options.threads;
-  ceres::Solver::Summary result;
-  ceres::Solve(solver, &problem, &result);
-  if (!result.IsSolutionUsable())
-    return Error{"GNSS-inertial batch failed: " + result.BriefReport()};
+  Result<BatchSolveStats> solve =
+      SolveBatch(&problem, options.max_iterations, options.threads, "GNSS-inertial batch");
+  if (!solve.ok()) return solve.error();
   GnssInertialSummary out = summary.value();
-  out.iterations = static_cast<int>(result.iterations.size());
-  out.initial_cost = result.initial_cost;
-  out.final_cost = result.final_cost;
-  out.solve_time_s = result.total_time_in_seconds;
-  out.report = result.BriefReport();
+  out.solve = solve.value();
   return out;
 }
 

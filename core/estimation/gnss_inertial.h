@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/result.h"
+#include "core/estimation/batch_solve.h"
 #include "core/estimation/gnss_track.h"
 #include "core/geometry/se3.h"
 #include "core/io/dataset.h"
@@ -40,9 +41,7 @@ struct GnssInertialOptions {
 
 struct GnssInertialSummary {
   int keyframes = 0, imu_factors = 0, gnss_factors = 0;
-  int iterations = 0;
-  double initial_cost = 0.0, final_cost = 0.0, solve_time_s = 0.0;
-  std::string report;  // Ceres's brief report
+  BatchSolveStats solve;  // of RefineGnssInertial
 };
 
 /// Keyframe times: frames at least `min_distance_m` apart along the GNSS track (the first

@@ -51,7 +51,7 @@ TEST(GnssInertialTest, RtkAndImuGiveTheMappingTrajectory) {
       "%zu keyframes, %d GNSS factors: initial RMSE %.3f m, max rotation %.2f deg; refined "
       "RMSE %.4f m, max rotation %.3f deg (%s)\n",
       refined.keyframes, summary->gnss_factors, initial.rmse_m, initial.max_rotation_deg,
-      refined.rmse_m, refined.max_rotation_deg, summary->report.c_str());
+      refined.rmse_m, refined.max_rotation_deg, summary->solve.report.c_str());
   // The mapping bound with RTK is 5 cm RMSE (measured 2.3 cm). An accelerometer bias
   // reads as a tilt (0.1 m/s^2 as 0.6 deg) until turns separate the two, so the orientation
   // is held to 0.35 deg (measured 0.27 deg at worst, on straight stretches).

@@ -1,0 +1,313 @@
+#include "core/mapping/semantic_landmarks.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "core/common/check.h"
+#include "core/estimation/batch_solve.h"
+#include "core/estimation/factors/point_factors.h"
+#include "core/estimation/manifolds.h"
+
+namespace semroad {
+namespace {
+
+Eigen::Vector3d BearingOf(const PinholeRadtanCamera& camera, const Eigen::Vector2d& pixel) {
+  const Eigen::Vector3d ray = camera.Unproject(pixel);
+  return ray / ray.z();
+}
+
+// The reprojection of a world point into a fixed camera, for refining a triangulated point.
+struct FixedCameraReprojection {
+  SE3 T_cam_world;
+  Eigen::Vector2d pixel;
+  double sqrt_info;
+  const PinholeRadtanCamera* camera;
+  template <typename T>
+  bool operator()(const T* p_world, T* residual) const {
+    const Eigen::Matrix<T, 3, 1> p_cam =
+        T_cam_world.linear().cast<T>() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p_world) +
+        T_cam_world.translation().cast<T>();
+    return ReprojectionResidual(*camera, p_cam, pixel, sqrt_info, residual);
+  }
+};
+
+// The rays' least-squares point weighs far observations most (their pixel noise spans the most
+// metres); the point that best reprojects weighs them as the pixels do.
+Eigen::Vector3d RefineByReprojection(const std::vector<KeyframeState>& keyframes,
+                                     const PinholeRadtanCamera& camera,
+                                     const std::vector<KeypointObservation>& observations,
+                                     const Eigen::Vector3d& start) {
+  Eigen::Vector3d X = start;
+  ceres::Problem problem;
+  for (const KeypointObservation& o : observations) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<FixedCameraReprojection, 2, 3>(new FixedCameraReprojection{
+            Inverse(keyframes[o.keyframe].T_world_cam()), o.pixel, 1.0 / o.sigma_px, &camera}),
+        nullptr, X.data());
+  }
+  ceres::Solver::Options options;
+  options.max_num_iterations = 10;
+  options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  return summary.IsSolutionUsable() ? X : start;
+}
+
+}  // namespace
+
+Eigen::Vector3d SemanticLandmark::PointInWorld(const std::vector<KeyframeState>& keyframes) const {
+  SEMROAD_CHECK(anchor >= 0) << "landmark not triangulated";
+  return keyframes[anchor].T_world_cam() * (bearing / rho);
+}
+
+bool SemanticLandmark::OnGround() const { return IsGroundClass(semantic_class); }
+
+std::vector<SemanticLandmark> CollectLandmarks(const std::vector<FrameDetections>& keyframes) {
+  std::map<std::pair<int, int>, SemanticLandmark> by_key;
+  const auto add = [&](int track, int index, SemanticClass c, int keyframe,
+                       const KeypointDetection& k) {
+    if (track < 0) return;
+    SemanticLandmark& l = by_key[{track, index}];
+    l.track_id = track;
+    l.index = index;
+    l.semantic_class = c;
+    l.observations.push_back({keyframe, k.pixel, k.sigma_px});
+  };
+  for (size_t f = 0; f < keyframes.size(); ++f) {
+    const int keyframe = static_cast<int>(f);
+    for (const ObjectDetection& o : keyframes[f].objects) {
+      for (const KeypointDetection& k : o.keypoints)
+        add(o.track_id, k.index, o.semantic_class, keyframe, k);
+    }
+    for (const LaneCornerPair& pair : keyframes[f].corner_pairs) {
+      for (const KeypointDetection& k : pair.corners)
+        add(pair.track_id, k.index, SemanticClass::kLaneDashed, keyframe, k);
+    }
+  }
+  std::vector<SemanticLandmark> out;
+  for (auto& [key, l] : by_key) out.push_back(std::move(l));
+  return out;
+}
+
+std::string TriangulationOptions::Check() const {
+  if (min_observations < 2) return "min_observations must be >= 2";
+  if (!(min_parallax_deg > 0.0)) return "min_parallax_deg must be > 0";
+  if (!(max_depth_m > 0.0)) return "max_depth_m must be > 0";
+  if (!(max_reprojection_px > 0.0)) return "max_reprojection_px must be > 0";
+  return "";
+}
+
+std::optional<Eigen::Vector3d> TriangulateRays(const std::vector<SE3>& T_world_cam,
+                                               const std::vector<Eigen::Vector3d>& bearings,
+                                               double min_parallax_rad) {
+  SEMROAD_CHECK(T_world_cam.size() == bearings.size()) << "one bearing per camera";
+  // Minimizes the sum of squared distances to the rays: sum (I - d d^T) (X - c) = 0.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> directions;
+  for (size_t i = 0; i < bearings.size(); ++i) {
+    const Eigen::Vector3d d = (T_world_cam[i].linear() * bearings[i]).normalized();
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
+    A += P;
+    b += P * T_world_cam[i].translation();
+    directions.push_back(d);
+  }
+  double parallax = 0.0;
+  for (size_t i = 0; i < directions.size(); ++i) {
+    for (size_t j = i + 1; j < directions.size(); ++j)
+      parallax =
+          std::max(parallax, std::acos(std::clamp(directions[i].dot(directions[j]), -1.0, 1.0)));
+  }
+  if (parallax < min_parallax_rad) return std::nullopt;
+  return A.ldlt().solve(b);
+}
+
+int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
+                         const PinholeRadtanCamera& camera,
+                         const TriangulationOptions& options,
+                         std::vector<SemanticLandmark>* landmarks) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  int count = 0;
+  for (SemanticLandmark& l : *landmarks) {
+    l.triangulated = false;
+    if (static_cast<int>(l.observations.size()) < options.min_observations) continue;
+    // Triangulate, drop the observations that disagree (beyond max_reprojection_px or 3 sigma),
+    // and again from the rest.
+    std::optional<Eigen::Vector3d> X;
+    for (int round = 0;
+         round < 2 && static_cast<int>(l.observations.size()) >= options.min_observations;
+         ++round) {
+      std::vector<SE3> poses;
+      std::vector<Eigen::Vector3d> bearings;
+      for (const KeypointObservation& o : l.observations) {
+        poses.push_back(keyframes[o.keyframe].T_world_cam());
+        bearings.push_back(BearingOf(camera, o.pixel));
+      }
+      X = TriangulateRays(poses, bearings, options.min_parallax_deg * M_PI / 180.0);
+      if (!X) break;
+      std::vector<KeypointObservation> kept;
+      for (size_t i = 0; i < poses.size(); ++i) {
+        const Eigen::Vector3d p_cam = Inverse(poses[i]) * *X;
+        const auto pixel = camera.Project(p_cam);
+        const double gate = std::max(options.max_reprojection_px, 3.0 * l.observations[i].sigma_px);
+        if (p_cam.z() > 0.0 && pixel && (*pixel - l.observations[i].pixel).norm() <= gate)
+          kept.push_back(l.observations[i]);
+      }
+      const bool all_kept = kept.size() == l.observations.size();
+      l.observations = std::move(kept);
+      if (all_kept) break;
+      X.reset();
+    }
+    if (!X || static_cast<int>(l.observations.size()) < options.min_observations) continue;
+    X = RefineByReprojection(keyframes, camera, l.observations, *X);
+    // The anchor is the keyframe nearest the point, and the bearing the refined point's, not
+    // the anchor's own pixel: inverse depth holds the bearing fixed, and one pixel's noise would
+    // tilt the ray along which the depth is then sought. (Measured on map_summer with Table I
+    // noise: 0.119 m median, against 0.265 m anchored on the first pixel and 0.184 m on the
+    // nearest pixel.)
+    int anchor = -1;
+    double depth = std::numeric_limits<double>::infinity();
+    for (const KeypointObservation& o : l.observations) {
+      const double z = (Inverse(keyframes[o.keyframe].T_world_cam()) * *X).z();
+      if (z < depth) {
+        depth = z;
+        anchor = o.keyframe;
+      }
+    }
+    if (depth > options.max_depth_m) continue;
+    const Eigen::Vector3d p_anchor = Inverse(keyframes[anchor].T_world_cam()) * *X;
+    l.anchor = anchor;
+    l.bearing = p_anchor / p_anchor.z();
+    l.rho = 1.0 / p_anchor.z();
+    l.triangulated = true;
+    ++count;
+  }
+  return count;
+}
+
+std::string SemanticBundleOptions::Check() const {
+  if (!(cauchy_scale > 0.0)) return "cauchy_scale must be > 0";
+  if (!(coplanar_sigma_m > 0.0)) return "coplanar_sigma_m must be > 0";
+  if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (threads < 1) return "threads must be >= 1";
+  if (const std::string g = gnss_inertial.Check(); !g.empty()) return "gnss_inertial: " + g;
+  return "";
+}
+
+namespace {
+
+// Sec. II-F initialization: V_a as a line in XOY through the pole's points (their principal
+// direction); a pole seen only along its axis gets the plane facing the anchor camera.
+Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
+                                 const Eigen::Vector3d& camera_x_world) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p.head<2>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector3d& p : points)
+    scatter += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+  constexpr double kMinSpreadM2 = 0.1 * 0.1;
+  Eigen::Vector2d direction = eig.eigenvalues()[1] > kMinSpreadM2
+                                  ? Eigen::Vector2d(eig.eigenvectors().col(1))
+                                  : Eigen::Vector2d(camera_x_world.head<2>().normalized());
+  const Eigen::Vector2d normal(-direction.y(), direction.x());
+  return {std::atan2(normal.y(), normal.x()), -normal.dot(mean)};
+}
+
+}  // namespace
+
+Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
+                                                   const SemanticBundleOptions& options,
+                                                   std::vector<KeyframeState>* keyframes,
+                                                   std::vector<SemanticLandmark>* landmarks,
+                                                   std::vector<Eigen::Vector4d>* ground_planes,
+                                                   std::vector<VerticalPlane>* vertical_planes) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  SEMROAD_CHECK(ground_planes->size() == keyframes->size()) << "one ground plane per keyframe";
+  ceres::Problem problem;
+  const Result<GnssInertialSummary> base =
+      AddGnssInertialFactors(dataset, options.gnss_inertial, keyframes, &problem);
+  if (!base.ok()) return base.error();
+  const PinholeRadtanCamera& camera = dataset.camera_calibration.camera;
+  SemanticBundleSummary summary;
+  summary.keyframes = static_cast<int>(keyframes->size());
+  ceres::LossFunction* cauchy = new ceres::CauchyLoss(options.cauchy_scale);
+  std::vector<bool> plane_used(keyframes->size(), false);
+  const auto pose = [&](int k) {
+    KeyframeState& s = (*keyframes)[k];
+    return std::pair<double*, double*>(s.q_world_cam.coeffs().data(), s.p_world_cam.data());
+  };
+  const auto use_plane = [&](int k) {
+    if (!plane_used[k]) problem.AddParameterBlock((*ground_planes)[k].data(), 4, new PlaneManifold);
+    plane_used[k] = true;
+    return (*ground_planes)[k].data();
+  };
+
+  std::map<int, std::vector<SemanticLandmark*>> poles;
+  for (SemanticLandmark& l : *landmarks) {
+    if (!l.triangulated) continue;
+    ++summary.landmarks;
+    problem.AddParameterBlock(&l.rho, 1);
+    problem.SetParameterLowerBound(&l.rho, 0, 1e-3);  // within 1 km, in front
+    const auto [q_a, p_a] = pose(l.anchor);
+    for (const KeypointObservation& o : l.observations) {
+      if (o.keyframe != l.anchor) {
+        const auto [q_c, p_c] = pose(o.keyframe);
+        problem.AddResidualBlock(
+            PointReprojectionFactor::Create(l.bearing, o.pixel, o.sigma_px, camera), cauchy, q_a,
+            p_a, q_c, p_c, &l.rho);
+        ++summary.reprojection_factors;
+      }
+      if (!l.OnGround()) continue;
+      // Eq. 7 in every keyframe that sees the ground point.
+      if (o.keyframe == l.anchor) {
+        problem.AddResidualBlock(
+            GroundAnchorCoplanarFactor::Create(l.bearing, options.coplanar_sigma_m), cauchy,
+            use_plane(o.keyframe), &l.rho);
+      } else {
+        const auto [q_c, p_c] = pose(o.keyframe);
+        problem.AddResidualBlock(GroundCoplanarFactor::Create(l.bearing, options.coplanar_sigma_m),
+                                 cauchy, use_plane(o.keyframe), q_c, p_c, q_a, p_a, &l.rho);
+      }
+      ++summary.ground_factors;
+    }
+    if (IsPoleClass(l.semantic_class)) poles[l.track_id].push_back(&l);
+  }
+
+  vertical_planes->clear();
+  vertical_planes->reserve(poles.size());  // the blocks' addresses must not move
+  for (auto& [track, points] : poles) {
+    std::vector<Eigen::Vector3d> world;
+    for (const SemanticLandmark* l : points) world.push_back(l->PointInWorld(*keyframes));
+    const Eigen::Vector3d camera_x =
+        (*keyframes)[points.front()->anchor].q_world_cam * Eigen::Vector3d::UnitX();
+    vertical_planes->push_back({track, FitVerticalPlane(world, camera_x)});
+    VerticalPlane& V = vertical_planes->back();
+    for (size_t i = 0; i < points.size(); ++i) {
+      const double distance =
+          std::cos(V.phi_e[0]) * world[i].x() + std::sin(V.phi_e[0]) * world[i].y() + V.phi_e[1];
+      if (std::abs(distance) > options.vertical_reject_m) continue;  // Sec. II-F: 0.3 m
+      const auto [q_a, p_a] = pose(points[i]->anchor);
+      problem.AddResidualBlock(
+          VerticalCoplanarFactor::Create(points[i]->bearing, options.coplanar_sigma_m), cauchy,
+          V.phi_e.data(), q_a, p_a, &points[i]->rho);
+      ++summary.vertical_factors;
+    }
+  }
+
+  Result<BatchSolveStats> solve =
+      SolveBatch(&problem, options.max_iterations, options.threads, "semantic bundle adjustment");
+  if (!solve.ok()) return solve.error();
+  summary.solve = solve.value();
+  return summary;
+}
+
+}  // namespace semroad

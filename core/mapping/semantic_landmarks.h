@@ -1,0 +1,108 @@
+#pragma once
+
+// The semantic point landmarks of the map (Sec. II-F): every indexed keypoint of a tracked pole
+// object or ground sign, and every dash corner, seen in several keyframes. They are triangulated
+// from the GNSS-inertial keyframe poses, held in inverse depth, and adjusted jointly with the
+// poses, the ground plane of each keyframe and the vertical plane of each pole.
+
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/common/semantic_class.h"
+#include "core/estimation/gnss_inertial.h"
+#include "core/geometry/pinhole_camera.h"
+#include "core/perception/detection.h"
+
+namespace semroad {
+
+struct KeypointObservation {
+  int keyframe = 0;  // index into the keyframe states
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;
+};
+
+/// One keypoint of one tracked entity over the keyframes that saw it.
+struct SemanticLandmark {
+  int track_id = 0;  // the tracker's id of the object or dash end
+  int index = 0;     // keypoint index (sim/world/keypoints.h), or dash corner 0-3
+  SemanticClass semantic_class = SemanticClass::kRoad;  // kLaneDashed for dash corners
+  std::vector<KeypointObservation> observations;
+  // Inverse-depth state: the bearing (x, y, 1) in the anchor keyframe's camera, 1 / depth. The
+  // anchor's own observation constrains only the bearing, which stays fixed.
+  int anchor = -1;
+  Eigen::Vector3d bearing = Eigen::Vector3d::UnitZ();
+  double rho = 0.0;
+  bool triangulated = false;
+
+  Eigen::Vector3d PointInWorld(const std::vector<KeyframeState>& keyframes) const;
+  bool OnGround() const;  // ground signs and dash corners: the coplanar prior takes G
+};
+
+/// Gathers the landmarks of tracked keyframes (`keyframes[k]` is keyframe k's detections with
+/// track ids): object keypoints by (track, index), dash corners by (track, corner index).
+std::vector<SemanticLandmark> CollectLandmarks(const std::vector<FrameDetections>& keyframes);
+
+struct TriangulationOptions {
+  int min_observations = 2;
+  double min_parallax_deg = 1.0;  // between the most different rays
+  double max_depth_m = 60.0;      // in the anchor keyframe
+  double max_reprojection_px = 4.0;
+  std::string Check() const;
+};
+
+/// The point nearest, in least squares, to the rays from the camera centres `T_world_cam[i]`
+/// along the bearings (camera frame, any length). Empty when the rays are near parallel.
+std::optional<Eigen::Vector3d> TriangulateRays(const std::vector<SE3>& T_world_cam,
+                                               const std::vector<Eigen::Vector3d>& bearings,
+                                               double min_parallax_rad);
+
+/// Triangulates every landmark with enough parallax from the keyframe poses, drops the
+/// observations that disagree with the result (beyond max_reprojection_px and 3 sigma) and
+/// triangulates again from the rest, refines the point by its reprojections, and sets its
+/// inverse-depth state in the keyframe nearest the point, with the refined point's bearing.
+/// Returns how many were triangulated.
+int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
+                         const PinholeRadtanCamera& camera,
+                         const TriangulationOptions& options,
+                         std::vector<SemanticLandmark>* landmarks);
+
+struct SemanticBundleOptions {
+  double cauchy_scale = 1.0;  // Cauchy loss on every semantic factor (Sec. II-F), whitened units
+  double coplanar_sigma_m = 0.4;   // Eq. 7's Omega = (0.4 m)^2
+  double vertical_reject_m = 0.3;  // pole points farther from their plane are not constrained
+  int max_iterations = 50;
+  int threads = 1;
+  GnssInertialOptions gnss_inertial;
+  std::string Check() const;
+};
+
+struct SemanticBundleSummary {
+  int keyframes = 0, landmarks = 0, reprojection_factors = 0, ground_factors = 0,
+      vertical_factors = 0;
+  BatchSolveStats solve;
+};
+
+/// The vertical plane V_a(phi, e) of a pole object, [cos phi, sin phi, 0] x + e = 0.
+struct VerticalPlane {
+  int track_id = 0;
+  Eigen::Vector2d phi_e = Eigen::Vector2d::Zero();
+};
+
+/// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
+/// ground coplanar prior in every keyframe that sees a ground point, and the vertical plane of
+/// every pole (fitted first as a line in XOY). `ground_planes` (n, d per keyframe, in its
+/// camera) are started by the caller, typically from the extrinsics.
+Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
+                                                   const SemanticBundleOptions& options,
+                                                   std::vector<KeyframeState>* keyframes,
+                                                   std::vector<SemanticLandmark>* landmarks,
+                                                   std::vector<Eigen::Vector4d>* ground_planes,
+                                                   std::vector<VerticalPlane>* vertical_planes);
+
+}  // namespace semroad
