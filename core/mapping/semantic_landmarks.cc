@@ -63,7 +63,7 @@ Eigen::Vector3d RefineByReprojection(const std::vector<KeyframeState>& keyframes
 
 Eigen::Vector3d SemanticLandmark::PointInWorld(const std::vector<KeyframeState>& keyframes) const {
   SEMROAD_CHECK(anchor >= 0) << "landmark not triangulated";
-  return keyframes[anchor].T_world_cam() * (bearing / rho);
+  return keyframes[anchor].T_world_cam() * PointInAnchor(point.data());
 }
 
 bool SemanticLandmark::OnGround() const { return IsGroundClass(semantic_class); }
@@ -166,11 +166,7 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
     }
     if (!X || static_cast<int>(l.observations.size()) < options.min_observations) continue;
     X = RefineByReprojection(keyframes, camera, l.observations, *X);
-    // The anchor is the keyframe nearest the point, and the bearing the refined point's, not
-    // the anchor's own pixel: inverse depth holds the bearing fixed, and one pixel's noise would
-    // tilt the ray along which the depth is then sought. (Measured on map_summer with Table I
-    // noise: 0.119 m median, against 0.265 m anchored on the first pixel and 0.184 m on the
-    // nearest pixel.)
+    // The anchor is the keyframe nearest the point, where a pixel's noise moves it least.
     int anchor = -1;
     double depth = std::numeric_limits<double>::infinity();
     for (const KeypointObservation& o : l.observations) {
@@ -183,8 +179,8 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
     if (depth > options.max_depth_m) continue;
     const Eigen::Vector3d p_anchor = Inverse(keyframes[anchor].T_world_cam()) * *X;
     l.anchor = anchor;
-    l.bearing = p_anchor / p_anchor.z();
-    l.rho = 1.0 / p_anchor.z();
+    l.point = Eigen::Vector3d(p_anchor.x() / p_anchor.z(), p_anchor.y() / p_anchor.z(),
+                              1.0 / p_anchor.z());
     l.triangulated = true;
     ++count;
   }
@@ -255,27 +251,29 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
   for (SemanticLandmark& l : *landmarks) {
     if (!l.triangulated) continue;
     ++summary.landmarks;
-    problem.AddParameterBlock(&l.rho, 1);
-    problem.SetParameterLowerBound(&l.rho, 0, 1e-3);  // within 1 km, in front
+    double* point = l.point.data();
+    problem.AddParameterBlock(point, 3);
+    problem.SetParameterLowerBound(point, 2, 1e-3);  // within 1 km, in front
     const auto [q_a, p_a] = pose(l.anchor);
     for (const KeypointObservation& o : l.observations) {
-      if (o.keyframe != l.anchor) {
+      if (o.keyframe == l.anchor) {
+        problem.AddResidualBlock(AnchorReprojectionFactor::Create(o.pixel, o.sigma_px, camera),
+                                 cauchy, point);
+      } else {
         const auto [q_c, p_c] = pose(o.keyframe);
-        problem.AddResidualBlock(
-            PointReprojectionFactor::Create(l.bearing, o.pixel, o.sigma_px, camera), cauchy, q_a,
-            p_a, q_c, p_c, &l.rho);
-        ++summary.reprojection_factors;
+        problem.AddResidualBlock(PointReprojectionFactor::Create(o.pixel, o.sigma_px, camera),
+                                 cauchy, q_a, p_a, q_c, p_c, point);
       }
+      ++summary.reprojection_factors;
       if (!l.OnGround()) continue;
       // Eq. 7 in every keyframe that sees the ground point.
       if (o.keyframe == l.anchor) {
-        problem.AddResidualBlock(
-            GroundAnchorCoplanarFactor::Create(l.bearing, options.coplanar_sigma_m), cauchy,
-            use_plane(o.keyframe), &l.rho);
+        problem.AddResidualBlock(GroundAnchorCoplanarFactor::Create(options.coplanar_sigma_m),
+                                 cauchy, use_plane(o.keyframe), point);
       } else {
         const auto [q_c, p_c] = pose(o.keyframe);
-        problem.AddResidualBlock(GroundCoplanarFactor::Create(l.bearing, options.coplanar_sigma_m),
-                                 cauchy, use_plane(o.keyframe), q_c, p_c, q_a, p_a, &l.rho);
+        problem.AddResidualBlock(GroundCoplanarFactor::Create(options.coplanar_sigma_m), cauchy,
+                                 use_plane(o.keyframe), q_c, p_c, q_a, p_a, point);
       }
       ++summary.ground_factors;
     }
@@ -296,9 +294,8 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
           std::cos(V.phi_e[0]) * world[i].x() + std::sin(V.phi_e[0]) * world[i].y() + V.phi_e[1];
       if (std::abs(distance) > options.vertical_reject_m) continue;  // Sec. II-F: 0.3 m
       const auto [q_a, p_a] = pose(points[i]->anchor);
-      problem.AddResidualBlock(
-          VerticalCoplanarFactor::Create(points[i]->bearing, options.coplanar_sigma_m), cauchy,
-          V.phi_e.data(), q_a, p_a, &points[i]->rho);
+      problem.AddResidualBlock(VerticalCoplanarFactor::Create(options.coplanar_sigma_m), cauchy,
+                               V.phi_e.data(), q_a, p_a, points[i]->point.data());
       ++summary.vertical_factors;
     }
   }

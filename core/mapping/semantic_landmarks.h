@@ -33,11 +33,10 @@ struct SemanticLandmark {
   int index = 0;     // keypoint index (sim/world/keypoints.h), or dash corner 0-3
   SemanticClass semantic_class = SemanticClass::kRoad;  // kLaneDashed for dash corners
   std::vector<KeypointObservation> observations;
-  // Inverse-depth state: the bearing (x, y, 1) in the anchor keyframe's camera, 1 / depth. The
-  // anchor's own observation constrains only the bearing, which stays fixed.
+  // Inverse-depth state (core/estimation/factors/point_factors.h): (x, y, rho) in the anchor
+  // keyframe's camera, the bearing (x, y, 1) at depth 1 / rho.
   int anchor = -1;
-  Eigen::Vector3d bearing = Eigen::Vector3d::UnitZ();
-  double rho = 0.0;
+  Eigen::Vector3d point = Eigen::Vector3d::UnitZ();
   bool triangulated = false;
 
   Eigen::Vector3d PointInWorld(const std::vector<KeyframeState>& keyframes) const;
@@ -65,8 +64,7 @@ std::optional<Eigen::Vector3d> TriangulateRays(const std::vector<SE3>& T_world_c
 /// Triangulates every landmark with enough parallax from the keyframe poses, drops the
 /// observations that disagree with the result (beyond max_reprojection_px and 3 sigma) and
 /// triangulates again from the rest, refines the point by its reprojections, and sets its
-/// inverse-depth state in the keyframe nearest the point, with the refined point's bearing.
-/// Returns how many were triangulated.
+/// inverse-depth state in the keyframe nearest the point. Returns how many were triangulated.
 int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
                          const PinholeRadtanCamera& camera,
                          const TriangulationOptions& options,

@@ -149,25 +149,25 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
 
 TEST(SemanticMappingTest, ExactKeypointsLandOnTheWorldsKeypoints) {
   // Oracle keypoints with a twentieth of a pixel of noise (and that sigma in the factors): what
-  // is left comes from the trajectory (2 cm RTK, 0.1 deg) and the anchor bearings it tilts.
-  // Measured 4.2 cm median against the issue's 5 cm.
+  // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 1.0 cm median; the issue
+  // asks for 5 cm, the bound holds the measured level with margin.
   OracleOptions exact;
   for (OracleGroupOptions* g :
        {&exact.poles, &exact.signs, &exact.ground, &exact.lane_samples, &exact.lane_corners})
     g->sigma_px = 0.05;
   const LandmarkErrors errors = MapWindow(exact);
   ASSERT_GT(errors.all.size(), 100u);
-  constexpr double kMedianTolM = 0.05;
+  constexpr double kMedianTolM = 0.02;
   EXPECT_LT(errors.Median(), kMedianTolM);
 }
 
 TEST(SemanticMappingTest, TableOneNoiseGivesDecimetreLandmarks) {
-  // The paper's Table I noise (1.4 to 1.7 px on poles and signs): measured 0.119 m median, short
-  // of the issue's 5 cm. The floor keeps what was reached; far poles seen along the direction
-  // of travel (sign poles: 0.9 m median) are what is left to improve.
+  // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
+  // 0.107 m median, short of the issue's 5 cm. The floor keeps what was reached; far poles
+  // seen along the direction of travel (sign poles: 0.9 m median) are what is left to improve.
   const LandmarkErrors errors = MapWindow(OracleOptions{});
   ASSERT_GT(errors.all.size(), 100u);
-  constexpr double kMedianFloorM = 0.15;
+  constexpr double kMedianFloorM = 0.13;
   EXPECT_LT(errors.Median(), kMedianFloorM);
 }
 

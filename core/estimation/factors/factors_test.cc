@@ -222,80 +222,89 @@ SE3 GroundCamera(int k) {
   return MakeSE3(Eigen::Quaterniond(R_world_cam), Eigen::Vector3d(k * 1.0, 0.0, 1.5));
 }
 
-Eigen::Vector3d BearingOf(const SE3& T_world_cam, const Eigen::Vector3d& p_world) {
-  const Eigen::Vector3d p_cam = Inverse(T_world_cam) * p_world;
-  return p_cam / p_cam.z();
+// The inverse-depth block (x, y, rho) of a world point in the anchor camera.
+Eigen::Vector3d InverseDepthBlock(const SE3& T_world_anchor, const Eigen::Vector3d& p_world) {
+  const Eigen::Vector3d p = Inverse(T_world_anchor) * p_world;
+  return {p.x() / p.z(), p.y() / p.z(), 1.0 / p.z()};
 }
 
 TEST(PointFactorsTest, ZeroAtTheTruthAndJacobiansMatch) {
   const PinholeRadtanCamera camera = testing::TestCamera640x400();
   const SE3 Ta = GroundCamera(0), Tc = GroundCamera(2);
   const Eigen::Vector3d P(12.0, 1.5, 0.0);  // on the road, 12 m ahead
-  const Eigen::Vector3d bearing = BearingOf(Ta, P);
-  double rho = 1.0 / (Inverse(Ta) * P).z();
+  Eigen::Vector3d point = InverseDepthBlock(Ta, P);
   PoseBlocks a(Ta), c(Tc);
 
   const Eigen::Vector2d pixel = camera.Project(Inverse(Tc) * P).value();
+  const Eigen::Vector2d anchor_pixel = camera.Project(Inverse(Ta) * P).value();
   std::unique_ptr<ceres::CostFunction> reprojection(
-      PointReprojectionFactor::Create(bearing, pixel, 0.8, camera));
+      PointReprojectionFactor::Create(pixel, 0.8, camera));
   std::vector<double*> blocks = {a.q.coeffs().data(), a.p.data(), c.q.coeffs().data(), c.p.data(),
-                                 &rho};
+                                 point.data()};
   Eigen::Vector2d r2;
   ASSERT_TRUE(reprojection->Evaluate(blocks.data(), r2.data(), nullptr));
+  EXPECT_LT(r2.norm(), 1e-9);
+  std::unique_ptr<ceres::CostFunction> anchor(
+      AnchorReprojectionFactor::Create(anchor_pixel, 0.8, camera));
+  std::vector<double*> anchor_blocks = {point.data()};
+  ASSERT_TRUE(anchor->Evaluate(anchor_blocks.data(), r2.data(), nullptr));
   EXPECT_LT(r2.norm(), 1e-9);
 
   // The road plane in camera c's frame: y = 1.5 (camera y points down).
   Eigen::Vector4d G_c = PlaneBlock(GroundPlane::FromNormalOffset({0, 1, 0}, -1.5));
-  std::unique_ptr<ceres::CostFunction> ground(GroundCoplanarFactor::Create(bearing));
+  std::unique_ptr<ceres::CostFunction> ground(GroundCoplanarFactor::Create());
   std::vector<double*> ground_blocks = {G_c.data(),          c.q.coeffs().data(), c.p.data(),
-                                        a.q.coeffs().data(), a.p.data(),          &rho};
+                                        a.q.coeffs().data(), a.p.data(),          point.data()};
   double r1 = 1.0;
   ASSERT_TRUE(ground->Evaluate(ground_blocks.data(), &r1, nullptr));
   EXPECT_NEAR(r1, 0.0, 1e-9);
   Eigen::Vector4d G_a = G_c;
-  std::unique_ptr<ceres::CostFunction> anchored(GroundAnchorCoplanarFactor::Create(bearing));
-  std::vector<double*> anchored_blocks = {G_a.data(), &rho};
+  std::unique_ptr<ceres::CostFunction> anchored(GroundAnchorCoplanarFactor::Create());
+  std::vector<double*> anchored_blocks = {G_a.data(), point.data()};
   ASSERT_TRUE(anchored->Evaluate(anchored_blocks.data(), &r1, nullptr));
   EXPECT_NEAR(r1, 0.0, 1e-9);
 
   // A pole at (12, 1.5): the vertical plane through it facing the x axis, x - 12 = 0.
   Eigen::Vector2d V(0.0, -12.0);
-  std::unique_ptr<ceres::CostFunction> vertical(VerticalCoplanarFactor::Create(bearing));
-  std::vector<double*> vertical_blocks = {V.data(), a.q.coeffs().data(), a.p.data(), &rho};
+  std::unique_ptr<ceres::CostFunction> vertical(VerticalCoplanarFactor::Create());
+  std::vector<double*> vertical_blocks = {V.data(), a.q.coeffs().data(), a.p.data(), point.data()};
   ASSERT_TRUE(vertical->Evaluate(vertical_blocks.data(), &r1, nullptr));
   EXPECT_NEAR(r1, 0.0, 1e-9);
 
   // Jacobians away from the truth.
-  rho *= 1.1;
+  point += Eigen::Vector3d(0.01, -0.02, 0.1 * point.z());
   c.p += Eigen::Vector3d(0.1, -0.05, 0.02);
   c.q = c.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.01, -0.02, 0.01)));
   G_c.head<3>() = (G_c.head<3>() + Eigen::Vector3d(0.02, 0.0, -0.03)).normalized();
   V << 0.1, -11.5;
-  ExpectJacobiansMatch<PointReprojectionFactor, 2, 4, 3, 4, 3, 1>(
-      PointReprojectionFactor(bearing, pixel, 0.8, camera), blocks);
-  ExpectJacobiansMatch<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 1>(GroundCoplanarFactor(bearing),
+  ExpectJacobiansMatch<PointReprojectionFactor, 2, 4, 3, 4, 3, 3>(
+      PointReprojectionFactor(pixel, 0.8, camera), blocks);
+  ExpectJacobiansMatch<AnchorReprojectionFactor, 2, 3>(
+      AnchorReprojectionFactor(anchor_pixel, 0.8, camera), anchor_blocks);
+  ExpectJacobiansMatch<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 3>(GroundCoplanarFactor(),
                                                                   ground_blocks);
-  ExpectJacobiansMatch<GroundAnchorCoplanarFactor, 1, 4, 1>(GroundAnchorCoplanarFactor(bearing),
+  ExpectJacobiansMatch<GroundAnchorCoplanarFactor, 1, 4, 3>(GroundAnchorCoplanarFactor(),
                                                             anchored_blocks);
-  ExpectJacobiansMatch<VerticalCoplanarFactor, 1, 2, 4, 3, 1>(VerticalCoplanarFactor(bearing),
+  ExpectJacobiansMatch<VerticalCoplanarFactor, 1, 2, 4, 3, 3>(VerticalCoplanarFactor(),
                                                               vertical_blocks);
 }
 
 TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
   // Five known camera poses see 30 road points (a ground sign's keypoints and lane corners);
-  // each camera has its own ground plane. Inverse depths (+-30 %) and planes (3 deg, 10 cm)
-  // start perturbed; exact reprojections and the coplanar priors of Eq. 7 bring them back.
+  // each camera has its own ground plane. Points (bearings by 0.01, inverse depths by +-30 %)
+  // and planes (3 deg, 10 cm) start perturbed; exact reprojections and the coplanar priors of
+  // Eq. 7 bring them back.
   const PinholeRadtanCamera camera = testing::TestCamera640x400();
   Random random(9);
   constexpr int kCameras = 5, kPoints = 30;
   std::vector<PoseBlocks> poses;
   for (int k = 0; k < kCameras; ++k) poses.emplace_back(GroundCamera(k));
-  std::vector<Eigen::Vector3d> truth, bearings;
-  std::vector<double> rho;
+  std::vector<Eigen::Vector3d> truth, points;
   for (int i = 0; i < kPoints; ++i) {
     truth.emplace_back(random.Uniform(8.0, 25.0), random.Uniform(-4.0, 4.0), 0.0);
-    bearings.push_back(BearingOf(GroundCamera(0), truth.back()));
-    rho.push_back(1.0 / (Inverse(GroundCamera(0)) * truth.back()).z() * random.Uniform(0.7, 1.3));
+    points.push_back(InverseDepthBlock(GroundCamera(0), truth.back()));
+    points.back() += Eigen::Vector3d(random.Gaussian(0.01), random.Gaussian(0.01), 0.0);
+    points.back().z() *= random.Uniform(0.7, 1.3);
   }
   std::vector<Eigen::Vector4d> planes;
   for (int k = 0; k < kCameras; ++k) {
@@ -315,17 +324,21 @@ TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
   }
   ceres::LossFunction* cauchy = new ceres::CauchyLoss(1.0);  // Sec. II-F: every semantic factor
   for (int i = 0; i < kPoints; ++i) {
-    problem.AddResidualBlock(GroundAnchorCoplanarFactor::Create(bearings[i]), cauchy,
-                             planes[0].data(), &rho[i]);
+    const Eigen::Vector2d anchor_pixel =
+        camera.Project(Inverse(GroundCamera(0)) * truth[i]).value();
+    problem.AddResidualBlock(AnchorReprojectionFactor::Create(anchor_pixel, 0.5, camera), cauchy,
+                             points[i].data());
+    problem.AddResidualBlock(GroundAnchorCoplanarFactor::Create(), cauchy, planes[0].data(),
+                             points[i].data());
     for (int k = 1; k < kCameras; ++k) {
       const auto pixel = camera.Project(Inverse(GroundCamera(k)) * truth[i]);
       if (!pixel || !camera.InImage(*pixel)) continue;
-      problem.AddResidualBlock(PointReprojectionFactor::Create(bearings[i], *pixel, 0.5, camera),
-                               cauchy, poses[0].q.coeffs().data(), poses[0].p.data(),
-                               poses[k].q.coeffs().data(), poses[k].p.data(), &rho[i]);
-      problem.AddResidualBlock(GroundCoplanarFactor::Create(bearings[i]), cauchy, planes[k].data(),
+      problem.AddResidualBlock(PointReprojectionFactor::Create(*pixel, 0.5, camera), cauchy,
+                               poses[0].q.coeffs().data(), poses[0].p.data(),
+                               poses[k].q.coeffs().data(), poses[k].p.data(), points[i].data());
+      problem.AddResidualBlock(GroundCoplanarFactor::Create(), cauchy, planes[k].data(),
                                poses[k].q.coeffs().data(), poses[k].p.data(),
-                               poses[0].q.coeffs().data(), poses[0].p.data(), &rho[i]);
+                               poses[0].q.coeffs().data(), poses[0].p.data(), points[i].data());
     }
   }
   ceres::Solver::Options options;
@@ -339,7 +352,7 @@ TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
   constexpr double kPointTolM = 1e-4;
   for (int i = 0; i < kPoints; ++i) {
     const Eigen::Vector3d P =
-        InverseDepthPoint(poses[0].q.coeffs().data(), poses[0].p.data(), bearings[i], &rho[i]);
+        InverseDepthPoint(poses[0].q.coeffs().data(), poses[0].p.data(), points[i].data());
     EXPECT_LT((P - truth[i]).norm(), kPointTolM) << "point " << i;
   }
   for (int k = 0; k < kCameras; ++k) {

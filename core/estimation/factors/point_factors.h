@@ -1,8 +1,11 @@
 #pragma once
 
-// Factors on points in inverse-depth parameterization (Sec. II-F): a point is the bearing
-// b = (x, y, 1) of its first observation in the anchor camera a, at inverse depth rho,
-//   P_world = R_world_a (b / rho) + p_world_a.
+// Factors on points in inverse-depth parameterization (Sec. II-F; Civera et al., "Inverse Depth
+// Parametrization for Monocular SLAM", T-RO 2008): a point is the block (x, y, rho) in its
+// anchor camera a, the bearing (x, y, 1) on the normalized image plane at inverse depth rho,
+//   P_a = (x, y, 1) / rho,   P_world = R_world_a P_a + p_world_a.
+// The bearing is estimated with the depth, so the anchor's own pixel is a measurement like any
+// other (AnchorReprojectionFactor) rather than a constant.
 
 #include <ceres/autodiff_cost_function.h>
 
@@ -13,53 +16,89 @@
 
 namespace semroad {
 
+/// The point in its anchor camera's frame.
+template <typename T>
+Eigen::Matrix<T, 3, 1> PointInAnchor(const T* point) {
+  return Eigen::Matrix<T, 3, 1>(point[0], point[1], T(1.0)) / point[2];
+}
+
 template <typename T>
 Eigen::Matrix<T, 3, 1> InverseDepthPoint(const T* q_world_anchor,
                                          const T* p_world_anchor,
-                                         const Eigen::Vector3d& bearing,
-                                         const T* rho) {
+                                         const T* point) {
   const Eigen::Map<const Eigen::Quaternion<T>> q(q_world_anchor);
   const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_world_anchor);
-  return q * (bearing.cast<T>() / rho[0]) + p;
+  return q * PointInAnchor(point) + p;
+}
+
+template <typename T>
+Eigen::Matrix<T, 3, 1> WorldToCamera(const T* q_world_cam,
+                                     const T* p_world_cam,
+                                     const Eigen::Matrix<T, 3, 1>& point_world) {
+  const Eigen::Map<const Eigen::Quaternion<T>> q(q_world_cam);
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_world_cam);
+  return q.conjugate() * (point_world - p);
 }
 
 /// Eq. 5: an observation p of the point in camera c (not the anchor):
 ///   r = (p - pi(T_world_c^-1 P_world)) / sigma.
 /// Parameter blocks: q_world_anchor (4), p_world_anchor (3), q_world_c (4), p_world_c (3),
-/// rho (1). Serves the semantic keypoints (sigma from Table I) and GFTT points (1 px) alike.
+/// point (3: x, y, rho). Serves the semantic keypoints (sigma from Table I) and GFTT points
+/// (1 px) alike.
 class PointReprojectionFactor {
  public:
-  PointReprojectionFactor(const Eigen::Vector3d& bearing_anchor,
-                          const Eigen::Vector2d& pixel,
+  PointReprojectionFactor(const Eigen::Vector2d& pixel,
                           double sigma_px,
                           const PinholeRadtanCamera& camera)
-      : bearing_(bearing_anchor), pixel_(pixel), sqrt_info_(1.0 / sigma_px), camera_(camera) {}
+      : pixel_(pixel), sqrt_info_(1.0 / sigma_px), camera_(camera) {}
 
   template <typename T>
   bool operator()(const T* q_world_anchor,
                   const T* p_world_anchor,
                   const T* q_world_cam,
                   const T* p_world_cam,
-                  const T* rho,
+                  const T* point,
                   T* residual) const {
-    const Eigen::Matrix<T, 3, 1> point_world =
-        InverseDepthPoint(q_world_anchor, p_world_anchor, bearing_, rho);
-    const Eigen::Map<const Eigen::Quaternion<T>> q(q_world_cam);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_world_cam);
-    const Eigen::Matrix<T, 3, 1> point_cam = q.conjugate() * (point_world - p);
+    const Eigen::Matrix<T, 3, 1> point_cam = WorldToCamera(
+        q_world_cam, p_world_cam, InverseDepthPoint(q_world_anchor, p_world_anchor, point));
     return ReprojectionResidual(camera_, point_cam, pixel_, sqrt_info_, residual);
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& bearing_anchor,
-                                     const Eigen::Vector2d& pixel,
+  static ceres::CostFunction* Create(const Eigen::Vector2d& pixel,
                                      double sigma_px,
                                      const PinholeRadtanCamera& camera) {
-    return new ceres::AutoDiffCostFunction<PointReprojectionFactor, 2, 4, 3, 4, 3, 1>(
-        new PointReprojectionFactor(bearing_anchor, pixel, sigma_px, camera));
+    return new ceres::AutoDiffCostFunction<PointReprojectionFactor, 2, 4, 3, 4, 3, 3>(
+        new PointReprojectionFactor(pixel, sigma_px, camera));
   }
 
  private:
-  Eigen::Vector3d bearing_;
+  Eigen::Vector2d pixel_;
+  double sqrt_info_;
+  PinholeRadtanCamera camera_;
+};
+
+/// Eq. 5 in the anchor camera itself: r = (p - pi((x, y, 1))) / sigma (the depth drops out).
+/// Parameter block: point (3).
+class AnchorReprojectionFactor {
+ public:
+  AnchorReprojectionFactor(const Eigen::Vector2d& pixel,
+                           double sigma_px,
+                           const PinholeRadtanCamera& camera)
+      : pixel_(pixel), sqrt_info_(1.0 / sigma_px), camera_(camera) {}
+
+  template <typename T>
+  bool operator()(const T* point, T* residual) const {
+    return ReprojectionResidual(camera_, PointInAnchor(point), pixel_, sqrt_info_, residual);
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& pixel,
+                                     double sigma_px,
+                                     const PinholeRadtanCamera& camera) {
+    return new ceres::AutoDiffCostFunction<AnchorReprojectionFactor, 2, 3>(
+        new AnchorReprojectionFactor(pixel, sigma_px, camera));
+  }
+
+ private:
   Eigen::Vector2d pixel_;
   double sqrt_info_;
   PinholeRadtanCamera camera_;
@@ -68,12 +107,11 @@ class PointReprojectionFactor {
 /// Eq. 7, ground points: a point on the ground plane G_c (n, d) of camera c,
 ///   r = (n^T T_world_c^-1 P_world + d) / sigma,  sigma = 0.4 m.
 /// Parameter blocks: G_c (4, PlaneManifold), q_world_c (4), p_world_c (3), q_world_anchor (4),
-/// p_world_anchor (3), rho (1). For c = a use GroundAnchorCoplanarFactor (Ceres takes a block
+/// p_world_anchor (3), point (3). For c = a use GroundAnchorCoplanarFactor (Ceres takes a block
 /// once per residual).
 class GroundCoplanarFactor {
  public:
-  explicit GroundCoplanarFactor(const Eigen::Vector3d& bearing_anchor, double sigma_m = 0.4)
-      : bearing_(bearing_anchor), sqrt_info_(1.0 / sigma_m) {}
+  explicit GroundCoplanarFactor(double sigma_m = 0.4) : sqrt_info_(1.0 / sigma_m) {}
 
   template <typename T>
   bool operator()(const T* plane,
@@ -81,81 +119,73 @@ class GroundCoplanarFactor {
                   const T* p_world_cam,
                   const T* q_world_anchor,
                   const T* p_world_anchor,
-                  const T* rho,
+                  const T* point,
                   T* residual) const {
-    const Eigen::Map<const Eigen::Quaternion<T>> q(q_world_cam);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_world_cam);
-    const Eigen::Matrix<T, 3, 1> point_cam =
-        q.conjugate() * (InverseDepthPoint(q_world_anchor, p_world_anchor, bearing_, rho) - p);
+    const Eigen::Matrix<T, 3, 1> point_cam = WorldToCamera(
+        q_world_cam, p_world_cam, InverseDepthPoint(q_world_anchor, p_world_anchor, point));
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(plane);
     residual[0] = (n.dot(point_cam) + plane[3]) * sqrt_info_;
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& bearing_anchor, double sigma_m = 0.4) {
-    return new ceres::AutoDiffCostFunction<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 1>(
-        new GroundCoplanarFactor(bearing_anchor, sigma_m));
+  static ceres::CostFunction* Create(double sigma_m = 0.4) {
+    return new ceres::AutoDiffCostFunction<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 3>(
+        new GroundCoplanarFactor(sigma_m));
   }
 
  private:
-  Eigen::Vector3d bearing_;
   double sqrt_info_;
 };
 
-/// Eq. 7 in the anchor's own ground plane: r = (n^T (b / rho) + d) / sigma.
-/// Parameter blocks: G_a (4, PlaneManifold), rho (1).
+/// Eq. 7 in the anchor's own ground plane: r = (n^T P_a + d) / sigma.
+/// Parameter blocks: G_a (4, PlaneManifold), point (3).
 class GroundAnchorCoplanarFactor {
  public:
-  explicit GroundAnchorCoplanarFactor(const Eigen::Vector3d& bearing_anchor, double sigma_m = 0.4)
-      : bearing_(bearing_anchor), sqrt_info_(1.0 / sigma_m) {}
+  explicit GroundAnchorCoplanarFactor(double sigma_m = 0.4) : sqrt_info_(1.0 / sigma_m) {}
 
   template <typename T>
-  bool operator()(const T* plane, const T* rho, T* residual) const {
+  bool operator()(const T* plane, const T* point, T* residual) const {
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(plane);
-    residual[0] = (n.dot(bearing_.cast<T>() / rho[0]) + plane[3]) * sqrt_info_;
+    residual[0] = (n.dot(PointInAnchor(point)) + plane[3]) * sqrt_info_;
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& bearing_anchor, double sigma_m = 0.4) {
-    return new ceres::AutoDiffCostFunction<GroundAnchorCoplanarFactor, 1, 4, 1>(
-        new GroundAnchorCoplanarFactor(bearing_anchor, sigma_m));
+  static ceres::CostFunction* Create(double sigma_m = 0.4) {
+    return new ceres::AutoDiffCostFunction<GroundAnchorCoplanarFactor, 1, 4, 3>(
+        new GroundAnchorCoplanarFactor(sigma_m));
   }
 
  private:
-  Eigen::Vector3d bearing_;
   double sqrt_info_;
 };
 
 /// Eq. 7, pole points: a point of a pole object on its vertical plane
 /// V_a(phi, e) = [cos phi, sin phi, 0]^T x + e = 0 (world frame),
 ///   r = (cos phi X + sin phi Y + e) / sigma,  sigma = 0.4 m.
-/// Parameter blocks: V_a (2: phi rad, e m), q_world_anchor (4), p_world_anchor (3), rho (1).
+/// Parameter blocks: V_a (2: phi rad, e m), q_world_anchor (4), p_world_anchor (3), point (3).
 class VerticalCoplanarFactor {
  public:
-  explicit VerticalCoplanarFactor(const Eigen::Vector3d& bearing_anchor, double sigma_m = 0.4)
-      : bearing_(bearing_anchor), sqrt_info_(1.0 / sigma_m) {}
+  explicit VerticalCoplanarFactor(double sigma_m = 0.4) : sqrt_info_(1.0 / sigma_m) {}
 
   template <typename T>
   bool operator()(const T* plane,
                   const T* q_world_anchor,
                   const T* p_world_anchor,
-                  const T* rho,
+                  const T* point,
                   T* residual) const {
     using std::cos;
     using std::sin;
-    const Eigen::Matrix<T, 3, 1> P =
-        InverseDepthPoint(q_world_anchor, p_world_anchor, bearing_, rho);
+    const Eigen::Matrix<T, 3, 1> P = InverseDepthPoint(q_world_anchor, p_world_anchor, point);
     residual[0] = (cos(plane[0]) * P.x() + sin(plane[0]) * P.y() + plane[1]) * sqrt_info_;
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& bearing_anchor, double sigma_m = 0.4) {
-    return new ceres::AutoDiffCostFunction<VerticalCoplanarFactor, 1, 2, 4, 3, 1>(
-        new VerticalCoplanarFactor(bearing_anchor, sigma_m));
+  static ceres::CostFunction* Create(double sigma_m = 0.4) {
+    return new ceres::AutoDiffCostFunction<VerticalCoplanarFactor, 1, 2, 4, 3, 3>(
+        new VerticalCoplanarFactor(sigma_m));
   }
 
  private:
-  Eigen::Vector3d bearing_;
   double sqrt_info_;
 };
 
