@@ -19,6 +19,8 @@ add_library(semroad_core
   io/dataset.cc
   io/frame_labels.cc
   io/messages.cc
+  io/tum.cc
+  mapping/mapping_pipeline.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
   perception/image_detector.cc

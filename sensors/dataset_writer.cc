@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/file_io.h"
+#include "core/io/tum.h"
 
 namespace semroad::sensors {
 namespace {
@@ -41,19 +42,6 @@ std::string Yaml(const std::function<void(YAML::Emitter&)>& body) {
   body(y);
   y << YAML::EndMap;
   return std::string("%YAML:1.0\n") + y.c_str() + "\n";
-}
-
-std::string Tum(const std::vector<std::pair<int64_t, SE3>>& poses) {
-  std::ostringstream out;
-  char line[256];
-  for (const auto& [t_ns, T] : poses) {
-    const Eigen::Quaterniond q(T.linear());
-    std::snprintf(line, sizeof(line), "%.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
-                  SecondsFromNs(t_ns), T.translation().x(), T.translation().y(),
-                  T.translation().z(), q.x(), q.y(), q.z(), q.w());
-    out << line;
-  }
-  return out.str();
 }
 
 }  // namespace
@@ -162,10 +150,10 @@ Status WriteDataset(const DatasetContent& c, const std::string& dir) {
            y << YAML::Key << "true_time_offset_imu_minus_camera_s" << YAML::Value
              << c.true_time_offset_s;
          })});
-    files.push_back({dir + "/groundtruth.tum", Tum(poses)});
+    files.push_back({dir + "/groundtruth.tum", TumTrajectory(poses)});
   }
   if (!c.camera_poses.empty())
-    files.push_back({dir + "/cam0_groundtruth.tum", Tum(c.camera_poses)});
+    files.push_back({dir + "/cam0_groundtruth.tum", TumTrajectory(c.camera_poses)});
 
   std::error_code ec;
   std::filesystem::create_directories(mav0 + "/cam0/data", ec);

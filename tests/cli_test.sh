@@ -50,6 +50,24 @@ if "$semroad" eval-perception "$work/sim_a" --detector oracle --out "$work/eval_
   fail "eval-perception without labels accepted"
 fi
 grep -q "no labels for this frame" "$work/eval.err" || { cat "$work/eval.err"; fail "eval-perception error message"; }
+# Mapping with the oracle on four rendered seconds of an RTK drive, twice: the same trajectory and
+# landmarks; a dataset without images is refused.
+"$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/map_data" --drives map_summer \
+  --max-seconds 4 > /dev/null 2>&1 || fail "simulate map_summer"
+for run in a b; do
+  "$semroad" map "$work/map_data/map_summer" --detector oracle --report "$work/map_$run" \
+    > "$work/map_$run.log" 2>&1 || { cat "$work/map_$run.log"; fail "map"; }
+done
+for f in trajectory.tum landmarks.csv report.json summary.md; do
+  [ -s "$work/map_a/$f" ] || fail "map: $f missing"
+done
+cmp -s "$work/map_a/trajectory.tum" "$work/map_b/trajectory.tum" || fail "two mappings differ (trajectory)"
+cmp -s "$work/map_a/landmarks.csv" "$work/map_b/landmarks.csv" || fail "two mappings differ (landmarks)"
+grep -q '"rmse_m"' "$work/map_a/report.json" || fail "map: no trajectory error in report.json"
+if "$semroad" map "$work/sim_a/map_summer" --detector oracle --report "$work/map_none" 2> "$work/map.err"; then
+  fail "map without images accepted"
+fi
+grep -q "cannot read the frame" "$work/map.err" || { cat "$work/map.err"; fail "map error message"; }
 "$semroad" render "$src/scenarios/town_loop.yaml" --drive map_summer --time 40 --out "$work/still/f.png" \
   --contact-sheet yes > /dev/null 2>&1 || fail "render"
 for f in f.png f_labels.png f.json f_contact_sheet.png; do [ -s "$work/still/$f" ] || fail "render: $f missing"; done

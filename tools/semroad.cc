@@ -13,6 +13,7 @@
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
 #include "core/io/dataset.h"
+#include "core/mapping/mapping_pipeline.h"
 #include "core/perception/image_detector.h"
 #include "sim/assets/scene_assets.h"
 #include "sim/oracle/oracle_detector.h"
@@ -44,6 +45,11 @@ usage:
                                           Table I, per appearance preset, error histograms,
                                           results.json); DATASET_DIR is a dataset or a folder of
                                           them
+  semroad map DATASET_DIR --report DIR [--detector image|oracle]
+                                          offline semantic mapping of a dataset (so far: tracking,
+                                          the GNSS-inertial trajectory, triangulated and adjusted
+                                          landmarks; the map file comes next): DIR/trajectory.tum,
+                                          landmarks.csv, report.json, summary.md
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
   semroad scenes --out DIR                write the textures and the object catalog (scenes/)
   semroad help                            this text
@@ -221,24 +227,69 @@ int DatasetInfo(int argc, char** argv) {
   return 0;
 }
 
+// The detector a subcommand asked for, or empty after reporting a bad --detector.
+std::optional<std::string> DetectorName(const Args& args) {
+  const std::string detector =
+      args.options.count("detector") ? args.options.at("detector") : "image";
+  if (detector != "oracle" && detector != "image") {
+    std::cerr << "semroad: --detector: expected image or oracle, got '" << detector << "'\n";
+    return std::nullopt;
+  }
+  return detector;
+}
+
+std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
+                                                const semroad::Dataset& dataset) {
+  if (name == "oracle") {
+    return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
+                                                          semroad::sim::OracleOptions{});
+  }
+  return std::make_unique<semroad::ImageDetector>(dataset.camera_calibration);
+}
+
+int Map(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2, {"detector", "report"});
+  if (!args || args->positional.size() != 1 || !args->options.count("report")) {
+    std::cerr << "usage: semroad map DATASET_DIR --report DIR [--detector image|oracle]\n";
+    return 2;
+  }
+  const std::optional<std::string> detector = DetectorName(*args);
+  if (!detector) return 2;
+  const auto dataset = semroad::ReadDataset(args->positional[0]);
+  if (!dataset.ok()) {
+    std::cerr << "semroad: " << dataset.error().message << "\n";
+    return 1;
+  }
+  std::unique_ptr<semroad::Detector> d = MakeDetector(*detector, dataset.value());
+  std::cerr << "mapping " << dataset->dir << " with the " << *detector << " detector\n";
+  const auto result = semroad::RunMapping(dataset.value(), d.get(), {}, std::cerr);
+  if (!result.ok()) {
+    std::cerr << "semroad: " << result.error().message << "\n";
+    return 1;
+  }
+  const std::string report = args->options.at("report");
+  if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report);
+      !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  const auto summary = semroad::ReadFile(report + "/summary.md");
+  if (summary.ok()) std::cout << summary.value();
+  std::printf("wrote %s/trajectory.tum, landmarks.csv, report.json, summary.md\n", report.c_str());
+  return 0;
+}
+
 int EvalPerception(int argc, char** argv) {
   const auto args = ParseArgs(argc, argv, 2, {"detector", "out"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr << "usage: semroad eval-perception DATASET_DIR [--detector image|oracle] --out DIR\n";
     return 2;
   }
-  const std::string detector =
-      args->options.count("detector") ? args->options.at("detector") : "image";
-  if (detector != "oracle" && detector != "image") {
-    std::cerr << "semroad: --detector: expected image or oracle, got '" << detector << "'\n";
-    return 2;
-  }
-  const auto make = [&](const semroad::Dataset& dataset) -> std::unique_ptr<semroad::Detector> {
-    if (detector == "oracle") {
-      return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
-                                                            semroad::sim::OracleOptions{});
-    }
-    return std::make_unique<semroad::ImageDetector>(dataset.camera_calibration);
+  const std::optional<std::string> name = DetectorName(*args);
+  if (!name) return 2;
+  const std::string& detector = *name;
+  const auto make = [&](const semroad::Dataset& dataset) {
+    return MakeDetector(detector, dataset);
   };
   const std::string out = args->options.at("out");
   const auto summary =
@@ -333,6 +384,7 @@ int main(int argc, char** argv) {
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);
     if (command == "eval-perception") return EvalPerception(argc, argv);
+    if (command == "map") return Map(argc, argv);
   } catch (const std::exception& e) {
     // A broken invariant: report it rather than abort without a word.
     std::cerr << "semroad: internal error: " << e.what() << "\n";

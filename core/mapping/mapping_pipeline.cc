@@ -1,0 +1,198 @@
+#include "core/mapping/mapping_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/common/check.h"
+#include "core/common/file_io.h"
+#include "core/estimation/manifolds.h"
+#include "core/io/tum.h"
+#include "core/tracking/frame_motion.h"
+
+namespace semroad {
+
+std::string MappingOptions::Check() const {
+  if (!(keyframe_distance_m >= 0.0)) return "keyframe_distance_m must be >= 0";
+  if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
+  if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
+  if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
+  if (const std::string s = bundle.Check(); !s.empty()) return "bundle: " + s;
+  return "";
+}
+
+Result<MappingResult> RunMapping(const Dataset& dataset,
+                                 Detector* detector,
+                                 const MappingOptions& options,
+                                 std::ostream& progress) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  MappingResult result;
+  const std::vector<int64_t> keyframe_times =
+      SelectKeyframes(dataset, options.keyframe_distance_m, options.gnss_inertial.gnss);
+  if (keyframe_times.size() < 2)
+    return Error{dataset.dir + ": fewer than two keyframes (no GNSS or IMU over the frames?)"};
+
+  // Detection and tracking over every frame; keyframes keep their tracked detections.
+  const CameraCalibration& calibration = dataset.camera_calibration;
+  const FrameMotion motion(dataset, options.gnss_inertial.gnss);
+  FrameTracker tracker(calibration.camera, GroundPlaneFromExtrinsics(calibration.T_body_cam),
+                       options.tracker);
+  std::vector<FrameDetections> by_keyframe(keyframe_times.size());
+  int64_t previous = -1;
+  for (size_t i = 0; i < dataset.frames.size(); ++i) {
+    const CameraFrame& f = dataset.frames[i];
+    const std::string path = dataset.dir + "/mav0/cam0/data/" + f.filename;
+    const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    if (image.empty()) return Error{path + ": cannot read the frame (mapping needs the images)"};
+    Result<FrameDetections> detections = detector->Detect(f.t_ns, image);
+    if (!detections.ok()) return detections.error();
+    SE3 T_cam_prevcam = SE3::Identity();
+    if (previous >= 0) {
+      const Result<SE3> T = motion.CameraMotion(previous, f.t_ns);
+      if (T.ok()) T_cam_prevcam = T.value();
+    }
+    previous = f.t_ns;
+    TrackedFrame tracked = tracker.Track(image, std::move(detections.value()), T_cam_prevcam);
+    const auto k = std::lower_bound(keyframe_times.begin(), keyframe_times.end(), f.t_ns);
+    if (k != keyframe_times.end() && *k == f.t_ns)
+      by_keyframe[k - keyframe_times.begin()] = std::move(tracked.detections);
+    if ((i + 1) % 100 == 0 || i + 1 == dataset.frames.size()) {
+      progress << "\r  detecting and tracking " << i + 1 << "/" << dataset.frames.size()
+               << " frames" << std::flush;
+    }
+  }
+  result.frames = static_cast<int>(dataset.frames.size());
+  progress << "\n";
+
+  progress << "  GNSS-inertial trajectory of " << keyframe_times.size() << " keyframes"
+           << std::flush;
+  Result<std::vector<KeyframeState>> states =
+      InitialStatesFromGnss(dataset, keyframe_times, options.gnss_inertial);
+  if (!states.ok()) return states.error();
+  result.keyframes = std::move(states.value());
+  Result<GnssInertialSummary> gi =
+      RefineGnssInertial(dataset, options.gnss_inertial, &result.keyframes);
+  if (!gi.ok()) return gi.error();
+  result.gnss_inertial = gi.value();
+  progress << ": " << gi->solve.report << "\n";
+
+  std::vector<SemanticLandmark> landmarks = CollectLandmarks(by_keyframe);
+  result.landmark_candidates = static_cast<int>(landmarks.size());
+  const int triangulated =
+      TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks);
+  progress << "  " << triangulated << " of " << landmarks.size()
+           << " landmark candidates triangulated\n  bundle adjustment" << std::flush;
+  result.ground_planes.assign(result.keyframes.size(),
+                              PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
+  Result<SemanticBundleSummary> ba = AdjustSemanticBundle(
+      dataset, options.bundle, &result.keyframes, &landmarks, &result.ground_planes, &result.poles);
+  if (!ba.ok()) return ba.error();
+  result.bundle = ba.value();
+  progress << ": " << ba->solve.report << "\n";
+  for (SemanticLandmark& l : landmarks) {
+    if (l.triangulated) result.landmarks.push_back(std::move(l));
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+namespace {
+
+// The true IMU position at t, linearly between the ground-truth states around it.
+std::optional<Eigen::Vector3d> TrueImuPosition(const Dataset& d, int64_t t_ns) {
+  const auto it = std::lower_bound(d.ground_truth.begin(), d.ground_truth.end(), t_ns,
+                                   [](const GroundTruthState& s, int64_t t) { return s.t_ns < t; });
+  if (it == d.ground_truth.end()) return std::nullopt;
+  if (it->t_ns == t_ns || it == d.ground_truth.begin()) return it->p_world_imu;
+  const auto before = std::prev(it);
+  const double a =
+      static_cast<double>(t_ns - before->t_ns) / static_cast<double>(it->t_ns - before->t_ns);
+  return (1.0 - a) * before->p_world_imu + a * it->p_world_imu;
+}
+
+}  // namespace
+
+Status WriteMappingReport(const Dataset& dataset,
+                          const MappingResult& result,
+                          const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Error{dir + ": cannot create folder: " + ec.message()};
+  std::vector<std::pair<int64_t, SE3>> poses;
+  for (const KeyframeState& k : result.keyframes) poses.emplace_back(k.t_ns, k.T_world_cam());
+  if (Status s = WriteFileAtomic(dir + "/trajectory.tum", TumTrajectory(poses)); !s.ok()) return s;
+
+  std::string csv = "track_id,index,class,x_m,y_m,z_m,observations\n";
+  std::map<std::string, int> by_class;
+  for (const SemanticLandmark& l : result.landmarks) {
+    const Eigen::Vector3d p = l.PointInWorld(result.keyframes);
+    char line[160];
+    std::snprintf(line, sizeof(line), "%d,%d,%s,%.4f,%.4f,%.4f,%zu\n", l.track_id, l.index,
+                  SemanticClassName(l.semantic_class), p.x(), p.y(), p.z(), l.observations.size());
+    csv += line;
+    by_class[SemanticClassName(l.semantic_class)] += 1;
+  }
+  if (Status s = WriteFileAtomic(dir + "/landmarks.csv", csv); !s.ok()) return s;
+
+  nlohmann::json j;
+  j["dataset"] = dataset.dir;
+  j["frames"] = result.frames;
+  j["keyframes"] = result.keyframes.size();
+  j["landmark_candidates"] = result.landmark_candidates;
+  j["landmarks"] = result.landmarks.size();
+  j["landmarks_by_class"] = by_class;
+  j["seconds"] = result.seconds;
+  const auto solve = [](const BatchSolveStats& s) {
+    return nlohmann::json{{"iterations", s.iterations},
+                          {"initial_cost", s.initial_cost},
+                          {"final_cost", s.final_cost},
+                          {"seconds", s.solve_time_s}};
+  };
+  j["gnss_inertial"] = solve(result.gnss_inertial.solve);
+  j["bundle"] = solve(result.bundle.solve);
+  j["bundle"]["reprojection_factors"] = result.bundle.reprojection_factors;
+  j["bundle"]["ground_factors"] = result.bundle.ground_factors;
+  j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
+  std::string summary = "# Mapping " + dataset.dir + "\n\n";
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "%d frames, %zu keyframes, %zu landmarks (of %d candidates), %.1f s\n\n",
+                result.frames, result.keyframes.size(), result.landmarks.size(),
+                result.landmark_candidates, result.seconds);
+  summary += line;
+  if (!dataset.ground_truth.empty()) {
+    const SE3 T_cam_imu =
+        Inverse(dataset.camera_calibration.T_body_cam) * dataset.imu_calibration.T_body_imu;
+    double sum2 = 0.0, max = 0.0;
+    int n = 0;
+    for (const KeyframeState& k : result.keyframes) {
+      const std::optional<Eigen::Vector3d> truth = TrueImuPosition(dataset, k.t_ns);
+      if (!truth) continue;
+      const double e = ((k.T_world_cam() * T_cam_imu).translation() - *truth).norm();
+      sum2 += e * e;
+      max = std::max(max, e);
+      ++n;
+    }
+    if (n > 0) {
+      j["trajectory_error"] = {{"rmse_m", std::sqrt(sum2 / n)}, {"max_m", max}, {"keyframes", n}};
+      std::snprintf(
+          line, sizeof(line),
+          "| trajectory against ground truth | RMSE %.4f m | max %.4f m |\n|---|---|---|\n\n",
+          std::sqrt(sum2 / n), max);
+      summary += line;
+    }
+  }
+  summary += "| class | landmarks |\n|---|---|\n";
+  for (const auto& [name, count] : by_class)
+    summary += "| " + name + " | " + std::to_string(count) + " |\n";
+  if (Status s = WriteFileAtomic(dir + "/report.json", j.dump(2) + "\n"); !s.ok()) return s;
+  return WriteFileAtomic(dir + "/summary.md", summary);
+}
+
+}  // namespace semroad

@@ -1,0 +1,56 @@
+#pragma once
+
+// Offline semantic mapping (Sec. II-F to II-H), the `semroad map` job: detect every frame,
+// track, select keyframes, estimate the GNSS-inertial keyframe trajectory, triangulate the
+// semantic landmarks and adjust everything in one batch. Re-identification, merging, lanes and
+// the saved map are still to come.
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/estimation/gnss_inertial.h"
+#include "core/io/dataset.h"
+#include "core/mapping/semantic_landmarks.h"
+#include "core/perception/detector.h"
+#include "core/tracking/frame_tracker.h"
+
+namespace semroad {
+
+struct MappingOptions {
+  double keyframe_distance_m = 1.0;
+  TrackerOptions tracker;
+  GnssInertialOptions gnss_inertial;
+  TriangulationOptions triangulation;
+  SemanticBundleOptions bundle;
+  std::string Check() const;
+};
+
+struct MappingResult {
+  std::vector<KeyframeState> keyframes;
+  std::vector<SemanticLandmark> landmarks;     // the triangulated ones
+  std::vector<Eigen::Vector4d> ground_planes;  // per keyframe, (n, d) in its camera
+  std::vector<VerticalPlane> poles;
+  int frames = 0, landmark_candidates = 0;
+  GnssInertialSummary gnss_inertial;
+  SemanticBundleSummary bundle;
+  double seconds = 0.0;  // wall time of the whole job
+};
+
+/// Runs the mapping job on a dataset with a detector (image or oracle). Images are read for
+/// every frame: the tracker's optical flow needs them even when the detector does not.
+Result<MappingResult> RunMapping(const Dataset& dataset,
+                                 Detector* detector,
+                                 const MappingOptions& options,
+                                 std::ostream& progress);
+
+/// Writes the report folder: trajectory.tum (keyframe camera poses, world ENU), landmarks.csv,
+/// report.json and summary.md; with ground truth in the dataset, the trajectory's errors
+/// against it (of the IMU frame, at the keyframe times).
+Status WriteMappingReport(const Dataset& dataset,
+                          const MappingResult& result,
+                          const std::string& dir);
+
+}  // namespace semroad
