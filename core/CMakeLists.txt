@@ -20,6 +20,7 @@ add_library(semroad_core
   io/frame_labels.cc
   io/messages.cc
   io/tum.cc
+  map/semantic_map.cc
   mapping/mapping_pipeline.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
@@ -32,7 +33,7 @@ add_library(semroad_core
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
@@ -49,6 +50,7 @@ if(SEMROAD_BUILD_TESTS)
     tracking/ground_reprojection_test.cc
     geometry/pinhole_camera_test.cc
     geometry/random_test.cc
+    map/semantic_map_test.cc
     geometry/se3_test.cc
   )
   target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gmock GTest::gtest_main)

@@ -55,7 +55,7 @@ grep -q "no labels for this frame" "$work/eval.err" || { cat "$work/eval.err"; f
 "$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/map_data" --drives map_summer \
   --max-seconds 4 > /dev/null 2>&1 || fail "simulate map_summer"
 for run in a b; do
-  "$semroad" map "$work/map_data/map_summer" --detector oracle --report "$work/map_$run" \
+  "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/map_$run.smap" --report "$work/map_$run" \
     > "$work/map_$run.log" 2>&1 || { cat "$work/map_$run.log"; fail "map"; }
 done
 for f in trajectory.tum landmarks.csv report.json summary.md; do
@@ -63,8 +63,9 @@ for f in trajectory.tum landmarks.csv report.json summary.md; do
 done
 cmp -s "$work/map_a/trajectory.tum" "$work/map_b/trajectory.tum" || fail "two mappings differ (trajectory)"
 cmp -s "$work/map_a/landmarks.csv" "$work/map_b/landmarks.csv" || fail "two mappings differ (landmarks)"
+cmp -s "$work/map_a.smap" "$work/map_b.smap" || fail "two mappings differ (map file)"
 grep -q '"rmse_m"' "$work/map_a/report.json" || fail "map: no trajectory error in report.json"
-if "$semroad" map "$work/sim_a/map_summer" --detector oracle --report "$work/map_none" 2> "$work/map.err"; then
+if "$semroad" map "$work/sim_a/map_summer" --detector oracle --out "$work/none.smap" 2> "$work/map.err"; then
   fail "map without images accepted"
 fi
 grep -q "cannot read the frame" "$work/map.err" || { cat "$work/map.err"; fail "map error message"; }

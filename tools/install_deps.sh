@@ -9,7 +9,7 @@ packages=(
   libembree-dev libosmesa6-dev
   libtinygltf-dev libstb-dev
   libgeographiclib-dev libyaml-cpp-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   nodejs npm
 )
 

@@ -45,10 +45,11 @@ usage:
                                           Table I, per appearance preset, error histograms,
                                           results.json); DATASET_DIR is a dataset or a folder of
                                           them
-  semroad map DATASET_DIR --report DIR [--detector image|oracle]
+  semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle]
                                           offline semantic mapping of a dataset (so far: tracking,
                                           the GNSS-inertial trajectory, triangulated and adjusted
-                                          landmarks; the map file comes next): DIR/trajectory.tum,
+                                          landmarks; lanes and re-identification come next) into
+                                          a map file; the report: DIR/trajectory.tum,
                                           landmarks.csv, report.json, summary.md
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
   semroad scenes --out DIR                write the textures and the object catalog (scenes/)
@@ -248,9 +249,10 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
 }
 
 int Map(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"detector", "report"});
-  if (!args || args->positional.size() != 1 || !args->options.count("report")) {
-    std::cerr << "usage: semroad map DATASET_DIR --report DIR [--detector image|oracle]\n";
+  const auto args = ParseArgs(argc, argv, 2, {"detector", "report", "out"});
+  if (!args || args->positional.size() != 1 || !args->options.count("out")) {
+    std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
+                 "[--detector image|oracle]\n";
     return 2;
   }
   const std::optional<std::string> detector = DetectorName(*args);
@@ -267,8 +269,22 @@ int Map(int argc, char** argv) {
     std::cerr << "semroad: " << result.error().message << "\n";
     return 1;
   }
+  const semroad::MappingOptions options;
+  const semroad::SemanticMap map =
+      semroad::BuildSemanticMap(dataset.value(), result.value(), options.observer_spacing_m);
+  semroad::MapSizes sizes;
+  const std::string out = args->options.at("out");
+  if (const auto s = semroad::WriteSemanticMap(map, out, &sizes); !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  std::printf("wrote %s: %zu observers, %zu landmarks, %zu bytes (%.1f KB per km of %.0f m)\n",
+              out.c_str(), map.observers.size(), map.landmarks.size(), sizes.total,
+              sizes.total / 1024.0 / (std::max(result->distance_m, 1.0) / 1000.0),
+              result->distance_m);
+  if (!args->options.count("report")) return 0;
   const std::string report = args->options.at("report");
-  if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report);
+  if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report, &sizes);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;

@@ -19,6 +19,7 @@ namespace semroad {
 
 std::string MappingOptions::Check() const {
   if (!(keyframe_distance_m >= 0.0)) return "keyframe_distance_m must be >= 0";
+  if (!(observer_spacing_m >= 0.0)) return "observer_spacing_m must be >= 0";
   if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
@@ -98,8 +99,61 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   for (SemanticLandmark& l : landmarks) {
     if (l.triangulated) result.landmarks.push_back(std::move(l));
   }
+  for (size_t k = 1; k < result.keyframes.size(); ++k) {
+    result.distance_m +=
+        (result.keyframes[k].p_world_cam - result.keyframes[k - 1].p_world_cam).norm();
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+SemanticMap BuildSemanticMap(const Dataset& dataset,
+                             const MappingResult& result,
+                             double observer_spacing_m) {
+  SemanticMap map;
+  map.origin = dataset.origin;
+  const GnssTrack gnss(dataset);
+  const std::vector<EnuFix>& fixes = gnss.fixes();
+  // observer_of[k]: the observer keyframe k is represented by (the last kept at or before it).
+  std::vector<int> observer_of(result.keyframes.size(), 0);
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < result.keyframes.size(); ++k) {
+    const KeyframeState& s = result.keyframes[k];
+    if (map.observers.empty() || (s.p_world_cam - last).norm() >= observer_spacing_m) {
+      MapObserver o;
+      o.t_ns = s.t_ns;
+      o.p_world_cam = s.p_world_cam;
+      const Eigen::AngleAxisd aa(s.q_world_cam);
+      o.rotvec_world_cam = aa.angle() * aa.axis();
+      o.p_world_fix = s.p_world_cam;
+      const auto near =
+          std::min_element(fixes.begin(), fixes.end(), [&](const EnuFix& a, const EnuFix& b) {
+            return std::llabs(a.t_ns - s.t_ns) < std::llabs(b.t_ns - s.t_ns);
+          });
+      if (near != fixes.end()) o.p_world_fix = near->p_world;
+      map.observers.push_back(o);
+      last = s.p_world_cam;
+    }
+    observer_of[k] = static_cast<int>(map.observers.size()) - 1;
+  }
+  for (const SemanticLandmark& l : result.landmarks) {
+    MapLandmark m;
+    m.semantic_class = l.semantic_class;
+    m.index = l.index;
+    m.p_world = l.PointInWorld(result.keyframes);
+    for (const KeypointObservation& o : l.observations)
+      m.observers.push_back(observer_of[o.keyframe]);
+    std::sort(m.observers.begin(), m.observers.end());
+    m.observers.erase(std::unique(m.observers.begin(), m.observers.end()), m.observers.end());
+    map.landmarks.push_back(std::move(m));
+  }
+  // In the order they were first seen: neighbours in the file are neighbours on the road, which
+  // keeps the position and covisibility deltas short.
+  std::stable_sort(map.landmarks.begin(), map.landmarks.end(),
+                   [](const MapLandmark& a, const MapLandmark& b) {
+                     return a.observers.front() < b.observers.front();
+                   });
+  return map;
 }
 
 namespace {
@@ -120,7 +174,8 @@ std::optional<Eigen::Vector3d> TrueImuPosition(const Dataset& d, int64_t t_ns) {
 
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
-                          const std::string& dir) {
+                          const std::string& dir,
+                          const MapSizes* map_sizes) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir + ": cannot create folder: " + ec.message()};
@@ -148,6 +203,7 @@ Status WriteMappingReport(const Dataset& dataset,
   j["landmarks"] = result.landmarks.size();
   j["landmarks_by_class"] = by_class;
   j["seconds"] = result.seconds;
+  j["distance_m"] = result.distance_m;
   const auto solve = [](const BatchSolveStats& s) {
     return nlohmann::json{{"iterations", s.iterations},
                           {"initial_cost", s.initial_cost},
@@ -187,6 +243,23 @@ Status WriteMappingReport(const Dataset& dataset,
           std::sqrt(sum2 / n), max);
       summary += line;
     }
+  }
+  if (map_sizes != nullptr) {
+    const double km = std::max(result.distance_m, 1.0) / 1000.0;
+    j["map_bytes"] = {{"header", map_sizes->header},
+                      {"observers", map_sizes->observers},
+                      {"landmarks", map_sizes->landmarks},
+                      {"splines", map_sizes->splines},
+                      {"covisibility", map_sizes->covisibility},
+                      {"total", map_sizes->total},
+                      {"kb_per_km", map_sizes->total / 1024.0 / km}};
+    std::snprintf(line, sizeof(line),
+                  "| map section | header | observers | landmarks | splines | covisibility | "
+                  "total | per km |\n|---|---|---|---|---|---|---|---|\n| bytes | %zu | %zu | "
+                  "%zu | %zu | %zu | %zu | %.1f KB |\n\n",
+                  map_sizes->header, map_sizes->observers, map_sizes->landmarks, map_sizes->splines,
+                  map_sizes->covisibility, map_sizes->total, map_sizes->total / 1024.0 / km);
+    summary += line;
   }
   summary += "| class | landmarks |\n|---|---|\n";
   for (const auto& [name, count] : by_class)

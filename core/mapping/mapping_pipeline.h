@@ -13,6 +13,7 @@
 #include "core/common/result.h"
 #include "core/estimation/gnss_inertial.h"
 #include "core/io/dataset.h"
+#include "core/map/semantic_map.h"
 #include "core/mapping/semantic_landmarks.h"
 #include "core/perception/detector.h"
 #include "core/tracking/frame_tracker.h"
@@ -21,6 +22,7 @@ namespace semroad {
 
 struct MappingOptions {
   double keyframe_distance_m = 1.0;
+  double observer_spacing_m = 5.0;  // keyframes kept as the map's observers
   TrackerOptions tracker;
   GnssInertialOptions gnss_inertial;
   TriangulationOptions triangulation;
@@ -36,7 +38,8 @@ struct MappingResult {
   int frames = 0, landmark_candidates = 0;
   GnssInertialSummary gnss_inertial;
   SemanticBundleSummary bundle;
-  double seconds = 0.0;  // wall time of the whole job
+  double seconds = 0.0;     // wall time of the whole job
+  double distance_m = 0.0;  // driven, along the keyframes
 };
 
 /// Runs the mapping job on a dataset with a detector (image or oracle). Images are read for
@@ -46,11 +49,20 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
                                  const MappingOptions& options,
                                  std::ostream& progress);
 
+/// The map of a mapping result: keyframes `observer_spacing_m` apart as observers, each with
+/// the GNSS fix nearest its time; every landmark with the observers nearest the keyframes that
+/// saw it.
+SemanticMap BuildSemanticMap(const Dataset& dataset,
+                             const MappingResult& result,
+                             double observer_spacing_m);
+
 /// Writes the report folder: trajectory.tum (keyframe camera poses, world ENU), landmarks.csv,
 /// report.json and summary.md; with ground truth in the dataset, the trajectory's errors
 /// against it (of the IMU frame, at the keyframe times).
+/// `map_sizes`, if given, adds the map file's size per section and per km of road.
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
-                          const std::string& dir);
+                          const std::string& dir,
+                          const MapSizes* map_sizes = nullptr);
 
 }  // namespace semroad

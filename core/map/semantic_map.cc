@@ -1,0 +1,301 @@
+#include "core/map/semantic_map.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/common/check.h"
+#include "core/common/file_io.h"
+
+namespace semroad {
+namespace {
+
+constexpr char kMagic[4] = {'S', 'R', 'M', 'P'};
+constexpr double kPositionUnitM = 0.01;
+constexpr double kAngleUnitRad = 1e-4;
+
+// --- writing --------------------------------------------------------------------------------
+
+void PutVarint(uint64_t v, std::string* out) {
+  while (v >= 0x80) {
+    out->push_back(static_cast<char>((v & 0x7f) | 0x80));
+    v >>= 7;
+  }
+  out->push_back(static_cast<char>(v));
+}
+void PutSigned(int64_t v, std::string* out) {
+  PutVarint((static_cast<uint64_t>(v) << 1) ^ static_cast<uint64_t>(v >> 63), out);  // zigzag
+}
+template <typename T>
+void PutFixed(T v, std::string* out) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &v, sizeof(T));  // little-endian hosts only (checked at start-up below)
+  out->append(bytes, sizeof(T));
+}
+int64_t Quantize(double v, double unit) { return static_cast<int64_t>(std::llround(v / unit)); }
+
+// A vector as the difference of its quantized value to the previous one.
+void PutDelta(const Eigen::Vector3d& v,
+              double unit,
+              Eigen::Matrix<int64_t, 3, 1>* previous,
+              std::string* out) {
+  for (int i = 0; i < 3; ++i) {
+    const int64_t q = Quantize(v[i], unit);
+    PutSigned(q - (*previous)[i], out);
+    (*previous)[i] = q;
+  }
+}
+
+// --- reading --------------------------------------------------------------------------------
+
+class Reader {
+ public:
+  Reader(const std::string& bytes, size_t begin, size_t end) : s_(bytes), at_(begin), end_(end) {}
+  bool Varint(uint64_t* v) {
+    *v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      if (at_ >= end_) return false;
+      const uint8_t b = static_cast<uint8_t>(s_[at_++]);
+      *v |= static_cast<uint64_t>(b & 0x7f) << shift;
+      if (!(b & 0x80)) return true;
+    }
+    return false;
+  }
+  bool Signed(int64_t* v) {
+    uint64_t u;
+    if (!Varint(&u)) return false;
+    *v = static_cast<int64_t>(u >> 1) ^ -static_cast<int64_t>(u & 1);
+    return true;
+  }
+  template <typename T>
+  bool Fixed(T* v) {
+    if (end_ - at_ < sizeof(T)) return false;
+    std::memcpy(v, s_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return true;
+  }
+  bool Delta(double unit, Eigen::Matrix<int64_t, 3, 1>* previous, Eigen::Vector3d* v) {
+    for (int i = 0; i < 3; ++i) {
+      int64_t d;
+      if (!Signed(&d)) return false;
+      (*previous)[i] += d;
+      (*v)[i] = static_cast<double>((*previous)[i]) * unit;
+    }
+    return true;
+  }
+  bool Done() const { return at_ == end_; }
+
+ private:
+  const std::string& s_;
+  size_t at_, end_;
+};
+
+bool LittleEndian() {
+  const uint16_t one = 1;
+  uint8_t first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+}  // namespace
+
+std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
+  SEMROAD_CHECK(LittleEndian()) << "the map format is little-endian";
+  std::string header, observers, landmarks, splines, covisibility;
+  PutFixed(map.origin.latitude_deg, &header);
+  PutFixed(map.origin.longitude_deg, &header);
+  PutFixed(map.origin.altitude_m, &header);
+  PutVarint(map.observers.size(), &header);
+  PutVarint(map.landmarks.size(), &header);
+  PutVarint(0, &header);  // splines
+
+  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
+  int64_t t_previous = 0;
+  for (const MapLandmark& l : map.landmarks)
+    SEMROAD_CHECK(std::is_sorted(l.observers.begin(), l.observers.end()))
+        << "a landmark's observers must be sorted";
+  for (const MapObserver& o : map.observers) {
+    PutSigned(o.t_ns - t_previous, &observers);
+    t_previous = o.t_ns;
+    PutDelta(o.p_world_cam, kPositionUnitM, &p, &observers);
+    PutDelta(o.rotvec_world_cam, kAngleUnitRad, &r, &observers);
+    // The fix as its offset from the observer (metres at most).
+    Eigen::Matrix<int64_t, 3, 1> anchor = p;
+    PutDelta(o.p_world_fix, kPositionUnitM, &anchor, &observers);
+  }
+  p.setZero();
+  int previous_first = 0;
+  for (const MapLandmark& l : map.landmarks) {
+    PutVarint(static_cast<uint64_t>(l.semantic_class), &landmarks);
+    PutVarint(static_cast<uint64_t>(l.index), &landmarks);
+    PutDelta(l.p_world, kPositionUnitM, &p, &landmarks);
+    // Observers as runs of consecutive indices: (gap to the previous run's end, run length); the
+    // first run starts relative to the previous landmark's first observer (maps list landmarks
+    // in the order they were seen, so that is a byte).
+    int previous_end = previous_first;
+    if (!l.observers.empty()) previous_first = l.observers.front();
+    std::vector<std::pair<int, int>> runs;
+    for (int o : l.observers) {
+      if (!runs.empty() && o == runs.back().first + runs.back().second) {
+        runs.back().second += 1;
+      } else {
+        runs.push_back({o, 1});
+      }
+    }
+    PutVarint(runs.size(), &covisibility);
+    for (const auto& [first, length] : runs) {
+      PutSigned(first - previous_end, &covisibility);
+      PutVarint(static_cast<uint64_t>(length), &covisibility);
+      previous_end = first + length;
+    }
+  }
+
+  std::string out(kMagic, 4);
+  PutFixed(kSemanticMapVersion, &out);
+  PutFixed(static_cast<uint16_t>(5), &out);
+  const auto section = [&](const char* tag, const std::string& payload) {
+    out.append(tag, 4);
+    PutFixed(static_cast<uint32_t>(payload.size()), &out);
+    out += payload;
+    return payload.size() + 8;
+  };
+  MapSizes s;
+  s.header = section("HEAD", header) + 8;  // with the magic, version and count
+  s.observers = section("OBSV", observers);
+  s.landmarks = section("LMRK", landmarks);
+  s.splines = section("SPLN", splines);
+  s.covisibility = section("COVS", covisibility);
+  const uint32_t crc =
+      static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(out.data()), out.size()));
+  PutFixed(crc, &out);
+  s.header += 4;  // the checksum
+  s.total = out.size();
+  if (sizes != nullptr) *sizes = s;
+  return out;
+}
+
+Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::string& source) {
+  SEMROAD_CHECK(LittleEndian()) << "the map format is little-endian";
+  const auto fail = [&](const std::string& why) { return Error{source + ": " + why}; };
+  if (bytes.size() < 12 || std::memcmp(bytes.data(), kMagic, 4) != 0)
+    return fail("not a semroad map (no SRMP magic)");
+  uint16_t version = 0, count = 0;
+  std::memcpy(&version, bytes.data() + 4, 2);
+  std::memcpy(&count, bytes.data() + 6, 2);
+  if (version != kSemanticMapVersion) {
+    return fail("map format version " + std::to_string(version) + ", this reader knows " +
+                std::to_string(kSemanticMapVersion));
+  }
+  const size_t body = bytes.size() - 4;
+  uint32_t stored_crc = 0;
+  std::memcpy(&stored_crc, bytes.data() + body, 4);
+  const uint32_t crc =
+      static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), body));
+
+  // Section boundaries first: a truncated file is named as such before its checksum fails.
+  struct Section {
+    std::string tag;
+    size_t begin, end;
+  };
+  std::vector<Section> sections;
+  size_t at = 8;
+  for (int i = 0; i < count; ++i) {
+    if (body < at + 8) return fail("truncated: section " + std::to_string(i) + " has no header");
+    uint32_t size = 0;
+    std::memcpy(&size, bytes.data() + at + 4, 4);
+    if (body < at + 8 + size) {
+      return fail("truncated: section " + bytes.substr(at, 4) + " needs " + std::to_string(size) +
+                  " bytes, " + std::to_string(body - at - 8) + " left");
+    }
+    sections.push_back({bytes.substr(at, 4), at + 8, at + 8 + size});
+    at += 8 + size;
+  }
+  if (at != body) return fail("truncated or trailing bytes after the sections");
+  if (crc != stored_crc) return fail("checksum mismatch: the file is corrupt");
+  const auto find = [&](const char* tag) -> const Section* {
+    for (const Section& s : sections)
+      if (s.tag == tag) return &s;
+    return nullptr;
+  };
+  for (const char* tag : {"HEAD", "OBSV", "LMRK", "SPLN", "COVS"}) {
+    if (find(tag) == nullptr) return fail(std::string("no ") + tag + " section");
+  }
+
+  SemanticMap map;
+  Reader head(bytes, find("HEAD")->begin, find("HEAD")->end);
+  uint64_t n_observers = 0, n_landmarks = 0, n_splines = 0;
+  if (!head.Fixed(&map.origin.latitude_deg) || !head.Fixed(&map.origin.longitude_deg) ||
+      !head.Fixed(&map.origin.altitude_m) || !head.Varint(&n_observers) ||
+      !head.Varint(&n_landmarks) || !head.Varint(&n_splines) || !head.Done())
+    return fail("HEAD section malformed");
+  // Every entry takes at least a byte per number: counts beyond the sections are lies.
+  if (n_observers > bytes.size() || n_landmarks > bytes.size())
+    return fail("HEAD section: counts larger than the file");
+
+  Reader obsv(bytes, find("OBSV")->begin, find("OBSV")->end);
+  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
+  int64_t t = 0;
+  for (uint64_t i = 0; i < n_observers; ++i) {
+    MapObserver o;
+    int64_t dt = 0;
+    Eigen::Matrix<int64_t, 3, 1> anchor;
+    bool ok = obsv.Signed(&dt);
+    t += dt;
+    o.t_ns = t;
+    ok = ok && obsv.Delta(kPositionUnitM, &p, &o.p_world_cam) &&
+         obsv.Delta(kAngleUnitRad, &r, &o.rotvec_world_cam);
+    anchor = p;
+    ok = ok && obsv.Delta(kPositionUnitM, &anchor, &o.p_world_fix);
+    if (!ok) return fail("OBSV section malformed at observer " + std::to_string(i));
+    map.observers.push_back(o);
+  }
+  if (!obsv.Done()) return fail("OBSV section: bytes beyond its observers");
+
+  Reader lmrk(bytes, find("LMRK")->begin, find("LMRK")->end);
+  Reader covs(bytes, find("COVS")->begin, find("COVS")->end);
+  p.setZero();
+  int previous_first = 0;
+  for (uint64_t i = 0; i < n_landmarks; ++i) {
+    MapLandmark l;
+    uint64_t c = 0, index = 0, runs = 0;
+    if (!lmrk.Varint(&c) || !lmrk.Varint(&index) || !lmrk.Delta(kPositionUnitM, &p, &l.p_world))
+      return fail("LMRK section malformed at landmark " + std::to_string(i));
+    if (c >= static_cast<uint64_t>(kNumSemanticClasses))
+      return fail("LMRK section: landmark " + std::to_string(i) + " has unknown class " +
+                  std::to_string(c));
+    l.semantic_class = static_cast<SemanticClass>(c);
+    l.index = static_cast<int>(index);
+    if (!covs.Varint(&runs)) return fail("COVS section malformed at landmark " + std::to_string(i));
+    int previous_end = previous_first;
+    for (uint64_t k = 0; k < runs; ++k) {
+      int64_t gap;
+      uint64_t length;
+      if (!covs.Signed(&gap) || !covs.Varint(&length))
+        return fail("COVS section malformed at landmark " + std::to_string(i));
+      const int64_t first = previous_end + gap;
+      if (first < 0 || first + static_cast<int64_t>(length) > static_cast<int64_t>(n_observers))
+        return fail("COVS section: landmark " + std::to_string(i) + " names an observer beyond " +
+                    std::to_string(n_observers));
+      for (uint64_t j = 0; j < length; ++j) l.observers.push_back(static_cast<int>(first + j));
+      previous_end = static_cast<int>(first + length);
+    }
+    if (!l.observers.empty()) previous_first = l.observers.front();
+    map.landmarks.push_back(std::move(l));
+  }
+  if (!lmrk.Done() || !covs.Done()) return fail("LMRK or COVS section: bytes beyond its entries");
+  return map;
+}
+
+Status WriteSemanticMap(const SemanticMap& map, const std::string& path, MapSizes* sizes) {
+  return WriteFileAtomic(path, EncodeSemanticMap(map, sizes));
+}
+
+Result<SemanticMap> ReadSemanticMap(const std::string& path) {
+  Result<std::string> bytes = ReadFile(path);
+  if (!bytes.ok()) return bytes.error();
+  return DecodeSemanticMap(bytes.value(), path);
+}
+
+}  // namespace semroad

@@ -1,0 +1,62 @@
+#pragma once
+
+// The semantic map (Sec. II-H): observers (keyframe poses with their closest GNSS fix),
+// landmarks (semantic class, keypoint index, position) and the covisibility between them, with
+// lane splines to come. Stored in a versioned binary file:
+//   magic "SRMP", uint16 version, uint16 section count,
+//   per section: 4-byte tag, uint32 byte size, payload,
+//   uint32 CRC-32 (zlib) of everything before it.
+// Sections: HEAD (origin, counts), OBSV (observers), LMRK (landmarks), SPLN (splines), COVS
+// (covisibility). Numbers are stored at the precision the map needs and no more: positions in
+// centimetres, orientations in 1e-4 rad, as zigzag varints of the difference to the previous
+// entry, so a map costs bytes per metre of road, not per number.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/common/semantic_class.h"
+#include "core/geometry/geodesy.h"
+
+namespace semroad {
+
+inline constexpr uint16_t kSemanticMapVersion = 1;
+
+struct MapObserver {
+  int64_t t_ns = 0;
+  Eigen::Vector3d p_world_cam = Eigen::Vector3d::Zero();       // ENU, m (stored to 1 cm)
+  Eigen::Vector3d rotvec_world_cam = Eigen::Vector3d::Zero();  // rad (stored to 1e-4)
+  Eigen::Vector3d p_world_fix = Eigen::Vector3d::Zero();       // the closest GNSS fix, ENU, m
+};
+
+struct MapLandmark {
+  SemanticClass semantic_class = SemanticClass::kRoad;
+  int index = 0;  // keypoint index (sim/world/keypoints.h), or dash corner 0-3
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  // ENU, m (stored to 1 cm)
+  std::vector<int> observers;                         // sorted indices into the observers
+};
+
+struct SemanticMap {
+  GeodeticPosition origin;
+  std::vector<MapObserver> observers;  // in time order
+  std::vector<MapLandmark> landmarks;
+};
+
+/// Bytes per section of an encoded map.
+struct MapSizes {
+  size_t header = 0, observers = 0, landmarks = 0, splines = 0, covisibility = 0, total = 0;
+};
+
+/// The file's bytes; `sizes`, if given, receives the size of each section.
+std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes = nullptr);
+/// Reads a map back; refuses foreign, truncated, corrupt or newer files, naming `source` and what
+/// is wrong.
+Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::string& source);
+
+Status WriteSemanticMap(const SemanticMap& map, const std::string& path, MapSizes* sizes = nullptr);
+Result<SemanticMap> ReadSemanticMap(const std::string& path);
+
+}  // namespace semroad

@@ -1,0 +1,98 @@
+#include "core/map/semantic_map.h"
+
+#include <gtest/gtest.h>
+
+#include "core/geometry/random.h"
+
+namespace semroad {
+namespace {
+
+SemanticMap RandomMap(uint64_t seed) {
+  Random random(seed);
+  SemanticMap map;
+  map.origin = {49.0123456789, 8.4123456789, 115.25};
+  Eigen::Vector3d p(120.0, -340.0, 3.0);
+  for (int i = 0; i < 200; ++i) {
+    MapObserver o;
+    o.t_ns = 1767225600000000000LL + i * 100000000LL;
+    p += Eigen::Vector3d(random.Uniform(0.5, 1.5), random.Gaussian(0.2), random.Gaussian(0.02));
+    o.p_world_cam = p;
+    o.rotvec_world_cam =
+        Eigen::Vector3d(random.Gaussian(0.3), random.Gaussian(0.3), random.Uniform(-3.1, 3.1));
+    o.p_world_fix =
+        p + Eigen::Vector3d(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(1.0));
+    map.observers.push_back(o);
+  }
+  for (int i = 0; i < 500; ++i) {
+    MapLandmark l;
+    l.semantic_class = static_cast<SemanticClass>(random.UniformInt(1, 11));
+    l.index = random.UniformInt(0, 10);
+    l.p_world = map.observers[random.UniformInt(0, 199)].p_world_cam +
+                Eigen::Vector3d(random.Gaussian(10.0), random.Gaussian(10.0), random.Uniform(0, 8));
+    const int first = random.UniformInt(0, 180);
+    for (int k = first; k < first + random.UniformInt(1, 15); ++k) l.observers.push_back(k);
+    if (random.Bernoulli(0.3)) l.observers.push_back(199);  // a second run: seen again later
+    map.landmarks.push_back(l);
+  }
+  return map;
+}
+
+TEST(SemanticMapTest, RoundTripKeepsEveryNumberToItsStoredPrecision) {
+  const SemanticMap map = RandomMap(1);
+  MapSizes sizes;
+  const std::string bytes = EncodeSemanticMap(map, &sizes);
+  EXPECT_EQ(sizes.total, bytes.size());
+  EXPECT_EQ(sizes.header + sizes.observers + sizes.landmarks + sizes.splines + sizes.covisibility,
+            sizes.total);
+  const Result<SemanticMap> back = DecodeSemanticMap(bytes, "test.smap");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  // Positions are stored to 1 cm and angles to 1e-4 rad: rounding leaves half of that.
+  constexpr double kPositionTolM = 0.005 + 1e-9, kAngleTolRad = 0.5e-4 + 1e-12;
+  EXPECT_EQ(back->origin.latitude_deg, map.origin.latitude_deg);
+  EXPECT_EQ(back->origin.longitude_deg, map.origin.longitude_deg);
+  EXPECT_EQ(back->origin.altitude_m, map.origin.altitude_m);
+  ASSERT_EQ(back->observers.size(), map.observers.size());
+  for (size_t i = 0; i < map.observers.size(); ++i) {
+    const MapObserver &a = map.observers[i], &b = back->observers[i];
+    EXPECT_EQ(a.t_ns, b.t_ns);
+    EXPECT_LE((a.p_world_cam - b.p_world_cam).cwiseAbs().maxCoeff(), kPositionTolM);
+    EXPECT_LE((a.rotvec_world_cam - b.rotvec_world_cam).cwiseAbs().maxCoeff(), kAngleTolRad);
+    EXPECT_LE((a.p_world_fix - b.p_world_fix).cwiseAbs().maxCoeff(), kPositionTolM);
+  }
+  ASSERT_EQ(back->landmarks.size(), map.landmarks.size());
+  for (size_t i = 0; i < map.landmarks.size(); ++i) {
+    const MapLandmark &a = map.landmarks[i], &b = back->landmarks[i];
+    EXPECT_EQ(a.semantic_class, b.semantic_class);
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_LE((a.p_world - b.p_world).cwiseAbs().maxCoeff(), kPositionTolM);
+    EXPECT_EQ(a.observers, b.observers);
+  }
+  // What was read writes back to the same bytes: the stored values are exact.
+  EXPECT_EQ(EncodeSemanticMap(back.value()), bytes);
+}
+
+TEST(SemanticMapTest, RefusesForeignCorruptTruncatedAndNewerFiles) {
+  const std::string bytes = EncodeSemanticMap(RandomMap(2));
+  const auto message = [](const std::string &b) {
+    const Result<SemanticMap> r = DecodeSemanticMap(b, "m.smap");
+    return r.ok() ? std::string("accepted") : r.error().message;
+  };
+  EXPECT_NE(message("\x89PNG\r\n\x1a\n and the rest of a picture").find("not a semroad map"),
+            std::string::npos);
+  std::string corrupt = bytes;
+  corrupt[corrupt.size() / 2] ^= 0x40;
+  EXPECT_NE(message(corrupt).find("checksum mismatch"), std::string::npos) << message(corrupt);
+  for (size_t cut :
+       {bytes.size() - 1, bytes.size() - 5, bytes.size() / 2, size_t{40}, size_t{13}}) {
+    const std::string m = message(bytes.substr(0, cut));
+    EXPECT_NE(m.find("m.smap: "), std::string::npos) << cut;
+    EXPECT_NE(m, "accepted") << "truncated at " << cut;
+  }
+  EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
+  std::string newer = bytes;
+  newer[4] = 2;
+  EXPECT_NE(message(newer).find("version 2"), std::string::npos) << message(newer);
+}
+
+}  // namespace
+}  // namespace semroad
