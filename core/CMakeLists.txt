@@ -22,6 +22,7 @@ add_library(semroad_core
   io/tum.cc
   map/semantic_map.cc
   mapping/mapping_pipeline.cc
+  mapping/reidentification.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
   perception/image_detector.cc

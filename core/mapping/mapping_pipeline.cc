@@ -24,6 +24,7 @@ std::string MappingOptions::Check() const {
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
   if (const std::string s = bundle.Check(); !s.empty()) return "bundle: " + s;
+  if (const std::string s = reidentification.Check(); !s.empty()) return "reidentification: " + s;
   return "";
 }
 
@@ -96,6 +97,20 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   if (!ba.ok()) return ba.error();
   result.bundle = ba.value();
   progress << ": " << ba->solve.report << "\n";
+
+  // Sec. II-G: what was followed twice is one; merged landmarks are triangulated from all their
+  // observations and everything adjusted again.
+  result.reidentification =
+      MergeReidentified(result.keyframes, options.reidentification, &landmarks);
+  progress << "  re-identification: " << result.reidentification.entities_before
+           << " entities into " << result.reidentification.entities_after << "\n  second adjustment"
+           << std::flush;
+  TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks);
+  Result<SemanticBundleSummary> merged = AdjustSemanticBundle(
+      dataset, options.bundle, &result.keyframes, &landmarks, &result.ground_planes, &result.poles);
+  if (!merged.ok()) return merged.error();
+  result.merged_bundle = merged.value();
+  progress << ": " << merged->solve.report << "\n";
   for (SemanticLandmark& l : landmarks) {
     if (l.triangulated) result.landmarks.push_back(std::move(l));
   }
@@ -215,6 +230,9 @@ Status WriteMappingReport(const Dataset& dataset,
   j["bundle"]["reprojection_factors"] = result.bundle.reprojection_factors;
   j["bundle"]["ground_factors"] = result.bundle.ground_factors;
   j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
+  j["reidentification"] = {{"entities_before", result.reidentification.entities_before},
+                           {"entities_after", result.reidentification.entities_after}};
+  j["merged_bundle"] = solve(result.merged_bundle.solve);
   std::string summary = "# Mapping " + dataset.dir + "\n\n";
   char line[256];
   std::snprintf(line, sizeof(line),

@@ -2,8 +2,8 @@
 
 // Offline semantic mapping (Sec. II-F to II-H), the `semroad map` job: detect every frame,
 // track, select keyframes, estimate the GNSS-inertial keyframe trajectory, triangulate the
-// semantic landmarks and adjust everything in one batch. Re-identification, merging, lanes and
-// the saved map are still to come.
+// semantic landmarks and adjust everything in one batch, re-identify and merge, adjust again.
+// Lanes (splines) are still to come.
 
 #include <memory>
 #include <ostream>
@@ -14,6 +14,7 @@
 #include "core/estimation/gnss_inertial.h"
 #include "core/io/dataset.h"
 #include "core/map/semantic_map.h"
+#include "core/mapping/reidentification.h"
 #include "core/mapping/semantic_landmarks.h"
 #include "core/perception/detector.h"
 #include "core/tracking/frame_tracker.h"
@@ -27,6 +28,7 @@ struct MappingOptions {
   GnssInertialOptions gnss_inertial;
   TriangulationOptions triangulation;
   SemanticBundleOptions bundle;
+  ReidentificationOptions reidentification;
   std::string Check() const;
 };
 
@@ -37,9 +39,11 @@ struct MappingResult {
   std::vector<VerticalPlane> poles;
   int frames = 0, landmark_candidates = 0;
   GnssInertialSummary gnss_inertial;
-  SemanticBundleSummary bundle;
-  double seconds = 0.0;     // wall time of the whole job
-  double distance_m = 0.0;  // driven, along the keyframes
+  SemanticBundleSummary bundle;  // the first adjustment
+  ReidentificationSummary reidentification;
+  SemanticBundleSummary merged_bundle;  // the second, after merging (Sec. II-G)
+  double seconds = 0.0;                 // wall time of the whole job
+  double distance_m = 0.0;              // driven, along the keyframes
 };
 
 /// Runs the mapping job on a dataset with a detector (image or oracle). Images are read for

@@ -9,6 +9,7 @@
 #include "core/estimation/gnss_inertial.h"
 #include "core/estimation/manifolds.h"
 #include "core/eval/perception_eval.h"
+#include "core/mapping/reidentification.h"
 #include "core/mapping/semantic_landmarks.h"
 #include "core/tracking/frame_motion.h"
 #include "core/tracking/frame_tracker.h"
@@ -108,6 +109,13 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   const auto summary = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes,
                                             &landmarks, &planes, &poles);
   SEMROAD_CHECK(summary.ok()) << summary.error().message;
+  // Sec. II-G: tracks of one entity merged, triangulated again, adjusted again.
+  const ReidentificationSummary reid = MergeReidentified(keyframes, {}, &landmarks);
+  TriangulateLandmarks(keyframes, calibration.camera, TriangulationOptions{}, &landmarks);
+  const auto merged = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes, &landmarks,
+                                           &planes, &poles);
+  SEMROAD_CHECK(merged.ok()) << merged.error().message;
+  printf("re-identification: %d entities into %d\n", reid.entities_before, reid.entities_after);
 
   std::map<std::pair<int, int>, Eigen::Vector3d> truth_points;
   for (const Entity& e : w.world.entities) {
@@ -137,7 +145,7 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   }
   printf("%d of %zu landmarks triangulated, %zu judged: median error %.3f m (%s)\n",
          errors.triangulated, landmarks.size(), errors.all.size(), errors.Median(),
-         summary->solve.report.c_str());
+         merged->solve.report.c_str());
   for (const auto& [name, v] : errors.by_class) {
     std::vector<double> s = v;
     std::sort(s.begin(), s.end());
@@ -149,8 +157,9 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
 
 TEST(SemanticMappingTest, ExactKeypointsLandOnTheWorldsKeypoints) {
   // Oracle keypoints with a twentieth of a pixel of noise (and that sigma in the factors): what
-  // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 1.0 cm median; the issue
-  // asks for 5 cm, the bound holds the measured level with margin.
+  // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 0.7 cm median after
+  // re-identification (1.0 cm before); the issue asks for 5 cm, the bound holds the measured
+  // level with margin.
   OracleOptions exact;
   for (OracleGroupOptions* g :
        {&exact.poles, &exact.signs, &exact.ground, &exact.lane_samples, &exact.lane_corners})
@@ -163,11 +172,12 @@ TEST(SemanticMappingTest, ExactKeypointsLandOnTheWorldsKeypoints) {
 
 TEST(SemanticMappingTest, TableOneNoiseGivesDecimetreLandmarks) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
-  // 0.107 m median, short of the issue's 5 cm. The floor keeps what was reached; far poles
-  // seen along the direction of travel (sign poles: 0.9 m median) are what is left to improve.
+  // 0.072 m median after re-identification (0.107 m before), short of the issue's 5 cm. The
+  // floor keeps what was reached; far poles seen along the direction of travel (sign poles:
+  // 0.9 m median) are what is left to improve.
   const LandmarkErrors errors = MapWindow(OracleOptions{});
   ASSERT_GT(errors.all.size(), 100u);
-  constexpr double kMedianFloorM = 0.13;
+  constexpr double kMedianFloorM = 0.09;
   EXPECT_LT(errors.Median(), kMedianFloorM);
 }
 

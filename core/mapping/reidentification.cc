@@ -1,0 +1,122 @@
+#include "core/mapping/reidentification.h"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "core/common/check.h"
+
+namespace semroad {
+namespace {
+
+// Union-find with path halving; the smaller index is the root so merged ids are the first's.
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int Find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void Union(int a, int b) {
+    a = Find(a);
+    b = Find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+struct Entity {
+  int track_id = 0;
+  SemanticClass semantic_class = SemanticClass::kRoad;
+  int dash_end = -1;  // dash corners: 0 the start (corners 0, 1), 1 the end (2, 3)
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  std::set<int> keyframes;
+  std::vector<size_t> landmarks;
+};
+
+}  // namespace
+
+std::string ReidentificationOptions::Check() const {
+  if (!(object_radius_m > 0.0)) return "object_radius_m must be > 0";
+  if (!(dash_radius_m > 0.0)) return "dash_radius_m must be > 0";
+  return "";
+}
+
+ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
+                                          const ReidentificationOptions& options,
+                                          std::vector<SemanticLandmark>* landmarks) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  ReidentificationSummary summary;
+  std::map<int, Entity> by_track;
+  for (size_t i = 0; i < landmarks->size(); ++i) {
+    const SemanticLandmark& l = (*landmarks)[i];
+    if (!l.triangulated) continue;
+    Entity& e = by_track[l.track_id];
+    e.track_id = l.track_id;
+    e.semantic_class = l.semantic_class;
+    if (l.semantic_class == SemanticClass::kLaneDashed) e.dash_end = l.index >= 2;
+    e.centroid += l.PointInWorld(keyframes);
+    for (const KeypointObservation& o : l.observations) e.keyframes.insert(o.keyframe);
+    e.landmarks.push_back(i);
+  }
+  std::vector<Entity> entities;
+  for (auto& [track, e] : by_track) {
+    e.centroid /= static_cast<double>(e.landmarks.size());
+    entities.push_back(std::move(e));
+  }
+  summary.entities_before = static_cast<int>(entities.size());
+  summary.landmarks_before = static_cast<int>(landmarks->size());
+
+  UnionFind groups(static_cast<int>(entities.size()));
+  for (size_t a = 0; a < entities.size(); ++a) {
+    for (size_t b = a + 1; b < entities.size(); ++b) {
+      const Entity &ea = entities[a], &eb = entities[b];
+      if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
+      const double radius = ea.dash_end >= 0 ? options.dash_radius_m : options.object_radius_m;
+      if ((ea.centroid - eb.centroid).norm() >= radius) continue;
+      const bool together = std::any_of(ea.keyframes.begin(), ea.keyframes.end(),
+                                        [&](int k) { return eb.keyframes.count(k) > 0; });
+      if (!together) groups.Union(static_cast<int>(a), static_cast<int>(b));
+    }
+  }
+
+  // Each group's landmarks, merged by keypoint index into the first track's.
+  std::vector<bool> drop(landmarks->size(), false);
+  std::set<int> roots;
+  for (size_t e = 0; e < entities.size(); ++e) {
+    const int root = groups.Find(static_cast<int>(e));
+    roots.insert(root);
+    if (root == static_cast<int>(e)) continue;
+    for (size_t i : entities[e].landmarks) {
+      SemanticLandmark& from = (*landmarks)[i];
+      SemanticLandmark* into = nullptr;
+      for (size_t j : entities[root].landmarks) {
+        if ((*landmarks)[j].index == from.index) into = &(*landmarks)[j];
+      }
+      if (into == nullptr) {  // a keypoint only this track saw: it joins the root's entity
+        from.track_id = entities[root].track_id;
+        from.triangulated = false;
+        entities[root].landmarks.push_back(i);
+        continue;
+      }
+      into->observations.insert(into->observations.end(), from.observations.begin(),
+                                from.observations.end());
+      std::stable_sort(into->observations.begin(), into->observations.end(),
+                       [](const KeypointObservation& a, const KeypointObservation& b) {
+                         return a.keyframe < b.keyframe;
+                       });
+      into->triangulated = false;
+      drop[i] = true;
+    }
+  }
+  std::vector<SemanticLandmark> kept;
+  for (size_t i = 0; i < landmarks->size(); ++i) {
+    if (!drop[i]) kept.push_back(std::move((*landmarks)[i]));
+  }
+  *landmarks = std::move(kept);
+  summary.entities_after = static_cast<int>(roots.size());
+  summary.landmarks_after = static_cast<int>(landmarks->size());
+  return summary;
+}
+
+}  // namespace semroad

@@ -1,0 +1,34 @@
+#pragma once
+
+// Re-identification and merging (Sec. II-G): entities the tracker followed as several tracks
+// (lost and found again, or passed twice on a loop) are one when their centroids lie close;
+// their keypoints are merged index by index, the observations joined (union-find over tracks).
+
+#include <string>
+#include <vector>
+
+#include "core/estimation/gnss_inertial.h"
+#include "core/mapping/semantic_landmarks.h"
+
+namespace semroad {
+
+struct ReidentificationOptions {
+  double object_radius_m = 5.0;  // pole objects and ground signs (Sec. II-G)
+  double dash_radius_m = 0.5;    // dash ends, as lanes (Sec. II-G)
+  std::string Check() const;
+};
+
+struct ReidentificationSummary {
+  int entities_before = 0, entities_after = 0;
+  int landmarks_before = 0, landmarks_after = 0;
+};
+
+/// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
+/// also the same end), centroids within the radius, and never seen in the same keyframe (two
+/// things in one image are two things). Merged landmarks keep the first track's id and need
+/// triangulating again (they are left untriangulated); the others are left as they were.
+ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
+                                          const ReidentificationOptions& options,
+                                          std::vector<SemanticLandmark>* landmarks);
+
+}  // namespace semroad
