@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include "core/common/check.h"
 #include "core/estimation/batch_solve.h"
@@ -228,14 +229,19 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    std::vector<VerticalPlane>* vertical_planes) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
   SEMROAD_CHECK(ground_planes->size() == keyframes->size()) << "one ground plane per keyframe";
-  ceres::Problem problem;
+  // The one Cauchy loss is ours: Ceres would leak it if no factor took it (no landmarks).
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  const std::unique_ptr<ceres::LossFunction> cauchy_loss(
+      new ceres::CauchyLoss(options.cauchy_scale));
+  ceres::LossFunction* cauchy = cauchy_loss.get();
   const Result<GnssInertialSummary> base =
       AddGnssInertialFactors(dataset, options.gnss_inertial, keyframes, &problem);
   if (!base.ok()) return base.error();
   const PinholeRadtanCamera& camera = dataset.camera_calibration.camera;
   SemanticBundleSummary summary;
   summary.keyframes = static_cast<int>(keyframes->size());
-  ceres::LossFunction* cauchy = new ceres::CauchyLoss(options.cauchy_scale);
   std::vector<bool> plane_used(keyframes->size(), false);
   const auto pose = [&](int k) {
     KeyframeState& s = (*keyframes)[k];

@@ -155,7 +155,8 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   return errors;
 }
 
-TEST(SemanticMappingTest, ExactKeypointsLandOnTheWorldsKeypoints) {
+// One test for both noise levels: the window renders once per process.
+TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
   // Oracle keypoints with a twentieth of a pixel of noise (and that sigma in the factors): what
   // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 0.7 cm median after
   // re-identification (1.0 cm before); the issue asks for 5 cm, the bound holds the measured
@@ -164,13 +165,11 @@ TEST(SemanticMappingTest, ExactKeypointsLandOnTheWorldsKeypoints) {
   for (OracleGroupOptions* g :
        {&exact.poles, &exact.signs, &exact.ground, &exact.lane_samples, &exact.lane_corners})
     g->sigma_px = 0.05;
-  const LandmarkErrors errors = MapWindow(exact);
-  ASSERT_GT(errors.all.size(), 100u);
-  constexpr double kMedianTolM = 0.02;
-  EXPECT_LT(errors.Median(), kMedianTolM);
-}
+  const LandmarkErrors exact_errors = MapWindow(exact);
+  ASSERT_GT(exact_errors.all.size(), 100u);
+  constexpr double kExactMedianTolM = 0.02;
+  EXPECT_LT(exact_errors.Median(), kExactMedianTolM);
 
-TEST(SemanticMappingTest, TableOneNoiseGivesDecimetreLandmarks) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
   // 0.072 m median after re-identification (0.107 m before), short of the issue's 5 cm. The
   // floor keeps what was reached; far poles seen along the direction of travel (sign poles:
