@@ -12,6 +12,7 @@ add_library(semroad_core
   geometry/geodesy.cc
   geometry/ground_plane.cc
   geometry/hungarian.cc
+  geometry/marking_shapes.cc
   geometry/pinhole_camera.cc
   geometry/random.cc
   geometry/se3.cc
@@ -25,6 +26,8 @@ add_library(semroad_core
   mapping/reidentification.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
+  perception/ground_view.cc
+  perception/ground_sign_detector.cc
   perception/image_detector.cc
   tracking/frame_motion.cc
   tracking/frame_tracker.cc

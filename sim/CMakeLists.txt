@@ -22,7 +22,6 @@ add_library(semroad_sim
   trajectory/trajectory.cc
   world/gltf_export.cc
   world/ground_truth_io.cc
-  world/keypoints.cc
   world/objects.cc
   world/mesh.cc
   world/road_geometry.cc

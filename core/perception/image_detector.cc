@@ -2,8 +2,11 @@
 
 namespace semroad {
 
-ImageDetector::ImageDetector(const CameraCalibration& calibration, const LaneDetectorOptions& lanes)
-    : lanes_(calibration.camera, calibration.T_body_cam, lanes) {}
+ImageDetector::ImageDetector(const CameraCalibration& calibration,
+                             const LaneDetectorOptions& lanes,
+                             const GroundSignDetectorOptions& ground_signs)
+    : lanes_(calibration.camera, calibration.T_body_cam, lanes),
+      ground_signs_(calibration.camera, calibration.T_body_cam, ground_signs) {}
 
 Result<FrameDetections> ImageDetector::Detect(int64_t t_ns, const cv::Mat& image_bgr) {
   const PinholeRadtanCamera& c = lanes_.camera();
@@ -15,6 +18,7 @@ Result<FrameDetections> ImageDetector::Detect(int64_t t_ns, const cv::Mat& image
   FrameDetections out;
   out.t_ns = t_ns;
   lanes_.Detect(image_bgr, &out);
+  ground_signs_.Detect(image_bgr, &out);
   return out;
 }
 

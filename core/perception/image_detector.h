@@ -2,20 +2,23 @@
 
 #include "core/io/dataset.h"
 #include "core/perception/detector.h"
+#include "core/perception/ground_sign_detector.h"
 #include "core/perception/lane_detector.h"
 
 namespace semroad {
 
-/// The detector from pixels alone, for any dataset with a camera calibration. So far it finds
-/// lanes and dash corners (LaneDetector); pole objects and ground signs are not detected yet.
+/// The detector from pixels alone, for any dataset with a camera calibration: lanes and dash
+/// corners (LaneDetector), ground signs (GroundSignDetector).
 class ImageDetector : public Detector {
  public:
   explicit ImageDetector(const CameraCalibration& calibration,
-                         const LaneDetectorOptions& lanes = {});
+                         const LaneDetectorOptions& lanes = {},
+                         const GroundSignDetectorOptions& ground_signs = {});
   Result<FrameDetections> Detect(int64_t t_ns, const cv::Mat& image_bgr) override;
 
  private:
   LaneDetector lanes_;
+  GroundSignDetector ground_signs_;
 };
 
 }  // namespace semroad

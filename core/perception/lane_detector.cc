@@ -65,46 +65,22 @@ std::string LaneDetectorOptions::Check() const {
 LaneDetector::LaneDetector(const PinholeRadtanCamera& camera,
                            const SE3& T_body_cam,
                            const LaneDetectorOptions& options)
-    : camera_(camera), T_cam_body_(Inverse(T_body_cam)), options_(options) {
+    : options_(options),
+      ground_(
+          camera, T_body_cam, options.near_m, options.far_m, options.half_width_m, options.cell_m) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
-  rows_ = static_cast<int>(std::ceil((options.far_m - options.near_m) / options.cell_m));
-  cols_ = static_cast<int>(std::ceil(2.0 * options.half_width_m / options.cell_m));
-  map_x_.create(rows_, cols_, CV_32F);
-  map_y_.create(rows_, cols_, CV_32F);
-  for (int r = 0; r < rows_; ++r) {
-    for (int c = 0; c < cols_; ++c) {
-      const std::optional<Eigen::Vector2d> px = PixelOfGround(GroundOfCell(r + 0.5, c + 0.5));
-      const bool inside = px && camera_.InImage(*px);
-      map_x_.at<float>(r, c) = inside ? static_cast<float>(px->x()) : -1.0f;
-      map_y_.at<float>(r, c) = inside ? static_cast<float>(px->y()) : -1.0f;
-    }
-  }
-}
-
-Eigen::Vector2d LaneDetector::GroundOfCell(double row, double col) const {
-  return {options_.far_m - row * options_.cell_m, options_.half_width_m - col * options_.cell_m};
-}
-
-std::optional<Eigen::Vector2d> LaneDetector::PixelOfGround(const Eigen::Vector2d& xy) const {
-  return camera_.Project(T_cam_body_ * Eigen::Vector3d(xy.x(), xy.y(), 0.0), nullptr, 0.5);
-}
-
-cv::Mat LaneDetector::GroundView(const cv::Mat& image_bgr) const {
-  cv::Mat view;
-  cv::remap(image_bgr, view, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  return view;
 }
 
 void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const {
-  SEMROAD_CHECK(image_bgr.type() == CV_8UC3 && image_bgr.cols == camera_.width &&
-                image_bgr.rows == camera_.height)
-      << "expected a " << camera_.width << "x" << camera_.height << " BGR frame";
+  SEMROAD_CHECK(image_bgr.type() == CV_8UC3 && image_bgr.cols == camera().width &&
+                image_bgr.rows == camera().height)
+      << "expected a " << camera().width << "x" << camera().height << " BGR frame";
   cv::Mat gray8, gray;
   cv::cvtColor(image_bgr, gray8, cv::COLOR_BGR2GRAY);
   gray8.convertTo(gray, CV_32F);
   cv::Mat ground, ground_hsv;
-  cv::remap(gray8, ground, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  cv::cvtColor(GroundView(image_bgr), ground_hsv, cv::COLOR_BGR2HSV);
+  ground = ground_.Warp(gray8);
+  cv::cvtColor(ground_.Warp(image_bgr), ground_hsv, cv::COLOR_BGR2HSV);
 
   // Paint: brighter than the asphalt beside it, narrower than the top-hat's window.
   const int window = static_cast<int>(std::ceil(options_.max_paint_width_m / options_.cell_m)) + 1;
@@ -166,7 +142,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       for (int side = 0; side < 2; ++side) {
         for (int d = 2; d <= 4; ++d) {
           const int c = side == 0 ? row.first - d : row.last + d;
-          if (c < 0 || c >= cols_) continue;
+          if (c < 0 || c >= ground_.cols()) continue;
           const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(row.row, c);
           side_saturation[side] += hsv[1];
           side_value[side] += ground.at<uint8_t>(row.row, c);
@@ -194,12 +170,12 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     }
     for (const Row& row : rows) {
       if ((row.row - top) % step_rows != 0) continue;
-      const Eigen::Vector2d left_edge = GroundOfCell(row.row + 0.5, row.first);
-      const Eigen::Vector2d right_edge = GroundOfCell(row.row + 0.5, row.last + 1.0);
-      const auto centre = PixelOfGround(0.5 * (left_edge + right_edge));
+      const Eigen::Vector2d left_edge = ground_.GroundOfCell(row.row + 0.5, row.first);
+      const Eigen::Vector2d right_edge = ground_.GroundOfCell(row.row + 0.5, row.last + 1.0);
+      const auto centre = ground_.PixelOfGround(0.5 * (left_edge + right_edge));
       for (int side = 0; side < 2; ++side) {
-        const auto p = PixelOfGround(side == 0 ? left_edge : right_edge);
-        if (!p || !centre || !camera_.InImage(*p, 2.0)) continue;
+        const auto p = ground_.PixelOfGround(side == 0 ? left_edge : right_edge);
+        if (!p || !centre || !camera().InImage(*p, 2.0)) continue;
         const Eigen::Vector2d to_centre = *centre - *p;
         // Refine along the image direction towards the paint's centre (across the stripe).
         if (to_centre.norm() < 1e-3) continue;
@@ -219,23 +195,23 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       const Row& row = near_end ? rows.back() : rows.front();
       // An end cut by the searched area's border or by the image's edge is not a dash's end.
       const int beyond = near_end ? row.row + 2 : row.row - 2;
-      if (beyond < 0 || beyond >= rows_ || row.first < 2 || row.last > cols_ - 3) continue;
-      if (map_x_.at<float>(beyond, row.first) < 0.0f || map_x_.at<float>(beyond, row.last) < 0.0f)
+      if (beyond < 0 || beyond >= ground_.rows() || row.first < 2 || row.last > ground_.cols() - 3)
         continue;
+      if (!ground_.Sees(beyond, row.first) || !ground_.Sees(beyond, row.last)) continue;
       // A gap of bare asphalt beyond the end (half a metre), or the piece is a fragment.
       bool gap = true;
       const int reach = static_cast<int>(0.5 / options_.cell_m);
       for (int d = 2; d <= reach && gap; ++d) {
         const int r = near_end ? row.row + d : row.row - d;
-        if (r < 0 || r >= rows_) break;
+        if (r < 0 || r >= ground_.rows()) break;
         for (int c = row.first; c <= row.last && gap; ++c) gap = paint.at<uint8_t>(r, c) == 0;
       }
       if (!gap) continue;
       const double end_row = near_end ? row.row + 1.0 : row.row;
-      if (GroundOfCell(end_row, 0).x() > options_.corner_far_m) continue;
-      const auto a = PixelOfGround(GroundOfCell(end_row, row.first));
-      const auto b = PixelOfGround(GroundOfCell(end_row, row.last + 1.0));
-      if (!a || !b || !camera_.InImage(*a, 8.0) || !camera_.InImage(*b, 8.0)) continue;
+      if (ground_.GroundOfCell(end_row, 0).x() > options_.corner_far_m) continue;
+      const auto a = ground_.PixelOfGround(ground_.GroundOfCell(end_row, row.first));
+      const auto b = ground_.PixelOfGround(ground_.GroundOfCell(end_row, row.last + 1.0));
+      if (!a || !b || !camera().InImage(*a, 8.0) || !camera().InImage(*b, 8.0)) continue;
       // The cascaded stage: a 64x64 patch about the pair, corners refined inside it.
       const Eigen::Vector2d mid = 0.5 * (*a + *b);
       const cv::Rect patch(static_cast<int>(mid.x()) - 32, static_cast<int>(mid.y()) - 32, 64, 64);

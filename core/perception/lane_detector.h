@@ -1,13 +1,13 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/geometry/pinhole_camera.h"
 #include "core/geometry/se3.h"
 #include "core/perception/detection.h"
+#include "core/perception/ground_view.h"
 
 namespace semroad {
 
@@ -51,18 +51,12 @@ class LaneDetector {
 
   /// The bird's-eye view of a frame (for people and tests): rows from far to near, columns from
   /// left to right.
-  cv::Mat GroundView(const cv::Mat& image_bgr) const;
-  const PinholeRadtanCamera& camera() const { return camera_; }
+  cv::Mat BirdsEye(const cv::Mat& image_bgr) const { return ground_.Warp(image_bgr); }
+  const PinholeRadtanCamera& camera() const { return ground_.camera(); }
 
  private:
-  Eigen::Vector2d GroundOfCell(double row, double col) const;
-  std::optional<Eigen::Vector2d> PixelOfGround(const Eigen::Vector2d& xy) const;
-
-  PinholeRadtanCamera camera_;
-  SE3 T_cam_body_;
   LaneDetectorOptions options_;
-  int rows_ = 0, cols_ = 0;
-  cv::Mat map_x_, map_y_;  // image pixel of each ground cell
+  GroundView ground_;
 };
 
 }  // namespace semroad

@@ -25,27 +25,15 @@
 //                       front face top-left, top-right, bottom-right, bottom-left
 // Lanes carry contours and dash corners instead (LaneMarking in sim/world/world.h).
 
-#include <Eigen/Core>
-#include <string>
-#include <vector>
+#include "core/geometry/marking_shapes.h"
 
 namespace semroad::sim {
 
-/// A ground sign's outline in its own frame (x along travel, y to the driver's left, metres) as
-/// convex pieces for the mesh and the indexed keypoints.
-struct GroundSignShape {
-  std::vector<std::vector<Eigen::Vector2d>> pieces;
-  std::vector<Eigen::Vector2d> keypoints;
-};
-
-GroundSignShape StraightArrowShape(double length_m);
-GroundSignShape TurnArrowShape(double length_m, bool left);
-GroundSignShape DiamondShape(double length_m, double width_m);
-
-/// A sign panel outline in the panel's plane (x to the right seen from the front, y up, metres,
-/// centred), with the keypoint order above.
-std::vector<Eigen::Vector2d> PanelOutline(const std::string& shape, double size_m);
-/// Vertices of the panel's mesh polygon (the circle as a 24-gon).
-std::vector<Eigen::Vector2d> PanelPolygon(const std::string& shape, double size_m);
+using semroad::DiamondShape;
+using semroad::GroundSignShape;
+using semroad::PanelOutline;
+using semroad::PanelPolygon;
+using semroad::StraightArrowShape;
+using semroad::TurnArrowShape;
 
 }  // namespace semroad::sim

@@ -15,15 +15,9 @@ constexpr double kTerrainWidthM = 40.0;
 constexpr double kTerrainDropM = 0.05;  // below the road, so roads win where they overlap
 constexpr double kCentreGapM = 0.15;    // between the two lines of a double centre line
 // Ground-sign layout before a stop line, along travel (metres).
-constexpr double kStopLineDepthM = 0.4;
 constexpr double kCrosswalkStartM = 1.9;  // from the stop line's near edge
-constexpr double kCrosswalkDepthM = 4.0;
-constexpr double kStripeWidthM = 0.45;
-constexpr double kStripeGapM = 0.55;
 constexpr double kArrowTipsM[2] = {-6.0, -35.0};
 constexpr double kDiamondNearM = -63.0;
-constexpr double kDiamondLengthM = 3.0;
-constexpr double kDiamondWidthM = 1.0;
 // The painted lines stop this far beyond a junction box (stop line and crosswalk lie there).
 constexpr double kMarkingGapM = 6.9;
 
@@ -238,7 +232,7 @@ std::vector<Entity> ApproachSigns(const Approach& a,
   }
   out.push_back(std::move(crosswalk));
 
-  const double arrow_length = options.design_speed_kmh >= 60.0 ? 6.0 : 4.5;
+  const double arrow_length = options.design_speed_kmh >= 60.0 ? kLongArrowLengthM : kShortArrowLengthM;
   for (int lane = 0; lane < a.lanes; ++lane) {
     const double y = -(lane + 0.5) * w;
     SemanticClass cls = SemanticClass::kArrowStraight;

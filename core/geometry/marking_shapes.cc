@@ -1,4 +1,4 @@
-#include "sim/world/keypoints.h"
+#include "core/geometry/marking_shapes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "core/common/check.h"
 
-namespace semroad::sim {
+namespace semroad {
 namespace {
 
 constexpr double kStemWidthM = 0.22;
@@ -90,4 +90,4 @@ std::vector<Eigen::Vector2d> PanelPolygon(const std::string& shape, double size_
   return v;
 }
 
-}  // namespace semroad::sim
+}  // namespace semroad
