@@ -29,6 +29,7 @@ add_library(semroad_core
   perception/ground_view.cc
   perception/ground_sign_detector.cc
   perception/image_detector.cc
+  perception/pole_detector.cc
   tracking/frame_motion.cc
   tracking/frame_tracker.cc
   tracking/ground_reprojection.cc

@@ -4,9 +4,11 @@ namespace semroad {
 
 ImageDetector::ImageDetector(const CameraCalibration& calibration,
                              const LaneDetectorOptions& lanes,
-                             const GroundSignDetectorOptions& ground_signs)
+                             const GroundSignDetectorOptions& ground_signs,
+                             const PoleDetectorOptions& poles)
     : lanes_(calibration.camera, calibration.T_body_cam, lanes),
-      ground_signs_(calibration.camera, calibration.T_body_cam, ground_signs) {}
+      ground_signs_(calibration.camera, calibration.T_body_cam, ground_signs),
+      poles_(calibration.camera, calibration.T_body_cam, poles) {}
 
 Result<FrameDetections> ImageDetector::Detect(int64_t t_ns, const cv::Mat& image_bgr) {
   const PinholeRadtanCamera& c = lanes_.camera();
@@ -19,6 +21,7 @@ Result<FrameDetections> ImageDetector::Detect(int64_t t_ns, const cv::Mat& image
   out.t_ns = t_ns;
   lanes_.Detect(image_bgr, &out);
   ground_signs_.Detect(image_bgr, &out);
+  poles_.Detect(image_bgr, &out);
   return out;
 }
 

@@ -1,0 +1,593 @@
+#include "core/perception/pole_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "core/common/check.h"
+#include "core/geometry/marking_shapes.h"
+
+namespace semroad {
+namespace {
+
+// The level view's axes in the body frame: x right (-y), y down (-z), z forward (x).
+const Eigen::Matrix3d& RotationLevelBody() {
+  static const Eigen::Matrix3d R = (Eigen::Matrix3d() << 0, -1, 0, 0, 0, -1, 1, 0, 0).finished();
+  return R;
+}
+
+// A vertical edge of the level view: u = a + b v over rows v0 to v1, with the sums its line
+// is fitted from (so that runs can be joined).
+struct EdgeRun {
+  int channel = 0;  // of the image it was found in (grey, saturation)
+  int sign = 0;     // +1 where the value rises from left to right
+  int v0 = 0, v1 = 0;
+  double a = 0.0, b = 0.0;
+  double sv = 0, su = 0, svv = 0, suv = 0, n = 0;
+  double U(double v) const { return a + b * v; }
+  int length() const { return v1 - v0 + 1; }
+  double mean_u() const { return su / n; }
+  bool Fit() {
+    const double den = n * svv - sv * sv;
+    if (den <= 0.0) return false;
+    b = (n * suv - sv * su) / den;
+    a = (su - b * sv) / n;
+    return true;
+  }
+};
+
+// Joins runs of one sign that continue each other (an edge breaks where its sub-pixel position
+// crosses a column, or where the background is as grey as the pole): the same column within
+// 1.2 px.
+std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
+  std::sort(runs.begin(), runs.end(),
+            [](const EdgeRun& x, const EdgeRun& y) { return x.v0 < y.v0; });
+  std::vector<bool> taken(runs.size(), false);
+  std::vector<EdgeRun> joined;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (taken[i]) continue;
+    EdgeRun run = runs[i];
+    for (size_t j = i + 1; j < runs.size(); ++j) {
+      const EdgeRun& next = runs[j];
+      if (taken[j] || next.sign != run.sign || next.channel != run.channel || next.v0 <= run.v1 - 2)
+        continue;
+      // Long edges bridge longer gaps (a pole passing in front of something as grey).
+      if (next.v0 - run.v1 > std::max(8.0, 0.6 * run.length())) continue;
+      if (std::abs(next.mean_u() - run.U(next.v0)) > 1.2) continue;
+      run.v1 = next.v1;
+      run.sv += next.sv;
+      run.su += next.su;
+      run.svv += next.svv;
+      run.suv += next.suv;
+      run.n += next.n;
+      run.Fit();
+      taken[j] = true;
+    }
+    if (run.length() >= min_length && std::abs(run.b) <= 0.1) joined.push_back(run);
+  }
+  return joined;
+}
+
+// Edges of the level view that run upright: pixels whose horizontal gradient is a local
+// maximum along the row, joined into 8-connected runs of one sign, with a line fitted through
+// their sub-pixel positions.
+std::vector<EdgeRun> UprightEdges(const cv::Mat& gray,
+                                  int channel,
+                                  double min_gradient,
+                                  int min_length) {
+  cv::Mat gx;
+  cv::Sobel(gray, gx, CV_16S, 1, 0, 3);
+  cv::Mat rising(gray.size(), CV_8U, cv::Scalar(0)), falling(gray.size(), CV_8U, cv::Scalar(0));
+  const int t = static_cast<int>(min_gradient * 4);  // Sobel's 3x3 weights sum to 4 per side
+  for (int v = 0; v < gray.rows; ++v) {
+    const int16_t* g = gx.ptr<int16_t>(v);
+    for (int u = 1; u + 1 < gray.cols; ++u) {
+      const int m = std::abs(g[u]);
+      if (m < t || m < std::abs(g[u - 1]) || m <= std::abs(g[u + 1])) continue;
+      (g[u] > 0 ? rising : falling).at<uint8_t>(v, u) = 255;
+    }
+  }
+  std::vector<EdgeRun> runs;
+  for (const int sign : {1, -1}) {
+    const cv::Mat& mask = sign > 0 ? rising : falling;
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    for (int k = 1; k < n; ++k) {
+      const int top = stats.at<int>(k, cv::CC_STAT_TOP), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+      const int left = stats.at<int>(k, cv::CC_STAT_LEFT), w = stats.at<int>(k, cv::CC_STAT_WIDTH);
+      if (h < 5 || w > 2 + h / 8) continue;
+      // One sub-pixel position per row (the strongest), then least squares u = a + b v.
+      EdgeRun run;
+      run.channel = channel;
+      run.sign = sign;
+      run.v0 = top;
+      run.v1 = top + h - 1;
+      std::vector<Eigen::Vector2d> points;
+      for (int v = top; v < top + h; ++v) {
+        int best = -1, best_m = 0;
+        for (int u = left; u < left + w; ++u) {
+          if (labels.at<int>(v, u) != k) continue;
+          const int m = std::abs(gx.at<int16_t>(v, u));
+          if (m > best_m) {
+            best_m = m;
+            best = u;
+          }
+        }
+        if (best < 1 || best + 1 >= gray.cols) continue;
+        const double l = std::abs(gx.at<int16_t>(v, best - 1)), c = best_m,
+                     r = std::abs(gx.at<int16_t>(v, best + 1));
+        const double den = l - 2 * c + r;
+        const double u = best + (den != 0.0 ? 0.5 * (l - r) / den : 0.0);
+        points.emplace_back(u, v);
+        run.sv += v;
+        run.su += u;
+        run.svv += static_cast<double>(v) * v;
+        run.suv += u * v;
+        run.n += 1;
+      }
+      if (run.n < 4 || !run.Fit()) continue;
+      double rms = 0.0;
+      for (const Eigen::Vector2d& p : points) rms += std::pow(p.x() - run.U(p.y()), 2);
+      if (std::sqrt(rms / run.n) > 0.7) continue;
+      runs.push_back(run);
+    }
+  }
+  return JoinRuns(std::move(runs), min_length);
+}
+
+// Mean grey of a level-view pixel's neighbourhood row (bilinear, clamped).
+double GrayAt(const cv::Mat& gray, double u, double v) {
+  const int x = std::clamp(static_cast<int>(std::lround(u)), 0, gray.cols - 1);
+  const int y = std::clamp(static_cast<int>(std::lround(v)), 0, gray.rows - 1);
+  return gray.at<uint8_t>(y, x);
+}
+
+// A sign panel in the level view.
+struct Panel {
+  Eigen::Vector2d centre;
+  std::array<Eigen::Vector2d, 4> box_corners;
+};
+
+// The panel on top of a thin pole: the blob above the pole's top, about a panel wide, that
+// stands out from the colour around it (sky, trees) and is not foliage.
+std::optional<Panel> FindPanel(
+    const cv::Mat& level_bgr, const cv::Mat& hsv, double u, double v_top, double panel_px) {
+  if (panel_px < 3.0) return std::nullopt;
+  const cv::Rect window =
+      cv::Rect(static_cast<int>(u - panel_px), static_cast<int>(v_top - 1.5 * panel_px),
+               static_cast<int>(2 * panel_px) + 1, static_cast<int>(1.5 * panel_px) + 2) &
+      cv::Rect(0, 0, level_bgr.cols, level_bgr.rows);
+  if (window.width < 5 || window.height < 5) return std::nullopt;
+  const cv::Mat patch = level_bgr(window), patch_hsv = hsv(window);
+  // The background: the median colour along the window's top and sides.
+  std::array<std::vector<uint8_t>, 3> border;
+  for (int r = 0; r < patch.rows; ++r) {
+    for (int c = 0; c < patch.cols; ++c) {
+      if (r != 0 && c != 0 && c != patch.cols - 1) continue;
+      const cv::Vec3b p = patch.at<cv::Vec3b>(r, c);
+      for (int k = 0; k < 3; ++k) border[k].push_back(p[k]);
+    }
+  }
+  cv::Vec3b background;
+  for (int k = 0; k < 3; ++k) {
+    std::nth_element(border[k].begin(), border[k].begin() + border[k].size() / 2, border[k].end());
+    background[k] = border[k][border[k].size() / 2];
+  }
+  cv::Mat mask(patch.size(), CV_8U, cv::Scalar(0));
+  for (int r = 0; r < patch.rows; ++r) {
+    for (int c = 0; c < patch.cols; ++c) {
+      const cv::Vec3b p = patch.at<cv::Vec3b>(r, c), h = patch_hsv.at<cv::Vec3b>(r, c);
+      const int distance = std::abs(p[0] - background[0]) + std::abs(p[1] - background[1]) +
+                           std::abs(p[2] - background[2]);
+      const bool foliage = h[0] >= 35 && h[0] <= 85 && h[1] > 60;
+      if (distance > 45 && !foliage) mask.at<uint8_t>(r, c) = 255;
+    }
+  }
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = -1, best_area = 0;
+  for (int k = 1; k < n; ++k) {
+    const int left = stats.at<int>(k, cv::CC_STAT_LEFT), w = stats.at<int>(k, cv::CC_STAT_WIDTH);
+    const int top = stats.at<int>(k, cv::CC_STAT_TOP), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    const double column = u - window.x, bottom = v_top - window.y;
+    if (column < left - 1 || column > left + w || std::abs(top + h - bottom) > 0.35 * panel_px + 1)
+      continue;
+    if (w < 0.5 * panel_px || w > 1.6 * panel_px || h < 0.4 * panel_px || h > 1.4 * panel_px)
+      continue;
+    if (stats.at<int>(k, cv::CC_STAT_AREA) > best_area) {
+      best_area = stats.at<int>(k, cv::CC_STAT_AREA);
+      best = k;
+    }
+  }
+  if (best < 0) return std::nullopt;
+  Panel panel;
+  panel.centre = Eigen::Vector2d(centroids.at<double>(best, 0) + window.x,
+                                 centroids.at<double>(best, 1) + window.y);
+  const double x0 = stats.at<int>(best, cv::CC_STAT_LEFT) + window.x - 0.5,
+               y0 = stats.at<int>(best, cv::CC_STAT_TOP) + window.y - 0.5;
+  const double x1 = x0 + stats.at<int>(best, cv::CC_STAT_WIDTH),
+               y1 = y0 + stats.at<int>(best, cv::CC_STAT_HEIGHT);
+  panel.box_corners = {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1),
+                       Eigen::Vector2d(x0, y1)};
+  return panel;
+}
+
+}  // namespace
+
+std::string PoleDetectorOptions::Check() const {
+  if (!(min_gradient > 0.0)) return "min_gradient: expected > 0";
+  if (!(min_edge_px >= 4)) return "min_edge_px: expected at least 4";
+  if (!(min_width_m > 0.0 && max_width_m > min_width_m)) return "widths: expected 0 < min < max";
+  if (!(max_sign_height_m < min_light_height_m && min_light_height_m < min_lamp_height_m &&
+        min_lamp_height_m < max_height_m))
+    return "heights: expected sign < light < lamp < max";
+  return "";
+}
+
+PoleDetector::PoleDetector(const PinholeRadtanCamera& camera,
+                           const SE3& T_body_cam,
+                           const PoleDetectorOptions& options)
+    : camera_(camera), T_body_cam_(T_body_cam), options_(options) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  // The level view keeps the camera's focal length and grows to hold the whole frame (the
+  // lens's barrel distortion squeezes more into the frame's sides than a pinhole holds).
+  f_ = camera.fx;
+  double u_min = 1e9, u_max = -1e9, v_min = 1e9, v_max = -1e9;
+  const auto extend = [&](double u, double v) {
+    const Eigen::Vector3d ray =
+        RotationLevelBody() * T_body_cam.linear() * camera.Unproject(Eigen::Vector2d(u, v));
+    u_min = std::min(u_min, f_ * ray.x() / ray.z());
+    u_max = std::max(u_max, f_ * ray.x() / ray.z());
+    v_min = std::min(v_min, f_ * ray.y() / ray.z());
+    v_max = std::max(v_max, f_ * ray.y() / ray.z());
+  };
+  for (int u = 0; u < camera.width; u += 8) {
+    extend(u, 0);
+    extend(u, camera.height - 1);
+  }
+  for (int v = 0; v < camera.height; v += 8) {
+    extend(0, v);
+    extend(camera.width - 1, v);
+  }
+  cx_ = -u_min;
+  cy_ = -v_min;
+  width_ = static_cast<int>(std::ceil(u_max - u_min)) + 1;
+  height_ = static_cast<int>(std::ceil(v_max - v_min)) + 1;
+  map_x_.create(height_, width_, CV_32F);
+  map_y_.create(height_, width_, CV_32F);
+  for (int v = 0; v < height_; ++v) {
+    for (int u = 0; u < width_; ++u) {
+      const auto p = ImagePixel(Eigen::Vector2d(u, v));
+      const bool inside = p && camera_.InImage(*p);
+      map_x_.at<float>(v, u) = inside ? static_cast<float>(p->x()) : -1.0f;
+      map_y_.at<float>(v, u) = inside ? static_cast<float>(p->y()) : -1.0f;
+    }
+  }
+}
+
+std::optional<Eigen::Vector2d> PoleDetector::ImagePixel(const Eigen::Vector2d& level_px) const {
+  const Eigen::Vector3d ray_level((level_px.x() - cx_) / f_, (level_px.y() - cy_) / f_, 1.0);
+  const Eigen::Vector3d ray_cam =
+      T_body_cam_.linear().transpose() * RotationLevelBody().transpose() * ray_level;
+  return camera_.Project(ray_cam);
+}
+
+std::optional<Eigen::Vector2d> PoleDetector::LevelPixel(const Eigen::Vector3d& p_body) const {
+  const Eigen::Vector3d p = RotationLevelBody() * (p_body - T_body_cam_.translation());
+  if (p.z() < 0.1) return std::nullopt;
+  return Eigen::Vector2d(f_ * p.x() / p.z() + cx_, f_ * p.y() / p.z() + cy_);
+}
+
+std::optional<std::array<double, 4>> PoleDetector::ImageBox(
+    const std::vector<Eigen::Vector2d>& level) const {
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (const Eigen::Vector2d& e : level) {
+    const auto px = ImagePixel(e);
+    if (!px) continue;
+    u0 = std::min(u0, px->x());
+    v0 = std::min(v0, px->y());
+    u1 = std::max(u1, px->x());
+    v1 = std::max(v1, px->y());
+  }
+  const std::array<double, 4> box = {std::max(0.0, u0), std::max(0.0, v0),
+                                     std::min(camera_.width - 1.0, u1),
+                                     std::min(camera_.height - 1.0, v1)};
+  if (box[2] <= box[0] || box[3] <= box[1]) return std::nullopt;
+  return box;
+}
+
+void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
+                                   const std::vector<Eigen::Vector3d>& upright_runs,
+                                   std::vector<Eigen::Vector3d>* taken,
+                                   FrameDetections* out) const {
+  enum Colour : uint8_t { kNone = 0, kRed = 1, kYellow = 2, kBlue = 3 };
+  cv::Mat colour(hsv.size(), CV_8U, cv::Scalar(kNone));
+  const int horizon = static_cast<int>(cy_);
+  for (int v = 0; v < std::min(horizon, hsv.rows); ++v) {  // panels hang above the camera
+    for (int u = 0; u < hsv.cols; ++u) {
+      const cv::Vec3b h = hsv.at<cv::Vec3b>(v, u);
+      if (h[1] < options_.min_face_saturation || h[2] < 60) continue;
+      uint8_t c = kNone;
+      if (h[0] <= 10 || h[0] >= 165)
+        c = kRed;
+      else if (h[0] >= 15 && h[0] <= 35)
+        c = kYellow;
+      else if (h[0] >= 95 && h[0] <= 130)
+        c = kBlue;
+      colour.at<uint8_t>(v, u) = c;
+    }
+  }
+  cv::Mat mask = colour > 0, labels, stats, centroids;
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const double camera_height = T_body_cam_.translation().z();
+  for (int k = 1; k < n; ++k) {
+    const int x0 = stats.at<int>(k, cv::CC_STAT_LEFT), y0 = stats.at<int>(k, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    if (w < 3 || h < 3 || w > 120 || h > 2 * w || w > 2 * h) continue;
+    const int x1 = x0 + w - 1, y1 = y0 + h - 1;
+    // The face's colour: the most common one in the blob.
+    int counts[4] = {0, 0, 0, 0};
+    for (int v = y0; v <= y1; ++v) {
+      for (int u = x0; u <= x1; ++u) {
+        if (labels.at<int>(v, u) == k) ++counts[colour.at<uint8_t>(v, u)];
+      }
+    }
+    const int main = static_cast<int>(std::max_element(counts + 1, counts + 4) - counts);
+    // The pole below: the lowest edge under the face, within its columns.
+    double base_v = -1.0, base_u = 0.5 * (x0 + x1);
+    for (const Eigen::Vector3d& run : upright_runs) {
+      if (run.x() < x0 - 1 || run.x() > x1 + 1 || run.y() > y1 + 1.5 * h + 2 ||
+          run.z() < y1 + 0.5 * h || run.z() <= base_v)
+        continue;
+      base_v = run.z() + 0.5;
+      base_u = run.x();
+    }
+    if (base_v < cy_ + 1.0) continue;
+    const double depth = camera_height * f_ / (base_v - cy_);
+    const double face_m = w * depth / f_, bottom_m = (base_v - y1 - 0.5) * depth / f_;
+    if (face_m < 0.5 || face_m > 1.3 || bottom_m < 1.5 || bottom_m > 3.2 ||
+        depth > options_.max_distance_m)
+      continue;
+    // The shape: yellow warning triangles, blue guide rectangles, red rings (a white disc
+    // within) or red octagons (red within).
+    const double left = x0 - 0.5, right = x1 + 0.5, top = y0 - 0.5, bottom = y1 + 0.5;
+    const double cu = 0.5 * (left + right), cv_mid = 0.5 * (top + bottom);
+    std::vector<Eigen::Vector2d> outline;
+    Eigen::Vector2d centre(cu, cv_mid);
+    if (main == kYellow) {
+      outline = {{cu, top}, {right, bottom}, {left, bottom}};
+      centre.y() = bottom - (bottom - top) / 3.0;
+    } else if (main == kBlue) {
+      outline = {{left, top}, {right, top}, {right, bottom}, {left, bottom}};
+    } else {
+      int red_inside = 0, inside = 0;
+      for (int v = y0 + h / 4; v <= y1 - h / 4; ++v) {
+        for (int u = x0 + w / 4; u <= x1 - w / 4; ++u, ++inside)
+          red_inside += colour.at<uint8_t>(v, u) == kRed ? 1 : 0;
+      }
+      if (inside > 0 && red_inside < 0.25 * inside) {
+        outline = {{cu, top}, {right, cv_mid}, {cu, bottom}, {left, cv_mid}};
+      } else {
+        const double a = 0.5 * (right - left), b = 0.5 * (bottom - top);
+        for (int i = 0; i < 8; ++i) {
+          const double angle = (112.5 - 45.0 * i) * M_PI / 180.0;
+          const double r = 1.0 / std::cos(M_PI / 8);
+          outline.emplace_back(cu + a * r * std::cos(angle), cv_mid - b * r * std::sin(angle));
+        }
+      }
+    }
+    ObjectDetection d;
+    d.semantic_class = SemanticClass::kSignPole;
+    std::vector<Eigen::Vector2d> extent = {{left, top}, {right, bottom}, {base_u, base_v}};
+    const auto add = [&](int index, const Eigen::Vector2d& level_px) {
+      const auto px = ImagePixel(level_px);
+      if (px && camera_.InImage(*px)) d.keypoints.push_back({index, *px, options_.sign_sigma_px});
+    };
+    add(0, {base_u, base_v});
+    add(1, {base_u, top});
+    add(2, centre);
+    for (size_t i = 0; i < outline.size(); ++i) add(3 + static_cast<int>(i), outline[i]);
+    const auto box = ImageBox(extent);
+    if (!box) continue;
+    d.box = *box;
+    out->objects.push_back(std::move(d));
+    taken->emplace_back(base_u, top, base_v);
+  }
+}
+
+cv::Mat PoleDetector::LevelView(const cv::Mat& image) const {
+  cv::Mat view;
+  cv::remap(image, view, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return view;
+}
+
+void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const {
+  SEMROAD_CHECK(image_bgr.type() == CV_8UC3 && image_bgr.cols == camera_.width &&
+                image_bgr.rows == camera_.height)
+      << "expected a " << camera_.width << "x" << camera_.height << " BGR frame";
+  const cv::Mat level = LevelView(image_bgr);
+  cv::Mat gray, hsv;
+  cv::cvtColor(level, gray, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(level, hsv, cv::COLOR_BGR2HSV);
+  // Edges of grey and of saturation: a grey pole before grass differs from it in colour more
+  // than in brightness.
+  std::vector<EdgeRun> runs = UprightEdges(gray, 0, options_.min_gradient, options_.min_edge_px);
+  cv::Mat saturation;
+  cv::extractChannel(hsv, saturation, 1);
+  for (const EdgeRun& run :
+       UprightEdges(saturation, 1, options_.min_saturation_gradient, options_.min_edge_px))
+    runs.push_back(run);
+  std::sort(runs.begin(), runs.end(), [](const EdgeRun& x, const EdgeRun& y) { return x.a < y.a; });
+  // A pole: a left and a right edge of opposite signs, side by side over most of their length.
+  struct Pair {
+    size_t left, right;
+    int v0, v1;
+    double score;
+  };
+  std::vector<Pair> pairs;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    for (size_t j = 0; j < runs.size(); ++j) {
+      const EdgeRun &l = runs[i], &r = runs[j];
+      if (l.sign == r.sign || l.channel != r.channel) continue;
+      // Side by side over part of their length; the pole spans both (where the background
+      // is as grey as the pole on one side, only the other edge continues).
+      const int overlap = std::min(l.v1, r.v1) - std::max(l.v0, r.v0) + 1;
+      const int v0 = std::min(l.v0, r.v0), v1 = std::max(l.v1, r.v1);
+      if (overlap < options_.min_edge_px || overlap < 0.4 * (v1 - v0 + 1)) continue;
+      const double mid = 0.5 * (std::max(l.v0, r.v0) + std::min(l.v1, r.v1));
+      const double gap = r.U(mid) - l.U(mid);
+      if (gap < 1.0 || gap > 30.0 || std::abs(l.b - r.b) > 0.06) continue;
+      pairs.push_back({i, j, v0, v1, overlap - 2.0 * gap});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Pair& x, const Pair& y) { return x.score > y.score; });
+  std::vector<bool> used(runs.size(), false);
+  // Poles already reported (column, top and bottom rows): grey and saturation see one twice.
+  std::vector<Eigen::Vector3d> found;
+  {
+    std::vector<Eigen::Vector3d> upright;
+    for (const EdgeRun& run : runs) upright.emplace_back(run.mean_u(), run.v0, run.v1);
+    DetectSignFaces(hsv, upright, &found, out);
+  }
+  const double camera_height = T_body_cam_.translation().z();
+
+  for (const Pair& pair : pairs) {
+    if (used[pair.left] || used[pair.right]) continue;
+    const EdgeRun &l = runs[pair.left], &r = runs[pair.right];
+    const auto centre_u = [&](double v) { return 0.5 * (l.U(v) + r.U(v)); };
+    const double v_base = pair.v1 + 0.5, v_top = pair.v0 - 0.5;
+    if (v_base < cy_ + 3.0) continue;  // the base must stand on the ground, below the horizon
+    // The base on the flat road: its distance ahead, then the pole's size in metres.
+    const double depth = camera_height * f_ / (v_base - cy_);
+    if (depth > options_.max_distance_m) continue;
+    const double width_m =
+        (r.U(0.5 * (pair.v0 + pair.v1)) - l.U(0.5 * (pair.v0 + pair.v1))) * depth / f_;
+    const double height_m = (v_base - v_top) * depth / f_;
+    if (width_m < options_.min_width_m || width_m > options_.max_width_m ||
+        height_m > options_.max_height_m)
+      continue;
+    if (height_m < 1.5) continue;
+    // Metal poles are grey; tree trunks are brown.
+    {
+      const cv::Rect inside(static_cast<int>(std::ceil(l.U(0.5 * (pair.v0 + pair.v1)))), pair.v0,
+                            std::max(1, static_cast<int>(r.U(0.5 * (pair.v0 + pair.v1)) -
+                                                         l.U(0.5 * (pair.v0 + pair.v1)) - 1)),
+                            pair.v1 - pair.v0 + 1);
+      if ((inside & cv::Rect(0, 0, width_, height_)) != inside) continue;
+      if (cv::mean(hsv(inside))[1] > options_.max_pole_saturation) continue;
+    }
+
+    // The pole in the body frame.
+    const Eigen::Vector3d ray_base =
+        RotationLevelBody().transpose() *
+        Eigen::Vector3d((centre_u(v_base) - cx_) / f_, (v_base - cy_) / f_, 1.0);
+    const Eigen::Vector3d base = T_body_cam_.translation() + depth * ray_base;
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d top = base + height_m * up;
+    // Arms reach over the road: across our heading, towards our path.
+    const Eigen::Vector3d to_road(0.0, base.y() > 0.0 ? -1.0 : 1.0, 0.0);
+
+    // Follows an arm from the pole's top along `direction` (rising `rise` per metre): the last
+    // point, up to `reach`, where the arm stands out from the sky above and below it.
+    const auto follow_arm = [&](double reach, double rise) {
+      double last = 0.0;
+      for (double s = 0.3; s <= reach; s += 0.05) {
+        const Eigen::Vector3d p = top + s * to_road + s * rise * up;
+        const auto px = LevelPixel(p);
+        if (!px || px->x() < 1 || px->x() > width_ - 2 || px->y() < 3 || px->y() > height_ - 4)
+          break;
+        const double offset = std::max(3.0, 0.25 * f_ / depth);
+        double best = 0.0;
+        for (int dv = -1; dv <= 1; ++dv) {
+          const double here = GrayAt(gray, px->x(), px->y() + dv);
+          const double around = 0.5 * (GrayAt(gray, px->x(), px->y() + dv - offset) +
+                                       GrayAt(gray, px->x(), px->y() + dv + offset));
+          best = std::max(best, std::abs(here - around));
+        }
+        if (best >= options_.min_gradient)
+          last = s;
+        else if (s - last > 0.4)
+          break;
+      }
+      return last;
+    };
+
+    // What the pole carries tells its class: a long level arm (traffic light), a short rising
+    // one on a tall pole (lamp), a panel on a thin short pole (sign).
+    SemanticClass cls;
+    double arm = 0.0;
+    std::optional<Panel> panel;
+    if (height_m <= options_.max_sign_height_m && width_m <= options_.max_sign_width_m) {
+      panel = FindPanel(level, hsv, centre_u(v_top), v_top, 0.85 * f_ / depth);
+      if (!panel) continue;
+      cls = SemanticClass::kSignPole;
+    } else if (height_m >= options_.min_light_height_m) {
+      arm = follow_arm(9.0, 0.0);
+      if (arm >= 3.5 || height_m < options_.min_lamp_height_m) {
+        cls = SemanticClass::kTrafficLight;
+      } else {
+        cls = SemanticClass::kStreetLamp;
+        arm = follow_arm(3.0, 0.15);
+      }
+    } else {
+      continue;
+    }
+    used[pair.left] = used[pair.right] = true;
+    const double u_mid = centre_u(0.5 * (pair.v0 + pair.v1));
+    if (std::any_of(found.begin(), found.end(), [&](const Eigen::Vector3d& f) {
+          return std::abs(f.x() - u_mid) < 4.0 &&
+                 std::min<double>(f.z(), pair.v1) > std::max<double>(f.y(), pair.v0);
+        }))
+      continue;
+    found.emplace_back(u_mid, pair.v0, pair.v1);
+
+    ObjectDetection d;
+    d.semantic_class = cls;
+    const double sigma =
+        cls == SemanticClass::kSignPole ? options_.sign_sigma_px : options_.pole_sigma_px;
+    std::vector<Eigen::Vector2d> extent = {
+        {l.U(v_top), v_top}, {r.U(v_top), v_top}, {l.U(v_base), v_base}, {r.U(v_base), v_base}};
+    const auto add = [&](int index, const Eigen::Vector2d& level_px) {
+      const auto px = ImagePixel(level_px);
+      if (px && camera_.InImage(*px)) d.keypoints.push_back({index, *px, sigma});
+      extent.push_back(level_px);
+    };
+    add(0, {centre_u(v_base), v_base});
+
+    if (cls == SemanticClass::kStreetLamp) {
+      add(1, {centre_u(v_top), v_top});
+      if (arm > 0.8) {
+        const Eigen::Vector3d head = top + arm * to_road + (0.15 * arm - 0.2) * up;
+        if (const auto px = LevelPixel(head)) add(2, *px);
+      }
+    } else if (cls == SemanticClass::kTrafficLight) {
+      add(1, {centre_u(v_top), v_top});
+      if (arm > 2.0) {
+        // The head hangs 0.65 m below the arm's end and faces the traffic of the pole's side.
+        const Eigen::Vector3d head = top + arm * to_road - 0.65 * up;
+        const Eigen::Vector3d travel(base.y() < 0.0 ? 1.0 : -1.0, 0.0, 0.0);
+        const Eigen::Vector3d right(travel.y(), -travel.x(), 0.0);
+        const Eigen::Vector3d face = head - 0.15 * travel;
+        if (const auto px = LevelPixel(head)) add(2, *px);
+        const Eigen::Vector3d corners[4] = {
+            face - 0.18 * right + 0.5 * up, face + 0.18 * right + 0.5 * up,
+            face + 0.18 * right - 0.5 * up, face - 0.18 * right - 0.5 * up};
+        for (int i = 0; i < 4; ++i) {
+          if (const auto px = LevelPixel(corners[i])) add(3 + i, *px);
+        }
+      }
+    } else {
+      add(2, panel->centre);
+      for (const Eigen::Vector2d& corner : panel->box_corners) extent.push_back(corner);
+    }
+    const auto box = ImageBox(extent);
+    if (!box) continue;
+    d.box = *box;
+    out->objects.push_back(std::move(d));
+  }
+}
+
+}  // namespace semroad

@@ -1,0 +1,76 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry/pinhole_camera.h"
+#include "core/geometry/se3.h"
+#include "core/perception/detection.h"
+
+namespace semroad {
+
+struct PoleDetectorOptions {
+  double min_gradient = 24.0;             // |Sobel x| of an edge, 8-bit grey
+  double min_saturation_gradient = 30.0;  // the same in HSV saturation
+  int min_edge_px = 12;                   // shortest edge run of a pole
+  double min_width_m = 0.05, max_width_m = 0.45;
+  double max_distance_m = 60.0;
+  // Heights above the ground: sign poles end below, lamps above, traffic lights between.
+  double max_sign_height_m = 4.2, min_light_height_m = 5.2, min_lamp_height_m = 7.4;
+  double max_height_m = 14.0;
+  double max_sign_width_m = 0.16;    // sign poles are thin, lamps and traffic lights stout
+  double max_pole_saturation = 70;   // HSV (0-255): metal is grey, tree trunks brown
+  double min_face_saturation = 110;  // sign faces are saturated red, yellow or blue
+  double pole_sigma_px = 1.952;      // reported per keypoint (the paper's medians, Table I)
+  double sign_sigma_px = 1.405;
+  std::string Check() const;
+};
+
+/// Pole objects (street lamps, traffic lights, sign poles) from pixels alone (Sec. II-C). The
+/// frame is resampled into a level view (the camera turned to the body's pitch and roll of
+/// zero, distortion removed), where upright poles are image columns. Poles are pairs of
+/// opposite vertical edges standing on the ground: the base's row gives the distance over the
+/// flat road, from which the width and height in metres follow. The height tells lamps (with
+/// an arm and a head at the top) from traffic lights (a long arm over the road, a signal head
+/// hanging from it) from sign poles (a coloured panel on top). Keypoints are found in the level
+/// view and mapped back to the image.
+class PoleDetector {
+ public:
+  PoleDetector(const PinholeRadtanCamera& camera,
+               const SE3& T_body_cam,
+               const PoleDetectorOptions& options = {});
+
+  /// Appends the pole objects of one 8-bit BGR frame.
+  void Detect(const cv::Mat& image_bgr, FrameDetections* out) const;
+
+  /// The level view of a frame (for people and tests).
+  cv::Mat LevelView(const cv::Mat& image) const;
+
+ private:
+  /// Sign faces (saturated red, yellow, blue blobs on a thin pole), appended to `out`; each
+  /// one's pole (level-view column, top and bottom rows) goes to `taken`. `upright_runs` are
+  /// the edges (column, top row, bottom row) a pole below a face may show.
+  void DetectSignFaces(const cv::Mat& hsv,
+                       const std::vector<Eigen::Vector3d>& upright_runs,
+                       std::vector<Eigen::Vector3d>* taken,
+                       FrameDetections* out) const;
+  /// An object's box in the image around level-view points, clipped to the image.
+  std::optional<std::array<double, 4>> ImageBox(const std::vector<Eigen::Vector2d>& level) const;
+  /// The image pixel of a level-view pixel.
+  std::optional<Eigen::Vector2d> ImagePixel(const Eigen::Vector2d& level_px) const;
+  /// The level-view pixel of a point in the body frame.
+  std::optional<Eigen::Vector2d> LevelPixel(const Eigen::Vector3d& p_body) const;
+
+  PinholeRadtanCamera camera_;
+  SE3 T_body_cam_;
+  PoleDetectorOptions options_;
+  double f_ = 0.0, cx_ = 0.0, cy_ = 0.0;  // the level view's pinhole
+  int width_ = 0, height_ = 0;
+  cv::Mat map_x_, map_y_;  // image pixel of each level-view pixel
+};
+
+}  // namespace semroad
