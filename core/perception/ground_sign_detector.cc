@@ -190,6 +190,9 @@ bool SeenAround(const GroundView& view, const Eigen::Vector2d& g, double radius_
   return true;
 }
 
+// Yellow paint's hue (OpenCV's HSV, hue 0-180).
+bool YellowHue(const cv::Vec3b& hsv) { return hsv[0] >= 15 && hsv[0] <= 40; }
+
 }  // namespace
 
 std::string GroundSignDetectorOptions::Check() const {
@@ -235,8 +238,8 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   const int components =
       cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
 
-  // What lies at a ground point: paint (white or yellow), bare asphalt, or something else
-  // (a vehicle standing on the road, out of view) that may hide a sign's end.
+  // What lies at a ground point: white paint, yellow paint (the centre line), bare asphalt, or
+  // something else (a vehicle standing on the road, out of view) that may hide a sign's end.
   const auto cell_at = [&](const Eigen::Vector2d& g, int* r, int* c) {
     const Eigen::Vector2d cell = ground_.CellOfGround(g);
     *r = static_cast<int>(std::floor(cell.x()));
@@ -251,7 +254,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     int r, c;
     if (!cell_at(g, &r, &c)) return false;
     const cv::Vec3b h = hsv.at<cv::Vec3b>(r, c);
-    return contrast.at<uint8_t>(r, c) >= options_.min_contrast_dn && h[0] >= 15 && h[0] <= 40 &&
+    return contrast.at<uint8_t>(r, c) >= options_.min_contrast_dn && YellowHue(h) &&
            h[1] > options_.max_white_saturation;
   };
   // Whether yellow paint (the centre line) lies within `reach` of a point along `direction`.
@@ -267,8 +270,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     if (!cell_at(g, &r, &c)) return false;
     const cv::Vec3b h = hsv.at<cv::Vec3b>(r, c);
     const bool bright = contrast.at<uint8_t>(r, c) >= options_.min_contrast_dn;
-    const bool yellow = h[0] >= 15 && h[0] <= 40;
-    return bright ? (h[1] <= options_.max_white_saturation || yellow)
+    return bright ? (h[1] <= options_.max_white_saturation || YellowHue(h))
                   : h[1] <= options_.max_asphalt_saturation;
   };
 

@@ -72,14 +72,10 @@ std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
 // Edges of the level view that run upright: pixels whose horizontal gradient is a local
 // maximum along the row, joined into 8-connected runs of one sign, with a line fitted through
 // their sub-pixel positions.
-std::vector<EdgeRun> UprightEdges(const cv::Mat& gray,
-                                  int channel,
-                                  double min_gradient,
-                                  int min_length) {
-  cv::Mat gx;
-  cv::Sobel(gray, gx, CV_16S, 1, 0, 3);
+// `gx` is a signed response along rows (CV_16S): an edge's gradient or a thin line's ridge.
+std::vector<EdgeRun> UprightRuns(const cv::Mat& gx, int channel, int t, int min_length) {
+  const cv::Mat& gray = gx;  // for its size
   cv::Mat rising(gray.size(), CV_8U, cv::Scalar(0)), falling(gray.size(), CV_8U, cv::Scalar(0));
-  const int t = static_cast<int>(min_gradient * 4);  // Sobel's 3x3 weights sum to 4 per side
   for (int v = 0; v < gray.rows; ++v) {
     const int16_t* g = gx.ptr<int16_t>(v);
     for (int u = 1; u + 1 < gray.cols; ++u) {
@@ -134,6 +130,37 @@ std::vector<EdgeRun> UprightEdges(const cv::Mat& gray,
     }
   }
   return JoinRuns(std::move(runs), min_length);
+}
+
+// Upright edges of an 8-bit image.
+std::vector<EdgeRun> UprightEdges(const cv::Mat& image,
+                                  int channel,
+                                  double min_gradient,
+                                  int min_length) {
+  cv::Mat gx;
+  cv::Sobel(image, gx, CV_16S, 1, 0, 3);
+  // Sobel's 3x3 weights sum to 4 per side.
+  return UprightRuns(gx, channel, static_cast<int>(min_gradient * 4), min_length);
+}
+
+// Upright thin lines (one or two pixels wide) of an 8-bit image: how much the line differs from
+// both pixels two to its sides, in the same direction (a step between two surfaces differs
+// from one side only); negative for dark lines.
+std::vector<EdgeRun> UprightLines(const cv::Mat& image,
+                                  int channel,
+                                  double min_contrast,
+                                  int min_length) {
+  cv::Mat ridge(image.size(), CV_16S, cv::Scalar(0));
+  for (int v = 0; v < image.rows; ++v) {
+    const uint8_t* p = image.ptr<uint8_t>(v);
+    int16_t* r = ridge.ptr<int16_t>(v);
+    for (int u = 2; u + 2 < image.cols; ++u) {
+      const int left = p[u] - p[u - 2], right = p[u] - p[u + 2];
+      if (left > 0 && right > 0) r[u] = static_cast<int16_t>(std::min(left, right));
+      if (left < 0 && right < 0) r[u] = static_cast<int16_t>(std::max(left, right));
+    }
+  }
+  return UprightRuns(ridge, channel, static_cast<int>(min_contrast), min_length);
 }
 
 // Mean grey of a level-view pixel's neighbourhood row (bilinear, clamped).
@@ -397,6 +424,47 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
   }
 }
 
+std::optional<Eigen::Vector3d> PoleDetector::FindSignalHead(const cv::Mat& integral,
+                                                            const Eigen::Vector3d& head) const {
+  const auto centre = LevelPixel(head);
+  if (!centre) return std::nullopt;
+  const double depth = (RotationLevelBody() * (head - T_body_cam_.translation())).z();
+  const double scale = f_ / depth;  // px per metre at the head
+  const int half_w = std::max(1, static_cast<int>(std::lround(0.18 * scale)));
+  const int half_h = std::max(2, static_cast<int>(std::lround(0.5 * scale)));
+  const int ring = std::max(2, static_cast<int>(std::lround(0.15 * scale)));
+  const auto sum = [&](int u0, int v0, int u1, int v1) {  // inclusive box
+    return static_cast<double>(integral.at<int>(v1 + 1, u1 + 1) - integral.at<int>(v0, u1 + 1) -
+                               integral.at<int>(v1 + 1, u0) + integral.at<int>(v0, u0));
+  };
+  const int reach_u = static_cast<int>(0.8 * scale) + 1,
+            reach_v = static_cast<int>(0.4 * scale) + 1;
+  double best = options_.min_gradient;  // the head must be this much darker than around it
+  std::optional<Eigen::Vector2i> best_offset;
+  for (int dv = -reach_v; dv <= reach_v; ++dv) {
+    for (int du = -reach_u; du <= reach_u; ++du) {
+      const int u = static_cast<int>(std::lround(centre->x())) + du,
+                v = static_cast<int>(std::lround(centre->y())) + dv;
+      const int u0 = u - half_w, u1 = u + half_w, v0 = v - half_h, v1 = v + half_h;
+      if (u0 - ring < 0 || v0 - ring < 0 || u1 + ring >= integral.cols - 1 ||
+          v1 + ring >= integral.rows - 1)
+        continue;
+      const double inside = sum(u0, v0, u1, v1);
+      const double outer = sum(u0 - ring, v0 - ring, u1 + ring, v1 + ring);
+      const double n_in = (u1 - u0 + 1.0) * (v1 - v0 + 1.0);
+      const double n_out = (u1 - u0 + 1.0 + 2 * ring) * (v1 - v0 + 1.0 + 2 * ring) - n_in;
+      const double contrast = (outer - inside) / n_out - inside / n_in;
+      if (contrast > best) {
+        best = contrast;
+        best_offset = Eigen::Vector2i(du, dv);
+      }
+    }
+  }
+  if (!best_offset) return std::nullopt;
+  // Level-view x is the body's -y, level-view y the body's -z.
+  return Eigen::Vector3d(0.0, -best_offset->x() / scale, -best_offset->y() / scale);
+}
+
 cv::Mat PoleDetector::LevelView(const cv::Mat& image) const {
   cv::Mat view;
   cv::remap(image, view, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
@@ -408,9 +476,10 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
                 image_bgr.rows == camera_.height)
       << "expected a " << camera_.width << "x" << camera_.height << " BGR frame";
   const cv::Mat level = LevelView(image_bgr);
-  cv::Mat gray, hsv;
+  cv::Mat gray, hsv, integral;
   cv::cvtColor(level, gray, cv::COLOR_BGR2GRAY);
   cv::cvtColor(level, hsv, cv::COLOR_BGR2HSV);
+  cv::integral(gray, integral, CV_32S);
   // Edges of grey and of saturation: a grey pole before grass differs from it in colour more
   // than in brightness.
   std::vector<EdgeRun> runs = UprightEdges(gray, 0, options_.min_gradient, options_.min_edge_px);
@@ -444,6 +513,19 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   }
   std::sort(pairs.begin(), pairs.end(),
             [](const Pair& x, const Pair& y) { return x.score > y.score; });
+  // Far poles are thin lines, one edge pair within a pixel or two: each long line is a pole of
+  // unknown width, tried after the pairs.
+  const size_t first_line = runs.size();
+  {
+    std::vector<EdgeRun> lines =
+        UprightLines(gray, 2, options_.min_line_contrast, 2 * options_.min_edge_px);
+    std::sort(lines.begin(), lines.end(),
+              [](const EdgeRun& x, const EdgeRun& y) { return x.length() > y.length(); });
+    for (const EdgeRun& line : lines) {
+      pairs.push_back({runs.size(), runs.size(), line.v0, line.v1, 0.0});
+      runs.push_back(line);
+    }
+  }
   std::vector<bool> used(runs.size(), false);
   // Poles already reported (column, top and bottom rows): grey and saturation see one twice.
   std::vector<Eigen::Vector3d> found;
@@ -466,7 +548,8 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const double width_m =
         (r.U(0.5 * (pair.v0 + pair.v1)) - l.U(0.5 * (pair.v0 + pair.v1))) * depth / f_;
     const double height_m = (v_base - v_top) * depth / f_;
-    if (width_m < options_.min_width_m || width_m > options_.max_width_m ||
+    const bool thin = pair.left >= first_line;
+    if ((!thin && (width_m < options_.min_width_m || width_m > options_.max_width_m)) ||
         height_m > options_.max_height_m)
       continue;
     if (height_m < 1.5) continue;
@@ -509,7 +592,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         }
         if (best >= options_.min_gradient)
           last = s;
-        else if (s - last > 0.4)
+        else if (s - last > 0.8)
           break;
       }
       return last;
@@ -519,18 +602,32 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     // one on a tall pole (lamp), a panel on a thin short pole (sign).
     SemanticClass cls;
     double arm = 0.0;
+    Eigen::Vector3d signal_head = Eigen::Vector3d::Zero();
     std::optional<Panel> panel;
     if (height_m <= options_.max_sign_height_m && width_m <= options_.max_sign_width_m) {
+      // Thin lines under a sign's face were taken by DetectSignFaces; others are not signs.
+      if (thin) continue;
       panel = FindPanel(level, hsv, centre_u(v_top), v_top, 0.85 * f_ / depth);
       if (!panel) continue;
       cls = SemanticClass::kSignPole;
     } else if (height_m >= options_.min_light_height_m) {
-      arm = follow_arm(9.0, 0.0);
-      if (arm >= 3.5 || height_m < options_.min_lamp_height_m) {
+      // A traffic light: a long level arm with the dark signal head hanging from its end. A
+      // lamp: a short rising arm on a tall pole. Without its arm an object's extent (and its
+      // head) is unknown, and the pole alone is not reported.
+      const double level_arm = follow_arm(9.0, 0.0);
+      std::optional<Eigen::Vector3d> head_shift;
+      if (level_arm >= 2.0)
+        head_shift = FindSignalHead(integral, top + level_arm * to_road - 0.65 * up);
+      const double lamp_arm = follow_arm(3.0, 0.15);
+      if (head_shift && (level_arm >= 3.5 || height_m < options_.min_lamp_height_m)) {
         cls = SemanticClass::kTrafficLight;
-      } else {
+        arm = level_arm;
+        signal_head = top + level_arm * to_road - 0.65 * up + *head_shift;
+      } else if (lamp_arm >= 0.8 && height_m >= options_.min_lamp_height_m) {
         cls = SemanticClass::kStreetLamp;
-        arm = follow_arm(3.0, 0.15);
+        arm = lamp_arm;
+      } else {
+        continue;
       }
     } else {
       continue;
@@ -559,15 +656,15 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
 
     if (cls == SemanticClass::kStreetLamp) {
       add(1, {centre_u(v_top), v_top});
-      if (arm > 0.8) {
+      {
         const Eigen::Vector3d head = top + arm * to_road + (0.15 * arm - 0.2) * up;
         if (const auto px = LevelPixel(head)) add(2, *px);
       }
     } else if (cls == SemanticClass::kTrafficLight) {
       add(1, {centre_u(v_top), v_top});
-      if (arm > 2.0) {
-        // The head hangs 0.65 m below the arm's end and faces the traffic of the pole's side.
-        const Eigen::Vector3d head = top + arm * to_road - 0.65 * up;
+      {
+        // The head faces the traffic of the pole's side.
+        const Eigen::Vector3d& head = signal_head;
         const Eigen::Vector3d travel(base.y() < 0.0 ? 1.0 : -1.0, 0.0, 0.0);
         const Eigen::Vector3d right(travel.y(), -travel.x(), 0.0);
         const Eigen::Vector3d face = head - 0.15 * travel;

@@ -16,6 +16,7 @@ namespace semroad {
 struct PoleDetectorOptions {
   double min_gradient = 24.0;             // |Sobel x| of an edge, 8-bit grey
   double min_saturation_gradient = 30.0;  // the same in HSV saturation
+  double min_line_contrast = 9.0;        // a thin line's grey against two pixels beside it
   int min_edge_px = 12;                   // shortest edge run of a pole
   double min_width_m = 0.05, max_width_m = 0.45;
   double max_distance_m = 60.0;
@@ -58,6 +59,10 @@ class PoleDetector {
                        const std::vector<Eigen::Vector3d>& upright_runs,
                        std::vector<Eigen::Vector3d>* taken,
                        FrameDetections* out) const;
+  /// The offset (body frame) from a predicted signal head to the dark box of a head's size
+  /// nearest it in the level view (integral image of its grey), if one stands out.
+  std::optional<Eigen::Vector3d> FindSignalHead(const cv::Mat& integral,
+                                                const Eigen::Vector3d& head) const;
   /// An object's box in the image around level-view points, clipped to the image.
   std::optional<std::array<double, 4>> ImageBox(const std::vector<Eigen::Vector2d>& level) const;
   /// The image pixel of a level-view pixel.

@@ -8,8 +8,10 @@
 
 #include <memory>
 
+#include "core/perception/ground_sign_detector.h"
 #include "core/perception/image_detector.h"
 #include "core/perception/lane_detector.h"
+#include "core/perception/pole_detector.h"
 #include "core/tracking/frame_tracker.h"
 #include "sensors/rig.h"
 #include "sim/scenario/frame_maker.h"
@@ -99,30 +101,38 @@ void BM_RenderStageInstances(benchmark::State& state) {
   Finish(state, s, k);
 }
 
-// The lane detector on rendered frames, one thread (what perception costs per frame).
-void BM_LaneDetector(benchmark::State& state) {
+// One detector stage on rendered frames, one thread (what each part of perception costs per
+// frame).
+template <typename StageDetector>
+void BM_DetectorStage(benchmark::State& state) {
   Setup s(static_cast<int>(state.range(0)));
   std::vector<cv::Mat> frames;
   for (size_t k = 0; k < 8; ++k)
     frames.push_back(s.maker->Make(s.Time(20 * k), kDriveEpochNs, k).image);
-  const LaneDetector detector(s.scenario.rig.camera, s.scenario.rig.T_body_cam);
+  const StageDetector detector(s.scenario.rig.camera, s.scenario.rig.T_body_cam);
   cv::setNumThreads(1);
   size_t k = 0;
   for (auto _ : state) {
     FrameDetections out;
     detector.Detect(frames[k % frames.size()], &out);
     benchmark::DoNotOptimize(out.lanes.data());
+    benchmark::DoNotOptimize(out.objects.data());
     ++k;
   }
   cv::setNumThreads(-1);
   Finish(state, s, k);
 }
-BENCHMARK(BM_LaneDetector)
-    ->Arg(50)
-    ->Arg(100)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
+#define SEMROAD_STAGE_BENCHMARK(name, stage)  \
+  BENCHMARK_TEMPLATE(BM_DetectorStage, stage) \
+      ->Name(name)                            \
+      ->Arg(50)                               \
+      ->Arg(100)                              \
+      ->Unit(benchmark::kMillisecond)         \
+      ->UseRealTime()                         \
+      ->MinTime(2.0)
+SEMROAD_STAGE_BENCHMARK("BM_LaneDetector", LaneDetector);
+SEMROAD_STAGE_BENCHMARK("BM_GroundSignDetector", GroundSignDetector);
+SEMROAD_STAGE_BENCHMARK("BM_PoleDetector", PoleDetector);
 
 // Detection and tracking of consecutive frames on one thread: what the front end of Sec.
 // II-C/D costs per frame (the paper: 42 ms on a GPU). The camera motion comes from the true

@@ -2,13 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <memory>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include "core/eval/perception_eval.h"
+#include "core/perception/ground_sign_detector.h"
 #include "core/perception/lane_detector.h"
 #include "core/perception/point_features.h"
+#include "core/perception/pole_detector.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
@@ -17,23 +21,37 @@
 namespace semroad::sim {
 namespace {
 
-TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
+// Rendered frames of town_loop's loc_summer drive at the given times, judged as `detect`
+// finds them.
+PerceptionEvaluator JudgeOnSummerDrive(
+    const std::vector<double>& times,
+    const std::function<void(const Scenario&, const cv::Mat&, FrameDetections*)>& detect) {
   const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
   const World world = GenerateWorld(scenario.world);
   const DriveOptions& drive = *scenario.FindDrive("loc_summer");
   const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
-  std::vector<double> times;
-  for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
   FrameMaker maker(scenario, world);
   maker.StartDrive(drive, trajectory, times);
-  const LaneDetector lanes(scenario.rig.camera, scenario.rig.T_body_cam);
   PerceptionEvaluator evaluator;
   for (double t : times) {
     const RenderedFrame frame = maker.Make(t, kDriveEpochNs, 0);
     FrameDetections detections;
-    lanes.Detect(frame.image, &detections);
+    detect(scenario, frame.image, &detections);
     evaluator.Add(frame.labels, detections);
   }
+  return evaluator;
+}
+
+TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
+  std::vector<double> times;
+  for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
+  std::unique_ptr<LaneDetector> lanes;
+  const PerceptionEvaluator evaluator = JudgeOnSummerDrive(
+      times, [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        if (!lanes)
+          lanes = std::make_unique<LaneDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
+        lanes->Detect(image, out);
+      });
   const GroupStats& samples = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
   const GroupStats& corners = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneCorners)];
   std::printf(
@@ -48,6 +66,47 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   EXPECT_LT(samples.median_error_px(), 0.7);
   EXPECT_GT(corners.precision(), 0.60);
   EXPECT_LT(corners.median_error_px(), 1.0);
+}
+
+TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
+  std::vector<double> times;
+  for (double t = 1.0; t < 80.0; t += 1.3) times.push_back(t);
+  std::unique_ptr<GroundSignDetector> ground_signs;
+  std::unique_ptr<PoleDetector> poles;
+  const PerceptionEvaluator evaluator = JudgeOnSummerDrive(
+      times, [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        if (!poles) {
+          ground_signs =
+              std::make_unique<GroundSignDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
+          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
+        }
+        ground_signs->Detect(image, out);
+        poles->Detect(image, out);
+      });
+  for (const PerceptionGroup g :
+       {PerceptionGroup::kPoles, PerceptionGroup::kSigns, PerceptionGroup::kGround}) {
+    const GroupStats& s = evaluator.overall()[static_cast<int>(g)];
+    std::printf("%s: %ld true, %ld false, %ld missed; precision %.3f recall %.3f median %.3f px\n",
+                PerceptionGroupName(g), static_cast<long>(s.true_positives),
+                static_cast<long>(s.false_positives), static_cast<long>(s.false_negatives),
+                s.precision(), s.recall(), s.median_error_px());
+  }
+  const GroupStats& pole = evaluator.overall()[static_cast<int>(PerceptionGroup::kPoles)];
+  const GroupStats& sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
+  const GroupStats& ground = evaluator.overall()[static_cast<int>(PerceptionGroup::kGround)];
+  // Floors a little under the detector's measured level on this drive, so that a regression
+  // shows; the 95 % precision and 90 % recall are not reached (most labelled poles
+  // stand 30 to 80 m away, one or two pixels wide). Keypoint errors: a few pixels at most for
+  // what is found (the paper's medians are 1-2 px).
+  EXPECT_GT(pole.precision(), 0.55);
+  EXPECT_GT(pole.recall(), 0.08);
+  EXPECT_LT(pole.median_error_px(), 3.0);
+  EXPECT_GT(sign.precision(), 0.7);
+  EXPECT_GT(sign.recall(), 0.1);
+  EXPECT_LT(sign.median_error_px(), 3.0);
+  EXPECT_GT(ground.precision(), 0.65);
+  EXPECT_GT(ground.recall(), 0.3);
+  EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
