@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -39,22 +40,38 @@ struct EdgeRun {
 
 // Joins runs of one sign that continue each other (an edge breaks where its sub-pixel position
 // crosses a column, or where the background is as grey as the pole): the same column within
-// 1.2 px.
+// 1.2 px. Runs are looked up by column, so that this stays linear in their number.
 std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
-  std::sort(runs.begin(), runs.end(),
-            [](const EdgeRun& x, const EdgeRun& y) { return x.v0 < y.v0; });
+  std::sort(runs.begin(), runs.end(), [](const EdgeRun& x, const EdgeRun& y) { return x.v0 < y.v0; });
+  std::map<int, std::vector<size_t>> by_column;  // each in order of v0
+  for (size_t i = 0; i < runs.size(); ++i)
+    by_column[static_cast<int>(std::lround(runs[i].mean_u()))].push_back(i);
   std::vector<bool> taken(runs.size(), false);
   std::vector<EdgeRun> joined;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (taken[i]) continue;
+    taken[i] = true;
     EdgeRun run = runs[i];
-    for (size_t j = i + 1; j < runs.size(); ++j) {
-      const EdgeRun& next = runs[j];
-      if (taken[j] || next.sign != run.sign || next.channel != run.channel || next.v0 <= run.v1 - 2)
-        continue;
-      // Long edges bridge longer gaps (a pole passing in front of something as grey).
-      if (next.v0 - run.v1 > std::max(8.0, 0.6 * run.length())) continue;
-      if (std::abs(next.mean_u() - run.U(next.v0)) > 1.2) continue;
+    while (true) {
+      // The nearest run below that continues this one. Long edges bridge longer gaps (a pole
+      // passing in front of something as grey).
+      const double max_gap = std::max(8.0, 0.6 * run.length());
+      const int column = static_cast<int>(std::lround(run.U(run.v1)));
+      size_t best = runs.size();
+      for (int c = column - 2; c <= column + 2; ++c) {
+        const auto it = by_column.find(c);
+        if (it == by_column.end()) continue;
+        for (size_t j : it->second) {
+          const EdgeRun& next = runs[j];
+          if (taken[j] || next.sign != run.sign || next.channel != run.channel ||
+              next.v0 <= run.v1 - 2 || next.v0 - run.v1 > max_gap ||
+              std::abs(next.mean_u() - run.U(next.v0)) > 1.2)
+            continue;
+          if (best == runs.size() || next.v0 < runs[best].v0) best = j;
+        }
+      }
+      if (best == runs.size()) break;
+      const EdgeRun& next = runs[best];
       run.v1 = next.v1;
       run.sv += next.sv;
       run.su += next.su;
@@ -62,16 +79,13 @@ std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
       run.suv += next.suv;
       run.n += next.n;
       run.Fit();
-      taken[j] = true;
+      taken[best] = true;
     }
     if (run.length() >= min_length && std::abs(run.b) <= 0.1) joined.push_back(run);
   }
   return joined;
 }
 
-// Edges of the level view that run upright: pixels whose horizontal gradient is a local
-// maximum along the row, joined into 8-connected runs of one sign, with a line fitted through
-// their sub-pixel positions.
 // `gx` is a signed response along rows (CV_16S): an edge's gradient or a thin line's ridge.
 std::vector<EdgeRun> UprightRuns(const cv::Mat& gx, int channel, int t, int min_length) {
   const cv::Mat& gray = gx;  // for its size
@@ -280,7 +294,9 @@ PoleDetector::PoleDetector(const PinholeRadtanCamera& camera,
   cx_ = -u_min;
   cy_ = -v_min;
   width_ = static_cast<int>(std::ceil(u_max - u_min)) + 1;
-  height_ = static_cast<int>(std::ceil(v_max - v_min)) + 1;
+  // Rows below the bases of poles 4 m ahead hold only the road.
+  const double lowest_base = cy_ + f_ * T_body_cam.translation().z() / 4.0;
+  height_ = static_cast<int>(std::ceil(std::min(v_max - v_min, lowest_base))) + 1;
   map_x_.create(height_, width_, CV_32F);
   map_y_.create(height_, width_, CV_32F);
   for (int v = 0; v < height_; ++v) {
@@ -291,6 +307,7 @@ PoleDetector::PoleDetector(const PinholeRadtanCamera& camera,
       map_y_.at<float>(v, u) = inside ? static_cast<float>(p->y()) : -1.0f;
     }
   }
+  cv::convertMaps(map_x_, map_y_, fixed_map_, fixed_weights_, CV_16SC2);  // faster remapping
 }
 
 std::optional<Eigen::Vector2d> PoleDetector::ImagePixel(const Eigen::Vector2d& level_px) const {
@@ -467,7 +484,7 @@ std::optional<Eigen::Vector3d> PoleDetector::FindSignalHead(const cv::Mat& integ
 
 cv::Mat PoleDetector::LevelView(const cv::Mat& image) const {
   cv::Mat view;
-  cv::remap(image, view, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::remap(image, view, fixed_map_, fixed_weights_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   return view;
 }
 
@@ -527,7 +544,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     }
   }
   std::vector<bool> used(runs.size(), false);
-  // Poles already reported (column, top and bottom rows): grey and saturation see one twice.
+  // Poles already reported (column, top and bottom rows): the channels see one more than once.
   std::vector<Eigen::Vector3d> found;
   {
     std::vector<Eigen::Vector3d> upright;

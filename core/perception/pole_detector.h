@@ -76,6 +76,7 @@ class PoleDetector {
   double f_ = 0.0, cx_ = 0.0, cy_ = 0.0;  // the level view's pinhole
   int width_ = 0, height_ = 0;
   cv::Mat map_x_, map_y_;  // image pixel of each level-view pixel
+  cv::Mat fixed_map_, fixed_weights_;  // the same in fixed point
 };
 
 }  // namespace semroad
