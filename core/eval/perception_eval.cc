@@ -114,6 +114,7 @@ void AddFrame(const FrameLabels& labels,
     const ObjectLabel& truth = *truths[t];
     GroupStats& g = (*table)[static_cast<int>(GroupOfClass(truth.semantic_class))];
     g.true_positives += 1;
+    g.labels_found += 1;
     for (const KeypointDetection& k : detections.objects[match[t]].keypoints) {
       for (const KeypointLabel& l : truth.keypoints) {
         if (l.index == k.index && l.visible) g.errors_px.push_back((k.pixel - l.pixel).norm());
@@ -163,7 +164,11 @@ void AddFrame(const FrameLabels& labels,
   }
   for (const auto& line : truth_lines) {
     for (const Eigen::Vector2d& p : line) {
-      if (PolylinesDistance(p, detected_lines) > options.match_px) lanes.false_negatives += 1;
+      if (PolylinesDistance(p, detected_lines) > options.match_px) {
+        lanes.false_negatives += 1;
+      } else {
+        lanes.labels_found += 1;
+      }
     }
   }
 
@@ -204,6 +209,7 @@ void AddFrame(const FrameLabels& labels,
       } else {
         corner_used[best_i] = true;
         corners.true_positives += 1;
+        corners.labels_found += 1;
         corners.errors_px.push_back(best);
       }
     }
@@ -298,8 +304,8 @@ double GroupStats::precision() const {
   return n > 0 ? static_cast<double>(true_positives) / n : std::nan("");
 }
 double GroupStats::recall() const {
-  const int64_t n = true_positives + false_negatives;
-  return n > 0 ? static_cast<double>(true_positives) / n : std::nan("");
+  const int64_t n = labels_found + false_negatives;
+  return n > 0 ? static_cast<double>(labels_found) / n : std::nan("");
 }
 double GroupStats::mean_error_px() const {
   if (errors_px.empty()) return std::nan("");
@@ -315,6 +321,7 @@ void GroupStats::Merge(const GroupStats& o) {
   true_positives += o.true_positives;
   false_positives += o.false_positives;
   false_negatives += o.false_negatives;
+  labels_found += o.labels_found;
   errors_px.insert(errors_px.end(), o.errors_px.begin(), o.errors_px.end());
 }
 
@@ -472,7 +479,8 @@ std::string PerceptionResultsJson(const PerceptionEvaluator& e,
           {"median_px_error", Number(s.median_error_px())},
           {"true_positives", s.true_positives},
           {"false_positives", s.false_positives},
-          {"false_negatives", s.false_negatives}};
+          {"false_negatives", s.false_negatives},
+          {"labels_found", s.labels_found}};
     }
     return out;
   };

@@ -42,7 +42,12 @@ struct PerceptionEvalOptions {
 
 /// Counts and pixel errors of one group.
 struct GroupStats {
+  // Detections that match a label, detections that match none, labels no detection matches.
   int64_t true_positives = 0, false_positives = 0, false_negatives = 0;
+  // Labels some detection matches: the true positives for objects and corners, the labelled
+  // samples near a detected contour for lanes (whose detected and labelled samples differ in
+  // number). Recall is counted over labels, precision over detections.
+  int64_t labels_found = 0;
   std::vector<double> errors_px;  // keypoint, sample or corner errors of the true positives
   double precision() const;
   double recall() const;

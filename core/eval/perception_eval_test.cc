@@ -108,5 +108,24 @@ TEST(PerceptionEvalTest, MissesPhantomsWrongClassesAndOffsetsAreCounted) {
   EXPECT_NE(PerceptionTableMarkdown(e, "t").find("| precision %"), std::string::npos);
 }
 
+TEST(PerceptionEvalTest, LaneRecallCountsLabelledSamplesNotDetectedOnes) {
+  // A contour detected densely (four samples per labelled one) along half of the labelled
+  // line: recall is the half of the labels covered, however many samples the detector reports.
+  PerceptionEvaluator e;
+  const FrameLabels l = Labels();
+  FrameDetections d = Perfect(l);
+  d.objects.clear();
+  d.lanes[0].samples.clear();
+  for (double i = 0.0; i <= 4.0; i += 0.25)
+    d.lanes[0].samples.push_back(Eigen::Vector2d(400.0 + 5 * i, 390.0 - 10 * i));
+  e.Add(l, d);
+  const GroupStats& lanes = e.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
+  EXPECT_EQ(lanes.true_positives, 17);  // every detected sample lies on the line
+  EXPECT_EQ(lanes.labels_found + lanes.false_negatives, 10);
+  EXPECT_EQ(lanes.false_negatives, 5);  // labelled samples 5 to 9 lie beyond 3 px of it
+  EXPECT_DOUBLE_EQ(lanes.recall(), 0.5);
+  EXPECT_DOUBLE_EQ(lanes.precision(), 1.0);
+}
+
 }  // namespace
 }  // namespace semroad
