@@ -42,7 +42,8 @@ struct EdgeRun {
 // crosses a column, or where the background is as grey as the pole): the same column within
 // 1.2 px. Runs are looked up by column, so that this stays linear in their number.
 std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
-  std::sort(runs.begin(), runs.end(), [](const EdgeRun& x, const EdgeRun& y) { return x.v0 < y.v0; });
+  std::sort(runs.begin(), runs.end(),
+            [](const EdgeRun& x, const EdgeRun& y) { return x.v0 < y.v0; });
   std::map<int, std::vector<size_t>> by_column;  // each in order of v0
   for (size_t i = 0; i < runs.size(); ++i)
     by_column[static_cast<int>(std::lround(runs[i].mean_u()))].push_back(i);
@@ -505,7 +506,8 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   for (const EdgeRun& run :
        UprightEdges(saturation, 1, options_.min_saturation_gradient, options_.min_edge_px))
     runs.push_back(run);
-  std::sort(runs.begin(), runs.end(), [](const EdgeRun& x, const EdgeRun& y) { return x.a < y.a; });
+  std::sort(runs.begin(), runs.end(),
+            [](const EdgeRun& x, const EdgeRun& y) { return x.mean_u() < y.mean_u(); });
   // A pole: a left and a right edge of opposite signs, side by side over most of their length.
   struct Pair {
     size_t left, right;
@@ -513,8 +515,10 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     double score;
   };
   std::vector<Pair> pairs;
+  constexpr double kMaxGapPx = 30.0;
   for (size_t i = 0; i < runs.size(); ++i) {
-    for (size_t j = 0; j < runs.size(); ++j) {
+    for (size_t j = i + 1; j < runs.size() && runs[j].mean_u() - runs[i].mean_u() < kMaxGapPx + 5;
+         ++j) {
       const EdgeRun &l = runs[i], &r = runs[j];
       if (l.sign == r.sign || l.channel != r.channel) continue;
       // Side by side over part of their length; the pole spans both (where the background
@@ -524,7 +528,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       if (overlap < options_.min_edge_px || overlap < 0.4 * (v1 - v0 + 1)) continue;
       const double mid = 0.5 * (std::max(l.v0, r.v0) + std::min(l.v1, r.v1));
       const double gap = r.U(mid) - l.U(mid);
-      if (gap < 1.0 || gap > 30.0 || std::abs(l.b - r.b) > 0.06) continue;
+      if (gap < 1.0 || gap > kMaxGapPx || std::abs(l.b - r.b) > 0.06) continue;
       pairs.push_back({i, j, v0, v1, overlap - 2.0 * gap});
     }
   }
