@@ -18,8 +18,8 @@ struct GroundSignDetectorOptions {
   // Asphalt is estimated by a grey opening with a square this wide: all ground signs are
   // narrower than it in some direction.
   double background_m = 1.5;
-  double min_contrast_dn = 14.0;  // paint over asphalt, 8-bit grey
-  double max_white_saturation = 70.0;  // HSV (0-255): ground signs are white, centre lines yellow
+  double min_contrast_dn = 14.0;         // paint over asphalt, 8-bit grey
+  double max_white_saturation = 70.0;    // HSV (0-255): ground signs are white, centre lines yellow
   double max_asphalt_saturation = 60.0;  // what is neither paint nor grey hides the road
   // Lane lines are narrower than this across; stop lines and crosswalk stripes are wider.
   double min_bar_width_m = 0.3;

@@ -16,7 +16,7 @@ namespace semroad {
 struct PoleDetectorOptions {
   double min_gradient = 24.0;             // |Sobel x| of an edge, 8-bit grey
   double min_saturation_gradient = 30.0;  // the same in HSV saturation
-  double min_line_contrast = 9.0;        // a thin line's grey against two pixels beside it
+  double min_line_contrast = 9.0;         // a thin line's grey against two pixels beside it
   int min_edge_px = 12;                   // shortest edge run of a pole
   double min_width_m = 0.05, max_width_m = 0.45;
   double max_distance_m = 60.0;
@@ -75,7 +75,7 @@ class PoleDetector {
   PoleDetectorOptions options_;
   double f_ = 0.0, cx_ = 0.0, cy_ = 0.0;  // the level view's pinhole
   int width_ = 0, height_ = 0;
-  cv::Mat map_x_, map_y_;  // image pixel of each level-view pixel
+  cv::Mat map_x_, map_y_;              // image pixel of each level-view pixel
   cv::Mat fixed_map_, fixed_weights_;  // the same in fixed point
 };
 

@@ -232,7 +232,8 @@ std::vector<Entity> ApproachSigns(const Approach& a,
   }
   out.push_back(std::move(crosswalk));
 
-  const double arrow_length = options.design_speed_kmh >= 60.0 ? kLongArrowLengthM : kShortArrowLengthM;
+  const double arrow_length =
+      options.design_speed_kmh >= 60.0 ? kLongArrowLengthM : kShortArrowLengthM;
   for (int lane = 0; lane < a.lanes; ++lane) {
     const double y = -(lane + 0.5) * w;
     SemanticClass cls = SemanticClass::kArrowStraight;
