@@ -5,6 +5,7 @@ add_library(semroad_core
   estimation/gnss_inertial.cc
   estimation/gnss_track.cc
   estimation/imu_preintegration.cc
+  eval/map_eval.cc
   eval/perception_eval.cc
   eval/tracking_eval.cc
   geometry/catmull_rom.cc
@@ -22,6 +23,7 @@ add_library(semroad_core
   io/messages.cc
   io/tum.cc
   map/semantic_map.cc
+  mapping/lane_landmarks.cc
   mapping/mapping_pipeline.cc
   mapping/reidentification.cc
   mapping/semantic_landmarks.cc

@@ -50,13 +50,14 @@ if "$semroad" eval-perception "$work/sim_a" --detector oracle --out "$work/eval_
   fail "eval-perception without labels accepted"
 fi
 grep -q "no labels for this frame" "$work/eval.err" || { cat "$work/eval.err"; fail "eval-perception error message"; }
-# Mapping with the oracle on four rendered seconds of an RTK drive, twice: the same trajectory and
-# landmarks; a dataset without images is refused.
+# Mapping with the oracle on four rendered seconds of an RTK drive, twice: the same trajectory,
+# landmarks and map, judged against the world's ground truth; a dataset without images and a
+# missing ground truth are refused.
 "$semroad" simulate "$src/scenarios/town_loop.yaml" --out "$work/map_data" --drives map_summer \
   --max-seconds 4 > /dev/null 2>&1 || fail "simulate map_summer"
 for run in a b; do
   "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/map_$run.smap" --report "$work/map_$run" \
-    > "$work/map_$run.log" 2>&1 || { cat "$work/map_$run.log"; fail "map"; }
+    --truth "$work/town_loop/ground_truth" > "$work/map_$run.log" 2>&1 || { cat "$work/map_$run.log"; fail "map"; }
 done
 for f in trajectory.tum landmarks.csv report.json summary.md; do
   [ -s "$work/map_a/$f" ] || fail "map: $f missing"
@@ -65,6 +66,12 @@ cmp -s "$work/map_a/trajectory.tum" "$work/map_b/trajectory.tum" || fail "two ma
 cmp -s "$work/map_a/landmarks.csv" "$work/map_b/landmarks.csv" || fail "two mappings differ (landmarks)"
 cmp -s "$work/map_a.smap" "$work/map_b.smap" || fail "two mappings differ (map file)"
 grep -q '"rmse_m"' "$work/map_a/report.json" || fail "map: no trajectory error in report.json"
+grep -q '"map_errors"' "$work/map_a/report.json" || fail "map: no errors against the world in report.json"
+if "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/none.smap" --truth "$work/nowhere" \
+  2> "$work/map_truth.err"; then
+  fail "map with a missing ground truth accepted"
+fi
+grep -q "nowhere/entities.json" "$work/map_truth.err" || { cat "$work/map_truth.err"; fail "map --truth error message"; }
 if "$semroad" map "$work/sim_a/map_summer" --detector oracle --out "$work/none.smap" 2> "$work/map.err"; then
   fail "map without images accepted"
 fi

@@ -46,11 +46,13 @@ usage:
                                           results.json); DATASET_DIR is a dataset or a folder of
                                           them
   semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle]
-                                          offline semantic mapping of a dataset (so far: tracking,
-                                          the GNSS-inertial trajectory, triangulated and adjusted
-                                          landmarks; lanes and re-identification come next) into
-                                          a map file; the report: DIR/trajectory.tum,
-                                          landmarks.csv, report.json, summary.md
+              [--truth WORLD_DIR/ground_truth]
+                                          offline semantic mapping of a dataset (tracking, the
+                                          GNSS-inertial trajectory, landmarks and lane splines
+                                          adjusted in one batch, re-identification) into a map
+                                          file; the report: DIR/trajectory.tum, landmarks.csv,
+                                          report.json, summary.md; with --truth, the map's
+                                          landmark and lane errors against the world
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
   semroad scenes --out DIR                write the textures and the object catalog (scenes/)
   semroad help                            this text
@@ -249,11 +251,20 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
 }
 
 int Map(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"detector", "report", "out"});
+  const auto args = ParseArgs(argc, argv, 2, {"detector", "report", "out", "truth"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
-                 "[--detector image|oracle]\n";
+                 "[--detector image|oracle] [--truth WORLD_DIR/ground_truth]\n";
     return 2;
+  }
+  std::optional<semroad::WorldTruth> truth;
+  if (args->options.count("truth")) {
+    auto t = semroad::ReadWorldTruth(args->options.at("truth"));
+    if (!t.ok()) {
+      std::cerr << "semroad: " << t.error().message << "\n";
+      return 1;
+    }
+    truth = std::move(t.value());
   }
   const std::optional<std::string> detector = DetectorName(*args);
   if (!detector) return 2;
@@ -278,13 +289,25 @@ int Map(int argc, char** argv) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;
   }
-  std::printf("wrote %s: %zu observers, %zu landmarks, %zu bytes (%.1f KB per km of %.0f m)\n",
-              out.c_str(), map.observers.size(), map.landmarks.size(), sizes.total,
-              sizes.total / 1024.0 / (std::max(result->distance_m, 1.0) / 1000.0),
-              result->distance_m);
+  std::printf(
+      "wrote %s: %zu observers, %zu landmarks, %zu lane splines, %zu bytes (%.1f KB per km of %.0f "
+      "m)\n",
+      out.c_str(), map.observers.size(), map.landmarks.size(), map.splines.size(), sizes.total,
+      sizes.total / 1024.0 / (std::max(result->distance_m, 1.0) / 1000.0), result->distance_m);
   if (!args->options.count("report")) return 0;
   const std::string report = args->options.at("report");
-  if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report, &sizes);
+  std::optional<semroad::MapErrors> errors;
+  if (truth) {
+    // What the file holds is judged, at its stored precision.
+    const auto stored = semroad::ReadSemanticMap(out);
+    if (!stored.ok()) {
+      std::cerr << "semroad: " << stored.error().message << "\n";
+      return 1;
+    }
+    errors = semroad::EvaluateMap(stored.value(), *truth);
+  }
+  if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report, &sizes,
+                                                 errors ? &*errors : nullptr);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;

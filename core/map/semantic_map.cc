@@ -15,6 +15,7 @@ namespace {
 constexpr char kMagic[4] = {'S', 'R', 'M', 'P'};
 constexpr double kPositionUnitM = 0.01;
 constexpr double kAngleUnitRad = 1e-4;
+constexpr double kTensionUnit = 0.01;
 
 // --- writing --------------------------------------------------------------------------------
 
@@ -45,6 +46,30 @@ void PutDelta(const Eigen::Vector3d& v,
     const int64_t q = Quantize(v[i], unit);
     PutSigned(q - (*previous)[i], out);
     (*previous)[i] = q;
+  }
+}
+
+// Sorted observer indices as runs of consecutive ones: (gap to the previous run's end, run
+// length); the first run starts relative to `*previous_first`, the previous entry's first observer
+// (maps list entries in the order they were seen, so that is a byte).
+void PutObserverRuns(const std::vector<int>& observers, int* previous_first, std::string* out) {
+  SEMROAD_CHECK(std::is_sorted(observers.begin(), observers.end()))
+      << "a map entry's observers must be sorted";
+  int previous_end = *previous_first;
+  if (!observers.empty()) *previous_first = observers.front();
+  std::vector<std::pair<int, int>> runs;
+  for (int o : observers) {
+    if (!runs.empty() && o == runs.back().first + runs.back().second) {
+      runs.back().second += 1;
+    } else {
+      runs.push_back({o, 1});
+    }
+  }
+  PutVarint(runs.size(), out);
+  for (const auto& [first, length] : runs) {
+    PutSigned(first - previous_end, out);
+    PutVarint(static_cast<uint64_t>(length), out);
+    previous_end = first + length;
   }
 }
 
@@ -85,6 +110,24 @@ class Reader {
     }
     return true;
   }
+  // PutObserverRuns' encoding; false when malformed or naming an observer beyond `n_observers`.
+  bool ObserverRuns(uint64_t n_observers, int* previous_first, std::vector<int>* observers) {
+    uint64_t runs = 0;
+    if (!Varint(&runs)) return false;
+    int64_t previous_end = *previous_first;
+    for (uint64_t k = 0; k < runs; ++k) {
+      int64_t gap;
+      uint64_t length;
+      if (!Signed(&gap) || !Varint(&length) || length > n_observers) return false;
+      const int64_t first = previous_end + gap;
+      if (first < 0 || first + static_cast<int64_t>(length) > static_cast<int64_t>(n_observers))
+        return false;
+      for (uint64_t j = 0; j < length; ++j) observers->push_back(static_cast<int>(first + j));
+      previous_end = first + static_cast<int64_t>(length);
+    }
+    if (!observers->empty()) *previous_first = observers->front();
+    return true;
+  }
   bool Done() const { return at_ == end_; }
 
  private:
@@ -109,13 +152,10 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   PutFixed(map.origin.altitude_m, &header);
   PutVarint(map.observers.size(), &header);
   PutVarint(map.landmarks.size(), &header);
-  PutVarint(0, &header);  // splines
+  PutVarint(map.splines.size(), &header);
 
   Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
   int64_t t_previous = 0;
-  for (const MapLandmark& l : map.landmarks)
-    SEMROAD_CHECK(std::is_sorted(l.observers.begin(), l.observers.end()))
-        << "a landmark's observers must be sorted";
   for (const MapObserver& o : map.observers) {
     PutSigned(o.t_ns - t_previous, &observers);
     t_previous = o.t_ns;
@@ -131,25 +171,21 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
     PutVarint(static_cast<uint64_t>(l.semantic_class), &landmarks);
     PutVarint(static_cast<uint64_t>(l.index), &landmarks);
     PutDelta(l.p_world, kPositionUnitM, &p, &landmarks);
-    // Observers as runs of consecutive indices: (gap to the previous run's end, run length); the
-    // first run starts relative to the previous landmark's first observer (maps list landmarks
-    // in the order they were seen, so that is a byte).
-    int previous_end = previous_first;
-    if (!l.observers.empty()) previous_first = l.observers.front();
-    std::vector<std::pair<int, int>> runs;
-    for (int o : l.observers) {
-      if (!runs.empty() && o == runs.back().first + runs.back().second) {
-        runs.back().second += 1;
-      } else {
-        runs.push_back({o, 1});
-      }
+    PutObserverRuns(l.observers, &previous_first, &covisibility);
+  }
+  p.setZero();
+  for (const MapSpline& c : map.splines) {
+    PutVarint(static_cast<uint64_t>(c.semantic_class) << 1 | (c.paint_left ? 1 : 0), &splines);
+    PutVarint(static_cast<uint64_t>(Quantize(c.tension, kTensionUnit)), &splines);
+    PutVarint(c.control_points.size(), &splines);
+    // Each spline starts from the previous one's first point: neighbours on the road.
+    Eigen::Matrix<int64_t, 3, 1> first = p;
+    for (size_t i = 0; i < c.control_points.size(); ++i) {
+      PutDelta(c.control_points[i], kPositionUnitM, &p, &splines);
+      if (i == 0) first = p;
     }
-    PutVarint(runs.size(), &covisibility);
-    for (const auto& [first, length] : runs) {
-      PutSigned(first - previous_end, &covisibility);
-      PutVarint(static_cast<uint64_t>(length), &covisibility);
-      previous_end = first + length;
-    }
+    p = first;
+    PutObserverRuns(c.observers, &previous_first, &covisibility);
   }
 
   std::string out(kMagic, 4);
@@ -231,7 +267,7 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
       !head.Varint(&n_landmarks) || !head.Varint(&n_splines) || !head.Done())
     return fail("HEAD section malformed");
   // Every entry takes at least a byte per number: counts beyond the sections are lies.
-  if (n_observers > bytes.size() || n_landmarks > bytes.size())
+  if (n_observers > bytes.size() || n_landmarks > bytes.size() || n_splines > bytes.size())
     return fail("HEAD section: counts larger than the file");
 
   Reader obsv(bytes, find("OBSV")->begin, find("OBSV")->end);
@@ -259,7 +295,7 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   int previous_first = 0;
   for (uint64_t i = 0; i < n_landmarks; ++i) {
     MapLandmark l;
-    uint64_t c = 0, index = 0, runs = 0;
+    uint64_t c = 0, index = 0;
     if (!lmrk.Varint(&c) || !lmrk.Varint(&index) || !lmrk.Delta(kPositionUnitM, &p, &l.p_world))
       return fail("LMRK section malformed at landmark " + std::to_string(i));
     if (c >= static_cast<uint64_t>(kNumSemanticClasses))
@@ -267,24 +303,41 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
                   std::to_string(c));
     l.semantic_class = static_cast<SemanticClass>(c);
     l.index = static_cast<int>(index);
-    if (!covs.Varint(&runs)) return fail("COVS section malformed at landmark " + std::to_string(i));
-    int previous_end = previous_first;
-    for (uint64_t k = 0; k < runs; ++k) {
-      int64_t gap;
-      uint64_t length;
-      if (!covs.Signed(&gap) || !covs.Varint(&length))
-        return fail("COVS section malformed at landmark " + std::to_string(i));
-      const int64_t first = previous_end + gap;
-      if (first < 0 || first + static_cast<int64_t>(length) > static_cast<int64_t>(n_observers))
-        return fail("COVS section: landmark " + std::to_string(i) + " names an observer beyond " +
-                    std::to_string(n_observers));
-      for (uint64_t j = 0; j < length; ++j) l.observers.push_back(static_cast<int>(first + j));
-      previous_end = static_cast<int>(first + length);
-    }
-    if (!l.observers.empty()) previous_first = l.observers.front();
+    if (!covs.ObserverRuns(n_observers, &previous_first, &l.observers))
+      return fail("COVS section malformed at landmark " + std::to_string(i));
     map.landmarks.push_back(std::move(l));
   }
-  if (!lmrk.Done() || !covs.Done()) return fail("LMRK or COVS section: bytes beyond its entries");
+  if (!lmrk.Done()) return fail("LMRK section: bytes beyond its landmarks");
+
+  Reader spln(bytes, find("SPLN")->begin, find("SPLN")->end);
+  p.setZero();
+  for (uint64_t i = 0; i < n_splines; ++i) {
+    MapSpline c;
+    uint64_t kind = 0, tension = 0, n = 0;
+    const std::string at = "SPLN section: spline " + std::to_string(i);
+    if (!spln.Varint(&kind) || !spln.Varint(&tension) || !spln.Varint(&n))
+      return fail(at + " malformed");
+    const auto semantic_class = static_cast<SemanticClass>(kind >> 1);
+    if (semantic_class != SemanticClass::kLaneSolid && semantic_class != SemanticClass::kLaneDashed)
+      return fail(at + " is of class " + std::to_string(kind >> 1) + ", not a lane");
+    if (n < 4 || n > bytes.size())
+      return fail(at + " has " + std::to_string(n) + " control points");
+    c.semantic_class = semantic_class;
+    c.paint_left = (kind & 1) != 0;
+    c.tension = static_cast<double>(tension) * kTensionUnit;
+    Eigen::Matrix<int64_t, 3, 1> first = p;
+    c.control_points.resize(n);
+    for (uint64_t k = 0; k < n; ++k) {
+      if (!spln.Delta(kPositionUnitM, &p, &c.control_points[k])) return fail(at + " malformed");
+      if (k == 0) first = p;
+    }
+    p = first;
+    if (!covs.ObserverRuns(n_observers, &previous_first, &c.observers))
+      return fail("COVS section malformed at spline " + std::to_string(i));
+    map.splines.push_back(std::move(c));
+  }
+  if (!spln.Done()) return fail("SPLN section: bytes beyond its splines");
+  if (!covs.Done()) return fail("COVS section: bytes beyond its entries");
   return map;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 
 // The semantic map (Sec. II-H): observers (keyframe poses with their closest GNSS fix),
-// landmarks (semantic class, keypoint index, position) and the covisibility between them, with
-// lane splines to come. Stored in a versioned binary file:
+// landmarks (semantic class, keypoint index, position), lane contour splines (class, paint side,
+// control points) and the covisibility between them. Stored in a versioned binary file:
 //   magic "SRMP", uint16 version, uint16 section count,
 //   per section: 4-byte tag, uint32 byte size, payload,
 //   uint32 CRC-32 (zlib) of everything before it.
@@ -23,7 +23,7 @@
 
 namespace semroad {
 
-inline constexpr uint16_t kSemanticMapVersion = 1;
+inline constexpr uint16_t kSemanticMapVersion = 2;  // 2: splines
 
 struct MapObserver {
   int64_t t_ns = 0;
@@ -39,10 +39,20 @@ struct MapLandmark {
   std::vector<int> observers;                         // sorted indices into the observers
 };
 
+/// One edge of a painted line: a Catmull-Rom spline (Sec. II-E) over its control points.
+struct MapSpline {
+  SemanticClass semantic_class = SemanticClass::kLaneSolid;  // or kLaneDashed
+  bool paint_left = false;                      // the paint lies left of the curve's direction
+  double tension = 0.5;                         // stored to 1/100
+  std::vector<Eigen::Vector3d> control_points;  // ENU, m (stored to 1 cm)
+  std::vector<int> observers;                   // sorted indices into the observers
+};
+
 struct SemanticMap {
   GeodeticPosition origin;
   std::vector<MapObserver> observers;  // in time order
   std::vector<MapLandmark> landmarks;
+  std::vector<MapSpline> splines;
 };
 
 /// Bytes per section of an encoded map.

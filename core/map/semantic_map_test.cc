@@ -34,6 +34,19 @@ SemanticMap RandomMap(uint64_t seed) {
     if (random.Bernoulli(0.3)) l.observers.push_back(199);  // a second run: seen again later
     map.landmarks.push_back(l);
   }
+  for (int i = 0; i < 30; ++i) {
+    MapSpline c;
+    c.semantic_class = random.Bernoulli(0.5) ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
+    c.paint_left = random.Bernoulli(0.5);
+    Eigen::Vector3d q = map.observers[random.UniformInt(0, 199)].p_world_cam;
+    for (int k = random.UniformInt(4, 20); k > 0; --k) {
+      q += Eigen::Vector3d(random.Gaussian(10.0), random.Gaussian(10.0), random.Gaussian(0.3));
+      c.control_points.push_back(q);
+    }
+    const int first = random.UniformInt(0, 150);
+    for (int k = first; k < first + random.UniformInt(1, 40); ++k) c.observers.push_back(k);
+    map.splines.push_back(c);
+  }
   return map;
 }
 
@@ -67,6 +80,17 @@ TEST(SemanticMapTest, RoundTripKeepsEveryNumberToItsStoredPrecision) {
     EXPECT_LE((a.p_world - b.p_world).cwiseAbs().maxCoeff(), kPositionTolM);
     EXPECT_EQ(a.observers, b.observers);
   }
+  ASSERT_EQ(back->splines.size(), map.splines.size());
+  for (size_t i = 0; i < map.splines.size(); ++i) {
+    const MapSpline &a = map.splines[i], &b = back->splines[i];
+    EXPECT_EQ(a.semantic_class, b.semantic_class);
+    EXPECT_EQ(a.paint_left, b.paint_left);
+    EXPECT_EQ(a.tension, b.tension);  // 0.5 is exact in hundredths
+    ASSERT_EQ(a.control_points.size(), b.control_points.size());
+    for (size_t k = 0; k < a.control_points.size(); ++k)
+      EXPECT_LE((a.control_points[k] - b.control_points[k]).cwiseAbs().maxCoeff(), kPositionTolM);
+    EXPECT_EQ(a.observers, b.observers);
+  }
   // What was read writes back to the same bytes: the stored values are exact.
   EXPECT_EQ(EncodeSemanticMap(back.value()), bytes);
 }
@@ -90,8 +114,10 @@ TEST(SemanticMapTest, RefusesForeignCorruptTruncatedAndNewerFiles) {
   }
   EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
   std::string newer = bytes;
-  newer[4] = 2;
-  EXPECT_NE(message(newer).find("version 2"), std::string::npos) << message(newer);
+  newer[4] = kSemanticMapVersion + 1;
+  EXPECT_NE(message(newer).find("version " + std::to_string(kSemanticMapVersion + 1)),
+            std::string::npos)
+      << message(newer);
 }
 
 }  // namespace

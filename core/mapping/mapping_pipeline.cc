@@ -23,6 +23,7 @@ std::string MappingOptions::Check() const {
   if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
+  if (const std::string s = lanes.Check(); !s.empty()) return "lanes: " + s;
   if (const std::string s = bundle.Check(); !s.empty()) return "bundle: " + s;
   if (const std::string s = reidentification.Check(); !s.empty()) return "reidentification: " + s;
   return "";
@@ -88,26 +89,36 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   result.landmark_candidates = static_cast<int>(landmarks.size());
   const int triangulated =
       TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks);
-  progress << "  " << triangulated << " of " << landmarks.size()
-           << " landmark candidates triangulated\n  bundle adjustment" << std::flush;
   result.ground_planes.assign(result.keyframes.size(),
                               PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
-  Result<SemanticBundleSummary> ba = AdjustSemanticBundle(
-      dataset, options.bundle, &result.keyframes, &landmarks, &result.ground_planes, &result.poles);
+  const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
+  result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
+                            options.lanes, &result.lane_summary);
+  progress << "  " << triangulated << " of " << landmarks.size()
+           << " landmark candidates triangulated, " << result.lanes.size() << " lanes from "
+           << lane_tracks.size() << " lane tracks\n  bundle adjustment" << std::flush;
+  Result<SemanticBundleSummary> ba =
+      AdjustSemanticBundle(dataset, options.bundle, &result.keyframes, &landmarks, &result.lanes,
+                           &result.ground_planes, &result.poles);
   if (!ba.ok()) return ba.error();
   result.bundle = ba.value();
   progress << ": " << ba->solve.report << "\n";
 
   // Sec. II-G: what was followed twice is one; merged landmarks are triangulated from all their
-  // observations and everything adjusted again.
+  // observations, the lanes rebuilt from the adjusted poses and planes (joining the tracks of
+  // one contour again), and everything adjusted again.
   result.reidentification =
       MergeReidentified(result.keyframes, options.reidentification, &landmarks);
-  progress << "  re-identification: " << result.reidentification.entities_before
-           << " entities into " << result.reidentification.entities_after << "\n  second adjustment"
-           << std::flush;
   TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks);
-  Result<SemanticBundleSummary> merged = AdjustSemanticBundle(
-      dataset, options.bundle, &result.keyframes, &landmarks, &result.ground_planes, &result.poles);
+  result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
+                            options.lanes, &result.lane_summary);
+  progress << "  re-identification: " << result.reidentification.entities_before
+           << " entities into " << result.reidentification.entities_after << ", "
+           << result.lanes.size() << " lanes of " << result.lane_summary.samples
+           << " samples\n  second adjustment" << std::flush;
+  Result<SemanticBundleSummary> merged =
+      AdjustSemanticBundle(dataset, options.bundle, &result.keyframes, &landmarks, &result.lanes,
+                           &result.ground_planes, &result.poles);
   if (!merged.ok()) return merged.error();
   result.merged_bundle = merged.value();
   progress << ": " << merged->solve.report << "\n";
@@ -162,12 +173,25 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
     m.observers.erase(std::unique(m.observers.begin(), m.observers.end()), m.observers.end());
     map.landmarks.push_back(std::move(m));
   }
+  for (const LaneLandmark& lane : result.lanes) {
+    MapSpline m;
+    m.semantic_class = lane.semantic_class;
+    m.paint_left = lane.paint_left;
+    m.tension = lane.spline.tension();
+    m.control_points = lane.spline.control();
+    for (const LaneSampleObservation& s : lane.samples)
+      m.observers.push_back(observer_of[s.keyframe]);
+    std::sort(m.observers.begin(), m.observers.end());
+    m.observers.erase(std::unique(m.observers.begin(), m.observers.end()), m.observers.end());
+    map.splines.push_back(std::move(m));
+  }
   // In the order they were first seen: neighbours in the file are neighbours on the road, which
   // keeps the position and covisibility deltas short.
-  std::stable_sort(map.landmarks.begin(), map.landmarks.end(),
-                   [](const MapLandmark& a, const MapLandmark& b) {
-                     return a.observers.front() < b.observers.front();
-                   });
+  const auto first_seen = [](const auto& a, const auto& b) {
+    return a.observers.front() < b.observers.front();
+  };
+  std::stable_sort(map.landmarks.begin(), map.landmarks.end(), first_seen);
+  std::stable_sort(map.splines.begin(), map.splines.end(), first_seen);
   return map;
 }
 
@@ -190,7 +214,8 @@ std::optional<Eigen::Vector3d> TrueImuPosition(const Dataset& d, int64_t t_ns) {
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
                           const std::string& dir,
-                          const MapSizes* map_sizes) {
+                          const MapSizes* map_sizes,
+                          const MapErrors* map_errors) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir + ": cannot create folder: " + ec.message()};
@@ -230,6 +255,12 @@ Status WriteMappingReport(const Dataset& dataset,
   j["bundle"]["reprojection_factors"] = result.bundle.reprojection_factors;
   j["bundle"]["ground_factors"] = result.bundle.ground_factors;
   j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
+  j["bundle"]["lane_samples"] = result.bundle.lane_samples;
+  j["lanes"] = {{"tracks", result.lane_summary.tracks},
+                {"lanes", result.lane_summary.lanes},
+                {"samples", result.lane_summary.samples},
+                {"ambiguous", result.lane_summary.ambiguous},
+                {"unassociated", result.lane_summary.unassociated}};
   j["reidentification"] = {{"entities_before", result.reidentification.entities_before},
                            {"entities_after", result.reidentification.entities_after}};
   j["merged_bundle"] = solve(result.merged_bundle.solve);
@@ -277,6 +308,32 @@ Status WriteMappingReport(const Dataset& dataset,
                   "%zu | %zu | %zu | %zu | %.1f KB |\n\n",
                   map_sizes->header, map_sizes->observers, map_sizes->landmarks, map_sizes->splines,
                   map_sizes->covisibility, map_sizes->total, map_sizes->total / 1024.0 / km);
+    summary += line;
+  }
+  if (map_errors != nullptr) {
+    const auto stats = [](const MapErrors::Stats& s) {
+      return nlohmann::json{
+          {"count", s.count}, {"median_m", s.median_m}, {"rms_m", s.rms_m}, {"max_m", s.max_m}};
+    };
+    nlohmann::json& e = j["map_errors"];
+    e["landmarks"] = stats(map_errors->landmarks);
+    for (const auto& [name, s] : map_errors->landmarks_by_class)
+      e["landmarks_by_class"][name] = stats(s);
+    e["lanes"] = stats(map_errors->lanes);
+    e["lane_length_m"] = map_errors->lane_length_m;
+    e["lanes_within_20cm"] = map_errors->lanes_within_20cm;
+    summary += "| map against the world | count | median | RMS | max |\n|---|---|---|---|---|\n";
+    const auto row = [&](const std::string& what, const MapErrors::Stats& s) {
+      std::snprintf(line, sizeof(line), "| %s | %d | %.3f m | %.3f m | %.3f m |\n", what.c_str(),
+                    s.count, s.median_m, s.rms_m, s.max_m);
+      summary += line;
+    };
+    row("landmarks", map_errors->landmarks);
+    for (const auto& [name, s] : map_errors->landmarks_by_class) row("  " + name, s);
+    row("lane splines, every 0.5 m", map_errors->lanes);
+    std::snprintf(line, sizeof(line),
+                  "\n%.0f m of lane splines, %.1f %% within 0.2 m of a contour\n\n",
+                  map_errors->lane_length_m, 100.0 * map_errors->lanes_within_20cm);
     summary += line;
   }
   summary += "| class | landmarks |\n|---|---|\n";

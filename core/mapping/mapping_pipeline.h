@@ -2,8 +2,8 @@
 
 // Offline semantic mapping (Sec. II-F to II-H), the `semroad map` job: detect every frame,
 // track, select keyframes, estimate the GNSS-inertial keyframe trajectory, triangulate the
-// semantic landmarks and adjust everything in one batch, re-identify and merge, adjust again.
-// Lanes (splines) are still to come.
+// semantic landmarks and lane splines and adjust everything in one batch, re-identify and merge,
+// adjust again.
 
 #include <memory>
 #include <ostream>
@@ -12,6 +12,7 @@
 
 #include "core/common/result.h"
 #include "core/estimation/gnss_inertial.h"
+#include "core/eval/map_eval.h"
 #include "core/io/dataset.h"
 #include "core/map/semantic_map.h"
 #include "core/mapping/reidentification.h"
@@ -27,6 +28,7 @@ struct MappingOptions {
   TrackerOptions tracker;
   GnssInertialOptions gnss_inertial;
   TriangulationOptions triangulation;
+  LaneOptions lanes;
   SemanticBundleOptions bundle;
   ReidentificationOptions reidentification;
   std::string Check() const;
@@ -34,10 +36,12 @@ struct MappingOptions {
 
 struct MappingResult {
   std::vector<KeyframeState> keyframes;
-  std::vector<SemanticLandmark> landmarks;     // the triangulated ones
+  std::vector<SemanticLandmark> landmarks;  // the triangulated ones
+  std::vector<LaneLandmark> lanes;
   std::vector<Eigen::Vector4d> ground_planes;  // per keyframe, (n, d) in its camera
   std::vector<VerticalPlane> poles;
   int frames = 0, landmark_candidates = 0;
+  LaneSummary lane_summary;  // of the lanes built after re-identification
   GnssInertialSummary gnss_inertial;
   SemanticBundleSummary bundle;  // the first adjustment
   ReidentificationSummary reidentification;
@@ -63,10 +67,12 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
 /// Writes the report folder: trajectory.tum (keyframe camera poses, world ENU), landmarks.csv,
 /// report.json and summary.md; with ground truth in the dataset, the trajectory's errors
 /// against it (of the IMU frame, at the keyframe times).
-/// `map_sizes`, if given, adds the map file's size per section and per km of road.
+/// `map_sizes`, if given, adds the map file's size per section and per km of road; `map_errors`,
+/// the map's landmark and lane errors against the world's ground truth.
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
                           const std::string& dir,
-                          const MapSizes* map_sizes = nullptr);
+                          const MapSizes* map_sizes = nullptr,
+                          const MapErrors* map_errors = nullptr);
 
 }  // namespace semroad

@@ -225,6 +225,7 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
                                                    std::vector<KeyframeState>* keyframes,
                                                    std::vector<SemanticLandmark>* landmarks,
+                                                   std::vector<LaneLandmark>* lanes,
                                                    std::vector<Eigen::Vector4d>* ground_planes,
                                                    std::vector<VerticalPlane>* vertical_planes) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
@@ -304,6 +305,12 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                V.phi_e.data(), q_a, p_a, points[i]->point.data());
       ++summary.vertical_factors;
     }
+  }
+
+  if (lanes != nullptr) {
+    summary.lanes = static_cast<int>(lanes->size());
+    summary.lane_samples = AddLaneFactors(camera, options.coplanar_sigma_m, cauchy, use_plane,
+                                          keyframes, lanes, &problem);
   }
 
   Result<BatchSolveStats> solve =

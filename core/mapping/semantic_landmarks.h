@@ -17,6 +17,7 @@
 #include "core/common/semantic_class.h"
 #include "core/estimation/gnss_inertial.h"
 #include "core/geometry/pinhole_camera.h"
+#include "core/mapping/lane_landmarks.h"
 #include "core/perception/detection.h"
 
 namespace semroad {
@@ -82,7 +83,7 @@ struct SemanticBundleOptions {
 
 struct SemanticBundleSummary {
   int keyframes = 0, landmarks = 0, reprojection_factors = 0, ground_factors = 0,
-      vertical_factors = 0;
+      vertical_factors = 0, lanes = 0, lane_samples = 0;
   BatchSolveStats solve;
 };
 
@@ -93,13 +94,15 @@ struct VerticalPlane {
 };
 
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
-/// ground coplanar prior in every keyframe that sees a ground point, and the vertical plane of
-/// every pole (fitted first as a line in XOY). `ground_planes` (n, d per keyframe, in its
-/// camera) are started by the caller, typically from the extrinsics.
+/// ground coplanar prior in every keyframe that sees a ground point, the vertical plane of
+/// every pole (fitted first as a line in XOY), and the lanes' spline observations (Eq. 6) with
+/// their coplanar priors. `ground_planes` (n, d per keyframe, in its camera) are started by the
+/// caller, typically from the extrinsics. `lanes` may be null.
 Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
                                                    std::vector<KeyframeState>* keyframes,
                                                    std::vector<SemanticLandmark>* landmarks,
+                                                   std::vector<LaneLandmark>* lanes,
                                                    std::vector<Eigen::Vector4d>* ground_planes,
                                                    std::vector<VerticalPlane>* vertical_planes);
 

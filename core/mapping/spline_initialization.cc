@@ -259,6 +259,25 @@ struct SpacingResidual {
 
 }  // namespace
 
+void AddSplineShapePriors(double lambda1_m,
+                          double spacing_sigma_m,
+                          std::vector<Eigen::Vector3d>* control,
+                          ceres::Problem* problem) {
+  std::vector<Eigen::Vector3d>& c = *control;
+  for (size_t k = 2; k + 1 < c.size(); ++k) {
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SpacingResidual, 1, 3, 3>(
+                                  new SpacingResidual(lambda1_m, spacing_sigma_m)),
+                              nullptr, c[k].data(), c[k - 1].data());
+  }
+  const size_t n = c.size();
+  for (const auto& [off, on, next] :
+       {std::tuple<size_t, size_t, size_t>{0, 1, 2}, {n - 1, n - 2, n - 3}}) {
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<EqualSpacingResidual, 1, 3, 3, 3>(
+                                  new EqualSpacingResidual(0.05 * lambda1_m)),
+                              nullptr, c[off].data(), c[on].data(), c[next].data());
+  }
+}
+
 ceres::CostFunction* MakePointToSplineCost(const Eigen::Vector3d& point,
                                            int segment,
                                            double tension,
@@ -348,20 +367,8 @@ CatmullRomSpline RefineSpline(const CatmullRomSpline& initial,
       problem.SetParameterLowerBound(&t[j], 0, k);
       problem.SetParameterUpperBound(&t[j], 0, k + 1.0);
     }
-    for (size_t k = 2; k + 1 < control.size(); ++k) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<SpacingResidual, 1, 3, 3>(
-              new SpacingResidual(o.lambda1_m, o.refine_spacing_sigma_factor * o.lambda1_m)),
-          nullptr, control[k].data(), control[k - 1].data());
-    }
-    const size_t n = control.size();
-    for (const auto& [off, on, next] :
-         {std::tuple<size_t, size_t, size_t>{0, 1, 2}, {n - 1, n - 2, n - 3}}) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EqualSpacingResidual, 1, 3, 3, 3>(
-                                   new EqualSpacingResidual(0.05 * o.lambda1_m)),
-                               nullptr, control[off].data(), control[on].data(),
-                               control[next].data());
-    }
+    AddSplineShapePriors(o.lambda1_m, o.refine_spacing_sigma_factor * o.lambda1_m, &control,
+                         &problem);
     ceres::Solver::Options solver;
     // Eliminate the associations t (each touches one segment), then solve for the control points.
     solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <ceres/cost_function.h>
+#include <ceres/problem.h>
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -66,6 +67,14 @@ ceres::CostFunction* MakePointToSplineCost(const Eigen::Vector3d& point,
                                            int segment,
                                            double tension,
                                            double sigma_m);
+
+/// The shape terms that keep a spline well posed where few points constrain it: Eq. 3's spacing
+/// (|C_k - C_k-1| - lambda1) / spacing_sigma between the on-curve control points, and its end
+/// condition |C2 - C1| = |C3 - C2| at both ends (so an end segment cannot curl).
+void AddSplineShapePriors(double lambda1_m,
+                          double spacing_sigma_m,
+                          std::vector<Eigen::Vector3d>* control,
+                          ceres::Problem* problem);
 
 /// InitializeSpline then RefineSpline.
 std::optional<CatmullRomSpline> FitSpline(const std::vector<Eigen::Vector3d>& points,

@@ -35,6 +35,9 @@ struct ObjectDetection {
 struct LaneDetection {
   int lane_id = 0;  // instance within the frame: samples of one contour share it
   SemanticClass semantic_class = SemanticClass::kLaneSolid;  // or kLaneDashed
+  // Which edge of its painted line the contour is, as the camera sees it: the left edge has the
+  // paint on its right in the image. It tells the two contours of one line apart in the map.
+  bool left_edge = true;
   std::vector<Eigen::Vector2d> samples;
   double sigma_px = 0.5;  // measurement sigma of each sample (Eq. 6)
   int track_id = -1;      // set by the tracker

@@ -187,6 +187,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       if (contours[side].samples.size() < 3) continue;
       ids[side] = static_cast<int>(out->lanes.size());
       contours[side].lane_id = ids[side];
+      contours[side].left_edge = side == 0;  // the smaller column is the left in the image
       out->lanes.push_back(std::move(contours[side]));
     }
     if (!dashed || !standard_dash) continue;

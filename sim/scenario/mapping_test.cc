@@ -8,13 +8,16 @@
 
 #include "core/estimation/gnss_inertial.h"
 #include "core/estimation/manifolds.h"
+#include "core/eval/map_eval.h"
 #include "core/eval/perception_eval.h"
+#include "core/mapping/mapping_pipeline.h"
 #include "core/mapping/reidentification.h"
 #include "core/mapping/semantic_landmarks.h"
 #include "core/tracking/frame_motion.h"
 #include "core/tracking/frame_tracker.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/scenario/frame_maker.h"
+#include "sim/world/ground_truth_io.h"
 #include "tests/simulated_dataset.h"
 
 namespace semroad::sim {
@@ -55,6 +58,7 @@ const RenderedWindow& Window() {
 
 struct LandmarkErrors {
   int triangulated = 0;
+  MapErrors map;  // the map's landmarks and lanes against the world's ground truth files
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_class;
   double Median() const {
@@ -106,16 +110,40 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   std::vector<Eigen::Vector4d> planes(
       keyframes.size(), PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
   std::vector<VerticalPlane> poles;
+  const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
+  std::vector<LaneLandmark> lanes =
+      BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
   const auto summary = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes,
-                                            &landmarks, &planes, &poles);
+                                            &landmarks, &lanes, &planes, &poles);
   SEMROAD_CHECK(summary.ok()) << summary.error().message;
-  // Sec. II-G: tracks of one entity merged, triangulated again, adjusted again.
+  // Sec. II-G: tracks of one entity merged, triangulated again, lanes rebuilt, adjusted again.
   const ReidentificationSummary reid = MergeReidentified(keyframes, {}, &landmarks);
   TriangulateLandmarks(keyframes, calibration.camera, TriangulationOptions{}, &landmarks);
+  lanes = BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
   const auto merged = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes, &landmarks,
-                                           &planes, &poles);
+                                           &lanes, &planes, &poles);
   SEMROAD_CHECK(merged.ok()) << merged.error().message;
-  printf("re-identification: %d entities into %d\n", reid.entities_before, reid.entities_after);
+  printf("re-identification: %d entities into %d; %zu lanes of %d samples from %zu tracks\n",
+         reid.entities_before, reid.entities_after, lanes.size(), merged->lane_samples,
+         lane_tracks.size());
+
+  // The map as `semroad map` writes it, judged by the same code as `semroad map --truth`.
+  MappingResult result;
+  result.keyframes = keyframes;
+  for (const SemanticLandmark& l : landmarks) {
+    if (l.triangulated) result.landmarks.push_back(l);
+  }
+  result.lanes = lanes;
+  const std::string truth_dir = ::testing::TempDir() + "/semroad_mapping_truth";
+  SEMROAD_CHECK(WriteWorldGroundTruth(w.world, truth_dir).ok());
+  const Result<SemanticMap> stored =
+      DecodeSemanticMap(EncodeSemanticMap(BuildSemanticMap(dataset, result, 5.0)), "window.smap");
+  errors.map = EvaluateMap(stored.value(), ReadWorldTruth(truth_dir).value());
+  printf(
+      "map: landmarks median %.3f m; lanes %.0f m, RMS %.3f m, median %.3f m, %.1f %% within "
+      "0.2 m\n",
+      errors.map.landmarks.median_m, errors.map.lane_length_m, errors.map.lanes.rms_m,
+      errors.map.lanes.median_m, 100.0 * errors.map.lanes_within_20cm);
 
   std::map<std::pair<int, int>, Eigen::Vector3d> truth_points;
   for (const Entity& e : w.world.entities) {
@@ -169,6 +197,13 @@ TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
   ASSERT_GT(exact_errors.all.size(), 100u);
   constexpr double kExactMedianTolM = 0.02;
   EXPECT_LT(exact_errors.Median(), kExactMedianTolM);
+  // Lane splines against the world's contours (sampled every 0.5 m, the nearest contour with its
+  // paint on the same side). Measured: median 1.3 cm, RMS 6.4 cm, 98.7 % within 0.2 m; the RMS
+  // comes from spline ends running past where a line stops (junctions). The bounds hold the
+  // median to twice the measured level and the share within 0.2 m just under it.
+  ASSERT_GT(exact_errors.map.lanes.count, 200);
+  EXPECT_LT(exact_errors.map.lanes.median_m, 0.025);
+  EXPECT_GT(exact_errors.map.lanes_within_20cm, 0.95);
 
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
   // 0.072 m median after re-identification (0.107 m before), short of the 5 cm. The
@@ -178,6 +213,10 @@ TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
   ASSERT_GT(errors.all.size(), 100u);
   constexpr double kMedianFloorM = 0.09;
   EXPECT_LT(errors.Median(), kMedianFloorM);
+  // Lanes with Table I's 0.5 px sample noise: measured median 3.6 cm, 93.6 % within 0.2 m.
+  ASSERT_GT(errors.map.lanes.count, 200);
+  EXPECT_LT(errors.map.lanes.median_m, 0.06);
+  EXPECT_GT(errors.map.lanes_within_20cm, 0.88);
 }
 
 }  // namespace

@@ -31,18 +31,30 @@ void Evaluate(const ceres::CostFunction& f,
   }
 }
 
+// A camera 1.5 m above a lane curve's segment 2 ahead of it (camera frame: z forward, y down),
+// and an association t on that segment.
+struct CameraOverCurve {
+  Eigen::Quaterniond q;
+  Eigen::Vector3d p;
+  std::vector<Eigen::Vector3d> c;
+  double t;
+};
+CameraOverCurve RandomCameraOverCurve(Random& random) {
+  CameraOverCurve s;
+  s.q = Eigen::Quaterniond(
+      ExpSO3(Eigen::Vector3d(random.Gaussian(0.05), random.Gaussian(0.05), random.Gaussian(0.05))));
+  s.p = Eigen::Vector3d(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(0.5));
+  for (int i = 0; i < 4; ++i)
+    s.c.emplace_back(random.Gaussian(2.0) + 1.0, 1.5 + random.Gaussian(0.1), 8.0 + 6.0 * i);
+  s.t = 2.0 + random.Uniform(0.05, 0.95);
+  return s;
+}
+
 TEST(SplineObservationFactor, JacobiansMatchNumericDifferentiation) {
   Random random(3);
   const PinholeRadtanCamera camera = Camera();
   for (int trial = 0; trial < 20; ++trial) {
-    // A camera 1.5 m above a lane curve ahead of it (camera frame: z forward, y down).
-    Eigen::Quaterniond q(ExpSO3(
-        Eigen::Vector3d(random.Gaussian(0.05), random.Gaussian(0.05), random.Gaussian(0.05))));
-    Eigen::Vector3d p(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(0.5));
-    std::vector<Eigen::Vector3d> c;
-    for (int i = 0; i < 4; ++i)
-      c.emplace_back(random.Gaussian(2.0) + 1.0, 1.5 + random.Gaussian(0.1), 8.0 + 6.0 * i);
-    double t = 2.0 + random.Uniform(0.05, 0.95);
+    auto [q, p, c, t] = RandomCameraOverCurve(random);
     const Eigen::Vector2d pixel(random.Uniform(100, 500), random.Uniform(200, 380));
     const SplineObservationFactor functor(pixel, 0.52, 2, 0.5, camera);
     std::unique_ptr<ceres::CostFunction> autodiff(
@@ -74,6 +86,37 @@ TEST(SplineObservationFactor, JacobiansMatchNumericDifferentiation) {
     ASSERT_TRUE(exact(q.coeffs().data(), p.data(), c[0].data(), c[1].data(), c[2].data(),
                       c[3].data(), &t, r));
     EXPECT_LT(std::hypot(r[0], r[1]), 1e-9);
+  }
+}
+
+TEST(SplineCoplanarFactor, JacobiansMatchNumericDifferentiationAndVanishOnThePlane) {
+  Random random(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    auto [q, p, c, t] = RandomCameraOverCurve(random);
+    Eigen::Vector4d plane;
+    plane << Eigen::Vector3d(random.Gaussian(0.05), -1.0, random.Gaussian(0.05)).normalized(),
+        1.5 + random.Gaussian(0.1);
+    std::unique_ptr<ceres::CostFunction> autodiff(SplineCoplanarFactor::Create(2, 0.5, 0.4));
+    ceres::NumericDiffOptions numeric_options;
+    numeric_options.relative_step_size = 1e-7;
+    ceres::NumericDiffCostFunction<SplineCoplanarFactor, ceres::CENTRAL, 1, 4, 4, 3, 3, 3, 3, 3, 1>
+        numeric(new SplineCoplanarFactor(2, 0.5, 0.4), ceres::TAKE_OWNERSHIP, 1, numeric_options);
+    const std::vector<double*> blocks = {plane.data(), q.coeffs().data(), p.data(),    c[0].data(),
+                                         c[1].data(),  c[2].data(),       c[3].data(), &t};
+    Eigen::VectorXd ra, rn;
+    std::vector<Eigen::MatrixXd> Ja, Jn;
+    Evaluate(*autodiff, blocks, &ra, &Ja);
+    Evaluate(numeric, blocks, &rn, &Jn);
+    EXPECT_LT((ra - rn).norm(), 1e-9);
+    for (size_t b = 0; b < Ja.size(); ++b)
+      EXPECT_LT((Ja[b] - Jn[b]).norm(), 1e-6 * (1.0 + Ja[b].norm())) << "block " << b;
+    // Zero when the plane passes through the curve point (in the camera frame).
+    const Eigen::Vector3d on_curve_cam =
+        q.conjugate() *
+        (CatmullRomPoint(c[0].data(), c[1].data(), c[2].data(), c[3].data(), t - 2.0, 0.5) - p);
+    plane[3] = -plane.head<3>().dot(on_curve_cam);
+    Evaluate(*autodiff, blocks, &ra, &Ja);
+    EXPECT_LT(std::abs(ra[0]), 1e-12);
   }
 }
 

@@ -1,0 +1,54 @@
+#pragma once
+
+// A semantic map against the world it was made of: the generator's ground truth files
+// (entities.json, lanes.json, written by `semroad world`) give every keypoint and every painted
+// line's contours exactly. Judged are what the map stores: landmark positions (against the
+// nearest keypoint of the same class and index) and lane splines (against the nearest contour
+// with its paint on the same side).
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/common/semantic_class.h"
+#include "core/map/semantic_map.h"
+
+namespace semroad {
+
+struct WorldTruth {
+  struct Keypoint {
+    SemanticClass semantic_class = SemanticClass::kRoad;
+    int index = 0;  // keypoint index, or dash corner 0-3 for kLaneDashed
+    Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+  };
+  struct Contour {
+    SemanticClass semantic_class = SemanticClass::kLaneSolid;
+    std::vector<Eigen::Vector3d> points;    // dense along the line
+    std::vector<Eigen::Vector2d> to_paint;  // per point, the horizontal unit vector to the paint
+  };
+  std::vector<Keypoint> keypoints;
+  std::vector<Contour> contours;
+};
+
+/// Reads DIR/entities.json and DIR/lanes.json; an error names the file and the field.
+Result<WorldTruth> ReadWorldTruth(const std::string& dir);
+
+struct MapErrors {
+  struct Stats {
+    int count = 0;
+    double median_m = 0.0, rms_m = 0.0, max_m = 0.0;
+  };
+  Stats landmarks;  // every landmark to the nearest true keypoint of its class and index
+  std::map<std::string, Stats> landmarks_by_class;
+  Stats lanes;                 // spline points every 0.5 m to the nearest true contour of its side
+  double lane_length_m = 0.0;  // of the splines
+  double lanes_within_20cm = 0.0;  // fraction of the spline points within 0.2 m of a contour
+};
+
+/// Every landmark and spline of the map against the truth. Splines are judged over their whole
+/// length between the first and last on-curve control points.
+MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth);
+
+}  // namespace semroad

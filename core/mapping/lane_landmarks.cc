@@ -1,0 +1,334 @@
+#include "core/mapping/lane_landmarks.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "core/common/check.h"
+#include "core/estimation/batch_solve.h"
+#include "core/estimation/factors/spline_observation_factor.h"
+#include "core/geometry/ground_plane.h"
+
+namespace semroad {
+
+std::vector<LaneTrack> CollectLaneTracks(const std::vector<FrameDetections>& keyframes) {
+  std::map<std::pair<int, bool>, LaneTrack> tracks;  // by (track id, edge)
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    for (const LaneDetection& d : keyframes[k].lanes) {
+      if (d.track_id < 0) continue;
+      LaneTrack& t = tracks[{d.track_id, d.left_edge}];
+      if (t.samples.empty()) {
+        t.track_id = d.track_id;
+        t.semantic_class = d.semantic_class;
+        t.left_edge = d.left_edge;
+      }
+      for (const Eigen::Vector2d& p : d.samples)
+        t.samples.push_back({static_cast<int>(k), p, d.sigma_px});
+    }
+  }
+  std::vector<LaneTrack> out;
+  for (auto& [key, t] : tracks) out.push_back(std::move(t));
+  return out;
+}
+
+std::string LaneOptions::Check() const {
+  std::ostringstream s;
+  if (const std::string f = fit.Check(); !f.empty())
+    s << "fit: " << f;
+  else if (!(max_range_m > 0.0))
+    s << "max_range_m must be > 0";
+  else if (max_samples_per_view < 1)
+    s << "max_samples_per_view must be >= 1";
+  else if (!(merge_distance_m > 0.0 && merge_reach_m > 0.0))
+    s << "merge_distance_m and merge_reach_m must be > 0";
+  else if (!(max_association_m > 0.0 && ambiguity_ratio >= 1.0))
+    s << "max_association_m must be > 0 and ambiguity_ratio >= 1";
+  return s.str();
+}
+
+namespace {
+
+// A track's samples lifted onto the ground, with the horizontal direction from its contour
+// towards its paint (world frame), which tells the two edges of one line apart from any side.
+struct LiftedTrack {
+  const LaneTrack* track = nullptr;
+  std::vector<LaneSampleObservation> samples;
+  std::vector<Eigen::Vector3d> points;
+  Eigen::Vector2d to_paint = Eigen::Vector2d::Zero();
+  Eigen::Vector2d lo, hi;  // bounding box of the points in XOY
+};
+
+LiftedTrack Lift(const LaneTrack& track,
+                 const std::vector<KeyframeState>& keyframes,
+                 const std::vector<Eigen::Vector4d>& planes,
+                 const PinholeRadtanCamera& camera,
+                 const LaneOptions& o) {
+  LiftedTrack out;
+  out.track = &track;
+  for (size_t begin = 0; begin < track.samples.size();) {
+    // The samples of one keyframe are consecutive.
+    const int k = track.samples[begin].keyframe;
+    size_t end = begin;
+    while (end < track.samples.size() && track.samples[end].keyframe == k) ++end;
+    const SE3 T_world_cam = keyframes[k].T_world_cam();
+    const GroundPlane G = GroundPlane::FromNormalOffset(planes[k].head<3>(), planes[k][3]);
+    std::vector<std::pair<LaneSampleObservation, Eigen::Vector3d>> in_range;
+    for (size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d ray = camera.Unproject(track.samples[i].pixel);
+      const std::optional<double> lambda = G.IntersectRay(Eigen::Vector3d::Zero(), ray);
+      if (!lambda || *lambda * ray.norm() > o.max_range_m) continue;
+      in_range.emplace_back(track.samples[i], T_world_cam * Eigen::Vector3d(*lambda * ray));
+    }
+    // At most max_samples_per_view, evenly spread along the contour.
+    const size_t n = in_range.size(), keep = std::min<size_t>(n, o.max_samples_per_view);
+    for (size_t j = 0; j < keep; ++j) {
+      const size_t i = keep == 1 ? 0 : j * (n - 1) / (keep - 1);
+      out.samples.push_back(in_range[i].first);
+      out.points.push_back(in_range[i].second);
+    }
+    if (n > 0) {
+      const Eigen::Vector3d right = T_world_cam.rotation() * Eigen::Vector3d::UnitX();
+      out.to_paint += (track.left_edge ? 1.0 : -1.0) * right.head<2>();
+    }
+    begin = end;
+  }
+  if (!out.points.empty()) {
+    out.lo = out.hi = out.points.front().head<2>();
+    for (const Eigen::Vector3d& p : out.points) {
+      out.lo = out.lo.cwiseMin(p.head<2>());
+      out.hi = out.hi.cwiseMax(p.head<2>());
+    }
+  }
+  return out;
+}
+
+// Whether the points near `query` of two tracks lie on one curve: a line (a parabola where they
+// span more than 6 m, for curved roads) fitted to both in the local direction leaves an RMS
+// under half the merge distance (two parallel contours d apart leave about d / 2).
+std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
+                                 const LiftedTrack& a,
+                                 const LiftedTrack& b,
+                                 const LaneOptions& o) {
+  constexpr double kLocalRadiusM = 6.0;
+  const auto nearest = [&](const LiftedTrack& t, const Eigen::Vector3d& p) {
+    size_t best = 0;
+    for (size_t i = 1; i < t.points.size(); ++i) {
+      if ((t.points[i] - p).head<2>().squaredNorm() < (t.points[best] - p).head<2>().squaredNorm())
+        best = i;
+    }
+    return t.points[best];
+  };
+  const Eigen::Vector3d near_b = nearest(b, query);
+  if ((near_b - query).head<2>().norm() > o.merge_reach_m) return std::nullopt;
+  const Eigen::Vector3d near_a = nearest(a, query);
+  std::vector<Eigen::Vector2d> local;
+  int from_a = 0, from_b = 0;
+  for (const auto& [t, centre, count] :
+       {std::tuple<const LiftedTrack&, Eigen::Vector3d, int*>{a, near_a, &from_a},
+        {b, near_b, &from_b}}) {
+    for (const Eigen::Vector3d& p : t.points) {
+      if ((p - centre).head<2>().norm() > kLocalRadiusM) continue;
+      local.push_back(p.head<2>());
+      ++*count;
+    }
+  }
+  if (from_a < 2 || from_b < 2) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : local) mean += p;
+  mean /= static_cast<double>(local.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : local) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::Vector2d along =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(1);
+  const Eigen::Vector2d across(-along.y(), along.x());
+  double s_min = 1e300, s_max = -1e300;
+  for (const Eigen::Vector2d& p : local) {
+    s_min = std::min(s_min, (p - mean).dot(along));
+    s_max = std::max(s_max, (p - mean).dot(along));
+  }
+  const int terms = s_max - s_min > kLocalRadiusM ? 3 : 2;
+  Eigen::MatrixXd A(local.size(), terms);
+  Eigen::VectorXd y(local.size());
+  for (size_t i = 0; i < local.size(); ++i) {
+    const double s = (local[i] - mean).dot(along);
+    A(i, 0) = 1.0;
+    A(i, 1) = s;
+    if (terms == 3) A(i, 2) = s * s;
+    y[i] = (local[i] - mean).dot(across);
+  }
+  const Eigen::VectorXd coefficients = A.colPivHouseholderQr().solve(y);
+  const double rms = std::sqrt((A * coefficients - y).squaredNorm() / local.size());
+  return rms < 0.5 * o.merge_distance_m;
+}
+
+// Sec. II-G for lanes: two tracks of the same class and the same edge (their paint on the same
+// side) are one contour when most of the places where they meet lie on one curve.
+bool SameContour(const LiftedTrack& a, const LiftedTrack& b, const LaneOptions& o) {
+  if (a.track->semantic_class != b.track->semantic_class) return false;
+  if (a.to_paint.dot(b.to_paint) <= 0.0) return false;
+  const Eigen::Vector2d reach = Eigen::Vector2d::Constant(o.merge_reach_m);
+  if (((a.lo - reach).array() > b.hi.array()).any() ||
+      ((b.lo - reach).array() > a.hi.array()).any())
+    return false;
+  const LiftedTrack& small = a.points.size() <= b.points.size() ? a : b;
+  const LiftedTrack& large = &small == &a ? b : a;
+  constexpr int kQueries = 8;
+  int tested = 0, agree = 0;
+  for (int q = 0; q < kQueries; ++q) {
+    const size_t i = q * (small.points.size() - 1) / (kQueries - 1);
+    const std::optional<bool> one = OneCurveNear(small.points[i], small, large, o);
+    if (!one) continue;
+    ++tested;
+    agree += *one ? 1 : 0;
+  }
+  return tested > 0 && 2 * agree > tested;
+}
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Eq. 6's association t of every sample refined alone, with the poses and the curve held.
+void RefineAssociations(const std::vector<KeyframeState>& keyframes,
+                        const PinholeRadtanCamera& camera,
+                        std::vector<LaneLandmark>* lanes) {
+  std::vector<KeyframeState> poses = keyframes;  // blocks Ceres may point at, held constant
+  ceres::Problem problem;
+  for (LaneLandmark& lane : *lanes) {
+    std::vector<Eigen::Vector3d>& c = lane.spline.mutable_control();
+    for (size_t j = 0; j < lane.samples.size(); ++j) {
+      const LaneSampleObservation& s = lane.samples[j];
+      const int k = lane.spline.Segment(lane.t[j]);
+      KeyframeState& pose = poses[s.keyframe];
+      problem.AddResidualBlock(
+          SplineObservationFactor::Create(s.pixel, s.sigma_px, k, lane.spline.tension(), camera),
+          new ceres::CauchyLoss(1.0), pose.q_world_cam.coeffs().data(), pose.p_world_cam.data(),
+          c[k - 2].data(), c[k - 1].data(), c[k].data(), c[k + 1].data(), &lane.t[j]);
+      problem.SetParameterLowerBound(&lane.t[j], 0, k);
+      problem.SetParameterUpperBound(&lane.t[j], 0, k + 1.0);
+      problem.SetParameterBlockConstant(pose.q_world_cam.coeffs().data());
+      problem.SetParameterBlockConstant(pose.p_world_cam.data());
+    }
+    for (Eigen::Vector3d& p : c) {
+      if (problem.HasParameterBlock(p.data())) problem.SetParameterBlockConstant(p.data());
+    }
+  }
+  if (problem.NumResidualBlocks() > 0) SolveBatch(&problem, 20, 1, "lane associations");
+}
+
+}  // namespace
+
+std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
+                                     const std::vector<KeyframeState>& keyframes,
+                                     const std::vector<Eigen::Vector4d>& ground_planes,
+                                     const PinholeRadtanCamera& camera,
+                                     const LaneOptions& o,
+                                     LaneSummary* summary) {
+  SEMROAD_CHECK(o.Check().empty()) << o.Check();
+  SEMROAD_CHECK(ground_planes.size() == keyframes.size()) << "one ground plane per keyframe";
+  LaneSummary local;
+  LaneSummary& out = summary ? *summary : local;
+  out = LaneSummary{};
+  out.tracks = static_cast<int>(tracks.size());
+  std::vector<LiftedTrack> lifted;
+  for (const LaneTrack& t : tracks) {
+    LiftedTrack l = Lift(t, keyframes, ground_planes, camera, o);
+    if (l.points.size() >= 3) lifted.push_back(std::move(l));
+  }
+  std::vector<int> parent(lifted.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (size_t i = 0; i < lifted.size(); ++i) {
+    for (size_t j = i + 1; j < lifted.size(); ++j) {
+      if (Find(parent, i) != Find(parent, j) && SameContour(lifted[i], lifted[j], o))
+        parent[Find(parent, j)] = Find(parent, i);
+    }
+  }
+  std::map<int, std::vector<const LiftedTrack*>> groups;  // ordered by their first track
+  for (size_t i = 0; i < lifted.size(); ++i) groups[Find(parent, i)].push_back(&lifted[i]);
+
+  std::vector<LaneLandmark> lanes;
+  for (const auto& [root, members] : groups) {
+    std::vector<Eigen::Vector3d> points;
+    for (const LiftedTrack* m : members)
+      points.insert(points.end(), m->points.begin(), m->points.end());
+    const std::optional<CatmullRomSpline> spline = FitSpline(points, o.fit);
+    if (!spline) continue;  // shorter than half a control spacing
+    LaneLandmark lane;
+    lane.semantic_class = members.front()->track->semantic_class;
+    lane.spline = *spline;
+    double paint_left = 0.0;
+    for (const LiftedTrack* m : members) {
+      lane.track_ids.push_back(m->track->track_id);
+      for (size_t i = 0; i < m->points.size(); ++i) {
+        const CurveClosestPoint c = lane.spline.ClosestPoint(m->points[i]);
+        if (c.distance_m > o.max_association_m) {
+          ++out.unassociated;
+          continue;
+        }
+        if (c.second_t && c.second_distance_m < o.ambiguity_ratio * c.distance_m) {
+          ++out.ambiguous;
+          continue;
+        }
+        lane.samples.push_back(m->samples[i]);
+        lane.t.push_back(c.t);
+        const Eigen::Vector3d tangent = lane.spline.Derivative(c.t);
+        paint_left += m->to_paint.dot(Eigen::Vector2d(-tangent.y(), tangent.x()));
+      }
+    }
+    if (lane.samples.empty()) continue;
+    std::sort(lane.track_ids.begin(), lane.track_ids.end());
+    lane.track_ids.erase(std::unique(lane.track_ids.begin(), lane.track_ids.end()),
+                         lane.track_ids.end());
+    lane.paint_left = paint_left > 0.0;
+    out.samples += static_cast<int>(lane.samples.size());
+    lanes.push_back(std::move(lane));
+  }
+  RefineAssociations(keyframes, camera, &lanes);
+  out.lanes = static_cast<int>(lanes.size());
+  return lanes;
+}
+
+int AddLaneFactors(const PinholeRadtanCamera& camera,
+                   double coplanar_sigma_m,
+                   ceres::LossFunction* loss,
+                   const std::function<double*(int)>& use_plane,
+                   std::vector<KeyframeState>* keyframes,
+                   std::vector<LaneLandmark>* lanes,
+                   ceres::Problem* problem) {
+  int added = 0;
+  for (LaneLandmark& lane : *lanes) {
+    std::vector<Eigen::Vector3d>& c = lane.spline.mutable_control();
+    const double tension = lane.spline.tension();
+    for (size_t j = 0; j < lane.samples.size(); ++j) {
+      const LaneSampleObservation& s = lane.samples[j];
+      const int k = lane.spline.Segment(lane.t[j]);
+      KeyframeState& pose = (*keyframes)[s.keyframe];
+      double* q = pose.q_world_cam.coeffs().data();
+      double* p = pose.p_world_cam.data();
+      double* t = &lane.t[j];
+      problem->AddResidualBlock(
+          SplineObservationFactor::Create(s.pixel, s.sigma_px, k, tension, camera), loss, q, p,
+          c[k - 2].data(), c[k - 1].data(), c[k].data(), c[k + 1].data(), t);
+      problem->AddResidualBlock(SplineCoplanarFactor::Create(k, tension, coplanar_sigma_m), loss,
+                                use_plane(s.keyframe), q, p, c[k - 2].data(), c[k - 1].data(),
+                                c[k].data(), c[k + 1].data(), t);
+      problem->SetParameterLowerBound(t, 0, k);
+      problem->SetParameterUpperBound(t, 0, k + 1.0);
+      ++added;
+    }
+    // The shape terms at the spacing the fit chose.
+    double spacing = 0.0;
+    for (size_t k = 2; k + 1 < c.size(); ++k) spacing += (c[k] - c[k - 1]).norm();
+    spacing /= std::max<size_t>(1, c.size() - 3);
+    if (spacing > 0.0) AddSplineShapePriors(spacing, spacing, &c, problem);
+  }
+  return added;
+}
+
+}  // namespace semroad

@@ -1,0 +1,93 @@
+#pragma once
+
+// The lanes of the map (Sec. II-E to II-G): every tracked lane contour's samples, lifted to the
+// ground through its keyframe's ground plane, gathered into one contour per painted line edge
+// (tracks of one edge are re-identified where they run within 0.5 m of each other), fitted with
+// a Catmull-Rom spline by the sample-consensus initialization, and each sample associated with a
+// parameter t on it (Eq. 6), refined alone and then jointly in the bundle adjustment.
+
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/common/semantic_class.h"
+#include "core/estimation/gnss_inertial.h"
+#include "core/geometry/catmull_rom.h"
+#include "core/geometry/pinhole_camera.h"
+#include "core/mapping/spline_initialization.h"
+#include "core/perception/detection.h"
+
+namespace semroad {
+
+struct LaneSampleObservation {
+  int keyframe = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double sigma_px = 0.5;
+};
+
+/// The samples one track followed on one edge of its painted line (a tracker that swaps the two
+/// edges of a thin line gives two tracks).
+struct LaneTrack {
+  int track_id = 0;
+  SemanticClass semantic_class = SemanticClass::kLaneSolid;
+  bool left_edge = true;  // as the camera saw it (LaneDetection::left_edge)
+  std::vector<LaneSampleObservation> samples;
+};
+
+/// Gathers the lane tracks of tracked keyframes (`keyframes[k]` is keyframe k's detections).
+std::vector<LaneTrack> CollectLaneTracks(const std::vector<FrameDetections>& keyframes);
+
+/// One edge of a painted line in the map: its spline and the samples associated with it.
+struct LaneLandmark {
+  SemanticClass semantic_class = SemanticClass::kLaneSolid;
+  std::vector<int> track_ids;  // the tracks re-identified as this contour
+  CatmullRomSpline spline;
+  bool paint_left = false;  // the paint lies left of the curve's direction (up x C'(t))
+  std::vector<LaneSampleObservation> samples;
+  std::vector<double> t;  // each sample's association on the spline (Eq. 6)
+};
+
+struct LaneOptions {
+  SplineFitOptions fit;
+  double max_range_m = 20.0;      // farther samples are not lifted: a pixel moves them too much
+  int max_samples_per_view = 4;   // per track and keyframe, evenly along the contour
+  double merge_distance_m = 0.5;  // Sec. II-G: contours of one edge closer than this are one
+  // Tracks are compared where they come within this of each other; it bridges the gaps between
+  // dashes (4 m in town, 9 m on highways) that separate the tracks of a dashed line.
+  double merge_reach_m = 12.0;
+  double max_association_m = 0.5;  // a sample lifted farther from its curve is not associated
+  double ambiguity_ratio = 1.5;  // Sec. II-F: drop when the second best is closer than this x best
+  std::string Check() const;
+};
+
+struct LaneSummary {
+  int tracks = 0, lanes = 0, samples = 0, ambiguous = 0, unassociated = 0;
+};
+
+/// Lifts the tracks' samples through the keyframes' ground planes ((n, d) in each camera), joins
+/// the tracks of one edge, fits a spline to each, associates every sample and refines its t
+/// alone against its pixel (Sec. II-F). Deterministic.
+std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
+                                     const std::vector<KeyframeState>& keyframes,
+                                     const std::vector<Eigen::Vector4d>& ground_planes,
+                                     const PinholeRadtanCamera& camera,
+                                     const LaneOptions& options,
+                                     LaneSummary* summary = nullptr);
+
+/// Adds the lanes to a bundle adjustment (Sec. II-F): per sample the spline observation of Eq. 6
+/// and the coplanar prior of Eq. 7 in its keyframe's ground plane, both with `loss`; per spline
+/// the shape terms of Eq. 3 at its fitted spacing, which keep control points that few samples
+/// reach in place. `use_plane(k)` returns keyframe k's ground plane block, the keyframes' pose
+/// blocks must be in the problem already. Returns the number of samples added.
+int AddLaneFactors(const PinholeRadtanCamera& camera,
+                   double coplanar_sigma_m,
+                   ceres::LossFunction* loss,
+                   const std::function<double*(int)>& use_plane,
+                   std::vector<KeyframeState>* keyframes,
+                   std::vector<LaneLandmark>* lanes,
+                   ceres::Problem* problem);
+
+}  // namespace semroad
