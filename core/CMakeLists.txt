@@ -60,6 +60,6 @@ if(SEMROAD_BUILD_TESTS)
     map/semantic_map_test.cc
     geometry/se3_test.cc
   )
-  target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gmock GTest::gtest_main)
+  target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gmock GTest::gtest_main ZLIB::ZLIB)
   gtest_discover_tests(semroad_core_test DISCOVERY_TIMEOUT 60)
 endif()

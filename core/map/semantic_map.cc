@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <optional>
 
 #include "core/common/check.h"
 #include "core/common/file_io.h"
@@ -73,6 +75,20 @@ void PutObserverRuns(const std::vector<int>& observers, int* previous_first, std
   }
 }
 
+// A section's payload deflated (zlib, level 9): its length before, then the stream. The varint
+// streams are regular (covisibility runs above all), so this saves a third of a map.
+std::string Deflate(const std::string& raw) {
+  uLongf size = compressBound(raw.size());
+  std::string out(size, '\0');
+  const int rc = compress2(reinterpret_cast<Bytef*>(out.data()), &size,
+                           reinterpret_cast<const Bytef*>(raw.data()), raw.size(), 9);
+  SEMROAD_CHECK(rc == Z_OK) << "zlib compress2 failed: " << rc;
+  out.resize(size);
+  std::string framed;
+  PutFixed(static_cast<uint32_t>(raw.size()), &framed);
+  return framed + out;
+}
+
 // --- reading --------------------------------------------------------------------------------
 
 class Reader {
@@ -135,6 +151,22 @@ class Reader {
   size_t at_, end_;
 };
 
+// Deflate's inverse; empty when the stream is malformed or inflates to another length.
+std::optional<std::string> Inflate(const std::string& bytes, size_t begin, size_t end) {
+  if (end - begin < 4) return std::nullopt;
+  uint32_t raw_size = 0;
+  std::memcpy(&raw_size, bytes.data() + begin, 4);
+  // Deflate expands at most ~1000x: a larger claim is a lie, not a reason to allocate.
+  if (raw_size > 1032 * (end - begin) + 64) return std::nullopt;
+  std::string raw(raw_size, '\0');
+  uLongf size = raw_size;
+  const int rc =
+      uncompress(reinterpret_cast<Bytef*>(raw.data()), &size,
+                 reinterpret_cast<const Bytef*>(bytes.data() + begin + 4), end - begin - 4);
+  if (rc != Z_OK || size != raw_size) return std::nullopt;
+  return raw;
+}
+
 bool LittleEndian() {
   const uint16_t one = 1;
   uint8_t first;
@@ -191,18 +223,19 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   std::string out(kMagic, 4);
   PutFixed(kSemanticMapVersion, &out);
   PutFixed(static_cast<uint16_t>(5), &out);
-  const auto section = [&](const char* tag, const std::string& payload) {
+  const auto section = [&](const char* tag, const std::string& payload, bool deflated) {
+    const std::string stored = deflated ? Deflate(payload) : payload;
     out.append(tag, 4);
-    PutFixed(static_cast<uint32_t>(payload.size()), &out);
-    out += payload;
-    return payload.size() + 8;
+    PutFixed(static_cast<uint32_t>(stored.size()), &out);
+    out += stored;
+    return stored.size() + 8;
   };
   MapSizes s;
-  s.header = section("HEAD", header) + 8;  // with the magic, version and count
-  s.observers = section("OBSV", observers);
-  s.landmarks = section("LMRK", landmarks);
-  s.splines = section("SPLN", splines);
-  s.covisibility = section("COVS", covisibility);
+  s.header = section("HEAD", header, false) + 8;  // with the magic, version and count
+  s.observers = section("OBSV", observers, true);
+  s.landmarks = section("LMRK", landmarks, true);
+  s.splines = section("SPLN", splines, true);
+  s.covisibility = section("COVS", covisibility, true);
   const uint32_t crc =
       static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(out.data()), out.size()));
   PutFixed(crc, &out);
@@ -258,6 +291,16 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   for (const char* tag : {"HEAD", "OBSV", "LMRK", "SPLN", "COVS"}) {
     if (find(tag) == nullptr) return fail(std::string("no ") + tag + " section");
   }
+  std::map<std::string, std::string> payload;  // the deflated sections, inflated
+  for (const char* tag : {"OBSV", "LMRK", "SPLN", "COVS"}) {
+    std::optional<std::string> raw = Inflate(bytes, find(tag)->begin, find(tag)->end);
+    if (!raw) return fail(std::string(tag) + " section: malformed deflate stream");
+    payload[tag] = std::move(*raw);
+  }
+  const auto reader = [&](const char* tag) {
+    const std::string& p = payload.at(tag);
+    return Reader(p, 0, p.size());
+  };
 
   SemanticMap map;
   Reader head(bytes, find("HEAD")->begin, find("HEAD")->end);
@@ -267,10 +310,11 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
       !head.Varint(&n_landmarks) || !head.Varint(&n_splines) || !head.Done())
     return fail("HEAD section malformed");
   // Every entry takes at least a byte per number: counts beyond the sections are lies.
-  if (n_observers > bytes.size() || n_landmarks > bytes.size() || n_splines > bytes.size())
-    return fail("HEAD section: counts larger than the file");
+  if (n_observers > payload["OBSV"].size() || n_landmarks > payload["LMRK"].size() ||
+      n_splines > payload["SPLN"].size())
+    return fail("HEAD section: counts larger than their sections");
 
-  Reader obsv(bytes, find("OBSV")->begin, find("OBSV")->end);
+  Reader obsv = reader("OBSV");
   Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
   int64_t t = 0;
   for (uint64_t i = 0; i < n_observers; ++i) {
@@ -289,8 +333,8 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   }
   if (!obsv.Done()) return fail("OBSV section: bytes beyond its observers");
 
-  Reader lmrk(bytes, find("LMRK")->begin, find("LMRK")->end);
-  Reader covs(bytes, find("COVS")->begin, find("COVS")->end);
+  Reader lmrk = reader("LMRK");
+  Reader covs = reader("COVS");
   p.setZero();
   int previous_first = 0;
   for (uint64_t i = 0; i < n_landmarks; ++i) {
@@ -309,7 +353,7 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   }
   if (!lmrk.Done()) return fail("LMRK section: bytes beyond its landmarks");
 
-  Reader spln(bytes, find("SPLN")->begin, find("SPLN")->end);
+  Reader spln = reader("SPLN");
   p.setZero();
   for (uint64_t i = 0; i < n_splines; ++i) {
     MapSpline c;

@@ -6,6 +6,7 @@
 //   magic "SRMP", uint16 version, uint16 section count,
 //   per section: 4-byte tag, uint32 byte size, payload,
 //   uint32 CRC-32 (zlib) of everything before it.
+// Every section but HEAD holds its payload deflated (zlib): uint32 raw size, then the stream.
 // Sections: HEAD (origin, counts), OBSV (observers), LMRK (landmarks), SPLN (splines), COVS
 // (covisibility). Numbers are stored at the precision the map needs and no more: positions in
 // centimetres, orientations in 1e-4 rad, as zigzag varints of the difference to the previous

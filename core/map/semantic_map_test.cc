@@ -1,6 +1,9 @@
 #include "core/map/semantic_map.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
 
 #include "core/geometry/random.h"
 
@@ -36,7 +39,8 @@ SemanticMap RandomMap(uint64_t seed) {
   }
   for (int i = 0; i < 30; ++i) {
     MapSpline c;
-    c.semantic_class = random.Bernoulli(0.5) ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
+    c.semantic_class =
+        random.Bernoulli(0.5) ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
     c.paint_left = random.Bernoulli(0.5);
     Eigen::Vector3d q = map.observers[random.UniformInt(0, 199)].p_world_cam;
     for (int k = random.UniformInt(4, 20); k > 0; --k) {
@@ -113,6 +117,17 @@ TEST(SemanticMapTest, RefusesForeignCorruptTruncatedAndNewerFiles) {
     EXPECT_NE(m, "accepted") << "truncated at " << cut;
   }
   EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
+  // A broken deflate stream under a checksum that matches (a writer's bug, not a disk's) is
+  // named as such.
+  std::string broken = bytes;
+  const size_t lmrk = broken.find("LMRK");
+  ASSERT_NE(lmrk, std::string::npos);
+  for (size_t i = lmrk + 14; i < lmrk + 30; ++i) broken[i] = static_cast<char>(0xff);
+  const uint32_t crc = static_cast<uint32_t>(
+      crc32(0L, reinterpret_cast<const Bytef *>(broken.data()), broken.size() - 4));
+  std::memcpy(broken.data() + broken.size() - 4, &crc, 4);
+  EXPECT_NE(message(broken).find("LMRK section: malformed deflate stream"), std::string::npos)
+      << message(broken);
   std::string newer = bytes;
   newer[4] = kSemanticMapVersion + 1;
   EXPECT_NE(message(newer).find("version " + std::to_string(kSemanticMapVersion + 1)),
