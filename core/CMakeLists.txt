@@ -22,7 +22,9 @@ add_library(semroad_core
   io/frame_labels.cc
   io/messages.cc
   io/tum.cc
+  map/map_view.cc
   map/semantic_map.cc
+  plot/top_view_canvas.cc
   mapping/lane_landmarks.cc
   mapping/mapping_pipeline.cc
   mapping/reidentification.cc

@@ -67,6 +67,12 @@ cmp -s "$work/map_a/landmarks.csv" "$work/map_b/landmarks.csv" || fail "two mapp
 cmp -s "$work/map_a.smap" "$work/map_b.smap" || fail "two mappings differ (map file)"
 grep -q '"rmse_m"' "$work/map_a/report.json" || fail "map: no trajectory error in report.json"
 grep -q '"map_errors"' "$work/map_a/report.json" || fail "map: no errors against the world in report.json"
+"$semroad" view "$work/map_a.smap" --out "$work/view" > /dev/null || fail "view"
+[ -s "$work/view/topview.png" ] || fail "view: topview.png missing"
+if "$semroad" view "$work/map_a/report.json" --out "$work/view_none" 2> "$work/view.err"; then
+  fail "view of a file that is no map accepted"
+fi
+grep -q "not a semroad map" "$work/view.err" || { cat "$work/view.err"; fail "view error message"; }
 if "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/none.smap" --truth "$work/nowhere" \
   2> "$work/map_truth.err"; then
   fail "map with a missing ground truth accepted"

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
 #include "core/io/dataset.h"
+#include "core/map/map_view.h"
 #include "core/mapping/mapping_pipeline.h"
 #include "core/perception/image_detector.h"
 #include "sim/assets/scene_assets.h"
@@ -53,6 +56,8 @@ usage:
                                           file; the report: DIR/trajectory.tum, landmarks.csv,
                                           report.json, summary.md; with --truth, the map's
                                           landmark and lane errors against the world
+  semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
+                                          splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
   semroad scenes --out DIR                write the textures and the object catalog (scenes/)
   semroad help                            this text
@@ -318,6 +323,36 @@ int Map(int argc, char** argv) {
   return 0;
 }
 
+int View(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2, {"out"});
+  if (!args || args->positional.size() != 1 || !args->options.count("out")) {
+    std::cerr << "usage: semroad view MAP.smap --out DIR\n";
+    return 2;
+  }
+  const auto map = semroad::ReadSemanticMap(args->positional[0]);
+  if (!map.ok()) {
+    std::cerr << "semroad: " << map.error().message << "\n";
+    return 1;
+  }
+  const std::string dir = args->options.at("out");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "semroad: " << dir << ": cannot create folder: " << ec.message() << "\n";
+    return 1;
+  }
+  std::vector<unsigned char> png;
+  cv::imencode(".png", semroad::DrawMapTopView(map.value()), png);
+  const std::string path = dir + "/topview.png";
+  if (const auto s = semroad::WriteFileAtomic(path, std::string(png.begin(), png.end())); !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  std::printf("wrote %s: %zu observers, %zu landmarks, %zu lane splines\n", path.c_str(),
+              map->observers.size(), map->landmarks.size(), map->splines.size());
+  return 0;
+}
+
 int EvalPerception(int argc, char** argv) {
   const auto args = ParseArgs(argc, argv, 2, {"detector", "out"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
@@ -424,6 +459,7 @@ int main(int argc, char** argv) {
     if (command == "dataset-info") return DatasetInfo(argc, argv);
     if (command == "eval-perception") return EvalPerception(argc, argv);
     if (command == "map") return Map(argc, argv);
+    if (command == "view") return View(argc, argv);
   } catch (const std::exception& e) {
     // A broken invariant: report it rather than abort without a word.
     std::cerr << "semroad: internal error: " << e.what() << "\n";

@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
+
+#include "core/plot/top_view_canvas.h"
 
 namespace semroad::sim {
 namespace {
 
 // BGR colours, chosen to read on a light background.
-const cv::Scalar kBackground(214, 226, 218);
 const cv::Scalar kRoad(92, 92, 96);
 const cv::Scalar kWhitePaint(250, 250, 250);
 const cv::Scalar kYellowPaint(40, 200, 250);
@@ -17,118 +17,38 @@ const cv::Scalar kBuilding(150, 160, 176);
 const cv::Scalar kTree(70, 140, 60);
 const cv::Scalar kFence(60, 90, 130);
 const cv::Scalar kCar(170, 110, 60);
-const cv::Scalar kLamp(0, 150, 255);
-const cv::Scalar kSign(40, 40, 220);
-const cv::Scalar kTrafficLight(200, 40, 200);
 const std::vector<cv::Scalar> kPathColors = {
     {230, 120, 20}, {40, 170, 40}, {200, 200, 0}, {130, 30, 90}, {120, 120, 20}};
 
-class Canvas {
- public:
-  Canvas(const Eigen::AlignedBox2d& box, double px_per_m) : box_(box), scale_(px_per_m) {
-    const Eigen::Vector2d size = box.sizes() * px_per_m;
-    image_ = cv::Mat(static_cast<int>(std::ceil(size.y())), static_cast<int>(std::ceil(size.x())),
-                     CV_8UC3, kBackground);
+void DrawTriangles(TopViewCanvas& canvas, const Mesh& mesh, const cv::Scalar& color) {
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    canvas.Polygon(
+        {mesh.positions[mesh.indices[t]].head<2>(), mesh.positions[mesh.indices[t + 1]].head<2>(),
+         mesh.positions[mesh.indices[t + 2]].head<2>()},
+        color);
   }
-  // Fixed-point pixels (4 fractional bits) for anti-aliased drawing; north (+y) is up.
-  static constexpr int kShift = 4;
-  cv::Point Px(const Eigen::Vector2d& p) const {
-    const double x = (p.x() - box_.min().x()) * scale_;
-    const double y = (box_.max().y() - p.y()) * scale_;
-    return cv::Point(static_cast<int>(std::lround(x * (1 << kShift))),
-                     static_cast<int>(std::lround(y * (1 << kShift))));
-  }
-  void Polygon(const std::vector<Eigen::Vector2d>& pts, const cv::Scalar& color) {
-    std::vector<cv::Point> p;
-    for (const auto& q : pts) p.push_back(Px(q));
-    cv::fillConvexPoly(image_, p, color, cv::LINE_AA, kShift);
-  }
-  void Polyline(const std::vector<Eigen::Vector2d>& pts, const cv::Scalar& color, int thickness) {
-    std::vector<cv::Point> p;
-    for (const auto& q : pts) p.push_back(Px(q));
-    cv::polylines(image_, p, false, color, thickness, cv::LINE_AA, kShift);
-  }
-  void Dot(const Eigen::Vector2d& c, double radius_px, const cv::Scalar& color) {
-    cv::circle(image_, Px(c), static_cast<int>(radius_px * (1 << kShift)), color, cv::FILLED,
-               cv::LINE_AA, kShift);
-  }
-  void Triangles(const Mesh& mesh, const cv::Scalar& color) {
-    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      Polygon(
-          {mesh.positions[mesh.indices[t]].head<2>(), mesh.positions[mesh.indices[t + 1]].head<2>(),
-           mesh.positions[mesh.indices[t + 2]].head<2>()},
-          color);
-    }
-  }
-  cv::Mat& image() { return image_; }
-  double scale() const { return scale_; }
-
- private:
-  Eigen::AlignedBox2d box_;
-  double scale_;
-  cv::Mat image_;
-};
+}
 
 std::vector<Eigen::Vector2d> Corners2d(const Footprint& f) {
   const auto c = f.Corners();
   return {c.begin(), c.end()};
 }
 
-void DrawLegend(cv::Mat& image, const std::vector<TopViewPath>& paths, double px_per_m) {
-  struct Item {
-    std::string label;
-    cv::Scalar color;
-  };
-  std::vector<Item> items = {{"road", kRoad},
-                             {"lane paint", kWhitePaint},
-                             {"centre line", kYellowPaint},
-                             {"street lamp", kLamp},
-                             {"sign pole", kSign},
-                             {"traffic light", kTrafficLight},
-                             {"building", kBuilding},
-                             {"tree", kTree},
-                             {"fence", kFence},
-                             {"parked car", kCar}};
+std::vector<LegendItem> LegendItems(const std::vector<TopViewPath>& paths) {
+  std::vector<LegendItem> items = {{"road", kRoad},
+                                   {"lane paint", kWhitePaint},
+                                   {"centre line", kYellowPaint},
+                                   {"street lamp", TopViewColors::kLamp},
+                                   {"sign pole", TopViewColors::kSign},
+                                   {"traffic light", TopViewColors::kTrafficLight},
+                                   {"building", kBuilding},
+                                   {"tree", kTree},
+                                   {"fence", kFence},
+                                   {"parked car", kCar}};
   for (size_t i = 0; i < paths.size(); ++i) {
     items.push_back({"route " + paths[i].name, kPathColors[i % kPathColors.size()]});
   }
-  const int row = 26;
-  int width = 200;
-  for (const Item& item : items) {
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(item.label, cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, &baseline);
-    width = std::max(width, 60 + size.width);
-  }
-  const cv::Rect box(12, 12, width, row * static_cast<int>(items.size()) + 70);
-  cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::rectangle(image, box, cv::Scalar(60, 60, 60), 1);
-  for (size_t i = 0; i < items.size(); ++i) {
-    const int y = box.y + 22 + row * static_cast<int>(i);
-    cv::rectangle(image, cv::Rect(box.x + 10, y - 12, 26, 14), items[i].color, cv::FILLED);
-    cv::rectangle(image, cv::Rect(box.x + 10, y - 12, 26, 14), cv::Scalar(60, 60, 60), 1);
-    cv::putText(image, items[i].label, cv::Point(box.x + 46, y), cv::FONT_HERSHEY_SIMPLEX, 0.55,
-                cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
-  }
-  // Scale bar of a round length near 150 px, and a north arrow.
-  const double target_m = 150.0 / px_per_m;
-  const double pow10 = std::pow(10.0, std::floor(std::log10(target_m)));
-  double bar_m = pow10;
-  for (double f : {2.0, 5.0, 10.0}) {
-    if (f * pow10 <= target_m) bar_m = f * pow10;
-  }
-  const int bar_px = static_cast<int>(std::lround(bar_m * px_per_m));
-  const int y = box.y + box.height - 28;
-  cv::line(image, cv::Point(box.x + 10, y), cv::Point(box.x + 10 + bar_px, y), cv::Scalar(0, 0, 0),
-           3);
-  char label[32];
-  std::snprintf(label, sizeof(label), "%g m", bar_m);
-  cv::putText(image, label, cv::Point(box.x + 16 + bar_px, y + 5), cv::FONT_HERSHEY_SIMPLEX, 0.55,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  const cv::Point north(box.x + width - 30, y + 8);
-  cv::arrowedLine(image, north, north - cv::Point(0, 40), cv::Scalar(0, 0, 0), 2, cv::LINE_AA, 0,
-                  0.3);
-  cv::putText(image, "N", north - cv::Point(6, 46), cv::FONT_HERSHEY_SIMPLEX, 0.6,
-              cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  return items;
 }
 
 }  // namespace
@@ -147,12 +67,11 @@ cv::Mat RenderTopView(const World& world,
   }
   box.min() -= Eigen::Vector2d::Constant(options.margin_m);
   box.max() += Eigen::Vector2d::Constant(options.margin_m);
-  const double px_per_m =
-      std::min(options.pixels_per_m, options.max_side_px / box.sizes().maxCoeff());
-  Canvas canvas(box, px_per_m);
+  const double px_per_m = TopViewCanvas::Scale(box, options.pixels_per_m, options.max_side_px);
+  TopViewCanvas canvas(box, px_per_m, TopViewColors::kBackground);
 
   for (const Entity& e : world.entities) {
-    if (e.semantic_class == SemanticClass::kRoad) canvas.Triangles(e.mesh, kRoad);
+    if (e.semantic_class == SemanticClass::kRoad) DrawTriangles(canvas, e.mesh, kRoad);
   }
   for (const LaneMarking& m : world.lanes) {
     const cv::Scalar color = m.yellow ? kYellowPaint : kWhitePaint;
@@ -172,7 +91,7 @@ cv::Mat RenderTopView(const World& world,
   }
   for (const Entity& e : world.entities) {
     const SemanticClass c = e.semantic_class;
-    if (IsGroundClass(c)) canvas.Triangles(e.mesh, kWhitePaint);
+    if (IsGroundClass(c)) DrawTriangles(canvas, e.mesh, kWhitePaint);
     if (c == SemanticClass::kBuilding) {
       canvas.Polygon(Corners2d(e.footprints.at(0)), kBuilding);
       canvas.Polyline(Corners2d(e.footprints.at(0)), cv::Scalar(90, 90, 100), 1);
@@ -188,9 +107,9 @@ cv::Mat RenderTopView(const World& world,
   for (const Entity& e : world.entities) {
     const SemanticClass c = e.semantic_class;
     if (!IsPoleClass(c)) continue;
-    const cv::Scalar color = c == SemanticClass::kStreetLamp ? kLamp
-                             : c == SemanticClass::kSignPole ? kSign
-                                                             : kTrafficLight;
+    const cv::Scalar color = c == SemanticClass::kStreetLamp ? TopViewColors::kLamp
+                             : c == SemanticClass::kSignPole ? TopViewColors::kSign
+                                                             : TopViewColors::kTrafficLight;
     const Eigen::Vector2d base = e.keypoints.at(0).p_world.head<2>();
     const Eigen::Vector2d tip = e.keypoints.at(2).p_world.head<2>();
     canvas.Polyline({base, tip}, color, 2);
@@ -209,10 +128,10 @@ cv::Mat RenderTopView(const World& world,
       const Eigen::Vector2d dir = (b - a).normalized();
       const Eigen::Vector2d from = b - dir * (12.0 / px_per_m);
       cv::arrowedLine(canvas.image(), canvas.Px(from), canvas.Px(b), color, 3, cv::LINE_AA,
-                      Canvas::kShift, 0.8);
+                      TopViewCanvas::kShift, 0.8);
     }
   }
-  DrawLegend(canvas.image(), paths, px_per_m);
+  DrawLegend(canvas.image(), LegendItems(paths), px_per_m);
   return canvas.image();
 }
 
