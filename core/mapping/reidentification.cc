@@ -86,6 +86,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
   for (size_t e = 0; e < entities.size(); ++e) {
     const int root = groups.Find(static_cast<int>(e));
     roots.insert(root);
+    summary.merged_into[entities[e].track_id] = entities[root].track_id;
     if (root == static_cast<int>(e)) continue;
     for (size_t i : entities[e].landmarks) {
       SemanticLandmark& from = (*landmarks)[i];

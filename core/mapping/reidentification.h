@@ -4,6 +4,7 @@
 // (lost and found again, or passed twice on a loop) are one when their centroids lie close;
 // their keypoints are merged index by index, the observations joined (union-find over tracks).
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ struct ReidentificationOptions {
 struct ReidentificationSummary {
   int entities_before = 0, entities_after = 0;
   int landmarks_before = 0, landmarks_after = 0;
+  std::map<int, int> merged_into;  // every entity's track id -> its group's track (itself if alone)
 };
 
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends

@@ -58,6 +58,10 @@ const RenderedWindow& Window() {
 
 struct LandmarkErrors {
   int triangulated = 0;
+  // Re-identification against the truth instance each entity's track followed most, over pairs
+  // of tracks: merged pairs of one instance / merged pairs, and merged / all pairs of one
+  // instance.
+  int merged_pairs = 0, merged_right = 0, same_pairs = 0, same_merged = 0;
   MapErrors map;  // the map's landmarks and lanes against the world's ground truth files
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_class;
@@ -134,6 +138,25 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   printf("re-identification: %d entities into %d; %zu lanes of %d samples from %zu tracks\n",
          reid.entities_before, reid.entities_after, lanes.size(), merged->lane_samples,
          lane_tracks.size());
+  const auto truth_of = [&](int track) {
+    const std::map<int64_t, int>& votes = truth_votes[track];
+    return std::max_element(votes.begin(), votes.end(),
+                            [](const auto& a, const auto& b) { return a.second < b.second; })
+        ->first;
+  };
+  for (auto a = reid.merged_into.begin(); a != reid.merged_into.end(); ++a) {
+    if (truth_votes[a->first].empty()) continue;
+    for (auto b = std::next(a); b != reid.merged_into.end(); ++b) {
+      if (truth_votes[b->first].empty()) continue;
+      const bool merged = a->second == b->second, same = truth_of(a->first) == truth_of(b->first);
+      errors.merged_pairs += merged;
+      errors.merged_right += merged && same;
+      errors.same_pairs += same;
+      errors.same_merged += merged && same;
+    }
+  }
+  printf("re-identification: precision %d/%d, recall %d/%d pairs of tracks\n", errors.merged_right,
+         errors.merged_pairs, errors.same_merged, errors.same_pairs);
 
   // The map as `semroad map` writes it, judged by the same code as `semroad map --truth`.
   MappingResult result;
@@ -224,6 +247,15 @@ TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.06);
   EXPECT_GT(errors.map.lanes_within_20cm, 0.90);
+
+  // Re-identification in the window (tracks lost and found again): measured precision 11/11 and
+  // recall 11/13 pairs of tracks, 8/8 and 8/12 with Table I noise. Every merge must be right;
+  // recall is held to 60 % (the issue asks 99 % of both on a revisiting route, not measured yet).
+  for (const LandmarkErrors* e : {&exact_errors, &errors}) {
+    EXPECT_GT(e->merged_pairs, 4);
+    EXPECT_EQ(e->merged_right, e->merged_pairs);
+    EXPECT_GE(e->same_merged, 0.6 * e->same_pairs);
+  }
 }
 
 }  // namespace
