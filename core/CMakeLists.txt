@@ -23,6 +23,7 @@ add_library(semroad_core
   io/messages.cc
   io/tum.cc
   map/map_view.cc
+  map/observer_index.cc
   map/semantic_map.cc
   plot/top_view_canvas.cc
   mapping/lane_landmarks.cc
@@ -59,6 +60,7 @@ if(SEMROAD_BUILD_TESTS)
     tracking/ground_reprojection_test.cc
     geometry/pinhole_camera_test.cc
     geometry/random_test.cc
+    map/observer_index_test.cc
     map/semantic_map_test.cc
     geometry/se3_test.cc
   )
