@@ -107,9 +107,9 @@ LiftedTrack Lift(const LaneTrack& track,
   return out;
 }
 
-// Whether the points near `query` of two tracks lie on one curve: a line (a parabola where they
-// span more than 6 m, for curved roads) fitted to both in the local direction leaves an RMS
-// under half the merge distance (two parallel contours d apart leave about d / 2).
+// Whether the points near `query` (one of a's points) of two tracks lie on one curve: a line (a
+// parabola where they span more than 6 m, for curved roads) fitted to both in the local direction
+// leaves an RMS under half the merge distance (two parallel contours d apart leave about d / 2).
 std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
                                  const LiftedTrack& a,
                                  const LiftedTrack& b,
@@ -125,11 +125,10 @@ std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
   };
   const Eigen::Vector3d near_b = nearest(b, query);
   if ((near_b - query).head<2>().norm() > o.merge_reach_m) return std::nullopt;
-  const Eigen::Vector3d near_a = nearest(a, query);
   std::vector<Eigen::Vector2d> local;
   int from_a = 0, from_b = 0;
   for (const auto& [t, centre, count] :
-       {std::tuple<const LiftedTrack&, Eigen::Vector3d, int*>{a, near_a, &from_a},
+       {std::tuple<const LiftedTrack&, Eigen::Vector3d, int*>{a, query, &from_a},
         {b, near_b, &from_b}}) {
     for (const Eigen::Vector3d& p : t.points) {
       if ((p - centre).head<2>().norm() > kLocalRadiusM) continue;
