@@ -4,6 +4,7 @@
 // for sim tests of core code that takes a Dataset.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -29,7 +30,9 @@ inline SimulatedDataset SimulateStreams(const std::string& scenario_file,
   SimulatedDataset s;
   s.content = sim::SimulateDrive(scenario, world, drive,
                                  sim::DriveTrajectory(scenario, world, drive).value());
-  const std::string dir = ::testing::TempDir() + "/semroad_streams_" + drive_name;
+  // One folder per process: ctest runs test processes side by side.
+  const std::string dir =
+      ::testing::TempDir() + "/semroad_streams_" + drive_name + "_" + std::to_string(getpid());
   std::filesystem::remove_all(dir);
   SEMROAD_CHECK(sensors::WriteDataset(s.content, dir).ok());
   s.dataset = ReadDataset(dir).value();

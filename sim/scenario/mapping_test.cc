@@ -2,6 +2,7 @@
 // world's exact keypoints.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <map>
@@ -165,7 +166,8 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
     if (l.triangulated) result.landmarks.push_back(l);
   }
   result.lanes = lanes;
-  const std::string truth_dir = ::testing::TempDir() + "/semroad_mapping_truth";
+  const std::string truth_dir =
+      ::testing::TempDir() + "/semroad_mapping_truth_" + std::to_string(getpid());
   SEMROAD_CHECK(WriteWorldGroundTruth(w.world, truth_dir).ok());
   const Result<SemanticMap> stored =
       DecodeSemanticMap(EncodeSemanticMap(BuildSemanticMap(dataset, result, 5.0)), "window.smap");
@@ -214,8 +216,16 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   return errors;
 }
 
-// One test for both noise levels: the window renders once per process.
-TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
+// Re-identification in the window (tracks lost and found again): every merge must be right;
+// recall is held to 60 % (the issue asks 99 % of both on a revisiting route, measured apart).
+void ExpectMergesRight(const LandmarkErrors& e) {
+  EXPECT_GT(e.merged_pairs, 4);
+  EXPECT_EQ(e.merged_right, e.merged_pairs);
+  EXPECT_GE(e.same_merged, 0.6 * e.same_pairs);
+}
+
+// The two noise levels are two tests, so ctest runs them side by side (each renders the window).
+TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   // Oracle keypoints with a twentieth of a pixel of noise (and that sigma in the factors): what
   // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 0.8 cm median after
   // re-identification; the issue asks for 5 cm, the bound holds the measured level with margin.
@@ -223,18 +233,22 @@ TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
   for (OracleGroupOptions* g :
        {&exact.poles, &exact.signs, &exact.ground, &exact.lane_samples, &exact.lane_corners})
     g->sigma_px = 0.05;
-  const LandmarkErrors exact_errors = MapWindow(exact);
-  ASSERT_GT(exact_errors.all.size(), 100u);
+  const LandmarkErrors errors = MapWindow(exact);
+  ASSERT_GT(errors.all.size(), 100u);
   constexpr double kExactMedianTolM = 0.02;
-  EXPECT_LT(exact_errors.Median(), kExactMedianTolM);
+  EXPECT_LT(errors.Median(), kExactMedianTolM);
   // Lane splines against the world's contours (sampled every 0.5 m, the nearest contour with its
   // paint on the same side). Measured: median 1.9 cm, RMS 10.4 cm, 97.0 % within 0.2 m; the RMS
   // comes from the 3 % farther off. The bounds hold the median to twice the measured level and
   // the share within 0.2 m just under it.
-  ASSERT_GT(exact_errors.map.lanes.count, 200);
-  EXPECT_LT(exact_errors.map.lanes.median_m, 0.04);
-  EXPECT_GT(exact_errors.map.lanes_within_20cm, 0.94);
+  ASSERT_GT(errors.map.lanes.count, 200);
+  EXPECT_LT(errors.map.lanes.median_m, 0.04);
+  EXPECT_GT(errors.map.lanes_within_20cm, 0.94);
+  // Measured precision 11/11, recall 11/13 pairs of tracks.
+  ExpectMergesRight(errors);
+}
 
+TEST(SemanticMappingTest, TableINoiseKeypointsLandNearTheWorldsKeypoints) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
   // 0.086 m median after re-identification, short of the issue's 5 cm. The
   // floor keeps what was reached; far poles seen along the direction of travel (sign poles:
@@ -247,15 +261,8 @@ TEST(SemanticMappingTest, OracleLandmarksLandOnTheWorldsKeypoints) {
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.06);
   EXPECT_GT(errors.map.lanes_within_20cm, 0.90);
-
-  // Re-identification in the window (tracks lost and found again): measured precision 11/11 and
-  // recall 11/13 pairs of tracks, 8/8 and 8/12 with Table I noise. Every merge must be right;
-  // recall is held to 60 % (the issue asks 99 % of both on a revisiting route, not measured yet).
-  for (const LandmarkErrors* e : {&exact_errors, &errors}) {
-    EXPECT_GT(e->merged_pairs, 4);
-    EXPECT_EQ(e->merged_right, e->merged_pairs);
-    EXPECT_GE(e->same_merged, 0.6 * e->same_pairs);
-  }
+  // Measured precision 8/8, recall 8/12 pairs of tracks.
+  ExpectMergesRight(errors);
 }
 
 }  // namespace
