@@ -36,6 +36,7 @@ inline SimulatedDataset SimulateStreams(const std::string& scenario_file,
   std::filesystem::remove_all(dir);
   SEMROAD_CHECK(sensors::WriteDataset(s.content, dir).ok());
   s.dataset = ReadDataset(dir).value();
+  std::filesystem::remove_all(dir);  // everything is in memory now (no frames were rendered)
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 
 #include "core/estimation/gnss_inertial.h"
@@ -172,6 +173,7 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   const Result<SemanticMap> stored =
       DecodeSemanticMap(EncodeSemanticMap(BuildSemanticMap(dataset, result, 5.0)), "window.smap");
   errors.map = EvaluateMap(stored.value(), ReadWorldTruth(truth_dir).value());
+  std::filesystem::remove_all(truth_dir);
   printf(
       "map: landmarks median %.3f m; lanes %.0f m, RMS %.3f m, median %.3f m, %.1f %% within "
       "0.2 m\n",
