@@ -36,6 +36,8 @@ std::string GnssInertialOptions::Check() const {
   if (const std::string g = gnss.Check(); !g.empty()) return "gnss: " + g;
   if (!(min_heading_speed_mps > 0.0)) return "min_heading_speed_mps must be > 0";
   if (!(fix_match_s >= 0.0)) return "fix_match_s must be >= 0";
+  if (!(gyro_bias_prior_rad_s > 0.0)) return "gyro_bias_prior_rad_s must be > 0";
+  if (!(accel_bias_prior_mps2 > 0.0)) return "accel_bias_prior_mps2 must be > 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   return "";
@@ -122,6 +124,10 @@ Result<GnssInertialSummary> AddGnssInertialFactors(const Dataset& dataset,
   for (KeyframeState& s : *states)
     problem->AddParameterBlock(s.q_world_cam.coeffs().data(), 4,
                                new ceres::EigenQuaternionManifold);
+  if (!states->empty())
+    problem->AddResidualBlock(
+        TurnOnBiasPrior::Create(options.gyro_bias_prior_rad_s, options.accel_bias_prior_mps2),
+        nullptr, states->front().motion.data());
   for (size_t k = 1; k < states->size(); ++k) {
     KeyframeState& a = (*states)[k - 1];
     KeyframeState& b = (*states)[k];

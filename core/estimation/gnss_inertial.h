@@ -34,6 +34,10 @@ struct GnssInertialOptions {
   GnssTrackOptions gnss;
   double min_heading_speed_mps = 1.0;  // slower, the GNSS velocity gives no heading
   double fix_match_s = 0.01;           // a fix constrains the keyframe this near in time
+  // The first keyframe's biases are held to the IMU's turn-on offsets (one sigma: the BMI088
+  // datasheet's +-1 deg/s zero-rate and +-20 mg zero-g offsets).
+  double gyro_bias_prior_rad_s = 0.0175;
+  double accel_bias_prior_mps2 = 0.196;
   int max_iterations = 50;
   int threads = 1;
   std::string Check() const;
@@ -57,9 +61,9 @@ Result<std::vector<KeyframeState>> InitialStatesFromGnss(const Dataset& dataset,
                                                          const std::vector<int64_t>& times,
                                                          const GnssInertialOptions& options);
 
-/// Adds the IMU factors between consecutive keyframes and the GNSS factors of the fixes at
-/// keyframe times to `problem`, with the states' blocks (quaternions on their manifold). The
-/// world frame is ENU, pinned by GNSS: no pose is held fixed.
+/// Adds the IMU factors between consecutive keyframes, the turn-on bias prior on the first,
+/// and the GNSS factors of the fixes at keyframe times to `problem`, with the states' blocks
+/// (quaternions on their manifold). The world frame is ENU, pinned by GNSS: no pose is held fixed.
 Result<GnssInertialSummary> AddGnssInertialFactors(const Dataset& dataset,
                                                    const GnssInertialOptions& options,
                                                    std::vector<KeyframeState>* states,

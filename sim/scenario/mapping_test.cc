@@ -240,8 +240,8 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   constexpr double kExactMedianTolM = 0.02;
   EXPECT_LT(errors.Median(), kExactMedianTolM);
   // Lane splines against the world's contours (sampled every 0.5 m, the nearest contour with its
-  // paint on the same side). Measured: median 1.9 cm, RMS 10.4 cm, 97.0 % within 0.2 m; the RMS
-  // comes from the 3 % farther off. The bounds hold the median to twice the measured level and
+  // paint on the same side). Measured: median 1.9 cm, RMS 6.1 cm, 98.6 % within 0.2 m; the RMS
+  // comes from the 1.4 % farther off. The bounds hold the median to twice the measured level and
   // the share within 0.2 m just under it.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.04);
@@ -252,14 +252,14 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
 
 TEST(SemanticMappingTest, TableINoiseKeypointsLandNearTheWorldsKeypoints) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
-  // 0.086 m median after re-identification, short of the 5 cm. The
+  // 0.087 m median after re-identification, short of the 5 cm. The
   // floor keeps what was reached; far poles seen along the direction of travel (sign poles:
   // 0.9 m median) are what is left to improve.
   const LandmarkErrors errors = MapWindow(OracleOptions{});
   ASSERT_GT(errors.all.size(), 100u);
   constexpr double kMedianFloorM = 0.09;
   EXPECT_LT(errors.Median(), kMedianFloorM);
-  // Lanes with Table I's 0.5 px sample noise: measured median 2.9 cm, 95.1 % within 0.2 m.
+  // Lanes with Table I's 0.5 px sample noise: measured median 3.7 cm, 94.8 % within 0.2 m.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.06);
   EXPECT_GT(errors.map.lanes_within_20cm, 0.90);

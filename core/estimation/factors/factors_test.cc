@@ -136,6 +136,21 @@ TEST(ImuFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
   ExpectJacobiansMatch<ImuFactor, 15, 4, 3, 9, 4, 3, 9>(functor, blocks);
 }
 
+TEST(TurnOnBiasPriorTest, WeighsEachBiasByItsSigmaAndJacobiansMatch) {
+  std::unique_ptr<ceres::CostFunction> f(TurnOnBiasPrior::Create(0.0175, 0.196));
+  Eigen::Matrix<double, 9, 1> motion;
+  motion << 10.0, -2.0, 0.1, 0.0175, 0.0, -0.035, 0.0, 0.196, 0.098;
+  const double* blocks[] = {motion.data()};
+  Eigen::Matrix<double, 6, 1> r;
+  ASSERT_TRUE(f->Evaluate(blocks, r.data(), nullptr));
+  // Each bias over its sigma; the velocity is not constrained.
+  Eigen::Matrix<double, 6, 1> expected;
+  expected << 1.0, 0.0, -2.0, 0.0, 1.0, 0.5;
+  EXPECT_LT((r - expected).norm(), 1e-12);
+  std::vector<double*> mutable_blocks = {motion.data()};
+  ExpectJacobiansMatch<TurnOnBiasPrior, 6, 9>(TurnOnBiasPrior(0.0175, 0.196), mutable_blocks);
+}
+
 TEST(GnssFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
   const ImuScene s;
   const SE3 T = s.T_world_cam(1.0);

@@ -102,4 +102,32 @@ class ImuFactor {
   Eigen::Matrix<double, 15, 15> sqrt_info_;
 };
 
+/// The turn-on biases' prior: the IMU's datasheet bounds its zero-rate and zero-g offsets, and
+/// without that bound a drive with little turning leaves the accelerometer bias and the tilt
+/// free to trade (a body-y bias reads as roll):
+///   r = (bg / sigma_g, ba / sigma_a).
+/// Parameter block: motion (9: v_world_imu, gyro bias, accel bias).
+class TurnOnBiasPrior {
+ public:
+  TurnOnBiasPrior(double gyro_sigma, double accel_sigma)
+      : gyro_sigma_(gyro_sigma), accel_sigma_(accel_sigma) {}
+
+  template <typename T>
+  bool operator()(const T* motion, T* residual) const {
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = motion[3 + i] / gyro_sigma_;
+      residual[3 + i] = motion[6 + i] / accel_sigma_;
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double gyro_sigma, double accel_sigma) {
+    return new ceres::AutoDiffCostFunction<TurnOnBiasPrior, 6, 9>(
+        new TurnOnBiasPrior(gyro_sigma, accel_sigma));
+  }
+
+ private:
+  double gyro_sigma_, accel_sigma_;
+};
+
 }  // namespace semroad
