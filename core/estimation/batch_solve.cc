@@ -7,9 +7,12 @@ namespace semroad {
 Result<BatchSolveStats> SolveBatch(ceres::Problem* problem,
                                    int max_iterations,
                                    int threads,
-                                   const std::string& what) {
+                                   const std::string& what,
+                                   BatchLinearSolver solver) {
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.linear_solver_type = solver == BatchLinearSolver::kSparseSchur
+                                   ? ceres::SPARSE_SCHUR
+                                   : ceres::SPARSE_NORMAL_CHOLESKY;
   options.max_num_iterations = max_iterations;
   options.num_threads = threads;
   ceres::Solver::Summary summary;

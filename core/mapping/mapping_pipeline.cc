@@ -23,6 +23,8 @@ std::string MappingOptions::Check() const {
   if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
+  if (!(candidate_max_sigma_m >= triangulation.max_sigma_m))
+    return "candidate_max_sigma_m must be >= triangulation.max_sigma_m";
   if (const std::string s = lanes.Check(); !s.empty()) return "lanes: " + s;
   if (const std::string s = bundle.Check(); !s.empty()) return "bundle: " + s;
   if (const std::string s = reidentification.Check(); !s.empty()) return "reidentification: " + s;
@@ -36,6 +38,13 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
   const auto start = std::chrono::steady_clock::now();
   MappingResult result;
+  auto stage_start = start;
+  const auto end_stage = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    result.stage_seconds.emplace_back(name,
+                                      std::chrono::duration<double>(now - stage_start).count());
+    stage_start = now;
+  };
   const std::vector<int64_t> keyframe_times =
       SelectKeyframes(dataset, options.keyframe_distance_m, options.gnss_inertial.gnss);
   if (keyframe_times.size() < 2)
@@ -72,6 +81,7 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   }
   result.frames = static_cast<int>(dataset.frames.size());
   progress << "\n";
+  end_stage("detection and tracking");
 
   progress << "  GNSS-inertial trajectory of " << keyframe_times.size() << " keyframes"
            << std::flush;
@@ -84,11 +94,14 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   if (!gi.ok()) return gi.error();
   result.gnss_inertial = gi.value();
   progress << ": " << gi->solve.report << "\n";
+  end_stage("GNSS-inertial trajectory");
 
   std::vector<SemanticLandmark> landmarks = CollectLandmarks(by_keyframe);
   result.landmark_candidates = static_cast<int>(landmarks.size());
+  TriangulationOptions candidates = options.triangulation;
+  candidates.max_sigma_m = options.candidate_max_sigma_m;
   const int triangulated =
-      TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks);
+      TriangulateLandmarks(result.keyframes, calibration.camera, candidates, &landmarks);
   result.ground_planes.assign(result.keyframes.size(),
                               PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
   const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
@@ -97,12 +110,14 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   progress << "  " << triangulated << " of " << landmarks.size()
            << " landmark candidates triangulated, " << result.lanes.size() << " lanes from "
            << lane_tracks.size() << " lane tracks\n  bundle adjustment" << std::flush;
+  end_stage("triangulation and lanes");
   Result<SemanticBundleSummary> ba =
       AdjustSemanticBundle(dataset, options.bundle, &result.keyframes, &landmarks, &result.lanes,
                            &result.ground_planes, &result.poles);
   if (!ba.ok()) return ba.error();
   result.bundle = ba.value();
   progress << ": " << ba->solve.report << "\n";
+  end_stage("bundle adjustment");
 
   // Sec. II-G: what was followed twice is one; merged landmarks are triangulated from all their
   // observations, the lanes rebuilt from the adjusted poses and planes (joining the tracks of
@@ -116,12 +131,14 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
            << " entities into " << result.reidentification.entities_after << ", "
            << result.lanes.size() << " lanes of " << result.lane_summary.samples
            << " samples\n  second adjustment" << std::flush;
+  end_stage("re-identification, triangulation and lanes");
   Result<SemanticBundleSummary> merged =
       AdjustSemanticBundle(dataset, options.bundle, &result.keyframes, &landmarks, &result.lanes,
                            &result.ground_planes, &result.poles);
   if (!merged.ok()) return merged.error();
   result.merged_bundle = merged.value();
   progress << ": " << merged->solve.report << "\n";
+  end_stage("second adjustment");
   for (SemanticLandmark& l : landmarks) {
     if (l.triangulated) result.landmarks.push_back(std::move(l));
   }
@@ -243,6 +260,8 @@ Status WriteMappingReport(const Dataset& dataset,
   j["landmarks"] = result.landmarks.size();
   j["landmarks_by_class"] = by_class;
   j["seconds"] = result.seconds;
+  for (const auto& [stage, seconds] : result.stage_seconds)
+    j["stage_seconds"].push_back({{"stage", stage}, {"seconds", seconds}});
   j["distance_m"] = result.distance_m;
   const auto solve = [](const BatchSolveStats& s) {
     return nlohmann::json{{"iterations", s.iterations},
@@ -271,6 +290,12 @@ Status WriteMappingReport(const Dataset& dataset,
                 result.frames, result.keyframes.size(), result.landmarks.size(),
                 result.landmark_candidates, result.seconds);
   summary += line;
+  summary += "| stage | seconds |\n|---|---|\n";
+  for (const auto& [stage, seconds] : result.stage_seconds) {
+    std::snprintf(line, sizeof(line), "| %s | %.1f |\n", stage.c_str(), seconds);
+    summary += line;
+  }
+  summary += "\n";
   if (!dataset.ground_truth.empty()) {
     const SE3 T_cam_imu =
         Inverse(dataset.camera_calibration.T_body_cam) * dataset.imu_calibration.T_body_imu;

@@ -28,6 +28,10 @@ struct MappingOptions {
   TrackerOptions tracker;
   GnssInertialOptions gnss_inertial;
   TriangulationOptions triangulation;
+  // Before re-identification a point only needs a centroid good to the merge radius (5 m): a
+  // track lost and found again is often too short to be certain alone. After merging, the map
+  // keeps what is certain to triangulation.max_sigma_m.
+  double candidate_max_sigma_m = 2.0;
   LaneOptions lanes;
   SemanticBundleOptions bundle;
   ReidentificationOptions reidentification;
@@ -47,7 +51,9 @@ struct MappingResult {
   ReidentificationSummary reidentification;
   SemanticBundleSummary merged_bundle;  // the second, after merging (Sec. II-G)
   double seconds = 0.0;                 // wall time of the whole job
-  double distance_m = 0.0;              // driven, along the keyframes
+  // Wall time of each stage, in the order they ran: where a mapping's time goes.
+  std::vector<std::pair<std::string, double>> stage_seconds;
+  double distance_m = 0.0;  // driven, along the keyframes
 };
 
 /// Runs the mapping job on a dataset with a detector (image or oracle). Images are read for

@@ -38,13 +38,22 @@ struct FixedCameraReprojection {
   }
 };
 
+// A point refined by its reprojections, and its largest standard deviation (metres) with the
+// keyframe poses taken as known.
+struct RefinedPoint {
+  Eigen::Vector3d p_world;
+  double max_sigma_m = std::numeric_limits<double>::infinity();
+};
+
 // The rays' least-squares point weighs far observations most (their pixel noise spans the most
-// metres); the point that best reprojects weighs them as the pixels do.
-Eigen::Vector3d RefineByReprojection(const std::vector<KeyframeState>& keyframes,
-                                     const PinholeRadtanCamera& camera,
-                                     const std::vector<KeypointObservation>& observations,
-                                     const Eigen::Vector3d& start) {
-  Eigen::Vector3d X = start;
+// metres); the point that best reprojects weighs them as the pixels do. Its covariance is what
+// tells a point seen from nearly one direction (a far pole driven towards) from a fixed one.
+RefinedPoint RefineByReprojection(const std::vector<KeyframeState>& keyframes,
+                                  const PinholeRadtanCamera& camera,
+                                  const std::vector<KeypointObservation>& observations,
+                                  const Eigen::Vector3d& start) {
+  RefinedPoint refined{start};
+  Eigen::Vector3d& X = refined.p_world;
   ceres::Problem problem;
   for (const KeypointObservation& o : observations) {
     problem.AddResidualBlock(
@@ -57,7 +66,22 @@ Eigen::Vector3d RefineByReprojection(const std::vector<KeyframeState>& keyframes
   options.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  return summary.IsSolutionUsable() ? X : start;
+  if (!summary.IsSolutionUsable()) {
+    X = start;
+    return refined;
+  }
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;  // 3 x 3, and honest when near singular
+  covariance_options.null_space_rank = -1;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{X.data(), X.data()}};
+  Eigen::Matrix3d cov;
+  if (covariance.Compute(blocks, &problem) &&
+      covariance.GetCovarianceBlock(X.data(), X.data(), cov.data())) {
+    const double largest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(2);
+    refined.max_sigma_m = std::sqrt(std::max(largest, 0.0));
+  }
+  return refined;
 }
 
 }  // namespace
@@ -101,6 +125,7 @@ std::string TriangulationOptions::Check() const {
   if (!(min_parallax_deg > 0.0)) return "min_parallax_deg must be > 0";
   if (!(max_depth_m > 0.0)) return "max_depth_m must be > 0";
   if (!(max_reprojection_px > 0.0)) return "max_reprojection_px must be > 0";
+  if (!(max_sigma_m > 0.0)) return "max_sigma_m must be > 0";
   return "";
 }
 
@@ -166,7 +191,9 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
       X.reset();
     }
     if (!X || static_cast<int>(l.observations.size()) < options.min_observations) continue;
-    X = RefineByReprojection(keyframes, camera, l.observations, *X);
+    const RefinedPoint refined = RefineByReprojection(keyframes, camera, l.observations, *X);
+    if (!(refined.max_sigma_m <= options.max_sigma_m)) continue;
+    X = refined.p_world;
     // The anchor is the keyframe nearest the point, where a pixel's noise moves it least.
     int anchor = -1;
     double depth = std::numeric_limits<double>::infinity();
@@ -314,7 +341,8 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
   }
 
   Result<BatchSolveStats> solve =
-      SolveBatch(&problem, options.max_iterations, options.threads, "semantic bundle adjustment");
+      SolveBatch(&problem, options.max_iterations, options.threads, "semantic bundle adjustment",
+                 BatchLinearSolver::kSparseSchur);
   if (!solve.ok()) return solve.error();
   summary.solve = solve.value();
   return summary;

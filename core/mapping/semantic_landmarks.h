@@ -53,6 +53,9 @@ struct TriangulationOptions {
   double min_parallax_deg = 1.0;  // between the most different rays
   double max_depth_m = 60.0;      // in the anchor keyframe
   double max_reprojection_px = 4.0;
+  // Points whose position is less certain than this (largest standard deviation, poses known,
+  // the detections' sigmas) stay out of the map: a far pole seen from nearly one direction.
+  double max_sigma_m = 0.25;
   std::string Check() const;
 };
 
@@ -64,8 +67,9 @@ std::optional<Eigen::Vector3d> TriangulateRays(const std::vector<SE3>& T_world_c
 
 /// Triangulates every landmark with enough parallax from the keyframe poses, drops the
 /// observations that disagree with the result (beyond max_reprojection_px and 3 sigma) and
-/// triangulates again from the rest, refines the point by its reprojections, and sets its
-/// inverse-depth state in the keyframe nearest the point. Returns how many were triangulated.
+/// triangulates again from the rest, refines the point by its reprojections, keeps it when its
+/// position is certain to max_sigma_m, and sets its inverse-depth state in the keyframe nearest
+/// the point. Returns how many were triangulated.
 int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
                          const PinholeRadtanCamera& camera,
                          const TriangulationOptions& options,

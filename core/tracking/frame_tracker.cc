@@ -22,25 +22,6 @@ double Length(const std::vector<Eigen::Vector2d>& line) {
   return length;
 }
 
-// The overlap of `line`'s band with the other's, integrated along `line`: at each sample the two
-// bands (both `width` wide) share max(0, width - d) across, d the distance between centre lines.
-double BandOverlap(const std::vector<Eigen::Vector2d>& line,
-                   const std::vector<Eigen::Vector2d>& other,
-                   double width) {
-  constexpr double kStepPx = 2.0;
-  double overlap = 0.0;
-  for (size_t i = 0; i + 1 < line.size(); ++i) {
-    const Eigen::Vector2d d = line[i + 1] - line[i];
-    const double len = d.norm();
-    const int n = std::max(1, static_cast<int>(std::ceil(len / kStepPx)));
-    for (int k = 0; k < n; ++k) {
-      const Eigen::Vector2d p = line[i] + (k + 0.5) / n * d;
-      overlap += std::max(0.0, width - PolylineDistance(p, other)) * len / n;
-    }
-  }
-  return overlap;
-}
-
 struct Box {
   Eigen::Vector2d lo, hi;
 };
@@ -51,6 +32,76 @@ Box BoundsOf(const std::vector<Eigen::Vector2d>& points) {
     b.hi = b.hi.cwiseMax(p);
   }
   return b;
+}
+
+// A polyline's segments binned in square cells as wide as the band: a point's distance to the
+// line, when under the width, is found among the segments of its cell and the eight around it
+// (the nearest point lies within one cell). Farther points get a distance of at least the width.
+class NearSegments {
+ public:
+  NearSegments(const std::vector<Eigen::Vector2d>& line, double cell) : line_(line), cell_(cell) {
+    const Box b = BoundsOf(line);
+    lo_ = b.lo;
+    cols_ = static_cast<int>((b.hi.x() - lo_.x()) / cell_) + 1;
+    rows_ = static_cast<int>((b.hi.y() - lo_.y()) / cell_) + 1;
+    cells_.resize(static_cast<size_t>(cols_) * rows_);
+    for (size_t i = 0; i < std::max<size_t>(1, line.size() - 1); ++i) {
+      const Box s = BoundsOf({line[i], line[std::min(i + 1, line.size() - 1)]});
+      const Eigen::Vector2i from = Cell(s.lo), to = Cell(s.hi);
+      for (int y = from.y(); y <= to.y(); ++y) {
+        for (int x = from.x(); x <= to.x(); ++x) cells_[y * cols_ + x].push_back(i);
+      }
+    }
+  }
+
+  double Distance(const Eigen::Vector2d& p) const {
+    double best = kNoMatch;
+    const Eigen::Vector2i c = Cell(p);
+    for (int y = std::max(0, c.y() - 1); y <= std::min(rows_ - 1, c.y() + 1); ++y) {
+      for (int x = std::max(0, c.x() - 1); x <= std::min(cols_ - 1, c.x() + 1); ++x) {
+        for (size_t i : cells_[y * cols_ + x]) {
+          best = std::min(best,
+                          SegmentDistance(p, line_[i], line_[std::min(i + 1, line_.size() - 1)]));
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  Eigen::Vector2i Cell(const Eigen::Vector2d& p) const {
+    // Clamped a cell beyond the grid: far points then find nothing within the width anyway.
+    const auto index = [&](double v, int n) {
+      return static_cast<int>(std::clamp(std::floor(v / cell_), -2.0, n + 1.0));
+    };
+    return {index(p.x() - lo_.x(), cols_), index(p.y() - lo_.y(), rows_)};
+  }
+
+  const std::vector<Eigen::Vector2d>& line_;
+  double cell_;
+  Eigen::Vector2d lo_;
+  int cols_ = 0, rows_ = 0;
+  std::vector<std::vector<size_t>> cells_;
+};
+
+// The overlap of `line`'s band with the other's, integrated along `line`: at each sample the two
+// bands (both `width` wide) share max(0, width - d) across, d the distance between centre lines.
+double BandOverlap(const std::vector<Eigen::Vector2d>& line,
+                   const std::vector<Eigen::Vector2d>& other,
+                   double width) {
+  constexpr double kStepPx = 2.0;
+  const NearSegments near(other, width);
+  double overlap = 0.0;
+  for (size_t i = 0; i + 1 < line.size(); ++i) {
+    const Eigen::Vector2d d = line[i + 1] - line[i];
+    const double len = d.norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / kStepPx)));
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d p = line[i] + (k + 0.5) / n * d;
+      overlap += std::max(0.0, width - near.Distance(p)) * len / n;
+    }
+  }
+  return overlap;
 }
 
 std::vector<Eigen::Vector2d> KeypointPixels(const ObjectDetection& o) {

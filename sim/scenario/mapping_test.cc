@@ -119,8 +119,10 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   }
   std::vector<SemanticLandmark> landmarks = CollectLandmarks(by_keyframe);
   LandmarkErrors errors;
-  errors.triangulated =
-      TriangulateLandmarks(keyframes, calibration.camera, TriangulationOptions{}, &landmarks);
+  const MappingOptions mapping;  // the job's triangulation: loose before merging, strict after
+  TriangulationOptions candidates = mapping.triangulation;
+  candidates.max_sigma_m = mapping.candidate_max_sigma_m;
+  errors.triangulated = TriangulateLandmarks(keyframes, calibration.camera, candidates, &landmarks);
   std::vector<Eigen::Vector4d> planes(
       keyframes.size(), PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
   std::vector<VerticalPlane> poles;
@@ -132,7 +134,7 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   SEMROAD_CHECK(summary.ok()) << summary.error().message;
   // Sec. II-G: tracks of one entity merged, triangulated again, lanes rebuilt, adjusted again.
   const ReidentificationSummary reid = MergeReidentified(keyframes, {}, &landmarks);
-  TriangulateLandmarks(keyframes, calibration.camera, TriangulationOptions{}, &landmarks);
+  TriangulateLandmarks(keyframes, calibration.camera, mapping.triangulation, &landmarks);
   lanes = BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
   const auto merged = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes, &landmarks,
                                            &lanes, &planes, &poles);
@@ -240,8 +242,8 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   constexpr double kExactMedianTolM = 0.02;
   EXPECT_LT(errors.Median(), kExactMedianTolM);
   // Lane splines against the world's contours (sampled every 0.5 m, the nearest contour with its
-  // paint on the same side). Measured: median 1.9 cm, RMS 6.1 cm, 98.6 % within 0.2 m; the RMS
-  // comes from the 1.4 % farther off. The bounds hold the median to twice the measured level and
+  // paint on the same side). Measured: median 2.0 cm, RMS 10.5 cm, 97.0 % within 0.2 m; the RMS
+  // comes from the 3 % farther off. The bounds hold the median to twice the measured level and
   // the share within 0.2 m just under it.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.04);
@@ -252,18 +254,18 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
 
 TEST(SemanticMappingTest, TableINoiseKeypointsLandNearTheWorldsKeypoints) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
-  // 0.087 m median after re-identification, short of the 5 cm. The
-  // floor keeps what was reached; far poles seen along the direction of travel (sign poles:
-  // 0.9 m median) are what is left to improve.
+  // 0.039 m median after re-identification, held to the 5 cm. The map keeps the points
+  // certain to 0.25 m: 81 of the window's 131 (the far poles seen along the direction of travel,
+  // 0.9 m median before, stay out), so the count is held to 60.
   const LandmarkErrors errors = MapWindow(OracleOptions{});
-  ASSERT_GT(errors.all.size(), 100u);
-  constexpr double kMedianFloorM = 0.09;
-  EXPECT_LT(errors.Median(), kMedianFloorM);
-  // Lanes with Table I's 0.5 px sample noise: measured median 3.7 cm, 94.8 % within 0.2 m.
+  ASSERT_GT(errors.all.size(), 60u);
+  constexpr double kMedianTolM = 0.05;
+  EXPECT_LT(errors.Median(), kMedianTolM);
+  // Lanes with Table I's 0.5 px sample noise: measured median 2.6 cm, 96.8 % within 0.2 m.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.06);
   EXPECT_GT(errors.map.lanes_within_20cm, 0.90);
-  // Measured precision 8/8, recall 8/12 pairs of tracks.
+  // Measured precision 6/6, recall 6/7 pairs of tracks.
   ExpectMergesRight(errors);
 }
 
