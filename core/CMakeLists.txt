@@ -28,6 +28,7 @@ add_library(semroad_core
   plot/top_view_canvas.cc
   mapping/lane_landmarks.cc
   mapping/mapping_pipeline.cc
+  mapping/plane_eval.cc
   mapping/reidentification.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
@@ -61,6 +62,7 @@ if(SEMROAD_BUILD_TESTS)
     geometry/pinhole_camera_test.cc
     geometry/random_test.cc
     map/observer_index_test.cc
+    mapping/plane_eval_test.cc
     map/semantic_map_test.cc
     geometry/se3_test.cc
   )

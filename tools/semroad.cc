@@ -17,6 +17,7 @@
 #include "core/io/dataset.h"
 #include "core/map/map_view.h"
 #include "core/mapping/mapping_pipeline.h"
+#include "core/mapping/plane_eval.h"
 #include "core/perception/image_detector.h"
 #include "sim/assets/scene_assets.h"
 #include "sim/oracle/oracle_detector.h"
@@ -302,6 +303,7 @@ int Map(int argc, char** argv) {
   if (!args->options.count("report")) return 0;
   const std::string report = args->options.at("report");
   std::optional<semroad::MapErrors> errors;
+  std::optional<semroad::PlaneErrors> plane_errors;
   if (truth) {
     // What the file holds is judged, at its stored precision.
     const auto stored = semroad::ReadSemanticMap(out);
@@ -310,9 +312,11 @@ int Map(int argc, char** argv) {
       return 1;
     }
     errors = semroad::EvaluateMap(stored.value(), *truth);
+    plane_errors = semroad::EvaluatePlanes(dataset.value(), result.value(), *truth);
   }
   if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report, &sizes,
-                                                 errors ? &*errors : nullptr);
+                                                 errors ? &*errors : nullptr,
+                                                 plane_errors ? &*plane_errors : nullptr);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;

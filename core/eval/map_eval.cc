@@ -39,19 +39,6 @@ SemanticClass ClassOf(const json& o) {
   return *c;
 }
 
-MapErrors::Stats StatsOf(std::vector<double> errors) {
-  MapErrors::Stats s;
-  s.count = static_cast<int>(errors.size());
-  if (errors.empty()) return s;
-  double sum2 = 0.0;
-  for (double e : errors) sum2 += e * e;
-  s.rms_m = std::sqrt(sum2 / errors.size());
-  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-  s.median_m = errors[errors.size() / 2];
-  s.max_m = *std::max_element(errors.begin(), errors.end());
-  return s;
-}
-
 // The true contour segments in square cells, for nearest-contour queries within a cell's size.
 class ContourGrid {
  public:
@@ -95,6 +82,19 @@ class ContourGrid {
 
 }  // namespace
 
+MapErrors::Stats StatsOf(std::vector<double> errors) {
+  MapErrors::Stats s;
+  s.count = static_cast<int>(errors.size());
+  if (errors.empty()) return s;
+  double sum2 = 0.0;
+  for (double e : errors) sum2 += e * e;
+  s.rms_m = std::sqrt(sum2 / errors.size());
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  s.median_m = errors[errors.size() / 2];
+  s.max_m = *std::max_element(errors.begin(), errors.end());
+  return s;
+}
+
 Result<WorldTruth> ReadWorldTruth(const std::string& dir) {
   WorldTruth truth;
   const std::string entities_path = dir + "/entities.json", lanes_path = dir + "/lanes.json";
@@ -109,7 +109,8 @@ Result<WorldTruth> ReadWorldTruth(const std::string& dir) {
       at = entities_path + ": entity " + std::to_string(e.at("instance_id").get<int>());
       const SemanticClass c = ClassOf(e);
       for (const json& k : e.at("keypoints"))
-        truth.keypoints.push_back({c, k.at("index").get<int>(), PointOf(k.at("p"))});
+        truth.keypoints.push_back(
+            {c, k.at("index").get<int>(), e.at("instance_id").get<int>(), PointOf(k.at("p"))});
     }
     at = lanes_path + ": lanes";
     for (const json& l : lanes->at("lanes")) {
@@ -130,7 +131,7 @@ Result<WorldTruth> ReadWorldTruth(const std::string& dir) {
       for (const json& d : l.at("dashes")) {
         int index = 0;
         for (const json& p : d.at("corners"))
-          truth.keypoints.push_back({SemanticClass::kLaneDashed, index++, PointOf(p)});
+          truth.keypoints.push_back({SemanticClass::kLaneDashed, index++, -1, PointOf(p)});
       }
     }
   } catch (const std::exception& e) {

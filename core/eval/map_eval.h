@@ -20,7 +20,8 @@ namespace semroad {
 struct WorldTruth {
   struct Keypoint {
     SemanticClass semantic_class = SemanticClass::kRoad;
-    int index = 0;  // keypoint index, or dash corner 0-3 for kLaneDashed
+    int index = 0;         // keypoint index, or dash corner 0-3 for kLaneDashed
+    int instance_id = -1;  // the entity's; -1 for dash corners
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
   };
   struct Contour {
@@ -46,6 +47,9 @@ struct MapErrors {
   double lane_length_m = 0.0;  // of the splines
   double lanes_within_20cm = 0.0;  // fraction of the spline points within 0.2 m of a contour
 };
+
+/// The median, RMS and largest of `errors`.
+MapErrors::Stats StatsOf(std::vector<double> errors);
 
 /// Every landmark and spline of the map against the truth. Splines are judged over their whole
 /// length between the first and last on-curve control points.

@@ -13,6 +13,7 @@
 #include "core/common/file_io.h"
 #include "core/estimation/manifolds.h"
 #include "core/io/tum.h"
+#include "core/mapping/plane_eval.h"
 #include "core/tracking/frame_motion.h"
 
 namespace semroad {
@@ -232,7 +233,8 @@ Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
                           const std::string& dir,
                           const MapSizes* map_sizes,
-                          const MapErrors* map_errors) {
+                          const MapErrors* map_errors,
+                          const PlaneErrors* plane_errors) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir + ": cannot create folder: " + ec.message()};
@@ -359,6 +361,27 @@ Status WriteMappingReport(const Dataset& dataset,
     std::snprintf(line, sizeof(line),
                   "\n%.0f m of lane splines, %.1f %% within 0.2 m of a contour\n\n",
                   map_errors->lane_length_m, 100.0 * map_errors->lanes_within_20cm);
+    summary += line;
+  }
+  if (plane_errors != nullptr) {
+    const PlaneErrors& p = *plane_errors;
+    j["plane_errors"] = {{"ground_keyframes", p.ground_keyframes},
+                         {"ground_normal_median_deg", p.ground_normal_median_deg},
+                         {"ground_normal_max_deg", p.ground_normal_max_deg},
+                         {"ground_offset_median_m", p.ground_offset.median_m},
+                         {"ground_offset_rms_m", p.ground_offset.rms_m},
+                         {"ground_offset_max_m", p.ground_offset.max_m},
+                         {"poles", p.pole_distance.count},
+                         {"pole_distance_median_m", p.pole_distance.median_m},
+                         {"pole_distance_max_m", p.pole_distance.max_m}};
+    std::snprintf(line, sizeof(line),
+                  "| planes against the world | count | median | max |\n|---|---|---|---|\n"
+                  "| ground normal | %d keyframes | %.2f deg | %.2f deg |\n"
+                  "| ground offset | %d keyframes | %.3f m | %.3f m |\n"
+                  "| pole plane to its pole | %d poles | %.3f m | %.3f m |\n\n",
+                  p.ground_keyframes, p.ground_normal_median_deg, p.ground_normal_max_deg,
+                  p.ground_keyframes, p.ground_offset.median_m, p.ground_offset.max_m,
+                  p.pole_distance.count, p.pole_distance.median_m, p.pole_distance.max_m);
     summary += line;
   }
   summary += "| class | landmarks |\n|---|---|\n";

@@ -74,11 +74,14 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
 /// report.json and summary.md; with ground truth in the dataset, the trajectory's errors
 /// against it (of the IMU frame, at the keyframe times).
 /// `map_sizes`, if given, adds the map file's size per section and per km of road; `map_errors`,
-/// the map's landmark and lane errors against the world's ground truth.
+/// the map's landmark and lane errors against the world's ground truth; `plane_errors`, the
+/// ground and pole planes' (plane_eval.h).
+struct PlaneErrors;
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
                           const std::string& dir,
                           const MapSizes* map_sizes = nullptr,
-                          const MapErrors* map_errors = nullptr);
+                          const MapErrors* map_errors = nullptr,
+                          const PlaneErrors* plane_errors = nullptr);
 
 }  // namespace semroad

@@ -1,0 +1,130 @@
+#include "core/mapping/plane_eval.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <unordered_map>
+
+namespace semroad {
+namespace {
+
+// The true camera pose at a keyframe time (the simulator's ground truth holds every frame time).
+std::optional<SE3> TrueCameraPose(const Dataset& d, int64_t t_ns) {
+  const auto it = std::lower_bound(d.ground_truth.begin(), d.ground_truth.end(), t_ns,
+                                   [](const GroundTruthState& s, int64_t t) { return s.t_ns < t; });
+  constexpr int64_t kMatchNs = 3'000'000;
+  if (it == d.ground_truth.end() || it->t_ns - t_ns > kMatchNs) return std::nullopt;
+  const SE3 T_imu_cam = Inverse(d.imu_calibration.T_body_imu) * d.camera_calibration.T_body_cam;
+  return MakeSE3(it->q_world_imu, it->p_world_imu) * T_imu_cam;
+}
+
+// True road surface points (lane contours) in 10 m cells, for the points near a keyframe.
+class RoadPoints {
+ public:
+  explicit RoadPoints(const WorldTruth& truth) {
+    for (const WorldTruth::Contour& c : truth.contours) {
+      for (const Eigen::Vector3d& p : c.points) cells_[Key(Cell(p.x()), Cell(p.y()))].push_back(p);
+    }
+  }
+  std::vector<Eigen::Vector3d> Within(const Eigen::Vector3d& centre, double radius) const {
+    std::vector<Eigen::Vector3d> out;
+    for (int64_t x = Cell(centre.x() - radius); x <= Cell(centre.x() + radius); ++x) {
+      for (int64_t y = Cell(centre.y() - radius); y <= Cell(centre.y() + radius); ++y) {
+        const auto it = cells_.find(Key(x, y));
+        if (it == cells_.end()) continue;
+        for (const Eigen::Vector3d& p : it->second) {
+          if ((p - centre).head<2>().norm() <= radius) out.push_back(p);
+        }
+      }
+    }
+    return out;
+  }
+
+ private:
+  static constexpr double kCellM = 10.0;
+  static int64_t Cell(double v) { return static_cast<int64_t>(std::floor(v / kCellM)); }
+  static int64_t Key(int64_t x, int64_t y) { return x * 2000003 + y; }
+  std::unordered_map<int64_t, std::vector<Eigen::Vector3d>> cells_;
+};
+
+// Where a ground plane is judged: the road the camera looks at, where its points are lifted.
+constexpr double kNearestM = 3.0, kFarthestM = 20.0, kLateralM = 8.0;
+// The true points must spread across (two lines 2 m apart at least) to fix the plane's tilt.
+constexpr double kMinAcrossM2 = 1.0;
+constexpr int kMinRoadPoints = 20;
+
+}  // namespace
+
+PlaneErrors EvaluatePlanes(const Dataset& dataset,
+                           const MappingResult& result,
+                           const WorldTruth& truth) {
+  PlaneErrors out;
+  const RoadPoints road(truth);
+  std::vector<double> normal_deg, offset_m;
+  for (size_t k = 0; k < result.keyframes.size() && k < result.ground_planes.size(); ++k) {
+    const std::optional<SE3> T_true = TrueCameraPose(dataset, result.keyframes[k].t_ns);
+    if (!T_true) continue;
+    std::vector<Eigen::Vector3d> seen;
+    for (const Eigen::Vector3d& p : road.Within(T_true->translation(), kFarthestM + kLateralM)) {
+      const Eigen::Vector3d c = Inverse(*T_true) * p;
+      if (c.z() >= kNearestM && c.z() <= kFarthestM && std::abs(c.x()) <= kLateralM)
+        seen.push_back(p);
+    }
+    if (static_cast<int>(seen.size()) < kMinRoadPoints) continue;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : seen) centroid += p;
+    centroid /= static_cast<double>(seen.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& p : seen) scatter += (p - centroid) * (p - centroid).transpose();
+    scatter /= static_cast<double>(seen.size());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    if (eig.eigenvalues()(1) < kMinAcrossM2) continue;
+    const Eigen::Vector3d true_normal = eig.eigenvectors().col(0);
+    // The estimated plane, n^T x + d = 0 in the keyframe's estimated camera, in the world.
+    const SE3 T_est = result.keyframes[k].T_world_cam();
+    const Eigen::Vector4d& G = result.ground_planes[k];
+    const Eigen::Vector3d n_world = T_est.linear() * G.head<3>();
+    const double d_world = G(3) - n_world.dot(T_est.translation());
+    normal_deg.push_back(std::acos(std::min(1.0, std::abs(n_world.dot(true_normal)))) * 180.0 /
+                         M_PI);
+    offset_m.push_back(std::abs(n_world.dot(centroid) + d_world));
+  }
+  out.ground_keyframes = static_cast<int>(normal_deg.size());
+  const MapErrors::Stats normals = StatsOf(normal_deg);
+  out.ground_normal_median_deg = normals.median_m;
+  out.ground_normal_max_deg = normals.max_m;
+  out.ground_offset = StatsOf(offset_m);
+
+  // Poles: the instance most of a plane's points lie nearest to (same class and index).
+  std::vector<double> pole_m;
+  for (const VerticalPlane& V : result.poles) {
+    std::map<int, int> votes;
+    for (const SemanticLandmark& l : result.landmarks) {
+      if (l.track_id != V.track_id || !IsPoleClass(l.semantic_class)) continue;
+      const Eigen::Vector3d p = l.PointInWorld(result.keyframes);
+      const WorldTruth::Keypoint* nearest = nullptr;
+      for (const WorldTruth::Keypoint& t : truth.keypoints) {
+        if (t.semantic_class != l.semantic_class || t.index != l.index) continue;
+        if (!nearest || (t.p_world - p).norm() < (nearest->p_world - p).norm()) nearest = &t;
+      }
+      if (nearest) votes[nearest->instance_id]++;
+    }
+    if (votes.empty()) continue;
+    const int instance = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
+                           return a.second < b.second;
+                         })->first;
+    const Eigen::Vector2d n(std::cos(V.phi_e[0]), std::sin(V.phi_e[0]));
+    double farthest = 0.0;
+    for (const WorldTruth::Keypoint& t : truth.keypoints) {
+      if (t.instance_id == instance)
+        farthest = std::max(farthest, std::abs(n.dot(t.p_world.head<2>()) + V.phi_e[1]));
+    }
+    pole_m.push_back(farthest);
+  }
+  out.pole_distance = StatsOf(pole_m);
+  return out;
+}
+
+}  // namespace semroad

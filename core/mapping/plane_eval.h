@@ -1,0 +1,31 @@
+#pragma once
+
+// The mapping's planes against the world (Sec. II-F's G and V_a are estimated, not stored in the
+// map, so they are judged from the mapping result): each keyframe's ground plane against the
+// true road it looks at, each pole's vertical plane against its pole's true keypoints.
+
+#include "core/eval/map_eval.h"
+#include "core/io/dataset.h"
+#include "core/mapping/mapping_pipeline.h"
+
+namespace semroad {
+
+struct PlaneErrors {
+  // Per keyframe that sees enough of the road (true lane contours 3-20 m ahead, spread across):
+  // the angle between its plane's normal and the normal of the plane fitted to those true points,
+  // and the distance of their centroid from its plane.
+  int ground_keyframes = 0;
+  double ground_normal_median_deg = 0.0, ground_normal_max_deg = 0.0;
+  MapErrors::Stats ground_offset;
+  // Per pole plane: the farthest true keypoint of the pole it was fitted to (the instance most
+  // of its points lie nearest to) from the plane.
+  MapErrors::Stats pole_distance;
+};
+
+/// Judges the result's ground and pole planes; the dataset's ground truth gives the true camera
+/// pose of each keyframe (keyframes without it are skipped).
+PlaneErrors EvaluatePlanes(const Dataset& dataset,
+                           const MappingResult& result,
+                           const WorldTruth& truth);
+
+}  // namespace semroad

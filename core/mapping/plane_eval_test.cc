@@ -1,0 +1,91 @@
+// Plane errors on a flat straight road: two lines 3.5 m apart on z = 0, a camera 1.5 m above it
+// looking down the road, a pole beside it.
+
+#include "core/mapping/plane_eval.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/geometry/se3.h"
+
+namespace semroad {
+namespace {
+
+struct FlatRoad {
+  Dataset dataset;
+  MappingResult result;
+  WorldTruth truth;
+  SE3 T_world_cam;
+
+  FlatRoad() {
+    // The camera looks along world x: its z is x, its x is -y, its y is -z.
+    Eigen::Matrix3d R;
+    R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    dataset.camera_calibration.T_body_cam = MakeSE3(Eigen::Quaterniond(R), {0.0, 0.0, 1.5});
+    GroundTruthState s;
+    s.t_ns = 0;
+    dataset.ground_truth.push_back(s);
+    T_world_cam = dataset.camera_calibration.T_body_cam;
+    KeyframeState k;
+    k.q_world_cam = Eigen::Quaterniond(T_world_cam.linear());
+    k.p_world_cam = T_world_cam.translation();
+    result.keyframes.push_back(k);
+    // z = 0 in the camera: n_c = R^T (0, 0, 1), d_c = (0, 0, 1) . t = 1.5.
+    result.ground_planes.push_back(
+        (Eigen::Vector4d() << R.transpose() * Eigen::Vector3d::UnitZ(), 1.5).finished());
+    for (double y : {-1.75, 1.75}) {
+      WorldTruth::Contour c;
+      for (double x = 0.0; x <= 30.0; x += 0.5) c.points.emplace_back(x, y, 0.0);
+      truth.contours.push_back(c);
+    }
+    // A street lamp at x = 10 whose arm reaches 0.3 m farther along x than its pole.
+    for (const auto& [index, p] : std::vector<std::pair<int, Eigen::Vector3d>>{
+             {0, {10.0, 4.0, 0.0}}, {1, {10.0, 4.0, 8.0}}, {2, {10.3, 4.0, 8.0}}}) {
+      truth.keypoints.push_back({SemanticClass::kStreetLamp, index, 3, p});
+    }
+    // Its base, mapped 5 cm off, and the pole's plane x = 10 (normal (1, 0), offset -10).
+    SemanticLandmark base;
+    base.track_id = 5;
+    base.semantic_class = SemanticClass::kStreetLamp;
+    base.index = 0;
+    base.anchor = 0;
+    base.triangulated = true;
+    const Eigen::Vector3d p_cam = Inverse(T_world_cam) * Eigen::Vector3d(10.05, 4.0, 0.0);
+    base.point << p_cam.x() / p_cam.z(), p_cam.y() / p_cam.z(), 1.0 / p_cam.z();
+    result.landmarks.push_back(base);
+    result.poles.push_back({5, Eigen::Vector2d(0.0, -10.0)});
+  }
+};
+
+TEST(PlaneEvalTest, TrueGroundPlaneHasNoErrorAndATiltedOneItsTilt) {
+  FlatRoad road;
+  PlaneErrors e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  ASSERT_EQ(e.ground_keyframes, 1);
+  // Flat true points fit their plane exactly: only rounding is left.
+  EXPECT_NEAR(e.ground_normal_median_deg, 0.0, 1e-6);
+  EXPECT_NEAR(e.ground_offset.median_m, 0.0, 1e-9);
+
+  // The plane tilted by 1 degree about the camera's x axis (pitch), through the camera's foot.
+  const Eigen::Matrix3d tilt = ExpSO3(Eigen::Vector3d(M_PI / 180.0, 0.0, 0.0));
+  const Eigen::Vector3d n_c = tilt * road.result.ground_planes[0].head<3>();
+  const Eigen::Vector3d foot_cam = road.result.ground_planes[0].head<3>() * -1.5;
+  road.result.ground_planes[0] << n_c, -n_c.dot(foot_cam);
+  e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  EXPECT_NEAR(e.ground_normal_median_deg, 1.0, 1e-6);
+  // The true points in view (3 to 20 m ahead) have their centroid 11.5 m ahead: the tilted plane
+  // passes it about tan(1 deg) x 11.5 m = 0.2 m off.
+  EXPECT_GT(e.ground_offset.median_m, 0.15);
+  EXPECT_LT(e.ground_offset.median_m, 0.25);
+}
+
+TEST(PlaneEvalTest, PolePlaneIsJudgedByItsPolesFarthestKeypoint) {
+  const FlatRoad road;
+  const PlaneErrors e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  ASSERT_EQ(e.pole_distance.count, 1);
+  // The arm's end lies 0.3 m off the plane x = 10; the base and top lie on it.
+  EXPECT_NEAR(e.pole_distance.max_m, 0.3, 1e-12);
+}
+
+}  // namespace
+}  // namespace semroad
