@@ -144,17 +144,25 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
   MapErrors out;
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_class;
+  std::map<size_t, int> mapped;  // true keypoint -> landmarks matched to it within kMatchedM
   for (const MapLandmark& l : map.landmarks) {
     double best = std::numeric_limits<double>::infinity();
-    for (const WorldTruth::Keypoint& k : truth.keypoints) {
-      if (k.semantic_class == l.semantic_class && k.index == l.index)
-        best = std::min(best, (k.p_world - l.p_world).norm());
+    size_t nearest = 0;
+    for (size_t i = 0; i < truth.keypoints.size(); ++i) {
+      const WorldTruth::Keypoint& k = truth.keypoints[i];
+      if (k.semantic_class != l.semantic_class || k.index != l.index) continue;
+      if (const double d = (k.p_world - l.p_world).norm(); d < best) {
+        best = d;
+        nearest = i;
+      }
     }
     if (!std::isfinite(best)) continue;  // a class the world does not have
+    if (best <= MapErrors::kMatchedM) mapped[nearest]++;
     all.push_back(best);
     by_class[SemanticClassName(l.semantic_class)].push_back(best);
   }
   out.landmarks = StatsOf(all);
+  for (const auto& [keypoint, count] : mapped) out.duplicated_keypoints += count > 1;
   for (auto& [name, errors] : by_class) out.landmarks_by_class[name] = StatsOf(errors);
 
   const ContourGrid grid(truth.contours);

@@ -43,6 +43,10 @@ struct MapErrors {
   };
   Stats landmarks;  // every landmark to the nearest true keypoint of its class and index
   std::map<std::string, Stats> landmarks_by_class;
+  // True keypoints that more than one landmark lies within kMatchedM of: what re-identification
+  // left unmerged (one point mapped twice, from two passes or two tracks).
+  static constexpr double kMatchedM = 0.5;
+  int duplicated_keypoints = 0;
   Stats lanes;                 // spline points every 0.5 m to the nearest true contour of its side
   double lane_length_m = 0.0;  // of the splines
   double lanes_within_20cm = 0.0;  // fraction of the spline points within 0.2 m of a contour

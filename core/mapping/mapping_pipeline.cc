@@ -346,6 +346,7 @@ Status WriteMappingReport(const Dataset& dataset,
     e["landmarks"] = stats(map_errors->landmarks);
     for (const auto& [name, s] : map_errors->landmarks_by_class)
       e["landmarks_by_class"][name] = stats(s);
+    e["duplicated_keypoints"] = map_errors->duplicated_keypoints;
     e["lanes"] = stats(map_errors->lanes);
     e["lane_length_m"] = map_errors->lane_length_m;
     e["lanes_within_20cm"] = map_errors->lanes_within_20cm;
@@ -359,8 +360,10 @@ Status WriteMappingReport(const Dataset& dataset,
     for (const auto& [name, s] : map_errors->landmarks_by_class) row("  " + name, s);
     row("lane splines, every 0.5 m", map_errors->lanes);
     std::snprintf(line, sizeof(line),
-                  "\n%.0f m of lane splines, %.1f %% within 0.2 m of a contour\n\n",
-                  map_errors->lane_length_m, 100.0 * map_errors->lanes_within_20cm);
+                  "\n%.0f m of lane splines, %.1f %% within 0.2 m of a contour; %d true keypoints "
+                  "mapped twice (within 0.5 m)\n\n",
+                  map_errors->lane_length_m, 100.0 * map_errors->lanes_within_20cm,
+                  map_errors->duplicated_keypoints);
     summary += line;
   }
   if (plane_errors != nullptr) {

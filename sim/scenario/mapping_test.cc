@@ -177,10 +177,10 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   errors.map = EvaluateMap(stored.value(), ReadWorldTruth(truth_dir).value());
   std::filesystem::remove_all(truth_dir);
   printf(
-      "map: landmarks median %.3f m; lanes %.0f m, RMS %.3f m, median %.3f m, %.1f %% within "
-      "0.2 m\n",
-      errors.map.landmarks.median_m, errors.map.lane_length_m, errors.map.lanes.rms_m,
-      errors.map.lanes.median_m, 100.0 * errors.map.lanes_within_20cm);
+      "map: landmarks median %.3f m, %d true keypoints mapped twice; lanes %.0f m, RMS %.3f m, "
+      "median %.3f m, %.1f %% within 0.2 m\n",
+      errors.map.landmarks.median_m, errors.map.duplicated_keypoints, errors.map.lane_length_m,
+      errors.map.lanes.rms_m, errors.map.lanes.median_m, 100.0 * errors.map.lanes_within_20cm);
 
   std::map<std::pair<int, int>, Eigen::Vector3d> truth_points;
   for (const Entity& e : w.world.entities) {
@@ -226,6 +226,8 @@ void ExpectMergesRight(const LandmarkErrors& e) {
   EXPECT_GT(e.merged_pairs, 4);
   EXPECT_EQ(e.merged_right, e.merged_pairs);
   EXPECT_GE(e.same_merged, 0.6 * e.same_pairs);
+  // And the map holds no true keypoint twice (two landmarks within 0.5 m of it): measured none.
+  EXPECT_EQ(e.map.duplicated_keypoints, 0);
 }
 
 // The two noise levels are two tests, so ctest runs them side by side (each renders the window).
