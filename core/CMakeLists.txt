@@ -13,11 +13,13 @@ add_library(semroad_core
   geometry/geodesy.cc
   geometry/ground_plane.cc
   geometry/hungarian.cc
+  geometry/mesh.cc
   geometry/marking_shapes.cc
   geometry/pinhole_camera.cc
   geometry/random.cc
   geometry/se3.cc
   io/csv.cc
+  io/glb_builder.cc
   io/dataset.cc
   io/frame_labels.cc
   io/messages.cc
@@ -44,7 +46,7 @@ add_library(semroad_core
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test

@@ -23,7 +23,6 @@ add_library(semroad_sim
   world/gltf_export.cc
   world/ground_truth_io.cc
   world/objects.cc
-  world/mesh.cc
   world/road_geometry.cc
   world/road_markings.cc
   world/road_network.cc

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/world/mesh.h"
+#include "core/geometry/mesh.h"
 
 namespace semroad::testing {
 
@@ -28,7 +28,7 @@ class HeightQuery {
  public:
   explicit HeightQuery(double cell_m = 5.0) : cell_m_(cell_m) {}
 
-  void Add(const sim::Mesh& mesh) {
+  void Add(const Mesh& mesh) {
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       const int id = static_cast<int>(triangles_.size());
       triangles_.push_back({mesh.positions[mesh.indices[t]], mesh.positions[mesh.indices[t + 1]],

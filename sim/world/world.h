@@ -10,7 +10,7 @@
 
 #include "core/common/semantic_class.h"
 #include "core/geometry/geodesy.h"
-#include "sim/world/mesh.h"
+#include "core/geometry/mesh.h"
 #include "sim/world/road_geometry.h"
 
 namespace semroad::sim {

@@ -1,4 +1,4 @@
-#include "sim/world/mesh.h"
+#include "core/geometry/mesh.h"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 
 #include "core/common/check.h"
 
-namespace semroad::sim {
+namespace semroad {
 
 void Mesh::Append(const Mesh& other) {
   const uint32_t offset = static_cast<uint32_t>(positions.size());
@@ -152,4 +152,4 @@ Mesh MakeSlab(const std::vector<Eigen::Vector3d>& polygon, double thickness_m) {
   return m;
 }
 
-}  // namespace semroad::sim
+}  // namespace semroad

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace semroad::sim {
+namespace semroad {
 
 /// A triangle mesh in world coordinates (double, so kilometres from the origin keep millimetres);
 /// counter-clockwise triangles seen from outside, one normal per vertex.
@@ -44,4 +44,4 @@ Mesh MakeEllipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& radii);
 /// A convex polygon (in its own plane) extruded by `thickness_m` along its normal, both faces.
 Mesh MakeSlab(const std::vector<Eigen::Vector3d>& polygon, double thickness_m);
 
-}  // namespace semroad::sim
+}  // namespace semroad
