@@ -24,6 +24,7 @@ add_library(semroad_core
   io/frame_labels.cc
   io/messages.cc
   io/tum.cc
+  map/map_gltf.cc
   map/map_view.cc
   map/observer_index.cc
   map/semantic_map.cc
@@ -63,6 +64,7 @@ if(SEMROAD_BUILD_TESTS)
     tracking/ground_reprojection_test.cc
     geometry/pinhole_camera_test.cc
     geometry/random_test.cc
+    map/map_gltf_test.cc
     map/observer_index_test.cc
     mapping/plane_eval_test.cc
     map/semantic_map_test.cc

@@ -69,6 +69,7 @@ grep -q '"rmse_m"' "$work/map_a/report.json" || fail "map: no trajectory error i
 grep -q '"map_errors"' "$work/map_a/report.json" || fail "map: no errors against the world in report.json"
 "$semroad" view "$work/map_a.smap" --out "$work/view" > /dev/null || fail "view"
 [ -s "$work/view/topview.png" ] || fail "view: topview.png missing"
+"$node" "$src/tools/gltf_validator/validate.js" "$work/view/map.glb" || fail "view: glTF validator"
 if "$semroad" view "$work/map_a/report.json" --out "$work/view_none" 2> "$work/view.err"; then
   fail "view of a file that is no map accepted"
 fi

@@ -15,6 +15,7 @@
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
 #include "core/io/dataset.h"
+#include "core/map/map_gltf.h"
 #include "core/map/map_view.h"
 #include "core/mapping/mapping_pipeline.h"
 #include "core/mapping/plane_eval.h"
@@ -352,8 +353,13 @@ int View(int argc, char** argv) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;
   }
-  std::printf("wrote %s: %zu observers, %zu landmarks, %zu lane splines\n", path.c_str(),
-              map->observers.size(), map->landmarks.size(), map->splines.size());
+  const std::string glb = dir + "/map.glb";
+  if (const auto s = semroad::WriteMapGlb(map.value(), glb); !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  std::printf("wrote %s and %s: %zu observers, %zu landmarks, %zu lane splines\n", path.c_str(),
+              glb.c_str(), map->observers.size(), map->landmarks.size(), map->splines.size());
   return 0;
 }
 

@@ -53,13 +53,20 @@ int GlbBuilder::Material(SemanticClass c, bool yellow) {
   const auto it = materials_.find(key);
   if (it != materials_.end()) return it->second;
   const Look look = LookOf(c, yellow);
+  return materials_[key] =
+             ColorMaterial(std::string(SemanticClassName(c)) + (yellow ? "_yellow" : ""), look.r,
+                           look.g, look.b, look.roughness);
+}
+
+int GlbBuilder::ColorMaterial(
+    const std::string& name, double r, double g, double b, double roughness) {
   tinygltf::Material m;
-  m.name = std::string(SemanticClassName(c)) + (yellow ? "_yellow" : "");
-  m.pbrMetallicRoughness.baseColorFactor = {look.r, look.g, look.b, 1.0};
+  m.name = name;
+  m.pbrMetallicRoughness.baseColorFactor = {r, g, b, 1.0};
   m.pbrMetallicRoughness.metallicFactor = 0.0;
-  m.pbrMetallicRoughness.roughnessFactor = look.roughness;
+  m.pbrMetallicRoughness.roughnessFactor = roughness;
   model_.materials.push_back(m);
-  return materials_[key] = static_cast<int>(model_.materials.size()) - 1;
+  return static_cast<int>(model_.materials.size()) - 1;
 }
 
 int GlbBuilder::TexturedMaterial(const std::string& texture,

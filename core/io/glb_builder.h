@@ -25,6 +25,8 @@ class GlbBuilder {
   /// The material of a class (created once): its base colour and roughness; yellow for yellow
   /// paint.
   int Material(SemanticClass c, bool yellow);
+  /// A new plain material of that base colour (linear RGB) and roughness.
+  int ColorMaterial(const std::string& name, double r, double g, double b, double roughness);
   /// A material that draws a texture, embedded once as the PNG `png_of` makes, white-lit.
   int TexturedMaterial(const std::string& texture, const std::function<std::string()>& png_of);
   /// Adds the parts (mesh, material) as one glTF mesh relative to their bounds' centre (floats
