@@ -66,6 +66,7 @@ if(SEMROAD_BUILD_TESTS)
     geometry/random_test.cc
     map/map_gltf_test.cc
     map/observer_index_test.cc
+    mapping/semantic_landmarks_test.cc
     mapping/plane_eval_test.cc
     map/semantic_map_test.cc
     geometry/se3_test.cc
