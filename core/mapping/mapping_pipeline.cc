@@ -377,13 +377,14 @@ Status WriteMappingReport(const Dataset& dataset,
                          {"poles", p.pole_distance.count},
                          {"pole_distance_median_m", p.pole_distance.median_m},
                          {"pole_distance_max_m", p.pole_distance.max_m}};
-    std::snprintf(line, sizeof(line),
-                  "| planes against the world | count | median | max |\n|---|---|---|---|\n"
-                  "| ground normal | %d keyframes | %.2f deg | %.2f deg |\n"
-                  "| ground offset | %d keyframes | %.3f m | %.3f m |\n"
-                  "| pole plane to its pole | %d poles | %.3f m | %.3f m |\n\n",
-                  p.ground_keyframes, p.ground_normal_median_deg, p.ground_normal_max_deg,
-                  p.ground_keyframes, p.ground_offset.median_m, p.ground_offset.max_m,
+    summary += "| planes against the world | count | median | max |\n|---|---|---|---|\n";
+    std::snprintf(line, sizeof(line), "| ground normal | %d keyframes | %.2f deg | %.2f deg |\n",
+                  p.ground_keyframes, p.ground_normal_median_deg, p.ground_normal_max_deg);
+    summary += line;
+    std::snprintf(line, sizeof(line), "| ground offset | %d keyframes | %.3f m | %.3f m |\n",
+                  p.ground_keyframes, p.ground_offset.median_m, p.ground_offset.max_m);
+    summary += line;
+    std::snprintf(line, sizeof(line), "| pole plane to its pole | %d poles | %.3f m | %.3f m |\n\n",
                   p.pole_distance.count, p.pole_distance.median_m, p.pole_distance.max_m);
     summary += line;
   }
