@@ -24,6 +24,7 @@ std::string MappingOptions::Check() const {
   if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
+  if (first_adjustment_iterations < 1) return "first_adjustment_iterations must be >= 1";
   if (!(candidate_max_sigma_m >= triangulation.max_sigma_m))
     return "candidate_max_sigma_m must be >= triangulation.max_sigma_m";
   if (const std::string s = lanes.Check(); !s.empty()) return "lanes: " + s;
@@ -112,8 +113,10 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
            << " landmark candidates triangulated, " << result.lanes.size() << " lanes from "
            << lane_tracks.size() << " lane tracks\n  bundle adjustment" << std::flush;
   end_stage("triangulation and lanes");
+  SemanticBundleOptions first_bundle = options.bundle;
+  first_bundle.max_iterations = options.first_adjustment_iterations;
   Result<SemanticBundleSummary> ba =
-      AdjustSemanticBundle(dataset, options.bundle, &result.keyframes, &landmarks, &result.lanes,
+      AdjustSemanticBundle(dataset, first_bundle, &result.keyframes, &landmarks, &result.lanes,
                            &result.ground_planes, &result.poles);
   if (!ba.ok()) return ba.error();
   result.bundle = ba.value();

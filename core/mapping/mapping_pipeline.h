@@ -34,6 +34,10 @@ struct MappingOptions {
   double candidate_max_sigma_m = 2.0;
   LaneOptions lanes;
   SemanticBundleOptions bundle;
+  // The first adjustment only readies poses, planes and points for re-identification (RTK has
+  // the poses to centimetres already); the second runs to convergence. On 40 s of town_loop, 5
+  // iterations instead of 32 left the map as accurate and the job 45 -> 30 s.
+  int first_adjustment_iterations = 5;
   ReidentificationOptions reidentification;
   std::string Check() const;
 };

@@ -129,15 +129,17 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
   std::vector<LaneLandmark> lanes =
       BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
-  const auto summary = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes,
-                                            &landmarks, &lanes, &planes, &poles);
+  SemanticBundleOptions first_bundle = mapping.bundle;
+  first_bundle.max_iterations = mapping.first_adjustment_iterations;
+  const auto summary =
+      AdjustSemanticBundle(dataset, first_bundle, &keyframes, &landmarks, &lanes, &planes, &poles);
   SEMROAD_CHECK(summary.ok()) << summary.error().message;
   // Sec. II-G: tracks of one entity merged, triangulated again, lanes rebuilt, adjusted again.
   const ReidentificationSummary reid = MergeReidentified(keyframes, {}, &landmarks);
   TriangulateLandmarks(keyframes, calibration.camera, mapping.triangulation, &landmarks);
   lanes = BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
-  const auto merged = AdjustSemanticBundle(dataset, SemanticBundleOptions{}, &keyframes, &landmarks,
-                                           &lanes, &planes, &poles);
+  const auto merged = AdjustSemanticBundle(dataset, mapping.bundle, &keyframes, &landmarks, &lanes,
+                                           &planes, &poles);
   SEMROAD_CHECK(merged.ok()) << merged.error().message;
   printf("re-identification: %d entities into %d; %zu lanes of %d samples from %zu tracks\n",
          reid.entities_before, reid.entities_after, lanes.size(), merged->lane_samples,
@@ -244,8 +246,8 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   constexpr double kExactMedianTolM = 0.02;
   EXPECT_LT(errors.Median(), kExactMedianTolM);
   // Lane splines against the world's contours (sampled every 0.5 m, the nearest contour with its
-  // paint on the same side). Measured: median 2.0 cm, RMS 10.5 cm, 97.0 % within 0.2 m; the RMS
-  // comes from the 3 % farther off. The bounds hold the median to twice the measured level and
+  // paint on the same side). Measured: median 2.3 cm, RMS 7.0 cm, 97.4 % within 0.2 m; the RMS
+  // comes from the 2.6 % farther off. The bounds hold the median to twice the measured level and
   // the share within 0.2 m just under it.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.04);
@@ -256,7 +258,7 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
 
 TEST(SemanticMappingTest, TableINoiseKeypointsLandNearTheWorldsKeypoints) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
-  // 0.039 m median after re-identification, held to the 5 cm. The map keeps the points
+  // 0.041 m median after re-identification, held to the 5 cm. The map keeps the points
   // certain to 0.25 m: 81 of the window's 131 (the far poles seen along the direction of travel,
   // 0.9 m median before, stay out), so the count is held to 60.
   const LandmarkErrors errors = MapWindow(OracleOptions{});
