@@ -14,6 +14,7 @@ add_library(semroad_core
   geometry/ground_plane.cc
   geometry/hungarian.cc
   geometry/mesh.cc
+  geometry/point_grid.cc
   geometry/marking_shapes.cc
   geometry/pinhole_camera.cc
   geometry/random.cc

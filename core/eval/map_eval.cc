@@ -140,23 +140,32 @@ Result<WorldTruth> ReadWorldTruth(const std::string& dir) {
   return truth;
 }
 
+const WorldTruth::Keypoint* NearestKeypoint(const WorldTruth& truth,
+                                            SemanticClass semantic_class,
+                                            int index,
+                                            const Eigen::Vector3d& p_world) {
+  const WorldTruth::Keypoint* nearest = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  for (const WorldTruth::Keypoint& k : truth.keypoints) {
+    if (k.semantic_class != semantic_class || k.index != index) continue;
+    if (const double d = (k.p_world - p_world).norm(); d < best) {
+      best = d;
+      nearest = &k;
+    }
+  }
+  return nearest;
+}
+
 MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
   MapErrors out;
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_class;
-  std::map<size_t, int> mapped;  // true keypoint -> landmarks matched to it within kMatchedM
+  std::map<const WorldTruth::Keypoint*, int> mapped;  // landmarks within kMatchedM of each
   for (const MapLandmark& l : map.landmarks) {
-    double best = std::numeric_limits<double>::infinity();
-    size_t nearest = 0;
-    for (size_t i = 0; i < truth.keypoints.size(); ++i) {
-      const WorldTruth::Keypoint& k = truth.keypoints[i];
-      if (k.semantic_class != l.semantic_class || k.index != l.index) continue;
-      if (const double d = (k.p_world - l.p_world).norm(); d < best) {
-        best = d;
-        nearest = i;
-      }
-    }
-    if (!std::isfinite(best)) continue;  // a class the world does not have
+    const WorldTruth::Keypoint* nearest =
+        NearestKeypoint(truth, l.semantic_class, l.index, l.p_world);
+    if (nearest == nullptr) continue;  // a class the world does not have
+    const double best = (nearest->p_world - l.p_world).norm();
     if (best <= MapErrors::kMatchedM) mapped[nearest]++;
     all.push_back(best);
     by_class[SemanticClassName(l.semantic_class)].push_back(best);

@@ -52,6 +52,12 @@ struct MapErrors {
   double lanes_within_20cm = 0.0;  // fraction of the spline points within 0.2 m of a contour
 };
 
+/// The true keypoint of that class and index nearest to `p_world`; null when the world has none.
+const WorldTruth::Keypoint* NearestKeypoint(const WorldTruth& truth,
+                                            SemanticClass semantic_class,
+                                            int index,
+                                            const Eigen::Vector3d& p_world);
+
 /// The median, RMS and largest of `errors`.
 MapErrors::Stats StatsOf(std::vector<double> errors);
 

@@ -225,4 +225,15 @@ Value::Object EntityExtras(SemanticClass c, int instance_id, const std::string& 
   return extras;
 }
 
+Value::Object GeoreferenceExtras(const GeodeticPosition& origin) {
+  Value::Object o;
+  o["latitude_deg"] = Value(origin.latitude_deg);
+  o["longitude_deg"] = Value(origin.longitude_deg);
+  o["altitude_m"] = Value(origin.altitude_m);
+  Value::Object extras;
+  extras["origin"] = Value(std::move(o));
+  extras["frame"] = Value(std::string("ENU about origin; the root node turns it y-up"));
+  return extras;
+}
+
 }  // namespace semroad

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/common/semantic_class.h"
+#include "core/geometry/geodesy.h"
 #include "core/geometry/mesh.h"
 
 namespace semroad {
@@ -60,5 +61,8 @@ tinygltf::Value::Object EntityExtras(SemanticClass c,
                                      int instance_id,
                                      const std::string& subtype = "",
                                      int road = -1);
+
+/// A scene's extras for a georeferenced ENU frame: the origin and a note on the frame.
+tinygltf::Value::Object GeoreferenceExtras(const GeodeticPosition& origin);
 
 }  // namespace semroad

@@ -89,13 +89,7 @@ std::string MapToGlb(const SemanticMap& map) {
   children.push_back(builder.Node(
       "observers", {{&observers, builder.ColorMaterial("observer", 0.9, 0.1, 0.6, 0.5)}},
       std::move(observer_extras)));
-  Value::Object origin;
-  origin["latitude_deg"] = Value(map.origin.latitude_deg);
-  origin["longitude_deg"] = Value(map.origin.longitude_deg);
-  origin["altitude_m"] = Value(map.origin.altitude_m);
-  Value::Object scene_extras;
-  scene_extras["origin"] = Value(std::move(origin));
-  scene_extras["frame"] = Value(std::string("ENU about origin; the root node turns it y-up"));
+  Value::Object scene_extras = GeoreferenceExtras(map.origin);
   return builder.Finish(children, "map", std::move(scene_extras));
 }
 

@@ -5,10 +5,9 @@
 // query reads the few cells around the fix instead of every observer of a city's map.
 
 #include <Eigen/Core>
-#include <cstdint>
-#include <unordered_map>
 #include <vector>
 
+#include "core/geometry/point_grid.h"
 #include "core/map/semantic_map.h"
 
 namespace semroad {
@@ -22,12 +21,7 @@ class ObserverIndex {
   std::vector<int> Within(const Eigen::Vector3d& p_world, double radius_m) const;
 
  private:
-  int64_t Cell(double v) const;
-  static int64_t Key(int64_t x, int64_t y) { return x * 1000003 + y; }
-
-  std::vector<Eigen::Vector2d> positions_;
-  double cell_m_;
-  std::unordered_map<int64_t, std::vector<int>> cells_;
+  PointGrid2d grid_;
 };
 
 }  // namespace semroad

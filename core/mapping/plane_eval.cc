@@ -5,7 +5,8 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <unordered_map>
+
+#include "core/geometry/point_grid.h"
 
 namespace semroad {
 namespace {
@@ -20,33 +21,31 @@ std::optional<SE3> TrueCameraPose(const Dataset& d, int64_t t_ns) {
   return MakeSE3(it->q_world_imu, it->p_world_imu) * T_imu_cam;
 }
 
-// True road surface points (lane contours) in 10 m cells, for the points near a keyframe.
+// True road surface points (lane contours), for the points near a keyframe.
 class RoadPoints {
  public:
-  explicit RoadPoints(const WorldTruth& truth) {
-    for (const WorldTruth::Contour& c : truth.contours) {
-      for (const Eigen::Vector3d& p : c.points) cells_[Key(Cell(p.x()), Cell(p.y()))].push_back(p);
-    }
-  }
+  explicit RoadPoints(const WorldTruth& truth)
+      : points_(Gather(truth)), grid_(Horizontal(points_), 10.0) {}
   std::vector<Eigen::Vector3d> Within(const Eigen::Vector3d& centre, double radius) const {
     std::vector<Eigen::Vector3d> out;
-    for (int64_t x = Cell(centre.x() - radius); x <= Cell(centre.x() + radius); ++x) {
-      for (int64_t y = Cell(centre.y() - radius); y <= Cell(centre.y() + radius); ++y) {
-        const auto it = cells_.find(Key(x, y));
-        if (it == cells_.end()) continue;
-        for (const Eigen::Vector3d& p : it->second) {
-          if ((p - centre).head<2>().norm() <= radius) out.push_back(p);
-        }
-      }
-    }
+    for (int i : grid_.Within(centre.head<2>(), radius)) out.push_back(points_[i]);
     return out;
   }
 
  private:
-  static constexpr double kCellM = 10.0;
-  static int64_t Cell(double v) { return static_cast<int64_t>(std::floor(v / kCellM)); }
-  static int64_t Key(int64_t x, int64_t y) { return x * 2000003 + y; }
-  std::unordered_map<int64_t, std::vector<Eigen::Vector3d>> cells_;
+  static std::vector<Eigen::Vector3d> Gather(const WorldTruth& truth) {
+    std::vector<Eigen::Vector3d> points;
+    for (const WorldTruth::Contour& c : truth.contours)
+      points.insert(points.end(), c.points.begin(), c.points.end());
+    return points;
+  }
+  static std::vector<Eigen::Vector2d> Horizontal(const std::vector<Eigen::Vector3d>& points) {
+    std::vector<Eigen::Vector2d> out;
+    for (const Eigen::Vector3d& p : points) out.push_back(p.head<2>());
+    return out;
+  }
+  std::vector<Eigen::Vector3d> points_;
+  PointGrid2d grid_;
 };
 
 // Where a ground plane is judged: the road the camera looks at, where its points are lifted.
@@ -103,12 +102,8 @@ PlaneErrors EvaluatePlanes(const Dataset& dataset,
     std::map<int, int> votes;
     for (const SemanticLandmark& l : result.landmarks) {
       if (l.track_id != V.track_id || !IsPoleClass(l.semantic_class)) continue;
-      const Eigen::Vector3d p = l.PointInWorld(result.keyframes);
-      const WorldTruth::Keypoint* nearest = nullptr;
-      for (const WorldTruth::Keypoint& t : truth.keypoints) {
-        if (t.semantic_class != l.semantic_class || t.index != l.index) continue;
-        if (!nearest || (t.p_world - p).norm() < (nearest->p_world - p).norm()) nearest = &t;
-      }
+      const WorldTruth::Keypoint* nearest =
+          NearestKeypoint(truth, l.semantic_class, l.index, l.PointInWorld(result.keyframes));
       if (nearest) votes[nearest->instance_id]++;
     }
     if (votes.empty()) continue;

@@ -33,13 +33,7 @@ std::string WorldToGlb(const World& world) {
     children.push_back(builder.Node(name, {{&m.mesh, builder.Material(m.semantic_class, m.yellow)}},
                                     std::move(extras)));
   }
-  Value::Object origin;
-  origin["latitude_deg"] = Value(world.options.origin.latitude_deg);
-  origin["longitude_deg"] = Value(world.options.origin.longitude_deg);
-  origin["altitude_m"] = Value(world.options.origin.altitude_m);
-  Value::Object scene_extras;
-  scene_extras["origin"] = Value(std::move(origin));
-  scene_extras["frame"] = Value(std::string("ENU about origin; the root node turns it y-up"));
+  Value::Object scene_extras = GeoreferenceExtras(world.options.origin);
   scene_extras["seed"] = Value(std::to_string(world.options.seed));  // 64 bits: not a JSON number
   return builder.Finish(children, "world", std::move(scene_extras));
 }
