@@ -48,10 +48,11 @@ add_library(semroad_core
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
+    common/parallel_for_test.cc
     geometry/catmull_rom_test.cc
     estimation/factors/factors_test.cc
     estimation/factors/spline_observation_factor_test.cc

@@ -1,6 +1,7 @@
 // The semroad command line: each subcommand parses its options, calls the library, reports.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -51,13 +52,14 @@ usage:
                                           results.json); DATASET_DIR is a dataset or a folder of
                                           them
   semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle]
-              [--truth WORLD_DIR/ground_truth]
+              [--truth WORLD_DIR/ground_truth] [--threads N]
                                           offline semantic mapping of a dataset (tracking, the
                                           GNSS-inertial trajectory, landmarks and lane splines
                                           adjusted in one batch, re-identification) into a map
                                           file; the report: DIR/trajectory.tum, landmarks.csv,
                                           report.json, summary.md; with --truth, the map's
-                                          landmark and lane errors against the world
+                                          landmark and lane errors against the world; N threads
+                                          (default 2) give the same map
   semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
                                           splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -258,12 +260,19 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
 }
 
 int Map(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"detector", "report", "out", "truth"});
+  const auto args = ParseArgs(argc, argv, 2, {"detector", "report", "out", "truth", "threads"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
-                 "[--detector image|oracle] [--truth WORLD_DIR/ground_truth]\n";
+                 "[--detector image|oracle] [--truth WORLD_DIR/ground_truth] [--threads N]\n";
     return 2;
   }
+  semroad::MappingOptions options;
+  const auto threads = NumberOption(args->options, "threads", options.threads);
+  if (!threads || *threads < 1 || *threads != std::floor(*threads) || *threads > 64) {
+    if (threads) std::cerr << "semroad: --threads: expected a whole number from 1 to 64\n";
+    return 2;
+  }
+  options.threads = static_cast<int>(*threads);
   std::optional<semroad::WorldTruth> truth;
   if (args->options.count("truth")) {
     auto t = semroad::ReadWorldTruth(args->options.at("truth"));
@@ -282,12 +291,11 @@ int Map(int argc, char** argv) {
   }
   std::unique_ptr<semroad::Detector> d = MakeDetector(*detector, dataset.value());
   std::cerr << "mapping " << dataset->dir << " with the " << *detector << " detector\n";
-  const auto result = semroad::RunMapping(dataset.value(), d.get(), {}, std::cerr);
+  const auto result = semroad::RunMapping(dataset.value(), d.get(), options, std::cerr);
   if (!result.ok()) {
     std::cerr << "semroad: " << result.error().message << "\n";
     return 1;
   }
-  const semroad::MappingOptions options;
   const semroad::SemanticMap map =
       semroad::BuildSemanticMap(dataset.value(), result.value(), options.observer_spacing_m);
   semroad::MapSizes sizes;

@@ -7,9 +7,11 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "core/common/check.h"
+#include "core/common/parallel_for.h"
 #include "core/estimation/batch_solve.h"
 #include "core/estimation/factors/spline_observation_factor.h"
 #include "core/geometry/ground_plane.h"
@@ -193,34 +195,73 @@ int Find(std::vector<int>& parent, int i) {
   return i;
 }
 
-// Eq. 6's association t of every sample refined alone, with the poses and the curve held.
+// Eq. 6's association t of every sample of a lane refined alone, with the poses and the curve
+// held.
 void RefineAssociations(const std::vector<KeyframeState>& keyframes,
                         const PinholeRadtanCamera& camera,
-                        std::vector<LaneLandmark>* lanes) {
+                        LaneLandmark* lane) {
   std::vector<KeyframeState> poses = keyframes;  // blocks Ceres may point at, held constant
   ceres::Problem problem;
-  for (LaneLandmark& lane : *lanes) {
-    std::vector<Eigen::Vector3d>& c = lane.spline.mutable_control();
-    for (size_t j = 0; j < lane.samples.size(); ++j) {
-      const LaneSampleObservation& s = lane.samples[j];
-      const int k = lane.spline.Segment(lane.t[j]);
-      KeyframeState& pose = poses[s.keyframe];
-      problem.AddResidualBlock(
-          SplineObservationFactor::Create(s.pixel, s.sigma_px, k, lane.spline.tension(), camera),
-          new ceres::CauchyLoss(1.0), pose.q_world_cam.coeffs().data(), pose.p_world_cam.data(),
-          c[k - 2].data(), c[k - 1].data(), c[k].data(), c[k + 1].data(), &lane.t[j]);
-      problem.SetParameterLowerBound(&lane.t[j], 0, k);
-      problem.SetParameterUpperBound(&lane.t[j], 0, k + 1.0);
-      problem.SetParameterBlockConstant(pose.q_world_cam.coeffs().data());
-      problem.SetParameterBlockConstant(pose.p_world_cam.data());
-    }
-    for (Eigen::Vector3d& p : c) {
-      if (problem.HasParameterBlock(p.data())) problem.SetParameterBlockConstant(p.data());
-    }
+  std::vector<Eigen::Vector3d>& c = lane->spline.mutable_control();
+  for (size_t j = 0; j < lane->samples.size(); ++j) {
+    const LaneSampleObservation& s = lane->samples[j];
+    const int k = lane->spline.Segment(lane->t[j]);
+    KeyframeState& pose = poses[s.keyframe];
+    problem.AddResidualBlock(
+        SplineObservationFactor::Create(s.pixel, s.sigma_px, k, lane->spline.tension(), camera),
+        new ceres::CauchyLoss(1.0), pose.q_world_cam.coeffs().data(), pose.p_world_cam.data(),
+        c[k - 2].data(), c[k - 1].data(), c[k].data(), c[k + 1].data(), &lane->t[j]);
+    problem.SetParameterLowerBound(&lane->t[j], 0, k);
+    problem.SetParameterUpperBound(&lane->t[j], 0, k + 1.0);
+    problem.SetParameterBlockConstant(pose.q_world_cam.coeffs().data());
+    problem.SetParameterBlockConstant(pose.p_world_cam.data());
+  }
+  for (Eigen::Vector3d& p : c) {
+    if (problem.HasParameterBlock(p.data())) problem.SetParameterBlockConstant(p.data());
   }
   if (problem.NumResidualBlocks() > 0) SolveBatch(&problem, 20, 1, "lane associations");
 }
 
+// One contour's spline from the lifted points of its tracks, and each sample associated with
+// it (std::nullopt when the fit fails or no sample is associated). `counts` gets the samples
+// left unassociated or ambiguous.
+std::optional<LaneLandmark> FitContour(const std::vector<const LiftedTrack*>& members,
+                                       const LaneOptions& o,
+                                       LaneSummary* counts) {
+  std::vector<Eigen::Vector3d> points;
+  for (const LiftedTrack* m : members)
+    points.insert(points.end(), m->points.begin(), m->points.end());
+  const std::optional<CatmullRomSpline> spline = FitSpline(points, o.fit);
+  if (!spline) return std::nullopt;  // shorter than half a control spacing
+  LaneLandmark lane;
+  lane.semantic_class = members.front()->track->semantic_class;
+  lane.spline = *spline;
+  double paint_left = 0.0;
+  for (const LiftedTrack* m : members) {
+    lane.track_ids.push_back(m->track->track_id);
+    for (size_t i = 0; i < m->points.size(); ++i) {
+      const CurveClosestPoint c = lane.spline.ClosestPoint(m->points[i]);
+      if (c.distance_m > o.max_association_m) {
+        ++counts->unassociated;
+        continue;
+      }
+      if (c.second_t && c.second_distance_m < o.ambiguity_ratio * c.distance_m) {
+        ++counts->ambiguous;
+        continue;
+      }
+      lane.samples.push_back(m->samples[i]);
+      lane.t.push_back(c.t);
+      const Eigen::Vector3d tangent = lane.spline.Derivative(c.t);
+      paint_left += m->to_paint.dot(Eigen::Vector2d(-tangent.y(), tangent.x()));
+    }
+  }
+  if (lane.samples.empty()) return std::nullopt;
+  std::sort(lane.track_ids.begin(), lane.track_ids.end());
+  lane.track_ids.erase(std::unique(lane.track_ids.begin(), lane.track_ids.end()),
+                       lane.track_ids.end());
+  lane.paint_left = paint_left > 0.0;
+  return lane;
+}
 }  // namespace
 
 std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
@@ -228,7 +269,8 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
                                      const std::vector<Eigen::Vector4d>& ground_planes,
                                      const PinholeRadtanCamera& camera,
                                      const LaneOptions& o,
-                                     LaneSummary* summary) {
+                                     LaneSummary* summary,
+                                     int threads) {
   SEMROAD_CHECK(o.Check().empty()) << o.Check();
   SEMROAD_CHECK(ground_planes.size() == keyframes.size()) << "one ground plane per keyframe";
   LaneSummary local;
@@ -251,44 +293,23 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
   std::map<int, std::vector<const LiftedTrack*>> groups;  // ordered by their first track
   for (size_t i = 0; i < lifted.size(); ++i) groups[Find(parent, i)].push_back(&lifted[i]);
 
+  // Each contour is fitted and associated on its own; the lanes keep the groups' order.
+  std::vector<std::vector<const LiftedTrack*>> contours;
+  for (auto& [root, members] : groups) contours.push_back(std::move(members));
+  std::vector<std::optional<LaneLandmark>> fitted(contours.size());
+  std::vector<LaneSummary> counts(contours.size());
+  ParallelFor(static_cast<int>(contours.size()), threads, [&](int i) {
+    fitted[i] = FitContour(contours[i], o, &counts[i]);
+    if (fitted[i]) RefineAssociations(keyframes, camera, &*fitted[i]);
+  });
   std::vector<LaneLandmark> lanes;
-  for (const auto& [root, members] : groups) {
-    std::vector<Eigen::Vector3d> points;
-    for (const LiftedTrack* m : members)
-      points.insert(points.end(), m->points.begin(), m->points.end());
-    const std::optional<CatmullRomSpline> spline = FitSpline(points, o.fit);
-    if (!spline) continue;  // shorter than half a control spacing
-    LaneLandmark lane;
-    lane.semantic_class = members.front()->track->semantic_class;
-    lane.spline = *spline;
-    double paint_left = 0.0;
-    for (const LiftedTrack* m : members) {
-      lane.track_ids.push_back(m->track->track_id);
-      for (size_t i = 0; i < m->points.size(); ++i) {
-        const CurveClosestPoint c = lane.spline.ClosestPoint(m->points[i]);
-        if (c.distance_m > o.max_association_m) {
-          ++out.unassociated;
-          continue;
-        }
-        if (c.second_t && c.second_distance_m < o.ambiguity_ratio * c.distance_m) {
-          ++out.ambiguous;
-          continue;
-        }
-        lane.samples.push_back(m->samples[i]);
-        lane.t.push_back(c.t);
-        const Eigen::Vector3d tangent = lane.spline.Derivative(c.t);
-        paint_left += m->to_paint.dot(Eigen::Vector2d(-tangent.y(), tangent.x()));
-      }
-    }
-    if (lane.samples.empty()) continue;
-    std::sort(lane.track_ids.begin(), lane.track_ids.end());
-    lane.track_ids.erase(std::unique(lane.track_ids.begin(), lane.track_ids.end()),
-                         lane.track_ids.end());
-    lane.paint_left = paint_left > 0.0;
-    out.samples += static_cast<int>(lane.samples.size());
-    lanes.push_back(std::move(lane));
+  for (size_t i = 0; i < contours.size(); ++i) {
+    out.unassociated += counts[i].unassociated;
+    out.ambiguous += counts[i].ambiguous;
+    if (!fitted[i]) continue;
+    out.samples += static_cast<int>(fitted[i]->samples.size());
+    lanes.push_back(std::move(*fitted[i]));
   }
-  RefineAssociations(keyframes, camera, &lanes);
   out.lanes = static_cast<int>(lanes.size());
   return lanes;
 }

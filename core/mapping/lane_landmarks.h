@@ -69,13 +69,15 @@ struct LaneSummary {
 
 /// Lifts the tracks' samples through the keyframes' ground planes ((n, d) in each camera), joins
 /// the tracks of one edge, fits a spline to each, associates every sample and refines its t
-/// alone against its pixel (Sec. II-F). Deterministic.
+/// alone against its pixel (Sec. II-F). Deterministic: contours are fitted on `threads` threads
+/// at once, with the same results.
 std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
                                      const std::vector<KeyframeState>& keyframes,
                                      const std::vector<Eigen::Vector4d>& ground_planes,
                                      const PinholeRadtanCamera& camera,
                                      const LaneOptions& options,
-                                     LaneSummary* summary = nullptr);
+                                     LaneSummary* summary = nullptr,
+                                     int threads = 1);
 
 /// Adds the lanes to a bundle adjustment (Sec. II-F): per sample the spline observation of Eq. 6
 /// and the coplanar prior of Eq. 7 in its keyframe's ground plane, both with `loss`; per spline

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -24,7 +25,9 @@ std::string MappingOptions::Check() const {
   if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
+  if (threads < 1) return "threads must be >= 1";
   if (first_adjustment_iterations < 1) return "first_adjustment_iterations must be >= 1";
+  if (second_adjustment_iterations < 1) return "second_adjustment_iterations must be >= 1";
   if (!(candidate_max_sigma_m >= triangulation.max_sigma_m))
     return "candidate_max_sigma_m must be >= triangulation.max_sigma_m";
   if (const std::string s = lanes.Check(); !s.empty()) return "lanes: " + s;
@@ -59,11 +62,20 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
                        options.tracker);
   std::vector<FrameDetections> by_keyframe(keyframe_times.size());
   int64_t previous = -1;
+  // The next frame is decoded while this one is tracked.
+  const auto frame_path = [&](size_t i) {
+    return dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
+  };
+  const auto read_frame = [&](size_t i) { return cv::imread(frame_path(i), cv::IMREAD_COLOR); };
+  const std::launch read_policy = options.threads > 1 ? std::launch::async : std::launch::deferred;
+  std::future<cv::Mat> next_image;
+  if (!dataset.frames.empty()) next_image = std::async(read_policy, read_frame, 0);
   for (size_t i = 0; i < dataset.frames.size(); ++i) {
     const CameraFrame& f = dataset.frames[i];
-    const std::string path = dataset.dir + "/mav0/cam0/data/" + f.filename;
-    const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-    if (image.empty()) return Error{path + ": cannot read the frame (mapping needs the images)"};
+    const cv::Mat image = next_image.get();
+    if (i + 1 < dataset.frames.size()) next_image = std::async(read_policy, read_frame, i + 1);
+    if (image.empty())
+      return Error{frame_path(i) + ": cannot read the frame (mapping needs the images)"};
     Result<FrameDetections> detections = detector->Detect(f.t_ns, image);
     if (!detections.ok()) return detections.error();
     SE3 T_cam_prevcam = SE3::Identity();
@@ -102,13 +114,13 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   result.landmark_candidates = static_cast<int>(landmarks.size());
   TriangulationOptions candidates = options.triangulation;
   candidates.max_sigma_m = options.candidate_max_sigma_m;
-  const int triangulated =
-      TriangulateLandmarks(result.keyframes, calibration.camera, candidates, &landmarks);
+  const int triangulated = TriangulateLandmarks(result.keyframes, calibration.camera, candidates,
+                                                &landmarks, options.threads);
   result.ground_planes.assign(result.keyframes.size(),
                               PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
   const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
   result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
-                            options.lanes, &result.lane_summary);
+                            options.lanes, &result.lane_summary, options.threads);
   progress << "  " << triangulated << " of " << landmarks.size()
            << " landmark candidates triangulated, " << result.lanes.size() << " lanes from "
            << lane_tracks.size() << " lane tracks\n  bundle adjustment" << std::flush;
@@ -128,16 +140,19 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   // one contour again), and everything adjusted again.
   result.reidentification =
       MergeReidentified(result.keyframes, options.reidentification, &landmarks);
-  TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks);
+  TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks,
+                       options.threads);
   result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
-                            options.lanes, &result.lane_summary);
+                            options.lanes, &result.lane_summary, options.threads);
   progress << "  re-identification: " << result.reidentification.entities_before
            << " entities into " << result.reidentification.entities_after << ", "
            << result.lanes.size() << " lanes of " << result.lane_summary.samples
            << " samples\n  second adjustment" << std::flush;
   end_stage("re-identification, triangulation and lanes");
+  SemanticBundleOptions second_bundle = options.bundle;
+  second_bundle.max_iterations = options.second_adjustment_iterations;
   Result<SemanticBundleSummary> merged =
-      AdjustSemanticBundle(dataset, options.bundle, &result.keyframes, &landmarks, &result.lanes,
+      AdjustSemanticBundle(dataset, second_bundle, &result.keyframes, &landmarks, &result.lanes,
                            &result.ground_planes, &result.poles);
   if (!merged.ok()) return merged.error();
   result.merged_bundle = merged.value();

@@ -35,10 +35,18 @@ struct MappingOptions {
   LaneOptions lanes;
   SemanticBundleOptions bundle;
   // The first adjustment only readies poses, planes and points for re-identification (RTK has
-  // the poses to centimetres already); the second runs to convergence. On 40 s of town_loop, 5
-  // iterations instead of 32 left the map as accurate and the job 45 -> 30 s.
+  // the poses to centimetres already). On 40 s of town_loop, 5 iterations instead of 32 left the
+  // map as accurate and the job 45 -> 30 s.
   int first_adjustment_iterations = 5;
+  // The second adjustment's last iterations move the map by less than a millimetre: on the
+  // whole town_loop drive, 12 instead of 30 (convergence) gave the same landmark, lane and plane
+  // errors, and the stage 230 -> 96 s.
+  int second_adjustment_iterations = 12;
   ReidentificationOptions reidentification;
+  // Threads for the work whose items are independent (reading images ahead of tracking,
+  // triangulating landmarks, fitting lanes): the map does not depend on it. The adjustments stay
+  // on one thread, as Ceres sums over threads in the order they finish.
+  int threads = 2;
   std::string Check() const;
 };
 

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "core/common/check.h"
+#include "core/common/parallel_for.h"
 #include "core/estimation/batch_solve.h"
 #include "core/estimation/factors/point_factors.h"
 #include "core/estimation/manifolds.h"
@@ -157,12 +158,13 @@ std::optional<Eigen::Vector3d> TriangulateRays(const std::vector<SE3>& T_world_c
 int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
                          const PinholeRadtanCamera& camera,
                          const TriangulationOptions& options,
-                         std::vector<SemanticLandmark>* landmarks) {
+                         std::vector<SemanticLandmark>* landmarks,
+                         int threads) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
-  int count = 0;
-  for (SemanticLandmark& l : *landmarks) {
+  ParallelFor(static_cast<int>(landmarks->size()), threads, [&](int index) {
+    SemanticLandmark& l = (*landmarks)[index];
     l.triangulated = false;
-    if (static_cast<int>(l.observations.size()) < options.min_observations) continue;
+    if (static_cast<int>(l.observations.size()) < options.min_observations) return;
     // Triangulate, drop the observations that disagree (beyond max_reprojection_px or 3 sigma),
     // and again from the rest.
     std::optional<Eigen::Vector3d> X;
@@ -190,9 +192,9 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
       if (all_kept) break;
       X.reset();
     }
-    if (!X || static_cast<int>(l.observations.size()) < options.min_observations) continue;
+    if (!X || static_cast<int>(l.observations.size()) < options.min_observations) return;
     const RefinedPoint refined = RefineByReprojection(keyframes, camera, l.observations, *X);
-    if (!(refined.max_sigma_m <= options.max_sigma_m)) continue;
+    if (!(refined.max_sigma_m <= options.max_sigma_m)) return;
     X = refined.p_world;
     // The anchor is the keyframe nearest the point, where a pixel's noise moves it least.
     int anchor = -1;
@@ -204,15 +206,15 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
         anchor = o.keyframe;
       }
     }
-    if (depth > options.max_depth_m) continue;
+    if (depth > options.max_depth_m) return;
     const Eigen::Vector3d p_anchor = Inverse(keyframes[anchor].T_world_cam()) * *X;
     l.anchor = anchor;
     l.point = Eigen::Vector3d(p_anchor.x() / p_anchor.z(), p_anchor.y() / p_anchor.z(),
                               1.0 / p_anchor.z());
     l.triangulated = true;
-    ++count;
-  }
-  return count;
+  });
+  return static_cast<int>(std::count_if(landmarks->begin(), landmarks->end(),
+                                        [](const SemanticLandmark& l) { return l.triangulated; }));
 }
 
 std::string SemanticBundleOptions::Check() const {

@@ -69,11 +69,13 @@ std::optional<Eigen::Vector3d> TriangulateRays(const std::vector<SE3>& T_world_c
 /// observations that disagree with the result (beyond max_reprojection_px and 3 sigma) and
 /// triangulates again from the rest, refines the point by its reprojections, keeps it when its
 /// position is certain to max_sigma_m, and sets its inverse-depth state in the keyframe nearest
-/// the point. Returns how many were triangulated.
+/// the point. Landmarks are independent: `threads` work on them at once, with the same results.
+/// Returns how many were triangulated.
 int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
                          const PinholeRadtanCamera& camera,
                          const TriangulationOptions& options,
-                         std::vector<SemanticLandmark>* landmarks);
+                         std::vector<SemanticLandmark>* landmarks,
+                         int threads = 1);
 
 struct SemanticBundleOptions {
   double cauchy_scale = 1.0;  // Cauchy loss on every semantic factor (Sec. II-F), whitened units

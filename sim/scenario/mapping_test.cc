@@ -138,8 +138,10 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   const ReidentificationSummary reid = MergeReidentified(keyframes, {}, &landmarks);
   TriangulateLandmarks(keyframes, calibration.camera, mapping.triangulation, &landmarks);
   lanes = BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
-  const auto merged = AdjustSemanticBundle(dataset, mapping.bundle, &keyframes, &landmarks, &lanes,
-                                           &planes, &poles);
+  SemanticBundleOptions second_bundle = mapping.bundle;
+  second_bundle.max_iterations = mapping.second_adjustment_iterations;
+  const auto merged =
+      AdjustSemanticBundle(dataset, second_bundle, &keyframes, &landmarks, &lanes, &planes, &poles);
   SEMROAD_CHECK(merged.ok()) << merged.error().message;
   printf("re-identification: %d entities into %d; %zu lanes of %d samples from %zu tracks\n",
          reid.entities_before, reid.entities_after, lanes.size(), merged->lane_samples,
