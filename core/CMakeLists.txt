@@ -33,6 +33,7 @@ add_library(semroad_core
   mapping/lane_landmarks.cc
   mapping/mapping_pipeline.cc
   mapping/plane_eval.cc
+  mapping/reidentification_eval.cc
   mapping/reidentification.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
@@ -70,6 +71,7 @@ if(SEMROAD_BUILD_TESTS)
     map/observer_index_test.cc
     mapping/semantic_landmarks_test.cc
     mapping/plane_eval_test.cc
+    mapping/reidentification_eval_test.cc
     map/semantic_map_test.cc
     geometry/se3_test.cc
   )

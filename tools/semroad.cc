@@ -20,6 +20,7 @@
 #include "core/map/map_view.h"
 #include "core/mapping/mapping_pipeline.h"
 #include "core/mapping/plane_eval.h"
+#include "core/mapping/reidentification_eval.h"
 #include "core/perception/image_detector.h"
 #include "sim/assets/scene_assets.h"
 #include "sim/oracle/oracle_detector.h"
@@ -313,6 +314,7 @@ int Map(int argc, char** argv) {
   const std::string report = args->options.at("report");
   std::optional<semroad::MapErrors> errors;
   std::optional<semroad::PlaneErrors> plane_errors;
+  std::optional<semroad::ReidentificationErrors> reidentification_errors;
   if (truth) {
     // What the file holds is judged, at its stored precision.
     const auto stored = semroad::ReadSemanticMap(out);
@@ -322,10 +324,17 @@ int Map(int argc, char** argv) {
     }
     errors = semroad::EvaluateMap(stored.value(), *truth);
     plane_errors = semroad::EvaluatePlanes(dataset.value(), result.value(), *truth);
+    auto merges = semroad::EvaluateReidentification(dataset.value(), result.value());
+    if (!merges.ok()) {
+      std::cerr << "semroad: " << merges.error().message << "\n";
+      return 1;
+    }
+    reidentification_errors = merges.value();
   }
-  if (const auto s = semroad::WriteMappingReport(dataset.value(), result.value(), report, &sizes,
-                                                 errors ? &*errors : nullptr,
-                                                 plane_errors ? &*plane_errors : nullptr);
+  if (const auto s = semroad::WriteMappingReport(
+          dataset.value(), result.value(), report, &sizes, errors ? &*errors : nullptr,
+          plane_errors ? &*plane_errors : nullptr,
+          reidentification_errors ? &*reidentification_errors : nullptr);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;

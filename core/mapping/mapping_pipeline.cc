@@ -15,6 +15,7 @@
 #include "core/estimation/manifolds.h"
 #include "core/io/tum.h"
 #include "core/mapping/plane_eval.h"
+#include "core/mapping/reidentification_eval.h"
 #include "core/tracking/frame_motion.h"
 
 namespace semroad {
@@ -161,6 +162,7 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   for (SemanticLandmark& l : landmarks) {
     if (l.triangulated) result.landmarks.push_back(std::move(l));
   }
+  result.keyframe_detections = std::move(by_keyframe);
   for (size_t k = 1; k < result.keyframes.size(); ++k) {
     result.distance_m +=
         (result.keyframes[k].p_world_cam - result.keyframes[k - 1].p_world_cam).norm();
@@ -252,7 +254,8 @@ Status WriteMappingReport(const Dataset& dataset,
                           const std::string& dir,
                           const MapSizes* map_sizes,
                           const MapErrors* map_errors,
-                          const PlaneErrors* plane_errors) {
+                          const PlaneErrors* plane_errors,
+                          const ReidentificationErrors* reidentification_errors) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir + ": cannot create folder: " + ec.message()};
@@ -404,6 +407,30 @@ Status WriteMappingReport(const Dataset& dataset,
     summary += line;
     std::snprintf(line, sizeof(line), "| pole plane to its pole | %d poles | %.3f m | %.3f m |\n\n",
                   p.pole_distance.count, p.pole_distance.median_m, p.pole_distance.max_m);
+    summary += line;
+  }
+  if (reidentification_errors != nullptr) {
+    const ReidentificationErrors& r = *reidentification_errors;
+    j["reidentification_errors"] = {{"tracks", r.tracks},
+                                    {"merged_pairs", r.merged_pairs},
+                                    {"merged_right", r.merged_right},
+                                    {"same_pairs", r.same_pairs},
+                                    {"same_merged", r.same_merged},
+                                    {"precision", r.Precision()},
+                                    {"recall", r.Recall()}};
+    summary += "| re-identification against the truth | pairs of tracks | share |\n|---|---|---|\n";
+    std::snprintf(line, sizeof(line),
+                  "| precision: merged pairs of one entity | %d of %d | %.2f %% |\n",
+                  r.merged_right, r.merged_pairs, 100.0 * r.Precision());
+    summary += line;
+    std::snprintf(line, sizeof(line),
+                  "| recall: pairs of one entity merged | %d of %d | %.2f %% |\n", r.same_merged,
+                  r.same_pairs, 100.0 * r.Recall());
+    summary += line;
+    std::snprintf(line, sizeof(line),
+                  "\n%d entity tracks judged, each by the true entity its detections matched in "
+                  "most keyframes\n\n",
+                  r.tracks);
     summary += line;
   }
   summary += "| class | landmarks |\n|---|---|\n";

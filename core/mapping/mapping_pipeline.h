@@ -52,7 +52,8 @@ struct MappingOptions {
 
 struct MappingResult {
   std::vector<KeyframeState> keyframes;
-  std::vector<SemanticLandmark> landmarks;  // the triangulated ones
+  std::vector<FrameDetections> keyframe_detections;  // per keyframe, with their track ids
+  std::vector<SemanticLandmark> landmarks;           // the triangulated ones
   std::vector<LaneLandmark> lanes;
   std::vector<Eigen::Vector4d> ground_planes;  // per keyframe, (n, d) in its camera
   std::vector<VerticalPlane> poles;
@@ -87,13 +88,16 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
 /// against it (of the IMU frame, at the keyframe times).
 /// `map_sizes`, if given, adds the map file's size per section and per km of road; `map_errors`,
 /// the map's landmark and lane errors against the world's ground truth; `plane_errors`, the
-/// ground and pole planes' (plane_eval.h).
+/// ground and pole planes' (plane_eval.h); `reidentification_errors`, the merges' precision and
+/// recall (reidentification_eval.h).
 struct PlaneErrors;
+struct ReidentificationErrors;
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
                           const std::string& dir,
                           const MapSizes* map_sizes = nullptr,
                           const MapErrors* map_errors = nullptr,
-                          const PlaneErrors* plane_errors = nullptr);
+                          const PlaneErrors* plane_errors = nullptr,
+                          const ReidentificationErrors* reidentification_errors = nullptr);
 
 }  // namespace semroad

@@ -11,9 +11,9 @@
 #include "core/estimation/gnss_inertial.h"
 #include "core/estimation/manifolds.h"
 #include "core/eval/map_eval.h"
-#include "core/eval/perception_eval.h"
 #include "core/mapping/mapping_pipeline.h"
 #include "core/mapping/reidentification.h"
+#include "core/mapping/reidentification_eval.h"
 #include "core/mapping/semantic_landmarks.h"
 #include "core/tracking/frame_motion.h"
 #include "core/tracking/frame_tracker.h"
@@ -60,10 +60,7 @@ const RenderedWindow& Window() {
 
 struct LandmarkErrors {
   int triangulated = 0;
-  // Re-identification against the truth instance each entity's track followed most, over pairs
-  // of tracks: merged pairs of one instance / merged pairs, and merged / all pairs of one
-  // instance.
-  int merged_pairs = 0, merged_right = 0, same_pairs = 0, same_merged = 0;
+  ReidentificationErrors merges;  // against the truth instance each track followed most
   MapErrors map;  // the map's landmarks and lanes against the world's ground truth files
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_class;
@@ -100,20 +97,13 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
       keyframes.begin() + (first - all_frames.begin()),
       keyframes.begin() + (first - all_frames.begin()) + static_cast<long>(w.frames.size()));
   std::vector<FrameDetections> by_keyframe(keyframes.size());
-  std::map<int, std::map<int64_t, int>> truth_votes;  // track -> truth instance -> frames
+  TrackTruthVotes truth_votes;
   for (size_t k = 0; k < w.frames.size(); ++k) {
     const SE3 T =
         k == 0 ? SE3::Identity() : motion.CameraMotion(w.times_ns[k - 1], w.times_ns[k]).value();
     const FrameDetections tracked =
         tracker.Track(w.frames[k].image, oracle.FromLabels(w.frames[k].labels), T).detections;
-    const DetectionTruthIds ids = TruthIdsOf(w.frames[k].labels, tracked, {});
-    for (size_t i = 0; i < ids.objects.size(); ++i) {
-      if (ids.objects[i] >= 0) truth_votes[tracked.objects[i].track_id][ids.objects[i]]++;
-    }
-    for (size_t i = 0; i < ids.corner_pairs.size(); ++i) {
-      if (ids.corner_pairs[i] >= 0)
-        truth_votes[tracked.corner_pairs[i].track_id][ids.corner_pairs[i]]++;
-    }
+    AddTruthVotes(w.frames[k].labels, tracked, &truth_votes);
     SEMROAD_CHECK(window_frames[k] == w.times_ns[k]);
     by_keyframe[k] = tracked;
   }
@@ -146,25 +136,10 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
   printf("re-identification: %d entities into %d; %zu lanes of %d samples from %zu tracks\n",
          reid.entities_before, reid.entities_after, lanes.size(), merged->lane_samples,
          lane_tracks.size());
-  const auto truth_of = [&](int track) {
-    const std::map<int64_t, int>& votes = truth_votes[track];
-    return std::max_element(votes.begin(), votes.end(),
-                            [](const auto& a, const auto& b) { return a.second < b.second; })
-        ->first;
-  };
-  for (auto a = reid.merged_into.begin(); a != reid.merged_into.end(); ++a) {
-    if (truth_votes[a->first].empty()) continue;
-    for (auto b = std::next(a); b != reid.merged_into.end(); ++b) {
-      if (truth_votes[b->first].empty()) continue;
-      const bool merged = a->second == b->second, same = truth_of(a->first) == truth_of(b->first);
-      errors.merged_pairs += merged;
-      errors.merged_right += merged && same;
-      errors.same_pairs += same;
-      errors.same_merged += merged && same;
-    }
-  }
-  printf("re-identification: precision %d/%d, recall %d/%d pairs of tracks\n", errors.merged_right,
-         errors.merged_pairs, errors.same_merged, errors.same_pairs);
+  const ReidentificationErrors merges = JudgeMerges(truth_votes, reid.merged_into);
+  errors.merges = merges;
+  printf("re-identification: precision %d/%d, recall %d/%d pairs of tracks\n", merges.merged_right,
+         merges.merged_pairs, merges.same_merged, merges.same_pairs);
 
   // The map as `semroad map` writes it, judged by the same code as `semroad map --truth`.
   MappingResult result;
@@ -191,22 +166,20 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
     for (const Keypoint& k : e.keypoints) truth_points[{e.instance_id, k.index}] = k.p_world;
   }
   for (const SemanticLandmark& l : landmarks) {
-    if (!l.triangulated || truth_votes[l.track_id].empty()) continue;
-    const auto best =
-        std::max_element(truth_votes[l.track_id].begin(), truth_votes[l.track_id].end(),
-                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    TruthEntity best;
+    if (!l.triangulated || !TruthOfTrack(truth_votes, l.track_id, &best)) continue;
     Eigen::Vector3d truth;
     if (l.semantic_class == SemanticClass::kLaneDashed) {
       // TruthIdsOf's dash end code: 2 (lane * 100000 + dash) + end.
-      const int lane = static_cast<int>(best->first / 2 / 100000);
-      const int dash = static_cast<int>(best->first / 2 % 100000);
+      const int lane = static_cast<int>(best.second / 2 / 100000);
+      const int dash = static_cast<int>(best.second / 2 % 100000);
       const auto marking =
           std::find_if(w.world.lanes.begin(), w.world.lanes.end(),
                        [&](const LaneMarking& m) { return m.instance_id == lane; });
       SEMROAD_CHECK(marking != w.world.lanes.end());
       truth = marking->dash_corners.at(dash).at(l.index);
     } else {
-      truth = truth_points.at({static_cast<int>(best->first), l.index});
+      truth = truth_points.at({static_cast<int>(best.second), l.index});
     }
     const double e = (l.PointInWorld(keyframes) - truth).norm();
     errors.all.push_back(e);
@@ -227,9 +200,9 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
 // Re-identification in the window (tracks lost and found again): every merge must be right;
 // recall is held to 60 % (the issue asks 99 % of both on a revisiting route, measured apart).
 void ExpectMergesRight(const LandmarkErrors& e) {
-  EXPECT_GT(e.merged_pairs, 4);
-  EXPECT_EQ(e.merged_right, e.merged_pairs);
-  EXPECT_GE(e.same_merged, 0.6 * e.same_pairs);
+  EXPECT_GT(e.merges.merged_pairs, 4);
+  EXPECT_EQ(e.merges.merged_right, e.merges.merged_pairs);
+  EXPECT_GE(e.merges.same_merged, 0.6 * e.merges.same_pairs);
   // And the map holds no true keypoint twice (two landmarks within 0.5 m of it): measured none.
   EXPECT_EQ(e.map.duplicated_keypoints, 0);
 }
