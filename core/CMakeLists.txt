@@ -72,6 +72,7 @@ if(SEMROAD_BUILD_TESTS)
     mapping/semantic_landmarks_test.cc
     mapping/plane_eval_test.cc
     mapping/reidentification_eval_test.cc
+    mapping/reidentification_test.cc
     map/semantic_map_test.cc
     geometry/se3_test.cc
   )

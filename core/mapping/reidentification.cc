@@ -32,13 +32,28 @@ struct Entity {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   std::set<int> keyframes;
   std::vector<size_t> landmarks;
+  std::map<int, Eigen::Vector3d> points;  // by keypoint index
 };
+
+// The median distance between the keypoints of one index that both entities hold (0 when they
+// share none: the centroids decide alone).
+double KeypointDistance(const Entity& a, const Entity& b) {
+  std::vector<double> d;
+  for (const auto& [index, p] : a.points) {
+    const auto q = b.points.find(index);
+    if (q != b.points.end()) d.push_back((p - q->second).norm());
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
 
 }  // namespace
 
 std::string ReidentificationOptions::Check() const {
   if (!(object_radius_m > 0.0)) return "object_radius_m must be > 0";
   if (!(dash_radius_m > 0.0)) return "dash_radius_m must be > 0";
+  if (!(object_keypoint_radius_m > 0.0)) return "object_keypoint_radius_m must be > 0";
   return "";
 }
 
@@ -55,7 +70,8 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     e.track_id = l.track_id;
     e.semantic_class = l.semantic_class;
     if (l.semantic_class == SemanticClass::kLaneDashed) e.dash_end = l.index >= 2;
-    e.centroid += l.PointInWorld(keyframes);
+    e.points[l.index] = l.PointInWorld(keyframes);
+    e.centroid += e.points[l.index];
     for (const KeypointObservation& o : l.observations) e.keyframes.insert(o.keyframe);
     e.landmarks.push_back(i);
   }
@@ -74,6 +90,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
       if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
       const double radius = ea.dash_end >= 0 ? options.dash_radius_m : options.object_radius_m;
       if ((ea.centroid - eb.centroid).norm() >= radius) continue;
+      if (ea.dash_end < 0 && KeypointDistance(ea, eb) >= options.object_keypoint_radius_m) continue;
       const bool together = std::any_of(ea.keyframes.begin(), ea.keyframes.end(),
                                         [&](int k) { return eb.keyframes.count(k) > 0; });
       if (!together) groups.Union(static_cast<int>(a), static_cast<int>(b));

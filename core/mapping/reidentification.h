@@ -16,6 +16,10 @@ namespace semroad {
 struct ReidentificationOptions {
   double object_radius_m = 5.0;  // pole objects and ground signs (Sec. II-G)
   double dash_radius_m = 0.5;    // dash ends, as lanes (Sec. II-G)
+  // Objects within the radius are one only if their keypoints of one index also lie this close
+  // (median): two diamonds side by side in adjacent lanes are 3.5 m apart, a track too short to
+  // be certain is within 2 m (the candidates' sigma bound).
+  double object_keypoint_radius_m = 2.0;
   std::string Check() const;
 };
 
@@ -26,9 +30,10 @@ struct ReidentificationSummary {
 };
 
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
-/// also the same end), centroids within the radius, and never seen in the same keyframe (two
-/// things in one image are two things). Merged landmarks keep the first track's id and need
-/// triangulating again (they are left untriangulated); the others are left as they were.
+/// also the same end), centroids within the radius (for objects also their keypoints), and never
+/// seen in the same keyframe (two things in one image are two things). Merged landmarks keep the
+/// first track's id and need triangulating again (they are left untriangulated); the others are
+/// left as they were.
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
                                           const ReidentificationOptions& options,
                                           std::vector<SemanticLandmark>* landmarks);
