@@ -69,6 +69,7 @@ if(SEMROAD_BUILD_TESTS)
     geometry/random_test.cc
     map/map_gltf_test.cc
     map/observer_index_test.cc
+    mapping/lane_landmarks_test.cc
     mapping/semantic_landmarks_test.cc
     mapping/plane_eval_test.cc
     mapping/reidentification_eval_test.cc

@@ -188,4 +188,33 @@ std::vector<Eigen::Vector3d> CatmullRomSpline::Sample(double step_m) const {
   return out;
 }
 
+CatmullRomSpline SubSpline(const CatmullRomSpline& spline, double t0, double t1, double spacing_m) {
+  SEMROAD_CHECK(t0 < t1 && spacing_m > 0.0) << "SubSpline needs t0 < t1 and a spacing";
+  // The stretch as a dense polyline with its arc length, to place the knots by length.
+  constexpr int kStepsPerSegment = 200;
+  const int steps = std::max(1, static_cast<int>(std::ceil((t1 - t0) * kStepsPerSegment)));
+  std::vector<Eigen::Vector3d> dense(steps + 1);
+  std::vector<double> length(steps + 1, 0.0);
+  for (int i = 0; i <= steps; ++i) {
+    dense[i] = spline.Position(t0 + (t1 - t0) * i / steps);
+    if (i > 0) length[i] = length[i - 1] + (dense[i] - dense[i - 1]).norm();
+  }
+  const int segments = std::max(1, static_cast<int>(std::lround(length.back() / spacing_m)));
+  std::vector<Eigen::Vector3d> control = {Eigen::Vector3d::Zero()};  // the outer one, below
+  for (int j = 0, i = 0; j <= segments; ++j) {
+    const double s = length.back() * j / segments;
+    while (i + 1 < steps && length[i + 1] < s) ++i;
+    const double span = length[i + 1] - length[i];
+    const double u = span > 0.0 ? std::clamp((s - length[i]) / span, 0.0, 1.0) : 0.0;
+    control.push_back(dense[i] + u * (dense[i + 1] - dense[i]));
+  }
+  // The outer points give the end knots the original's direction, with the magnitude a knot's
+  // tangent has at this spacing: C'(knot) = tension (C_next - C_previous).
+  const double tension = spline.tension(), chord = length.back() / segments;
+  control.front() = control[2] - chord / tension * spline.Derivative(t0).normalized();
+  const Eigen::Vector3d before_end = control[control.size() - 2];
+  control.push_back(before_end + chord / tension * spline.Derivative(t1).normalized());
+  return CatmullRomSpline(std::move(control), tension);
+}
+
 }  // namespace semroad

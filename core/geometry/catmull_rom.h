@@ -80,4 +80,10 @@ class CatmullRomSpline {
   double tension_ = 0.5;
 };
 
+/// The stretch of `spline` between t0 and t1 (t0 < t1) as a spline of its own: knots on the curve
+/// at equal arc length, about `spacing_m` apart (at least one segment), from C(t0) to C(t1), and
+/// outer control points that give the end knots the original's direction. Within the stretch it
+/// follows the original to the accuracy of a Catmull-Rom interpolation at that spacing.
+CatmullRomSpline SubSpline(const CatmullRomSpline& spline, double t0, double t1, double spacing_m);
+
 }  // namespace semroad

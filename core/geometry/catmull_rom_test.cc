@@ -122,5 +122,30 @@ TEST(CatmullRom, SecondMinimumOfAHairpinIsTheOtherLeg) {
   EXPECT_GT(std::abs(*c.second_t - c.t), 1.5);  // on the other leg, segments apart
 }
 
+// A 45 m corner (the sharpest the generator builds) with knots 10 m apart, cut to a stretch
+// that starts and ends inside segments: the piece runs from C(t0) to C(t1) and stays on the
+// original within 1 cm (measured 4.6 mm: its knots sit elsewhere on the arc, and a Catmull-Rom
+// at 10 m spacing bends between them a little differently from the original).
+TEST(CatmullRom, SubSplineFollowsTheStretchItIsCutFrom) {
+  constexpr double kRadiusM = 45.0, kStepRad = 10.0 / kRadiusM;
+  std::vector<Eigen::Vector3d> control;
+  for (int i = -1; i <= 9; ++i)
+    control.emplace_back(kRadiusM * std::cos(i * kStepRad), kRadiusM * std::sin(i * kStepRad),
+                         0.1 * i);
+  const CatmullRomSpline s(control);
+  const double t0 = 2.7, t1 = 8.4;
+  const CatmullRomSpline piece = SubSpline(s, t0, t1, 10.0);
+  EXPECT_LT((piece.Position(piece.t_min()) - s.Position(t0)).norm(), 1e-9);
+  EXPECT_LT((piece.Position(piece.t_max()) - s.Position(t1)).norm(), 1e-9);
+  EXPECT_NEAR(piece.Length(), s.ArcLength(t0, t1), 0.01 * s.ArcLength(t0, t1));
+  EXPECT_EQ(piece.num_segments(), 6);  // 57 m at about 10 m
+  for (double t = piece.t_min(); t <= piece.t_max(); t += 0.025) {
+    const CurveClosestPoint c = s.ClosestPoint(piece.Position(t));
+    EXPECT_LT(c.distance_m, 0.01) << "t " << t;
+    EXPECT_GE(c.t, t0 - 1e-6);
+    EXPECT_LE(c.t, t1 + 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace semroad

@@ -50,6 +50,8 @@ std::string LaneOptions::Check() const {
     s << "merge_distance_m and merge_reach_m must be > 0";
   else if (!(max_association_m > 0.0 && ambiguity_ratio >= 1.0))
     s << "max_association_m must be > 0 and ambiguity_ratio >= 1";
+  else if (min_samples_per_segment < 1)
+    s << "min_samples_per_segment must be >= 1";
   return s.str();
 }
 
@@ -109,14 +111,44 @@ LiftedTrack Lift(const LaneTrack& track,
   return out;
 }
 
+// How points spread in the plane: their mean, the unit direction of their largest spread, and
+// their extent along it.
+struct Spread {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero(), along = Eigen::Vector2d::UnitX();
+  double span_m = 0.0;
+};
+
+Spread SpreadOf(const std::vector<Eigen::Vector2d>& points) {
+  Spread out;
+  for (const Eigen::Vector2d& p : points) out.mean += p;
+  out.mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : points) scatter += (p - out.mean) * (p - out.mean).transpose();
+  out.along = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(1);
+  double s_min = 1e300, s_max = -1e300;
+  for (const Eigen::Vector2d& p : points) {
+    s_min = std::min(s_min, (p - out.mean).dot(out.along));
+    s_max = std::max(s_max, (p - out.mean).dot(out.along));
+  }
+  out.span_m = s_max - s_min;
+  return out;
+}
+
 // Whether the points near `query` (one of a's points) of two tracks lie on one curve: a line (a
-// parabola where they span more than 6 m, for curved roads) fitted to both in the local direction
-// leaves an RMS under half the merge distance (two parallel contours d apart leave about d / 2).
+// parabola where they span more than 6 m, for curved roads) fitted to both along the tracks'
+// direction leaves an RMS under half the merge distance (two parallel contours d apart leave
+// about d / 2), and each track's own direction runs along it (a few points of each of two
+// parallel lines also fit one curve, one that crosses from the first line to the second).
 std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
                                  const LiftedTrack& a,
                                  const LiftedTrack& b,
                                  const LaneOptions& o) {
   constexpr double kLocalRadiusM = 6.0;
+  // A track's direction is judged where its points span this much (a dash is 2.5 m or more) ...
+  constexpr double kMinDirectionSpanM = 1.0;
+  // ... and may turn from the curve by this much: lifting noise at 20 m is a few degrees, a curve
+  // from one line to its neighbour 3.5 m away within the 12 m reach turns by 15 or more.
+  const double kMaxTurnRad = 8.0 * M_PI / 180.0;
   const auto nearest = [&](const LiftedTrack& t, const Eigen::Vector3d& p) {
     size_t best = 0;
     for (size_t i = 1; i < t.points.size(); ++i) {
@@ -127,44 +159,50 @@ std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
   };
   const Eigen::Vector3d near_b = nearest(b, query);
   if ((near_b - query).head<2>().norm() > o.merge_reach_m) return std::nullopt;
-  std::vector<Eigen::Vector2d> local;
-  int from_a = 0, from_b = 0;
-  for (const auto& [t, centre, count] :
-       {std::tuple<const LiftedTrack&, Eigen::Vector3d, int*>{a, query, &from_a},
-        {b, near_b, &from_b}}) {
+  std::vector<Eigen::Vector2d> local_a, local_b;
+  for (const auto& [t, centre, local] :
+       {std::tuple<const LiftedTrack&, Eigen::Vector3d, std::vector<Eigen::Vector2d>*>{a, query,
+                                                                                       &local_a},
+        {b, near_b, &local_b}}) {
     for (const Eigen::Vector3d& p : t.points) {
-      if ((p - centre).head<2>().norm() > kLocalRadiusM) continue;
-      local.push_back(p.head<2>());
-      ++*count;
+      if ((p - centre).head<2>().norm() <= kLocalRadiusM) local->push_back(p.head<2>());
     }
   }
-  if (from_a < 2 || from_b < 2) return std::nullopt;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& p : local) mean += p;
-  mean /= static_cast<double>(local.size());
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (const Eigen::Vector2d& p : local) scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::Vector2d along =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(1);
+  if (local_a.size() < 2 || local_b.size() < 2) return std::nullopt;
+  std::vector<Eigen::Vector2d> local = local_a;
+  local.insert(local.end(), local_b.begin(), local_b.end());
+  const Spread joint = SpreadOf(local), spread_a = SpreadOf(local_a), spread_b = SpreadOf(local_b);
+  // The curve runs along the longer track where it shows a direction: two dashes of neighbouring
+  // lines side by side spread most across the road, and along that their points would fit.
+  const Spread& longer = spread_a.span_m >= spread_b.span_m ? spread_a : spread_b;
+  const Eigen::Vector2d along = longer.span_m >= kMinDirectionSpanM ? longer.along : joint.along;
   const Eigen::Vector2d across(-along.y(), along.x());
   double s_min = 1e300, s_max = -1e300;
   for (const Eigen::Vector2d& p : local) {
-    s_min = std::min(s_min, (p - mean).dot(along));
-    s_max = std::max(s_max, (p - mean).dot(along));
+    s_min = std::min(s_min, (p - joint.mean).dot(along));
+    s_max = std::max(s_max, (p - joint.mean).dot(along));
   }
   const int terms = s_max - s_min > kLocalRadiusM ? 3 : 2;
   Eigen::MatrixXd A(local.size(), terms);
   Eigen::VectorXd y(local.size());
   for (size_t i = 0; i < local.size(); ++i) {
-    const double s = (local[i] - mean).dot(along);
+    const double s = (local[i] - joint.mean).dot(along);
     A(i, 0) = 1.0;
     A(i, 1) = s;
     if (terms == 3) A(i, 2) = s * s;
-    y[i] = (local[i] - mean).dot(across);
+    y[i] = (local[i] - joint.mean).dot(across);
   }
   const Eigen::VectorXd coefficients = A.colPivHouseholderQr().solve(y);
   const double rms = std::sqrt((A * coefficients - y).squaredNorm() / local.size());
-  return rms < 0.5 * o.merge_distance_m;
+  if (rms >= 0.5 * o.merge_distance_m) return false;
+  for (const Spread* track : {&spread_a, &spread_b}) {
+    if (track->span_m < kMinDirectionSpanM) continue;  // too short to tell
+    const double s = (track->mean - joint.mean).dot(along);
+    const double slope = coefficients[1] + (terms == 3 ? 2.0 * coefficients[2] * s : 0.0);
+    const Eigen::Vector2d tangent = (along + slope * across).normalized();
+    if (std::abs(track->along.dot(tangent)) < std::cos(kMaxTurnRad)) return false;
+  }
+  return true;
 }
 
 // Sec. II-G for lanes: two tracks of the same class and the same edge (their paint on the same
@@ -312,6 +350,54 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
   }
   out.lanes = static_cast<int>(lanes.size());
   return lanes;
+}
+
+// Pieces shorter than this are not kept (a spline of the map is at least a dash long).
+constexpr double kMinPieceM = 2.0;
+
+std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
+                                        const LaneOptions& o,
+                                        int* segments_cut) {
+  std::vector<LaneLandmark> out;
+  int cut = 0;
+  for (const LaneLandmark& lane : lanes) {
+    const CatmullRomSpline& spline = lane.spline;
+    const int first = spline.first_segment(), last = spline.last_segment();
+    std::vector<int> held(last + 1, 0);
+    for (double t : lane.t) ++held[spline.Segment(t)];
+    const double spacing = spline.Length() / spline.num_segments();
+    for (int k = first; k <= last;) {
+      if (held[k] < o.min_samples_per_segment) {
+        ++cut;
+        ++k;
+        continue;
+      }
+      int end = k;  // segments k .. end hold samples
+      while (end + 1 <= last && held[end + 1] >= o.min_samples_per_segment) ++end;
+      double t0 = end + 1.0, t1 = k;
+      for (double t : lane.t) {
+        if (spline.Segment(t) < k || spline.Segment(t) > end) continue;
+        t0 = std::min(t0, t);
+        t1 = std::max(t1, t);
+      }
+      if (spline.ArcLength(t0, t1) >= kMinPieceM) {
+        LaneLandmark piece;
+        piece.semantic_class = lane.semantic_class;
+        piece.track_ids = lane.track_ids;
+        piece.paint_left = lane.paint_left;
+        piece.spline = SubSpline(spline, t0, t1, spacing);
+        for (size_t j = 0; j < lane.t.size(); ++j) {
+          if (lane.t[j] < t0 || lane.t[j] > t1) continue;
+          piece.samples.push_back(lane.samples[j]);
+          piece.t.push_back(piece.spline.ClosestPoint(spline.Position(lane.t[j])).t);
+        }
+        out.push_back(std::move(piece));
+      }
+      k = end + 1;
+    }
+  }
+  if (segments_cut) *segments_cut = cut;
+  return out;
 }
 
 int AddLaneFactors(const PinholeRadtanCamera& camera,

@@ -52,7 +52,11 @@ struct LaneLandmark {
 
 struct LaneOptions {
   SplineFitOptions fit;
-  double max_range_m = 20.0;      // farther samples are not lifted: a pixel moves them too much
+  // Farther samples are not lifted: the keyframe's ground plane holds only near it (crossfall
+  // changes along corners), and a height error dh moves a sample seen x to the side by
+  // x dh / camera height across its line. On town_loop 12 m in place of 20 m took the lane RMS
+  // from 14.5 to 9.1 cm, at 27 % less spline length.
+  double max_range_m = 12.0;
   int max_samples_per_view = 4;   // per track and keyframe, evenly along the contour
   double merge_distance_m = 0.5;  // Sec. II-G: contours of one edge closer than this are one
   // Tracks are compared where they come within this of each other; it bridges the gaps between
@@ -60,11 +64,15 @@ struct LaneOptions {
   double merge_reach_m = 12.0;
   double max_association_m = 0.5;  // a sample lifted farther from its curve is not associated
   double ambiguity_ratio = 1.5;  // Sec. II-F: drop when the second best is closer than this x best
+  // A map spline keeps a segment that holds at least this many samples (one view's worth): a
+  // lone sample, an outlier as often as not, would carry the spline's end along with it.
+  int min_samples_per_segment = 4;
   std::string Check() const;
 };
 
 struct LaneSummary {
   int tracks = 0, lanes = 0, samples = 0, ambiguous = 0, unassociated = 0;
+  int segments_cut = 0;  // by CutToObserved
 };
 
 /// Lifts the tracks' samples through the keyframes' ground planes ((n, d) in each camera), joins
@@ -79,11 +87,16 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
                                      LaneSummary* summary = nullptr,
                                      int threads = 1);
 
-/// Adds the lanes to a bundle adjustment (Sec. II-F): per sample the spline observation of Eq. 6
-/// and the coplanar prior of Eq. 7 in its keyframe's ground plane, both with `loss`; per spline
-/// the shape terms of Eq. 3 at its fitted spacing, which keep control points that few samples
-/// reach in place. `use_plane(k)` returns keyframe k's ground plane block, the keyframes' pose
-/// blocks must be in the problem already. Returns the number of samples added.
+/// The lanes cut to the stretches their samples support: a spline is split where a segment holds
+/// fewer than `min_samples_per_segment` associated samples (where it was carried across a
+/// junction, only its shape terms placed it), and each piece runs from its first sample's t to
+/// its last, no farther (its ends were free to swing beyond them), resampled at the spline's
+/// spacing (SubSpline). Pieces keep their samples, re-associated; `segments_cut`, if given,
+/// counts the segments dropped.
+std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
+                                        const LaneOptions& options,
+                                        int* segments_cut = nullptr);
+
 int AddLaneFactors(const PinholeRadtanCamera& camera,
                    double coplanar_sigma_m,
                    ceres::LossFunction* loss,

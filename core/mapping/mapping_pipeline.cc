@@ -159,6 +159,8 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   result.merged_bundle = merged.value();
   progress << ": " << merged->solve.report << "\n";
   end_stage("second adjustment");
+  result.lanes =
+      CutToObserved(std::move(result.lanes), options.lanes, &result.lane_summary.segments_cut);
   for (SemanticLandmark& l : landmarks) {
     if (l.triangulated) result.landmarks.push_back(std::move(l));
   }
@@ -302,7 +304,9 @@ Status WriteMappingReport(const Dataset& dataset,
                 {"lanes", result.lane_summary.lanes},
                 {"samples", result.lane_summary.samples},
                 {"ambiguous", result.lane_summary.ambiguous},
-                {"unassociated", result.lane_summary.unassociated}};
+                {"unassociated", result.lane_summary.unassociated},
+                {"segments_cut", result.lane_summary.segments_cut},
+                {"splines", result.lanes.size()}};
   j["reidentification"] = {{"entities_before", result.reidentification.entities_before},
                            {"entities_after", result.reidentification.entities_after}};
   j["merged_bundle"] = solve(result.merged_bundle.solve);
