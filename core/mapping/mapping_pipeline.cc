@@ -420,8 +420,11 @@ Status WriteMappingReport(const Dataset& dataset,
                                     {"merged_right", r.merged_right},
                                     {"same_pairs", r.same_pairs},
                                     {"same_merged", r.same_merged},
+                                    {"mapped_same_pairs", r.mapped_same_pairs},
+                                    {"mapped_same_merged", r.mapped_same_merged},
                                     {"precision", r.Precision()},
-                                    {"recall", r.Recall()}};
+                                    {"recall", r.Recall()},
+                                    {"mapped_recall", r.MappedRecall()}};
     summary += "| re-identification against the truth | pairs of tracks | share |\n|---|---|---|\n";
     std::snprintf(line, sizeof(line),
                   "| precision: merged pairs of one entity | %d of %d | %.2f %% |\n",
@@ -430,6 +433,11 @@ Status WriteMappingReport(const Dataset& dataset,
     std::snprintf(line, sizeof(line),
                   "| recall: pairs of one entity merged | %d of %d | %.2f %% |\n", r.same_merged,
                   r.same_pairs, 100.0 * r.Recall());
+    summary += line;
+    std::snprintf(line, sizeof(line),
+                  "| recall, both tracks in the map (else one entity mapped twice) | %d of %d | "
+                  "%.2f %% |\n",
+                  r.mapped_same_merged, r.mapped_same_pairs, 100.0 * r.MappedRecall());
     summary += line;
     std::snprintf(line, sizeof(line),
                   "\n%d entity tracks judged, each by the true entity its detections matched in "

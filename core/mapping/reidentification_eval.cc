@@ -33,7 +33,8 @@ bool TruthOfTrack(const TrackTruthVotes& votes, int track, TruthEntity* entity) 
 }
 
 ReidentificationErrors JudgeMerges(const TrackTruthVotes& votes,
-                                   const std::map<int, int>& merged_into) {
+                                   const std::map<int, int>& merged_into,
+                                   const std::set<int>& mapped) {
   struct Judged {
     int group;
     TruthEntity truth;
@@ -53,6 +54,10 @@ ReidentificationErrors JudgeMerges(const TrackTruthVotes& votes,
       e.merged_right += merged && same;
       e.same_pairs += same;
       e.same_merged += merged && same;
+      if (same && mapped.count(judged[a].group) && mapped.count(judged[b].group)) {
+        ++e.mapped_same_pairs;
+        e.mapped_same_merged += merged;
+      }
     }
   }
   return e;
@@ -72,7 +77,9 @@ Result<ReidentificationErrors> EvaluateReidentification(const Dataset& dataset,
     if (!labels.ok()) return labels.error();
     AddTruthVotes(labels.value(), result.keyframe_detections[k], &votes);
   }
-  return JudgeMerges(votes, result.reidentification.merged_into);
+  std::set<int> mapped;
+  for (const SemanticLandmark& l : result.landmarks) mapped.insert(l.track_id);
+  return JudgeMerges(votes, result.reidentification.merged_into, mapped);
 }
 
 }  // namespace semroad

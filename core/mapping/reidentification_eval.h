@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "core/common/result.h"
@@ -34,14 +35,21 @@ struct ReidentificationErrors {
   int tracks = 0;                          // entity tracks with a true entity, the ones judged
   int merged_pairs = 0, merged_right = 0;  // pairs merged into one entity; of them, one truth
   int same_pairs = 0, same_merged = 0;     // pairs following one truth; of them, merged
+  // The same over pairs whose two groups are both in the map: a pair missed here is an entity
+  // the map holds twice (a track left out of the map only lost its observations).
+  int mapped_same_pairs = 0, mapped_same_merged = 0;
   double Precision() const { return merged_pairs ? double(merged_right) / merged_pairs : 1.0; }
   double Recall() const { return same_pairs ? double(same_merged) / same_pairs : 1.0; }
+  double MappedRecall() const {
+    return mapped_same_pairs ? double(mapped_same_merged) / mapped_same_pairs : 1.0;
+  }
 };
 
 /// Judges `merged_into` (every entity's track -> its group's track) over all pairs of judged
-/// tracks.
+/// tracks; `mapped` holds the groups the map kept.
 ReidentificationErrors JudgeMerges(const TrackTruthVotes& votes,
-                                   const std::map<int, int>& merged_into);
+                                   const std::map<int, int>& merged_into,
+                                   const std::set<int>& mapped = {});
 
 /// Reads the labels of every keyframe (mav0/cam0/labels/<t_ns>.json) and judges the result's
 /// re-identification; an error naming the file when a label file is missing or broken.

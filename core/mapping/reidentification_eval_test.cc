@@ -40,5 +40,18 @@ TEST(ReidentificationEvalTest, CountsPairsOfTracks) {
   EXPECT_DOUBLE_EQ(JudgeMerges(Votes(), {}).Precision(), 1.0);  // nothing merged, nothing wrong
 }
 
+TEST(ReidentificationEvalTest, CountsTheMissedPairsTheMapHoldsTwice) {
+  // Of lamp 7's pairs, (1, 2) merged and (1, 3), (2, 3) missed; group 3 is in the map, so lamp 7
+  // is there twice. Without group 3 in the map only the merged pair is judged.
+  const std::map<int, int> merged_into = {{1, 1}, {2, 1}, {3, 3}, {4, 4}, {5, 5}};
+  const ReidentificationErrors both = JudgeMerges(Votes(), merged_into, {1, 3, 4, 5});
+  EXPECT_EQ(both.mapped_same_pairs, 3);
+  EXPECT_EQ(both.mapped_same_merged, 1);
+  const ReidentificationErrors without_3 = JudgeMerges(Votes(), merged_into, {1, 4, 5});
+  EXPECT_EQ(without_3.mapped_same_pairs, 1);
+  EXPECT_DOUBLE_EQ(without_3.MappedRecall(), 1.0);
+  EXPECT_DOUBLE_EQ(without_3.Recall(), 1.0 / 3.0);
+}
+
 }  // namespace
 }  // namespace semroad
