@@ -42,8 +42,8 @@ std::string LaneOptions::Check() const {
   std::ostringstream s;
   if (const std::string f = fit.Check(); !f.empty())
     s << "fit: " << f;
-  else if (!(max_range_m > 0.0))
-    s << "max_range_m must be > 0";
+  else if (!(max_range_m > 0.0 && max_lateral_m > 0.0))
+    s << "max_range_m and max_lateral_m must be > 0";
   else if (max_samples_per_view < 1)
     s << "max_samples_per_view must be >= 1";
   else if (!(merge_distance_m > 0.0 && merge_reach_m > 0.0))
@@ -86,6 +86,7 @@ LiftedTrack Lift(const LaneTrack& track,
       const Eigen::Vector3d ray = camera.Unproject(track.samples[i].pixel);
       const std::optional<double> lambda = G.IntersectRay(Eigen::Vector3d::Zero(), ray);
       if (!lambda || *lambda * ray.norm() > o.max_range_m) continue;
+      if (std::abs(*lambda * ray.x()) > o.max_lateral_m) continue;
       in_range.emplace_back(track.samples[i], T_world_cam * Eigen::Vector3d(*lambda * ray));
     }
     // At most max_samples_per_view, evenly spread along the contour.

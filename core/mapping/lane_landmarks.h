@@ -52,11 +52,14 @@ struct LaneLandmark {
 
 struct LaneOptions {
   SplineFitOptions fit;
-  // Farther samples are not lifted: the keyframe's ground plane holds only near it (crossfall
-  // changes along corners), and a height error dh moves a sample seen x to the side by
-  // x dh / camera height across its line. On town_loop 12 m in place of 20 m took the lane RMS
-  // from 14.5 to 9.1 cm, at 27 % less spline length.
-  double max_range_m = 12.0;
+  double max_range_m = 20.0;  // farther samples are not lifted: a pixel moves them too much
+  // Nor samples farther to the side (the camera's x): a height error dh of the keyframe's ground
+  // plane, which holds only near it (crossfall changes along corners), moves a sample seen x to
+  // the side by x dh / camera height across its line. 6 m keeps the lines of the lane and of its
+  // neighbours (1.75 and 5.25 m off a lane's centre) and drops those beyond (8.75 m). On the
+  // whole of town_loop the lane RMS is 7.9 cm with it, 14.5 cm without (for 32 % more spline
+  // length), 9.1 cm with a 12 m range in its place (and the hills' ground normals worse).
+  double max_lateral_m = 6.0;
   int max_samples_per_view = 4;   // per track and keyframe, evenly along the contour
   double merge_distance_m = 0.5;  // Sec. II-G: contours of one edge closer than this are one
   // Tracks are compared where they come within this of each other; it bridges the gaps between
