@@ -35,13 +35,13 @@ struct MappingOptions {
   LaneOptions lanes;
   SemanticBundleOptions bundle;
   // The first adjustment only readies poses, planes and points for re-identification (RTK has
-  // the poses to centimetres already). On 40 s of town_loop, 5 iterations instead of 32 left the
-  // map as accurate and the job 45 -> 30 s.
-  int first_adjustment_iterations = 5;
-  // The second adjustment's last iterations move the map by less than a millimetre: on the
-  // whole town_loop drive, 12 instead of 30 (convergence) gave the same landmark, lane and plane
-  // errors, and the stage 230 -> 96 s.
-  int second_adjustment_iterations = 12;
+  // the poses to centimetres already), and the second starts where it ends. After its first few
+  // steps Ceres's trust region ratio falls to 0.03-0.2 (the bounded t's), and the map moves by
+  // millimetres: on the whole town_loop drive, 3 and 4 iterations instead of 5 and 12 (32 were
+  // convergence) gave the same landmark, lane, plane and re-identification errors, and the job
+  // 135 -> 92 s; on hills too (107 s; lanes RMS 12.5 -> 11.9 cm, landmarks 2.9 -> 3.0 cm).
+  int first_adjustment_iterations = 3;
+  int second_adjustment_iterations = 4;
   ReidentificationOptions reidentification;
   // Threads for the work whose items are independent (reading images ahead of tracking,
   // triangulating landmarks, fitting lanes): the map does not depend on it. The adjustments stay
