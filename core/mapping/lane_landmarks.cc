@@ -381,19 +381,40 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
         t0 = std::min(t0, t);
         t1 = std::max(t1, t);
       }
-      if (spline.ArcLength(t0, t1) >= kMinPieceM) {
-        LaneLandmark piece;
-        piece.semantic_class = lane.semantic_class;
-        piece.track_ids = lane.track_ids;
-        piece.paint_left = lane.paint_left;
-        piece.spline = SubSpline(spline, t0, t1, spacing);
-        for (size_t j = 0; j < lane.t.size(); ++j) {
-          if (lane.t[j] < t0 || lane.t[j] > t1) continue;
-          piece.samples.push_back(lane.samples[j]);
-          piece.t.push_back(piece.spline.ClosestPoint(spline.Position(lane.t[j])).t);
-        }
-        out.push_back(std::move(piece));
+      const double length = spline.ArcLength(t0, t1);
+      if (length < kMinPieceM) {
+        cut += end - k + 1;
+        k = end + 1;
+        continue;
       }
+      LaneLandmark piece;
+      piece.semantic_class = lane.semantic_class;
+      piece.track_ids = lane.track_ids;
+      piece.paint_left = lane.paint_left;
+      piece.spline = SubSpline(spline, t0, t1, spacing);
+      // Arc length from t0 to each knot of the original: it tells the piece's segment a sample
+      // falls in (the knots are equally spaced), so its closest point is sought there alone.
+      std::vector<double> to_knot(end + 2, 0.0);
+      for (int i = k + 1; i <= end + 1; ++i)
+        to_knot[i] = to_knot[i - 1] + spline.ArcLength(i == k + 1 ? t0 : i - 1, i);
+      const CatmullRomSpline& cut_spline = piece.spline;
+      for (size_t j = 0; j < lane.t.size(); ++j) {
+        const double t = lane.t[j];
+        if (t < t0 || t > t1) continue;
+        const int segment = spline.Segment(t);
+        const double along = segment == k ? spline.ArcLength(t0, t)
+                                          : to_knot[segment] + spline.ArcLength(segment, t);
+        const int guess = cut_spline.first_segment() +
+                          std::min(cut_spline.num_segments() - 1,
+                                   static_cast<int>(along / length * cut_spline.num_segments()));
+        piece.samples.push_back(lane.samples[j]);
+        piece.t.push_back(cut_spline
+                              .ClosestPoint(spline.Position(t),
+                                            std::max(cut_spline.first_segment(), guess - 1),
+                                            std::min(cut_spline.last_segment(), guess + 1))
+                              .t);
+      }
+      out.push_back(std::move(piece));
       k = end + 1;
     }
   }
