@@ -364,8 +364,8 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
   for (const LaneLandmark& lane : lanes) {
     const CatmullRomSpline& spline = lane.spline;
     const int first = spline.first_segment(), last = spline.last_segment();
-    std::vector<int> held(last + 1, 0);
-    for (double t : lane.t) ++held[spline.Segment(t)];
+    std::vector<int> segment_of(lane.t.size()), held(last + 1, 0);
+    for (size_t j = 0; j < lane.t.size(); ++j) ++held[segment_of[j] = spline.Segment(lane.t[j])];
     const double spacing = spline.Length() / spline.num_segments();
     for (int k = first; k <= last;) {
       if (held[k] < o.min_samples_per_segment) {
@@ -376,10 +376,10 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
       int end = k;  // segments k .. end hold samples
       while (end + 1 <= last && held[end + 1] >= o.min_samples_per_segment) ++end;
       double t0 = end + 1.0, t1 = k;
-      for (double t : lane.t) {
-        if (spline.Segment(t) < k || spline.Segment(t) > end) continue;
-        t0 = std::min(t0, t);
-        t1 = std::max(t1, t);
+      for (size_t j = 0; j < lane.t.size(); ++j) {
+        if (segment_of[j] < k || segment_of[j] > end) continue;
+        t0 = std::min(t0, lane.t[j]);
+        t1 = std::max(t1, lane.t[j]);
       }
       const double length = spline.ArcLength(t0, t1);
       if (length < kMinPieceM) {
@@ -401,7 +401,7 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
       for (size_t j = 0; j < lane.t.size(); ++j) {
         const double t = lane.t[j];
         if (t < t0 || t > t1) continue;
-        const int segment = spline.Segment(t);
+        const int segment = segment_of[j];
         const double along = segment == k ? spline.ArcLength(t0, t)
                                           : to_knot[segment] + spline.ArcLength(segment, t);
         const int guess = cut_spline.first_segment() +

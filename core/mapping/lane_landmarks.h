@@ -57,7 +57,7 @@ struct LaneOptions {
   // plane, which holds only near it (crossfall changes along corners), moves a sample seen x to
   // the side by x dh / camera height across its line. 6 m keeps the lines of the lane and of its
   // neighbours (1.75 and 5.25 m off a lane's centre) and drops those beyond (8.75 m). On the
-  // whole of town_loop the lane RMS is 7.9 cm with it, 14.5 cm without (for 32 % more spline
+  // whole of town_loop the lane RMS was 7.9 cm with it, 14.5 cm without (for 32 % more spline
   // length), 9.1 cm with a 12 m range in its place (and the hills' ground normals worse).
   double max_lateral_m = 6.0;
   int max_samples_per_view = 4;   // per track and keyframe, evenly along the contour
@@ -100,6 +100,11 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
                                         const LaneOptions& options,
                                         int* segments_cut = nullptr);
 
+/// Adds the lanes to a bundle adjustment (Sec. II-F): per sample the spline observation of Eq. 6
+/// and the coplanar prior of Eq. 7 in its keyframe's ground plane, both with `loss`; per spline
+/// the shape terms of Eq. 3 at its fitted spacing, which keep control points that few samples
+/// reach in place. `use_plane(k)` returns keyframe k's ground plane block, the keyframes' pose
+/// blocks must be in the problem already. Returns the number of samples added.
 int AddLaneFactors(const PinholeRadtanCamera& camera,
                    double coplanar_sigma_m,
                    ceres::LossFunction* loss,

@@ -37,8 +37,8 @@ struct MappingOptions {
   // The first adjustment only readies poses, planes and points for re-identification (RTK has
   // the poses to centimetres already), and the second starts where it ends. After its first few
   // steps Ceres's trust region ratio falls to 0.03-0.2 (the bounded t's), and the map moves by
-  // millimetres: on the whole town_loop drive, 3 and 4 iterations instead of 5 and 12 (32 were
-  // convergence) gave the same landmark, lane, plane and re-identification errors, and the job
+  // millimetres: on the whole town_loop drive, 3 and 4 iterations instead of 5 and 12 (about 30
+  // converge) gave the same landmark, lane, plane and re-identification errors, and the job
   // 135 -> 92 s; on hills too (107 s; lanes RMS 12.5 -> 11.9 cm, landmarks 2.9 -> 3.0 cm).
   int first_adjustment_iterations = 3;
   int second_adjustment_iterations = 4;
