@@ -115,6 +115,7 @@ void AddFrame(const FrameLabels& labels,
     GroupStats& g = (*table)[static_cast<int>(GroupOfClass(truth.semantic_class))];
     g.true_positives += 1;
     g.labels_found += 1;
+    g.CountLabel(truth.distance_m, true);
     for (const KeypointDetection& k : detections.objects[match[t]].keypoints) {
       for (const KeypointLabel& l : truth.keypoints) {
         if (l.index == k.index && l.visible) g.errors_px.push_back((k.pixel - l.pixel).norm());
@@ -122,8 +123,10 @@ void AddFrame(const FrameLabels& labels,
     }
   }
   for (size_t t = 0; t < truths.size(); ++t) {
-    if (match[t] < 0)
-      (*table)[static_cast<int>(GroupOfClass(truths[t]->semantic_class))].false_negatives += 1;
+    if (match[t] >= 0) continue;
+    GroupStats& g = (*table)[static_cast<int>(GroupOfClass(truths[t]->semantic_class))];
+    g.false_negatives += 1;
+    g.CountLabel(truths[t]->distance_m, false);
   }
   for (size_t d = 0; d < detections.objects.size(); ++d) {
     if (detection_used[d]) continue;
@@ -140,9 +143,16 @@ void AddFrame(const FrameLabels& labels,
   // Lane samples: the labelled contours' visible runs against the detected polylines. Samples
   // beyond max_depth_m are not asked for, and detections on them count neither way.
   std::vector<std::vector<Eigen::Vector2d>> truth_lines, far_lines, detected_lines;
+  std::vector<std::vector<double>> truth_depths;  // of each sample of truth_lines
   for (const LaneLabel& l : labels.lanes) {
-    for (auto& run : VisibleRuns(l, options.min_lane_samples, options.max_depth_m))
-      truth_lines.push_back(std::move(run));
+    for (const auto& run : VisibleRuns(l, options.min_lane_samples, options.max_depth_m)) {
+      truth_lines.emplace_back();
+      truth_depths.emplace_back();
+      for (const KeypointLabel& sample : run) {
+        truth_lines.back().push_back(sample.pixel);
+        truth_depths.back().push_back(sample.depth_m);
+      }
+    }
     std::vector<Eigen::Vector2d> far;
     for (const KeypointLabel& s : l.samples) {
       if (s.visible && s.depth_m > options.max_depth_m) far.push_back(s.pixel);
@@ -162,18 +172,17 @@ void AddFrame(const FrameLabels& labels,
       }
     }
   }
-  for (const auto& line : truth_lines) {
-    for (const Eigen::Vector2d& p : line) {
-      if (PolylinesDistance(p, detected_lines) > options.match_px) {
-        lanes.false_negatives += 1;
-      } else {
-        lanes.labels_found += 1;
-      }
+  for (size_t i = 0; i < truth_lines.size(); ++i) {
+    for (size_t k = 0; k < truth_lines[i].size(); ++k) {
+      const bool found = PolylinesDistance(truth_lines[i][k], detected_lines) <= options.match_px;
+      (found ? lanes.labels_found : lanes.false_negatives) += 1;
+      lanes.CountLabel(truth_depths[i][k], found);
     }
   }
 
   // Corners: the labelled pairs (both corners of a dash end in view) against the detected ones.
   std::vector<Eigen::Vector2d> truth_corners, far_corners;
+  std::vector<double> truth_corner_depths;
   for (const CornerLabel& a : labels.corners) {
     if (!a.point.visible) continue;
     if (a.point.depth_m > options.max_depth_m) {
@@ -186,7 +195,10 @@ void AddFrame(const FrameLabels& labels,
           return b.lane_id == a.lane_id && b.dash == a.dash && b.corner == partner &&
                  b.point.visible;
         });
-    if (pair) truth_corners.push_back(a.point.pixel);
+    if (pair) {
+      truth_corners.push_back(a.point.pixel);
+      truth_corner_depths.push_back(a.point.depth_m);
+    }
   }
   GroupStats& corners = (*table)[static_cast<int>(PerceptionGroup::kLaneCorners)];
   std::vector<bool> corner_used(truth_corners.size(), false);
@@ -215,6 +227,8 @@ void AddFrame(const FrameLabels& labels,
     }
   }
   corners.false_negatives += std::count(corner_used.begin(), corner_used.end(), false);
+  for (size_t i = 0; i < truth_corners.size(); ++i)
+    corners.CountLabel(truth_corner_depths[i], corner_used[i]);
 }
 
 cv::Mat Histogram(const GroupStats& g, const std::string& title) {
@@ -307,6 +321,21 @@ double GroupStats::recall() const {
   const int64_t n = labels_found + false_negatives;
   return n > 0 ? static_cast<double>(labels_found) / n : std::nan("");
 }
+int RecallBinOf(double distance_m) {
+  int bin = 0;
+  while (bin + 1 < kRecallBins && distance_m >= kRecallBinEdgesM[bin]) ++bin;
+  return bin;
+}
+double GroupStats::recall_in_bin(int bin) const {
+  return asked_by_distance[bin] > 0
+             ? static_cast<double>(found_by_distance[bin]) / asked_by_distance[bin]
+             : std::nan("");
+}
+void GroupStats::CountLabel(double distance_m, bool found) {
+  const int bin = RecallBinOf(distance_m);
+  asked_by_distance[bin] += 1;
+  found_by_distance[bin] += found ? 1 : 0;
+}
 double GroupStats::mean_error_px() const {
   if (errors_px.empty()) return std::nan("");
   return std::accumulate(errors_px.begin(), errors_px.end(), 0.0) / errors_px.size();
@@ -323,6 +352,10 @@ void GroupStats::Merge(const GroupStats& o) {
   false_negatives += o.false_negatives;
   labels_found += o.labels_found;
   errors_px.insert(errors_px.end(), o.errors_px.begin(), o.errors_px.end());
+  for (int b = 0; b < kRecallBins; ++b) {
+    asked_by_distance[b] += o.asked_by_distance[b];
+    found_by_distance[b] += o.found_by_distance[b];
+  }
 }
 
 PerceptionEvaluator::PerceptionEvaluator(const PerceptionEvalOptions& options) : options_(options) {
@@ -455,6 +488,28 @@ std::string PerceptionTableMarkdown(const PerceptionEvaluator& e, const std::str
     row(
         "true positives", [](const GroupStats& g) { return static_cast<double>(g.true_positives); },
         " | %.0f");
+    for (int b = 0; b < kRecallBins; ++b) {
+      char name[48];
+      if (b + 1 < kRecallBins) {
+        std::snprintf(name, sizeof(name), "recall %% at %.0f-%.0f m (labels)",
+                      b == 0 ? 0.0 : kRecallBinEdgesM[b - 1], kRecallBinEdgesM[b]);
+      } else {
+        std::snprintf(name, sizeof(name), "recall %% beyond %.0f m (labels)",
+                      kRecallBinEdgesM[b - 1]);
+      }
+      out += std::string("| ") + name;
+      for (const GroupStats& g : t) {
+        char cell[48];
+        if (g.asked_by_distance[b] == 0) {
+          std::snprintf(cell, sizeof(cell), " | -");
+        } else {
+          std::snprintf(cell, sizeof(cell), " | %.1f (%lld)", 100.0 * g.recall_in_bin(b),
+                        static_cast<long long>(g.asked_by_distance[b]));
+        }
+        out += cell;
+      }
+      out += " |\n";
+    }
     out += "\n";
   };
   table(e.overall(), "All frames (" + std::to_string(e.frames()) + ")");
@@ -481,6 +536,16 @@ std::string PerceptionResultsJson(const PerceptionEvaluator& e,
           {"false_positives", s.false_positives},
           {"false_negatives", s.false_negatives},
           {"labels_found", s.labels_found}};
+      nlohmann::json& bins =
+          out[PerceptionGroupName(static_cast<PerceptionGroup>(g))]["recall_by_distance"];
+      bins = nlohmann::json::array();
+      for (int b = 0; b < kRecallBins; ++b) {
+        bins.push_back(
+            {{"from_m", b == 0 ? 0.0 : kRecallBinEdgesM[b - 1]},
+             {"to_m", b + 1 < kRecallBins ? nlohmann::json(kRecallBinEdgesM[b]) : nlohmann::json()},
+             {"labels", s.asked_by_distance[b]},
+             {"recall", Number(s.recall_in_bin(b))}});
+      }
     }
     return out;
   };

@@ -40,6 +40,12 @@ struct PerceptionEvalOptions {
   std::string Check() const;
 };
 
+/// Recall is also split by how far the labels are (objects: `distance_m`; lane samples and
+/// corners: depth along the optical axis), into bins with these upper edges.
+inline constexpr std::array<double, 6> kRecallBinEdgesM = {10.0, 20.0, 30.0, 40.0, 60.0, 1e9};
+inline constexpr int kRecallBins = static_cast<int>(kRecallBinEdgesM.size());
+int RecallBinOf(double distance_m);
+
 /// Counts and pixel errors of one group.
 struct GroupStats {
   // Detections that match a label, detections that match none, labels no detection matches.
@@ -49,8 +55,12 @@ struct GroupStats {
   // number). Recall is counted over labels, precision over detections.
   int64_t labels_found = 0;
   std::vector<double> errors_px;  // keypoint, sample or corner errors of the true positives
+  // The labels asked for and those found, by distance bin.
+  std::array<int64_t, kRecallBins> asked_by_distance{}, found_by_distance{};
   double precision() const;
   double recall() const;
+  double recall_in_bin(int bin) const;
+  void CountLabel(double distance_m, bool found);
   double mean_error_px() const;
   double median_error_px() const;
   void Merge(const GroupStats& other);

@@ -127,5 +127,34 @@ TEST(PerceptionEvalTest, LaneRecallCountsLabelledSamplesNotDetectedOnes) {
   EXPECT_DOUBLE_EQ(lanes.precision(), 1.0);
 }
 
+TEST(PerceptionEvalTest, RecallIsSplitByTheLabelsDistance) {
+  // Two lamps, 15 m and 45 m away; only the near one is detected. Lane samples 5 m deep.
+  PerceptionEvaluator e;
+  FrameLabels l = Labels();
+  l.objects[0].distance_m = 15.0;
+  ObjectLabel far = l.objects[0];
+  far.instance_id = 5;
+  far.distance_m = 45.0;
+  far.box = {560, 100, 565, 200};
+  l.objects.push_back(far);
+  FrameDetections d = Perfect(l);
+  d.objects.pop_back();  // the far lamp missed
+  e.Add(l, d);
+  const GroupStats& poles = e.overall()[static_cast<int>(PerceptionGroup::kPoles)];
+  EXPECT_EQ(RecallBinOf(15.0), 1);
+  EXPECT_EQ(RecallBinOf(45.0), 4);
+  EXPECT_EQ(RecallBinOf(500.0), kRecallBins - 1);
+  EXPECT_EQ(poles.asked_by_distance[1], 1);
+  EXPECT_DOUBLE_EQ(poles.recall_in_bin(1), 1.0);
+  EXPECT_EQ(poles.asked_by_distance[4], 1);
+  EXPECT_DOUBLE_EQ(poles.recall_in_bin(4), 0.0);
+  EXPECT_TRUE(std::isnan(poles.recall_in_bin(0)));  // nothing asked there
+  const GroupStats& lanes = e.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
+  EXPECT_EQ(lanes.asked_by_distance[0], 10);
+  EXPECT_DOUBLE_EQ(lanes.recall_in_bin(0), 1.0);
+  EXPECT_NE(PerceptionTableMarkdown(e, "t").find("| recall % at 40-60 m (labels) | 0.0 (1)"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace semroad

@@ -27,11 +27,11 @@ bool HasKeypoints(SemanticClass c) {
   return IsMapClass(c) && c != SemanticClass::kLaneSolid && c != SemanticClass::kLaneDashed;
 }
 
-std::vector<std::vector<Eigen::Vector2d>> VisibleRuns(const LaneLabel& lane,
-                                                      int min_samples,
-                                                      double max_depth_m) {
-  std::vector<std::vector<Eigen::Vector2d>> runs;
-  std::vector<Eigen::Vector2d> run;
+std::vector<std::vector<KeypointLabel>> VisibleRuns(const LaneLabel& lane,
+                                                    int min_samples,
+                                                    double max_depth_m) {
+  std::vector<std::vector<KeypointLabel>> runs;
+  std::vector<KeypointLabel> run;
   const auto flush = [&] {
     if (static_cast<int>(run.size()) >= min_samples) runs.push_back(run);
     run.clear();
@@ -40,7 +40,7 @@ std::vector<std::vector<Eigen::Vector2d>> VisibleRuns(const LaneLabel& lane,
   for (const KeypointLabel& s : lane.samples) {
     const bool seen = s.visible && s.depth_m <= max_depth_m;
     if (!seen || s.index != last + 1) flush();
-    if (seen) run.push_back(s.pixel);
+    if (seen) run.push_back(s);
     last = seen ? s.index : -2;
   }
   flush();

@@ -80,7 +80,7 @@ bool HasKeypoints(SemanticClass c);
 /// The visible samples of a lane contour within `max_depth_m`, split where something hides
 /// them (or they leave the range) into runs of consecutive samples; shorter runs than
 /// `min_samples` are dropped.
-std::vector<std::vector<Eigen::Vector2d>> VisibleRuns(
+std::vector<std::vector<KeypointLabel>> VisibleRuns(
     const LaneLabel& lane,
     int min_samples,
     double max_depth_m = std::numeric_limits<double>::infinity());

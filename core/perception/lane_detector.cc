@@ -90,7 +90,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   cv::threshold(top_hat, paint, options_.min_contrast_dn, 255, cv::THRESH_BINARY);
   cv::Mat labels, stats, centroids;
   const int components =
-      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
+      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 4, CV_32S);
 
   const int step_rows =
       std::max(1, static_cast<int>(std::lround(options_.sample_step_m / options_.cell_m)));
@@ -140,7 +140,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         ++paint_count;
       }
       for (int side = 0; side < 2; ++side) {
-        for (int d = 2; d <= 4; ++d) {
+        for (int d = 1; d <= 2; ++d) {
           const int c = side == 0 ? row.first - d : row.last + d;
           if (c < 0 || c >= ground_.cols()) continue;
           const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(row.row, c);

@@ -178,11 +178,23 @@ std::vector<EdgeRun> UprightLines(const cv::Mat& image,
   return UprightRuns(ridge, channel, static_cast<int>(min_contrast), min_length);
 }
 
-// Mean grey of a level-view pixel's neighbourhood row (bilinear, clamped).
-double GrayAt(const cv::Mat& gray, double u, double v) {
-  const int x = std::clamp(static_cast<int>(std::lround(u)), 0, gray.cols - 1);
-  const int y = std::clamp(static_cast<int>(std::lround(v)), 0, gray.rows - 1);
-  return gray.at<uint8_t>(y, x);
+// How much darker a box (centre u, v; half sizes in pixels) is than a ring around it, from an
+// integral image of grey; nullopt where the ring leaves the image.
+std::optional<double> DarkBoxContrast(
+    const cv::Mat& integral, int u, int v, int half_w, int half_h, int ring) {
+  const int u0 = u - half_w, u1 = u + half_w, v0 = v - half_h, v1 = v + half_h;
+  if (u0 - ring < 0 || v0 - ring < 0 || u1 + ring >= integral.cols - 1 ||
+      v1 + ring >= integral.rows - 1)
+    return std::nullopt;
+  const auto sum = [&](int a0, int b0, int a1, int b1) {  // inclusive box
+    return static_cast<double>(integral.at<int>(b1 + 1, a1 + 1) - integral.at<int>(b0, a1 + 1) -
+                               integral.at<int>(b1 + 1, a0) + integral.at<int>(b0, a0));
+  };
+  const double inside = sum(u0, v0, u1, v1);
+  const double outer = sum(u0 - ring, v0 - ring, u1 + ring, v1 + ring);
+  const double n_in = (u1 - u0 + 1.0) * (v1 - v0 + 1.0);
+  const double n_out = (u1 - u0 + 1.0 + 2 * ring) * (v1 - v0 + 1.0 + 2 * ring) - n_in;
+  return (outer - inside) / n_out - inside / n_in;
 }
 
 // A sign panel in the level view.
@@ -259,6 +271,7 @@ std::optional<Panel> FindPanel(
 
 std::string PoleDetectorOptions::Check() const {
   if (!(min_gradient > 0.0)) return "min_gradient: expected > 0";
+  if (!(min_head_contrast > 0.0)) return "min_head_contrast: expected > 0";
   if (!(min_edge_px >= 4)) return "min_edge_px: expected at least 4";
   if (!(min_width_m > 0.0 && max_width_m > min_width_m)) return "widths: expected 0 < min < max";
   if (!(max_sign_height_m < min_light_height_m && min_light_height_m < min_lamp_height_m &&
@@ -451,29 +464,17 @@ std::optional<Eigen::Vector3d> PoleDetector::FindSignalHead(const cv::Mat& integ
   const int half_w = std::max(1, static_cast<int>(std::lround(0.18 * scale)));
   const int half_h = std::max(2, static_cast<int>(std::lround(0.5 * scale)));
   const int ring = std::max(2, static_cast<int>(std::lround(0.15 * scale)));
-  const auto sum = [&](int u0, int v0, int u1, int v1) {  // inclusive box
-    return static_cast<double>(integral.at<int>(v1 + 1, u1 + 1) - integral.at<int>(v0, u1 + 1) -
-                               integral.at<int>(v1 + 1, u0) + integral.at<int>(v0, u0));
-  };
   const int reach_u = static_cast<int>(0.8 * scale) + 1,
             reach_v = static_cast<int>(0.4 * scale) + 1;
-  double best = options_.min_gradient;  // the head must be this much darker than around it
+  double best = options_.min_head_contrast;
   std::optional<Eigen::Vector2i> best_offset;
   for (int dv = -reach_v; dv <= reach_v; ++dv) {
     for (int du = -reach_u; du <= reach_u; ++du) {
-      const int u = static_cast<int>(std::lround(centre->x())) + du,
-                v = static_cast<int>(std::lround(centre->y())) + dv;
-      const int u0 = u - half_w, u1 = u + half_w, v0 = v - half_h, v1 = v + half_h;
-      if (u0 - ring < 0 || v0 - ring < 0 || u1 + ring >= integral.cols - 1 ||
-          v1 + ring >= integral.rows - 1)
-        continue;
-      const double inside = sum(u0, v0, u1, v1);
-      const double outer = sum(u0 - ring, v0 - ring, u1 + ring, v1 + ring);
-      const double n_in = (u1 - u0 + 1.0) * (v1 - v0 + 1.0);
-      const double n_out = (u1 - u0 + 1.0 + 2 * ring) * (v1 - v0 + 1.0 + 2 * ring) - n_in;
-      const double contrast = (outer - inside) / n_out - inside / n_in;
-      if (contrast > best) {
-        best = contrast;
+      const std::optional<double> contrast =
+          DarkBoxContrast(integral, static_cast<int>(std::lround(centre->x())) + du,
+                          static_cast<int>(std::lround(centre->y())) + dv, half_w, half_h, ring);
+      if (contrast && *contrast > best) {
+        best = *contrast;
         best_offset = Eigen::Vector2i(du, dv);
       }
     }
@@ -481,6 +482,130 @@ std::optional<Eigen::Vector3d> PoleDetector::FindSignalHead(const cv::Mat& integ
   if (!best_offset) return std::nullopt;
   // Level-view x is the body's -y, level-view y the body's -z.
   return Eigen::Vector3d(0.0, -best_offset->x() / scale, -best_offset->y() / scale);
+}
+
+std::optional<Eigen::Vector2d> PoleDetector::FindLampHead(const cv::Mat& integral,
+                                                          const Eigen::Vector2d& top_px,
+                                                          double pole_half_px,
+                                                          double px_per_m) const {
+  // The head is 0.8 m along its arm, 0.36 m across and 0.16 m tall: seen end-on it is 0.36 m
+  // wide, the least it shows.
+  const int half_w = std::max(1, static_cast<int>(std::lround(0.18 * px_per_m)));
+  const int half_h = std::max(0, static_cast<int>(std::lround(0.08 * px_per_m - 0.5)));
+  const int ring = std::max(2, static_cast<int>(std::lround(0.15 * px_per_m)));
+  const int near = static_cast<int>(std::ceil(pole_half_px)) + half_w + ring;
+  const int far = static_cast<int>(std::lround(2.8 * px_per_m)) + 1;
+  const int above = static_cast<int>(std::lround(0.8 * px_per_m)) + 1;
+  const int below = static_cast<int>(std::lround(0.3 * px_per_m)) + 1;
+  double best = options_.min_head_contrast;
+  std::optional<Eigen::Vector2d> best_centre;
+  const int tu = static_cast<int>(std::lround(top_px.x())),
+            tv = static_cast<int>(std::lround(top_px.y()));
+  for (int dv = -above; dv <= below; ++dv) {
+    for (int du = -far; du <= far; ++du) {
+      if (std::abs(du) < near) continue;
+      const std::optional<double> contrast =
+          DarkBoxContrast(integral, tu + du, tv + dv, half_w, half_h, ring);
+      if (contrast && *contrast > best) {
+        best = *contrast;
+        best_centre = Eigen::Vector2d(tu + du, tv + dv);
+      }
+    }
+  }
+  return best_centre;
+}
+
+std::optional<PoleDetector::Arm> PoleDetector::TraceArm(const cv::Mat& gray,
+                                                        const Eigen::Vector2d& top_px,
+                                                        const Eigen::Vector3d& top_body,
+                                                        double pole_half_px,
+                                                        double px_per_m) const {
+  // How far the arm's grey differs from the grey an arm's thickness above and below it.
+  const int offset = std::max(3, static_cast<int>(std::lround(0.25 * px_per_m)));
+  const auto contrast = [&](int u, int v) {
+    if (u < 0 || u >= gray.cols || v - offset < 0 || v + offset >= gray.rows) return -1;
+    const int here = gray.at<uint8_t>(v, u);
+    return std::abs(2 * here - gray.at<uint8_t>(v - offset, u) - gray.at<uint8_t>(v + offset, u)) /
+           2;
+  };
+  const int threshold = static_cast<int>(options_.min_gradient);
+  const int start = static_cast<int>(std::ceil(pole_half_px)) + 1;
+  const int probe = std::max(6, static_cast<int>(std::lround(0.6 * px_per_m)));
+  const int max_gap = std::max(3, static_cast<int>(std::lround(0.8 * px_per_m)));
+  std::optional<Arm> best;
+  int best_support = 0;
+  for (const int side : {-1, 1}) {
+    // The line's start and slope: the one that stands out over most of the first `probe`
+    // columns, from rows around the top (whose edges end a pixel or two off).
+    int best_hits = 0;
+    double v0 = 0.0, slope = 0.0;
+    for (int dv = -3; dv <= 3; ++dv) {
+      for (double k = -1.2; k <= 1.2 + 1e-9; k += 0.04) {
+        int hits = 0;
+        for (int i = start; i < start + probe; ++i) {
+          const int u = static_cast<int>(std::lround(top_px.x())) + side * i;
+          const int v = static_cast<int>(std::lround(top_px.y() + dv + k * i));
+          hits += contrast(u, v) >= threshold ? 1 : 0;
+        }
+        if (hits > best_hits) {
+          best_hits = hits;
+          v0 = top_px.y() + dv;
+          slope = k;
+        }
+      }
+    }
+    if (best_hits < 0.7 * probe) continue;
+    // Traced column by column within a pixel of the line fitted so far.
+    double si = 0, sv = 0, sii = 0, siv = 0, n = 0;
+    int gap = 0;
+    Eigen::Vector2d end_px = top_px;
+    for (int i = start;; ++i) {
+      const int u = static_cast<int>(std::lround(top_px.x())) + side * i;
+      const double predicted = v0 + slope * i;
+      int best_c = -1, best_v = 0;
+      for (int dv = -1; dv <= 1; ++dv) {
+        const int v = static_cast<int>(std::lround(predicted)) + dv;
+        const int c = contrast(u, v);
+        if (c > best_c) {
+          best_c = c;
+          best_v = v;
+        }
+      }
+      if (best_c < 0) break;  // the view's border
+      if (best_c < threshold) {
+        if (++gap > max_gap) break;
+        continue;
+      }
+      gap = 0;
+      end_px = Eigen::Vector2d(u, best_v);
+      si += i;
+      sv += best_v;
+      sii += static_cast<double>(i) * i;
+      siv += i * static_cast<double>(best_v);
+      n += 1;
+      const double den = n * sii - si * si;
+      if (n >= 6 && den > 0.0) {
+        slope = (n * siv - si * sv) / den;
+        v0 = (sv - slope * si) / n;
+      }
+    }
+    const int support = static_cast<int>(n);
+    if (support <= best_support) continue;
+    // The end on the level plane through the top: the arm is level (a lamp's rises 0.3 m).
+    const Eigen::Vector3d ray =
+        RotationLevelBody().transpose() *
+        Eigen::Vector3d((end_px.x() - cx_) / f_, (end_px.y() - cy_) / f_, 1.0);
+    const Eigen::Vector3d& camera = T_body_cam_.translation();
+    if (ray.z() < 1e-3 || top_body.z() <= camera.z()) continue;
+    const Eigen::Vector3d end = camera + (top_body.z() - camera.z()) / ray.z() * ray;
+    Arm arm;
+    arm.end_px = end_px;
+    arm.end_body = end;
+    arm.length_m = (end - top_body).head<2>().norm();
+    best = arm;
+    best_support = support;
+  }
+  return best;
 }
 
 cv::Mat PoleDetector::LevelView(const cv::Mat& image) const {
@@ -591,38 +716,12 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const Eigen::Vector3d base = T_body_cam_.translation() + depth * ray_base;
     const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d top = base + height_m * up;
-    // Arms reach over the road: across our heading, towards our path.
-    const Eigen::Vector3d to_road(0.0, base.y() > 0.0 ? -1.0 : 1.0, 0.0);
-
-    // Follows an arm from the pole's top along `direction` (rising `rise` per metre): the last
-    // point, up to `reach`, where the arm stands out from the sky above and below it.
-    const auto follow_arm = [&](double reach, double rise) {
-      double last = 0.0;
-      for (double s = 0.3; s <= reach; s += 0.05) {
-        const Eigen::Vector3d p = top + s * to_road + s * rise * up;
-        const auto px = LevelPixel(p);
-        if (!px || px->x() < 1 || px->x() > width_ - 2 || px->y() < 3 || px->y() > height_ - 4)
-          break;
-        const double offset = std::max(3.0, 0.25 * f_ / depth);
-        double best = 0.0;
-        for (int dv = -1; dv <= 1; ++dv) {
-          const double here = GrayAt(gray, px->x(), px->y() + dv);
-          const double around = 0.5 * (GrayAt(gray, px->x(), px->y() + dv - offset) +
-                                       GrayAt(gray, px->x(), px->y() + dv + offset));
-          best = std::max(best, std::abs(here - around));
-        }
-        if (best >= options_.min_gradient)
-          last = s;
-        else if (s - last > 0.8)
-          break;
-      }
-      return last;
-    };
-
-    // What the pole carries tells its class: a long level arm (traffic light), a short rising
-    // one on a tall pole (lamp), a panel on a thin short pole (sign).
+    // What the pole carries tells its class: a long level arm with a signal head at its end
+    // (traffic light), a short arm on a tall pole (lamp), a panel on a thin short pole (sign).
+    // Arms point across the road the pole stands at, which need not be ours.
     SemanticClass cls;
-    double arm = 0.0;
+    std::optional<Arm> arm;
+    std::optional<Eigen::Vector2d> lamp_head;
     Eigen::Vector3d signal_head = Eigen::Vector3d::Zero();
     std::optional<Panel> panel;
     if (height_m <= options_.max_sign_height_m && width_m <= options_.max_sign_width_m) {
@@ -632,21 +731,20 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       if (!panel) continue;
       cls = SemanticClass::kSignPole;
     } else if (height_m >= options_.min_light_height_m) {
-      // A traffic light: a long level arm with the dark signal head hanging from its end. A
-      // lamp: a short rising arm on a tall pole. Without its arm an object's extent (and its
-      // head) is unknown, and the pole alone is not reported.
-      const double level_arm = follow_arm(9.0, 0.0);
+      // Without its arm an object's extent (and its head) is unknown, and the pole alone is
+      // not reported.
+      const double half_px = 0.5 * (r.U(v_top) - l.U(v_top));
+      arm = TraceArm(gray, {centre_u(v_top), v_top}, top, half_px, f_ / depth);
       std::optional<Eigen::Vector3d> head_shift;
-      if (level_arm >= 2.0)
-        head_shift = FindSignalHead(integral, top + level_arm * to_road - 0.65 * up);
-      const double lamp_arm = follow_arm(3.0, 0.15);
-      if (head_shift && (level_arm >= 3.5 || height_m < options_.min_lamp_height_m)) {
+      if (arm && arm->length_m >= 2.0)
+        head_shift = FindSignalHead(integral, arm->end_body - 0.65 * up);
+      if (head_shift && (arm->length_m >= 3.5 || height_m < options_.min_lamp_height_m)) {
         cls = SemanticClass::kTrafficLight;
-        arm = level_arm;
-        signal_head = top + level_arm * to_road - 0.65 * up + *head_shift;
-      } else if (lamp_arm >= 0.8 && height_m >= options_.min_lamp_height_m) {
+        signal_head = arm->end_body - 0.65 * up + *head_shift;
+      } else if (height_m >= options_.min_lamp_height_m &&
+                 (lamp_head =
+                      FindLampHead(integral, {centre_u(v_top), v_top}, half_px, f_ / depth))) {
         cls = SemanticClass::kStreetLamp;
-        arm = lamp_arm;
       } else {
         continue;
       }
@@ -677,16 +775,16 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
 
     if (cls == SemanticClass::kStreetLamp) {
       add(1, {centre_u(v_top), v_top});
-      {
-        const Eigen::Vector3d head = top + arm * to_road + (0.15 * arm - 0.2) * up;
-        if (const auto px = LevelPixel(head)) add(2, *px);
-      }
+      // The keypoint is the head's underside.
+      add(2, *lamp_head + Eigen::Vector2d(0.0, 0.08 * f_ / depth));
     } else if (cls == SemanticClass::kTrafficLight) {
       add(1, {centre_u(v_top), v_top});
       {
-        // The head faces the traffic of the pole's side.
+        // The head faces the traffic of the road its arm reaches over, which drives on the
+        // right: the arm points to the drivers' left.
         const Eigen::Vector3d& head = signal_head;
-        const Eigen::Vector3d travel(base.y() < 0.0 ? 1.0 : -1.0, 0.0, 0.0);
+        const Eigen::Vector3d to_road = (arm->end_body - top).normalized();
+        const Eigen::Vector3d travel(to_road.y(), -to_road.x(), 0.0);
         const Eigen::Vector3d right(travel.y(), -travel.x(), 0.0);
         const Eigen::Vector3d face = head - 0.15 * travel;
         if (const auto px = LevelPixel(head)) add(2, *px);

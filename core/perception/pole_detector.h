@@ -17,7 +17,8 @@ struct PoleDetectorOptions {
   double min_gradient = 24.0;             // |Sobel x| of an edge, 8-bit grey
   double min_saturation_gradient = 30.0;  // the same in HSV saturation
   double min_line_contrast = 9.0;         // a thin line's grey against two pixels beside it
-  int min_edge_px = 12;                   // shortest edge run of a pole
+  double min_head_contrast = 12.0;  // grey, a signal or lamp head darker than a ring around it
+  int min_edge_px = 12;             // shortest edge run of a pole
   double min_width_m = 0.05, max_width_m = 0.45;
   double max_distance_m = 60.0;
   // Heights above the ground: sign poles end below, lamps above, traffic lights between.
@@ -63,6 +64,30 @@ class PoleDetector {
   /// nearest it in the level view (integral image of its grey), if one stands out.
   std::optional<Eigen::Vector3d> FindSignalHead(const cv::Mat& integral,
                                                 const Eigen::Vector3d& head) const;
+  /// An arm leaving a pole's top sideways: where it ends, in the level view and in the body
+  /// frame (on the level plane through the top).
+  struct Arm {
+    Eigen::Vector2d end_px;
+    Eigen::Vector3d end_body;
+    double length_m = 0.0;
+  };
+  /// The longest arm that leaves `top_px` (the pole's top in the level view, at `top_body`) to
+  /// either side, at any slope the view shows it with: a thin line that stands out from what
+  /// lies above and below it, traced column by column. `pole_half_px` is where the arm starts
+  /// beside the pole's axis, `px_per_m` the scale at the pole.
+  std::optional<Arm> TraceArm(const cv::Mat& gray,
+                              const Eigen::Vector2d& top_px,
+                              const Eigen::Vector3d& top_body,
+                              double pole_half_px,
+                              double px_per_m) const;
+  /// A street lamp's head beside the pole's top (`top_px` in the level view): the dark box of a
+  /// head's size, 0.3 to 2.8 m to either side, whose ring stands out most from it. Its centre
+  /// in the level view, if one stands out. Lamp arms are too thin to follow far away; their
+  /// heads are not.
+  std::optional<Eigen::Vector2d> FindLampHead(const cv::Mat& integral,
+                                              const Eigen::Vector2d& top_px,
+                                              double pole_half_px,
+                                              double px_per_m) const;
   /// An object's box in the image around level-view points, clipped to the image.
   std::optional<std::array<double, 4>> ImageBox(const std::vector<Eigen::Vector2d>& level) const;
   /// The image pixel of a level-view pixel.

@@ -131,13 +131,14 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
   std::vector<std::pair<int, int>> lane_of_detection;  // (instance id, detection id)
   const OracleGroupOptions& ls = options_.lane_samples;
   for (const LaneLabel& l : labels.lanes) {
-    for (const std::vector<Eigen::Vector2d>& run : VisibleRuns(l, options_.min_lane_samples)) {
+    for (const std::vector<KeypointLabel>& run : VisibleRuns(l, options_.min_lane_samples)) {
       LaneDetection d;
       d.lane_id = static_cast<int>(out.lanes.size());
       d.semantic_class = l.semantic_class;
       d.left_edge = l.left == AlongTheCamera(l);
       d.sigma_px = ls.sigma_px * kMedianPerSigma;
-      for (const Eigen::Vector2d& p : run) {
+      for (const KeypointLabel& sample : run) {
+        const Eigen::Vector2d& p = sample.pixel;
         if (random.Bernoulli(ls.recall)) d.samples.push_back(Noisy(p, ls.sigma_px, random));
         if (FalsePositive(ls.precision, random)) {
           // A stray sample off the paint, 5 to 20 px away.
