@@ -58,6 +58,7 @@ std::string LaneDetectorOptions::Check() const {
   if (!(min_length_m > 0.0 && dashed_max_length_m > min_length_m))
     return "lengths: expected 0 < min_length < dashed_max_length";
   if (!(min_contrast_dn > 0.0)) return "min_contrast_dn: expected > 0";
+  if (!(min_dash_gap_m > 0.0)) return "min_dash_gap_m: expected > 0";
   if (!(sample_step_m >= cell_m)) return "sample_step_m: expected at least one cell";
   return "";
 }
@@ -159,9 +160,14 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     }
     if (!on_asphalt) continue;
     const bool dashed = length_m < options_.dashed_max_length_m;
-    const bool standard_dash = std::any_of(
-        options_.dash_lengths_m.begin(), options_.dash_lengths_m.end(),
-        [&](double l) { return std::abs(length_m - l) <= options_.dash_length_tolerance_m; });
+    // Far away an image row smears each end over its footprint on the ground.
+    const double length_tolerance_m =
+        options_.dash_length_tolerance_m +
+        0.5 * (ground_.RowFootprintM(ground_.GroundOfCell(top, 0).x()) +
+               ground_.RowFootprintM(ground_.GroundOfCell(top + height, 0).x()));
+    const bool standard_dash =
+        std::any_of(options_.dash_lengths_m.begin(), options_.dash_lengths_m.end(),
+                    [&](double l) { return std::abs(length_m - l) <= length_tolerance_m; });
     const SemanticClass type = dashed ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
     LaneDetection contours[2];
     for (LaneDetection& d : contours) {
@@ -190,18 +196,29 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       contours[side].left_edge = side == 0;  // the smaller column is the left in the image
       out->lanes.push_back(std::move(contours[side]));
     }
-    if (!dashed || !standard_dash) continue;
-    // Dash ends inside the searched ground (not cut by its borders) give corner pairs.
+    // An end cut by the searched area's border or by the image's edge is not a dash's end.
+    const auto end_in_view = [&](bool near_end) {
+      const Row& row = near_end ? rows.back() : rows.front();
+      const int beyond = near_end ? row.row + 2 : row.row - 2;
+      return beyond >= 0 && beyond < ground_.rows() && row.first >= 2 &&
+             row.last <= ground_.cols() - 3 && ground_.Sees(beyond, row.first) &&
+             ground_.Sees(beyond, row.last);
+    };
+    const bool in_view[2] = {end_in_view(true), end_in_view(false)};
+    // Dash ends give corner pairs: both ends of a piece of a dash's length, and the end in view
+    // of a piece the view cuts that is no longer than a dash.
+    const double longest_dash_m =
+        *std::max_element(options_.dash_lengths_m.begin(), options_.dash_lengths_m.end()) +
+        length_tolerance_m;
+    const bool cut_dash = dashed && in_view[0] != in_view[1] && length_m <= longest_dash_m;
+    if (!dashed || !(standard_dash || cut_dash)) continue;
     for (const bool near_end : {true, false}) {
       const Row& row = near_end ? rows.back() : rows.front();
-      // An end cut by the searched area's border or by the image's edge is not a dash's end.
-      const int beyond = near_end ? row.row + 2 : row.row - 2;
-      if (beyond < 0 || beyond >= ground_.rows() || row.first < 2 || row.last > ground_.cols() - 3)
-        continue;
-      if (!ground_.Sees(beyond, row.first) || !ground_.Sees(beyond, row.last)) continue;
-      // A gap of bare asphalt beyond the end (half a metre), or the piece is a fragment.
+      if (!in_view[near_end ? 0 : 1]) continue;
+      // Bare asphalt beyond the end (dash gaps are 4 m and more), or the piece is a fragment
+      // (of a line the segmentation breaks far away).
       bool gap = true;
-      const int reach = static_cast<int>(0.5 / options_.cell_m);
+      const int reach = static_cast<int>(options_.min_dash_gap_m / options_.cell_m);
       for (int d = 2; d <= reach && gap; ++d) {
         const int r = near_end ? row.row + d : row.row - d;
         if (r < 0 || r >= ground_.rows()) break;

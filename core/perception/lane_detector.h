@@ -25,6 +25,7 @@ struct LaneDetectorOptions {
   // gaps beyond both ends, give corners; other short pieces are fragments.
   std::vector<double> dash_lengths_m = {2.0, 6.0};
   double dash_length_tolerance_m = 0.35;
+  double min_dash_gap_m = 1.5;           // paint-free beyond a dash's end
   double min_contrast_dn = 14.0;         // paint over the asphalt beside it, 8-bit grey
   double max_asphalt_saturation = 60.0;  // HSV saturation (0-255) of what paint lies on
   double sample_step_m = 0.5;            // contour samples along x
