@@ -53,8 +53,9 @@ std::string LaneDetectorOptions::Check() const {
   if (!(near_m > 0.0 && far_m > near_m + 1.0)) return "near_m, far_m: expected 0 < near < far - 1";
   if (!(half_width_m > 1.0)) return "half_width_m: expected > 1 m";
   if (!(cell_m > 0.005 && cell_m < 0.5)) return "cell_m: expected 0.005 to 0.5 m";
-  if (!(min_paint_width_m > 0.0 && max_paint_width_m > min_paint_width_m))
-    return "paint widths: expected 0 < min < max";
+  if (!(min_paint_width_m > 0.0 && max_paint_width_m > min_paint_width_m &&
+        max_double_line_width_m >= max_paint_width_m))
+    return "paint widths: expected 0 < min < max <= max_double_line";
   if (!(min_length_m > 0.0 && dashed_max_length_m > min_length_m))
     return "lengths: expected 0 < min_length < dashed_max_length";
   if (!(min_contrast_dn > 0.0)) return "min_contrast_dn: expected > 0";
@@ -83,15 +84,20 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   ground = ground_.Warp(gray8);
   cv::cvtColor(ground_.Warp(image_bgr), ground_hsv, cv::COLOR_BGR2HSV);
 
-  // Paint: brighter than the asphalt beside it, narrower than the top-hat's window.
-  const int window = static_cast<int>(std::ceil(options_.max_paint_width_m / options_.cell_m)) + 1;
+  // Paint: brighter than the asphalt beside it, narrower than the top-hat's window (which
+  // holds a double centre line whole: further away than about 10 m the gap between its lines
+  // blurs, and the two become one piece).
+  const int window = static_cast<int>(std::ceil(
+                         std::max(options_.max_paint_width_m, options_.max_double_line_width_m) /
+                         options_.cell_m)) +
+                     1;
   cv::Mat top_hat, paint;
   cv::morphologyEx(ground, top_hat, cv::MORPH_TOPHAT,
                    cv::getStructuringElement(cv::MORPH_RECT, {window, 1}));
   cv::threshold(top_hat, paint, options_.min_contrast_dn, 255, cv::THRESH_BINARY);
   cv::Mat labels, stats, centroids;
   const int components =
-      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 4, CV_32S);
+      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
 
   const int step_rows =
       std::max(1, static_cast<int>(std::lround(options_.sample_step_m / options_.cell_m)));
@@ -102,8 +108,22 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
               width = stats.at<int>(k, cv::CC_STAT_WIDTH);
     const double length_m = height * options_.cell_m;
     const double mean_width_m = stats.at<int>(k, cv::CC_STAT_AREA) * options_.cell_m / height;
+    // Yellow paint (centre lines) may be two lines seen as one.
+    const bool yellow = [&] {
+      int yellow_cells = 0;
+      for (int r = top; r < top + height; ++r) {
+        for (int c = left; c < left + width; ++c) {
+          if (labels.at<int>(r, c) != k) continue;
+          const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(r, c);
+          yellow_cells += hsv[0] >= 15 && hsv[0] <= 35 && hsv[1] >= 60 ? 1 : 0;
+        }
+      }
+      return yellow_cells > stats.at<int>(k, cv::CC_STAT_AREA) / 2;
+    }();
+    const double max_width_m =
+        yellow ? options_.max_double_line_width_m : options_.max_paint_width_m;
     if (length_m < options_.min_length_m || mean_width_m < options_.min_paint_width_m ||
-        mean_width_m > options_.max_paint_width_m)
+        mean_width_m > max_width_m)
       continue;
     // The stripe's edges row by row (cell boundaries), where it is one narrow run.
     struct Row {
@@ -117,7 +137,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         if (first < 0) first = c;
         last = c;
       }
-      if (first >= 0 && (last - first + 1) * options_.cell_m <= options_.max_paint_width_m)
+      if (first >= 0 && (last - first + 1) * options_.cell_m <= max_width_m)
         rows.push_back({r, first, last});
     }
     if (rows.size() < 3) continue;
@@ -141,7 +161,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         ++paint_count;
       }
       for (int side = 0; side < 2; ++side) {
-        for (int d = 1; d <= 2; ++d) {
+        for (int d = 2; d <= 4; ++d) {
           const int c = side == 0 ? row.first - d : row.last + d;
           if (c < 0 || c >= ground_.cols()) continue;
           const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(row.row, c);

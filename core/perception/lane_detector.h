@@ -19,8 +19,9 @@ struct LaneDetectorOptions {
   double max_paint_width_m =
       0.30;  // wider bright things (crosswalk bars, stop lines) are not lanes
   double min_paint_width_m = 0.05;
-  double min_length_m = 1.2;         // shorter pieces are not lanes (arrow heads, stains)
-  double dashed_max_length_m = 6.6;  // a whole piece shorter than this is a dash
+  double max_double_line_width_m = 0.55;  // a yellow double centre line seen as one piece
+  double min_length_m = 1.2;              // shorter pieces are not lanes (arrow heads, stains)
+  double dashed_max_length_m = 6.6;       // a whole piece shorter than this is a dash
   // Dashes are standardized (2 m and 6 m here): only pieces of those lengths, with paint-free
   // gaps beyond both ends, give corners; other short pieces are fragments.
   std::vector<double> dash_lengths_m = {2.0, 6.0};
