@@ -1,6 +1,7 @@
 #include "core/perception/lane_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
@@ -58,7 +59,9 @@ std::string LaneDetectorOptions::Check() const {
     return "paint widths: expected 0 < min < max <= max_double_line";
   if (!(min_length_m > 0.0 && dashed_max_length_m > min_length_m))
     return "lengths: expected 0 < min_length < dashed_max_length";
-  if (!(min_contrast_dn > 0.0)) return "min_contrast_dn: expected > 0";
+  if (!(min_contrast_floor_dn > 0.0 && min_contrast_dn >= min_contrast_floor_dn))
+    return "min_contrast_floor_dn, min_contrast_dn: expected 0 < floor <= min";
+  if (!(paint_contrast_fraction > 0.0)) return "paint_contrast_fraction: expected > 0";
   if (!(min_dash_gap_m > 0.0)) return "min_dash_gap_m: expected > 0";
   if (!(sample_step_m >= cell_m)) return "sample_step_m: expected at least one cell";
   return "";
@@ -94,7 +97,27 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   cv::Mat top_hat, paint;
   cv::morphologyEx(ground, top_hat, cv::MORPH_TOPHAT,
                    cv::getStructuringElement(cv::MORPH_RECT, {window, 1}));
-  cv::threshold(top_hat, paint, options_.min_contrast_dn, 255, cv::THRESH_BINARY);
+  // Rain and dusk dim the paint: the threshold falls with the frame's brightest paint (the
+  // top-hat's top half percent of the cells in view), down to a floor above the asphalt's grain.
+  const double contrast_dn = [&] {
+    std::array<int64_t, 256> histogram{};
+    int64_t seen = 0;
+    for (int r = 0; r < top_hat.rows; ++r) {
+      const uint8_t* t = top_hat.ptr<uint8_t>(r);
+      const uint8_t* in_view = ground_.seen().ptr<uint8_t>(r);
+      for (int c = 0; c < top_hat.cols; ++c) {
+        if (in_view[c] == 0) continue;
+        ++histogram[t[c]];
+        ++seen;
+      }
+    }
+    int64_t above = 0;
+    int level = 255;
+    while (level > 0 && (above += histogram[level]) < seen / 200) --level;
+    return std::clamp(options_.paint_contrast_fraction * level, options_.min_contrast_floor_dn,
+                      options_.min_contrast_dn);
+  }();
+  cv::threshold(top_hat, paint, contrast_dn, 255, cv::THRESH_BINARY);
   cv::Mat labels, stats, centroids;
   const int components =
       cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
@@ -175,8 +198,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     for (int side = 0; side < 2 && on_asphalt; ++side) {
       on_asphalt = side_count[side] > 0 &&
                    side_saturation[side] / side_count[side] < options_.max_asphalt_saturation &&
-                   paint_value / paint_count - side_value[side] / side_count[side] >
-                       options_.min_contrast_dn;
+                   paint_value / paint_count - side_value[side] / side_count[side] > contrast_dn;
     }
     if (!on_asphalt) continue;
     const bool dashed = length_m < options_.dashed_max_length_m;

@@ -26,12 +26,14 @@ struct LaneDetectorOptions {
   // gaps beyond both ends, give corners; other short pieces are fragments.
   std::vector<double> dash_lengths_m = {2.0, 6.0};
   double dash_length_tolerance_m = 0.35;
-  double min_dash_gap_m = 1.5;           // paint-free beyond a dash's end
-  double min_contrast_dn = 14.0;         // paint over the asphalt beside it, 8-bit grey
-  double max_asphalt_saturation = 60.0;  // HSV saturation (0-255) of what paint lies on
-  double sample_step_m = 0.5;            // contour samples along x
-  double corner_far_m = 22.0;            // dash corners further ahead are too small to place
-  double sigma_px = 0.524;               // reported per sample (the paper's median, Table I)
+  double min_dash_gap_m = 1.5;            // paint-free beyond a dash's end
+  double min_contrast_dn = 14.0;          // paint over the asphalt beside it, 8-bit grey
+  double min_contrast_floor_dn = 8.0;     // what dim frames (rain, dusk) lower it to at most
+  double paint_contrast_fraction = 0.25;  // of the frame's brightest paint
+  double max_asphalt_saturation = 60.0;   // HSV saturation (0-255) of what paint lies on
+  double sample_step_m = 0.5;             // contour samples along x
+  double corner_far_m = 22.0;             // dash corners further ahead are too small to place
+  double sigma_px = 0.524;                // reported per sample (the paper's median, Table I)
   double corner_sigma_px = 0.717;
   std::string Check() const;
 };
