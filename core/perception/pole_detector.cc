@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -687,17 +688,31 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const EdgeRun &l = runs[pair.left], &r = runs[pair.right];
     const auto centre_u = [&](double v) { return 0.5 * (l.U(v) + r.U(v)); };
     const double v_base = pair.v1 + 0.5, v_top = pair.v0 - 0.5;
-    if (v_base < cy_ + 3.0) continue;  // the base must stand on the ground, below the horizon
-    // The base on the flat road: its distance ahead, then the pole's size in metres.
-    const double depth = camera_height * f_ / (v_base - cy_);
-    if (depth > options_.max_distance_m) continue;
-    const double width_m =
-        (r.U(0.5 * (pair.v0 + pair.v1)) - l.U(0.5 * (pair.v0 + pair.v1))) * depth / f_;
-    const double height_m = (v_base - v_top) * depth / f_;
     const bool thin = pair.left >= first_line;
-    if ((!thin && (width_m < options_.min_width_m || width_m > options_.max_width_m)) ||
-        height_m > options_.max_height_m)
+    const double width_px = r.U(0.5 * (pair.v0 + pair.v1)) - l.U(0.5 * (pair.v0 + pair.v1));
+    // The base on the flat road gives the distance ahead, then the pole's size in metres. A
+    // hidden base (behind a vehicle or a wall, or lost in fog) ends the edges too high, and the
+    // pole comes out too far, wide and tall: its width then gives the distance, at a stout
+    // pole's, and its height is only what is seen.
+    double depth = v_base >= cy_ + 3.0 ? camera_height * f_ / (v_base - cy_)
+                                       : std::numeric_limits<double>::infinity();
+    double width_m = width_px * depth / f_, height_m = (v_base - v_top) * depth / f_;
+    bool base_seen = true;
+    if (depth > options_.max_distance_m || height_m > options_.max_height_m ||
+        (!thin && width_m > options_.max_width_m)) {
+      if (thin) continue;
+      base_seen = false;
+      depth = options_.stout_pole_width_m * f_ / width_px;
+      width_m = options_.stout_pole_width_m;
+      if (depth > options_.max_distance_m) continue;
+    }
+    // A top cut by the frame's border is not the pole's: its head and arm are out of view.
+    if (const auto top_px = ImagePixel({centre_u(v_top), v_top}); !top_px || top_px->y() < 2.0)
       continue;
+    // A hidden base stands where the ground lies at the pole's distance.
+    const double v_bottom = base_seen ? v_base : std::max(v_base, cy_ + camera_height * f_ / depth);
+    height_m = (v_bottom - v_top) * depth / f_;
+    if ((!thin && width_m < options_.min_width_m) || height_m > options_.max_height_m) continue;
     if (height_m < 1.5) continue;
     // Metal poles are grey; tree trunks are brown.
     {
@@ -709,13 +724,12 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       if (cv::mean(hsv(inside))[1] > options_.max_pole_saturation) continue;
     }
 
-    // The pole in the body frame.
-    const Eigen::Vector3d ray_base =
-        RotationLevelBody().transpose() *
-        Eigen::Vector3d((centre_u(v_base) - cx_) / f_, (v_base - cy_) / f_, 1.0);
-    const Eigen::Vector3d base = T_body_cam_.translation() + depth * ray_base;
+    // The pole's top in the body frame.
+    const Eigen::Vector3d top =
+        T_body_cam_.translation() +
+        depth * RotationLevelBody().transpose() *
+            Eigen::Vector3d((centre_u(v_top) - cx_) / f_, (v_top - cy_) / f_, 1.0);
     const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d top = base + height_m * up;
     // What the pole carries tells its class: a long level arm with a signal head at its end
     // (traffic light), a short arm on a tall pole (lamp), a panel on a thin short pole (sign).
     // Arms point across the road the pole stands at, which need not be ours.
@@ -724,7 +738,8 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     std::optional<Eigen::Vector2d> lamp_head;
     Eigen::Vector3d signal_head = Eigen::Vector3d::Zero();
     std::optional<Panel> panel;
-    if (height_m <= options_.max_sign_height_m && width_m <= options_.max_sign_width_m) {
+    if (base_seen && height_m <= options_.max_sign_height_m &&
+        width_m <= options_.max_sign_width_m) {
       // Thin lines under a sign's face were taken by DetectSignFaces; others are not signs.
       if (thin) continue;
       panel = FindPanel(level, hsv, centre_u(v_top), v_top, 0.85 * f_ / depth);
@@ -738,12 +753,16 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       std::optional<Eigen::Vector3d> head_shift;
       if (arm && arm->length_m >= 2.0)
         head_shift = FindSignalHead(integral, arm->end_body - 0.65 * up);
-      if (head_shift && (arm->length_m >= 3.5 || height_m < options_.min_lamp_height_m)) {
+      // Without its base a lamp must show most of itself: a distance from the width is too
+      // rough to tell a lamp from a traffic light by height alone.
+      const double seen_m = (v_base - v_top) * depth / f_;
+      const bool lamp_tall = height_m >= options_.min_lamp_height_m &&
+                             (base_seen || seen_m >= options_.min_light_height_m);
+      if (head_shift && (arm->length_m >= 3.5 || !lamp_tall)) {
         cls = SemanticClass::kTrafficLight;
         signal_head = arm->end_body - 0.65 * up + *head_shift;
-      } else if (height_m >= options_.min_lamp_height_m &&
-                 (lamp_head =
-                      FindLampHead(integral, {centre_u(v_top), v_top}, half_px, f_ / depth))) {
+      } else if (lamp_tall && (lamp_head = FindLampHead(integral, {centre_u(v_top), v_top}, half_px,
+                                                        f_ / depth))) {
         cls = SemanticClass::kStreetLamp;
       } else {
         continue;
@@ -764,14 +783,16 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     d.semantic_class = cls;
     const double sigma =
         cls == SemanticClass::kSignPole ? options_.sign_sigma_px : options_.pole_sigma_px;
-    std::vector<Eigen::Vector2d> extent = {
-        {l.U(v_top), v_top}, {r.U(v_top), v_top}, {l.U(v_base), v_base}, {r.U(v_base), v_base}};
+    std::vector<Eigen::Vector2d> extent = {{l.U(v_top), v_top},
+                                           {r.U(v_top), v_top},
+                                           {l.U(v_bottom), v_bottom},
+                                           {r.U(v_bottom), v_bottom}};
     const auto add = [&](int index, const Eigen::Vector2d& level_px) {
       const auto px = ImagePixel(level_px);
       if (px && camera_.InImage(*px)) d.keypoints.push_back({index, *px, sigma});
       extent.push_back(level_px);
     };
-    add(0, {centre_u(v_base), v_base});
+    if (base_seen) add(0, {centre_u(v_base), v_base});
 
     if (cls == SemanticClass::kStreetLamp) {
       add(1, {centre_u(v_top), v_top});

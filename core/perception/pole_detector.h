@@ -24,6 +24,8 @@ struct PoleDetectorOptions {
   // Heights above the ground: sign poles end below, lamps above, traffic lights between.
   double max_sign_height_m = 4.2, min_light_height_m = 5.2, min_lamp_height_m = 7.4;
   double max_height_m = 14.0;
+  // A pole whose base is hidden: its distance from its width, at a lamp's or traffic light's.
+  double stout_pole_width_m = 0.24;
   double max_sign_width_m = 0.16;    // sign poles are thin, lamps and traffic lights stout
   double max_pole_saturation = 70;   // HSV (0-255): metal is grey, tree trunks brown
   double min_face_saturation = 110;  // sign faces are saturated red, yellow or blue

@@ -61,10 +61,11 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
       corners.recall(), corners.median_error_px());
   // Floors at the detector's measured level on this drive (the 95 % / 90 % are not
   // reached yet), so that a regression shows. Sample errors: the 0.7 px bound.
-  EXPECT_GT(samples.precision(), 0.80);
-  EXPECT_GT(samples.recall(), 0.5);
+  EXPECT_GT(samples.precision(), 0.85);
+  EXPECT_GT(samples.recall(), 0.55);
   EXPECT_LT(samples.median_error_px(), 0.7);
-  EXPECT_GT(corners.precision(), 0.60);
+  EXPECT_GT(corners.precision(), 0.65);
+  EXPECT_GT(corners.recall(), 0.25);
   EXPECT_LT(corners.median_error_px(), 1.0);
 }
 
@@ -99,7 +100,7 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   // stand 30 to 80 m away, one or two pixels wide). Keypoint errors: a few pixels at most for
   // what is found (the paper's medians are 1-2 px).
   EXPECT_GT(pole.precision(), 0.55);
-  EXPECT_GT(pole.recall(), 0.08);
+  EXPECT_GT(pole.recall(), 0.2);
   EXPECT_LT(pole.median_error_px(), 3.0);
   EXPECT_GT(sign.precision(), 0.7);
   EXPECT_GT(sign.recall(), 0.1);
