@@ -513,6 +513,16 @@ std::optional<Eigen::Vector2d> PoleDetector::FindLampHead(const cv::Mat& integra
       }
     }
   }
+  if (!best_centre) return std::nullopt;
+  // The arm is dark too, and far away as thick as the head: the head is the far end of what
+  // stands out along the best box's row on its side.
+  const int side = best_centre->x() > tu ? 1 : -1;
+  const int row = static_cast<int>(best_centre->y());
+  for (int du = side * far; du != static_cast<int>(best_centre->x()) - tu; du -= side) {
+    const std::optional<double> contrast =
+        DarkBoxContrast(integral, tu + du, row, half_w, half_h, ring);
+    if (contrast && *contrast >= 0.7 * best) return Eigen::Vector2d(tu + du, row);
+  }
   return best_centre;
 }
 
