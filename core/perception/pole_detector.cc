@@ -768,7 +768,9 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       const double seen_m = (v_base - v_top) * depth / f_;
       const bool lamp_tall = height_m >= options_.min_lamp_height_m &&
                              (base_seen || seen_m >= options_.min_light_height_m);
-      if (head_shift && (arm->length_m >= 3.5 || !lamp_tall)) {
+      // A traffic light's base must be seen: without it, facades and trees' edges carry arms
+      // and dark boxes too often.
+      if (base_seen && head_shift && (arm->length_m >= 3.5 || !lamp_tall)) {
         cls = SemanticClass::kTrafficLight;
         signal_head = arm->end_body - 0.65 * up + *head_shift;
       } else if (lamp_tall && (lamp_head = FindLampHead(integral, {centre_u(v_top), v_top}, half_px,
