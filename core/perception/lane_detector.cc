@@ -201,7 +201,9 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
                    paint_value / paint_count - side_value[side] / side_count[side] > contrast_dn;
     }
     if (!on_asphalt) continue;
-    const bool dashed = length_m < options_.dashed_max_length_m;
+    // A double centre line seen as one piece is solid paint broken by the view, not dashes.
+    const bool double_line = mean_width_m > options_.max_paint_width_m;
+    const bool dashed = !double_line && length_m < options_.dashed_max_length_m;
     // Far away an image row smears each end over its footprint on the ground.
     const double length_tolerance_m =
         options_.dash_length_tolerance_m +
