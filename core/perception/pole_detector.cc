@@ -703,7 +703,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     // The base on the flat road gives the distance ahead, then the pole's size in metres. A
     // hidden base (behind a vehicle or a wall, or lost in fog) ends the edges too high, and the
     // pole comes out too far, wide and tall: its width then gives the distance, at a stout
-    // pole's, and its height is only what is seen.
+    // pole's, and it reaches down to the ground there.
     double depth = v_base >= cy_ + 3.0 ? camera_height * f_ / (v_base - cy_)
                                        : std::numeric_limits<double>::infinity();
     double width_m = width_px * depth / f_, height_m = (v_base - v_top) * depth / f_;

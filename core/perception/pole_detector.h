@@ -38,10 +38,11 @@ struct PoleDetectorOptions {
 /// frame is resampled into a level view (the camera turned to the body's pitch and roll of
 /// zero, distortion removed), where upright poles are image columns. Poles are pairs of
 /// opposite vertical edges standing on the ground: the base's row gives the distance over the
-/// flat road, from which the width and height in metres follow. The height tells lamps (with
-/// an arm and a head at the top) from traffic lights (a long arm over the road, a signal head
-/// hanging from it) from sign poles (a coloured panel on top). Keypoints are found in the level
-/// view and mapped back to the image.
+/// flat road, from which the width and height in metres follow (a pole whose base is hidden is
+/// placed by its width instead). The height and what the top carries tell lamps (a dark head
+/// beside the top) from traffic lights (a long arm, to either side at any angle, with a signal
+/// head hanging from its end) from sign poles (a coloured panel on top). Keypoints are found in
+/// the level view and mapped back to the image.
 class PoleDetector {
  public:
   PoleDetector(const PinholeRadtanCamera& camera,
