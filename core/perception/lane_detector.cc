@@ -1,7 +1,6 @@
 #include "core/perception/lane_detector.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
@@ -100,20 +99,15 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   // Rain and dusk dim the paint: the threshold falls with the frame's brightest paint (the
   // top-hat's top half percent of the cells in view), down to a floor above the asphalt's grain.
   const double contrast_dn = [&] {
-    std::array<int64_t, 256> histogram{};
-    int64_t seen = 0;
-    for (int r = 0; r < top_hat.rows; ++r) {
-      const uint8_t* t = top_hat.ptr<uint8_t>(r);
-      const uint8_t* in_view = ground_.seen().ptr<uint8_t>(r);
-      for (int c = 0; c < top_hat.cols; ++c) {
-        if (in_view[c] == 0) continue;
-        ++histogram[t[c]];
-        ++seen;
-      }
-    }
-    int64_t above = 0;
+    cv::Mat histogram;  // CV_32F, 256 bins of the top-hat over the cells in view
+    const int channels[] = {0}, bins[] = {256};
+    const float range[] = {0.0f, 256.0f};
+    const float* ranges[] = {range};
+    cv::calcHist(&top_hat, 1, channels, ground_.seen(), histogram, 1, bins, ranges);
+    const double seen = cv::countNonZero(ground_.seen());
+    double above = 0.0;
     int level = 255;
-    while (level > 0 && (above += histogram[level]) < seen / 200) --level;
+    while (level > 0 && (above += histogram.at<float>(level)) < std::floor(seen / 200)) --level;
     return std::clamp(options_.paint_contrast_fraction * level, options_.min_contrast_floor_dn,
                       options_.min_contrast_dn);
   }();
@@ -130,6 +124,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const int left = stats.at<int>(k, cv::CC_STAT_LEFT),
               width = stats.at<int>(k, cv::CC_STAT_WIDTH);
     const double length_m = height * options_.cell_m;
+    if (length_m < options_.min_length_m) continue;
     const double mean_width_m = stats.at<int>(k, cv::CC_STAT_AREA) * options_.cell_m / height;
     // Yellow paint (centre lines) may be two lines seen as one.
     const bool yellow = [&] {
@@ -145,9 +140,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     }();
     const double max_width_m =
         yellow ? options_.max_double_line_width_m : options_.max_paint_width_m;
-    if (length_m < options_.min_length_m || mean_width_m < options_.min_paint_width_m ||
-        mean_width_m > max_width_m)
-      continue;
+    if (mean_width_m < options_.min_paint_width_m || mean_width_m > max_width_m) continue;
     // The stripe's edges row by row (cell boundaries), where it is one narrow run.
     struct Row {
       int row, first, last;
