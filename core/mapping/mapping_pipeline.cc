@@ -299,6 +299,7 @@ Status WriteMappingReport(const Dataset& dataset,
   j["bundle"]["reprojection_factors"] = result.bundle.reprojection_factors;
   j["bundle"]["ground_factors"] = result.bundle.ground_factors;
   j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
+  j["bundle"]["upright_factors"] = result.bundle.upright_factors;
   j["bundle"]["lane_samples"] = result.bundle.lane_samples;
   j["lanes"] = {{"tracks", result.lane_summary.tracks},
                 {"lanes", result.lane_summary.lanes},

@@ -221,6 +221,7 @@ std::string SemanticBundleOptions::Check() const {
   if (!(cauchy_scale > 0.0)) return "cauchy_scale must be > 0";
   if (!(coplanar_sigma_m > 0.0)) return "coplanar_sigma_m must be > 0";
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
+  if (!(upright_sigma_m >= 0.0)) return "upright_sigma_m must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   if (const std::string g = gnss_inertial.Check(); !g.empty()) return "gnss_inertial: " + g;
@@ -283,6 +284,27 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
     return (*ground_planes)[k].data();
   };
 
+  const auto add_upright_pole = [&](const std::vector<SemanticLandmark*>& points, double sigma_m) {
+    const auto find = [&](int index) {
+      const auto it = std::find_if(points.begin(), points.end(),
+                                   [&](const SemanticLandmark* l) { return l->index == index; });
+      return it == points.end() ? nullptr : *it;
+    };
+    SemanticLandmark* base = find(0);
+    SemanticLandmark* top = find(1);
+    if (base == nullptr || top == nullptr) return;
+    if (base->anchor == top->anchor) {
+      problem.AddResidualBlock(UprightPoleSameAnchorFactor::Create(sigma_m), cauchy,
+                               pose(base->anchor).first, base->point.data(), top->point.data());
+    } else {
+      const auto [q_b, p_b] = pose(base->anchor);
+      const auto [q_t, p_t] = pose(top->anchor);
+      problem.AddResidualBlock(UprightPoleFactor::Create(sigma_m), cauchy, q_b, p_b,
+                               base->point.data(), q_t, p_t, top->point.data());
+    }
+    ++summary.upright_factors;
+  };
+
   std::map<int, std::vector<SemanticLandmark*>> poles;
   for (SemanticLandmark& l : *landmarks) {
     if (!l.triangulated) continue;
@@ -334,6 +356,7 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                V.phi_e.data(), q_a, p_a, points[i]->point.data());
       ++summary.vertical_factors;
     }
+    if (options.upright_sigma_m > 0.0) add_upright_pole(points, options.upright_sigma_m);
   }
 
   if (lanes != nullptr) {

@@ -81,6 +81,9 @@ struct SemanticBundleOptions {
   double cauchy_scale = 1.0;  // Cauchy loss on every semantic factor (Sec. II-F), whitened units
   double coplanar_sigma_m = 0.4;   // Eq. 7's Omega = (0.4 m)^2
   double vertical_reject_m = 0.3;  // pole points farther from their plane are not constrained
+  // A pole's top above its base (UprightPoleFactor), to within this; 0 leaves poles free. Street
+  // furniture stands within about 0.5 deg of vertical: 5 cm over 6 m.
+  double upright_sigma_m = 0.05;
   int max_iterations = 50;
   int threads = 1;
   GnssInertialOptions gnss_inertial;
@@ -89,7 +92,7 @@ struct SemanticBundleOptions {
 
 struct SemanticBundleSummary {
   int keyframes = 0, landmarks = 0, reprojection_factors = 0, ground_factors = 0,
-      vertical_factors = 0, lanes = 0, lane_samples = 0;
+      vertical_factors = 0, upright_factors = 0, lanes = 0, lane_samples = 0;
   BatchSolveStats solve;
 };
 
@@ -101,9 +104,9 @@ struct VerticalPlane {
 
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
 /// ground coplanar prior in every keyframe that sees a ground point, the vertical plane of
-/// every pole (fitted first as a line in XOY), and the lanes' spline observations (Eq. 6) with
-/// their coplanar priors. `ground_planes` (n, d per keyframe, in its camera) are started by the
-/// caller, typically from the extrinsics. `lanes` may be null.
+/// every pole (fitted first as a line in XOY), each pole's top above its base, and the lanes'
+/// spline observations (Eq. 6) with their coplanar priors. `ground_planes` (n, d per keyframe, in
+/// its camera) are started by the caller, typically from the extrinsics. `lanes` may be null.
 Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
                                                    std::vector<KeyframeState>* keyframes,

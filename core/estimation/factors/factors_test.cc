@@ -304,6 +304,38 @@ TEST(PointFactorsTest, ZeroAtTheTruthAndJacobiansMatch) {
                                                               vertical_blocks);
 }
 
+TEST(PointFactorsTest, UprightPoleIsZeroForAnUprightPoleAndJacobiansMatch) {
+  // A 6 m pole at (14, -3) seen from two cameras: its top exactly above its base gives zero;
+  // the top 0.1 m off in x gives 0.1 / sigma.
+  const SE3 Ta = GroundCamera(0), Tb = GroundCamera(2);
+  const Eigen::Vector3d base(14.0, -3.0, 0.0), top(14.0, -3.0, 6.0);
+  PoseBlocks a(Ta), b(Tb);
+  Eigen::Vector3d base_point = InverseDepthBlock(Ta, base), top_point = InverseDepthBlock(Tb, top);
+  Eigen::Vector3d top_in_a = InverseDepthBlock(Ta, top);
+  constexpr double kSigmaM = 0.05;
+  std::unique_ptr<ceres::CostFunction> upright(UprightPoleFactor::Create(kSigmaM));
+  std::vector<double*> blocks = {a.q.coeffs().data(), a.p.data(), base_point.data(),
+                                 b.q.coeffs().data(), b.p.data(), top_point.data()};
+  Eigen::Vector2d r;
+  ASSERT_TRUE(upright->Evaluate(blocks.data(), r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-9);
+  std::unique_ptr<ceres::CostFunction> same(UprightPoleSameAnchorFactor::Create(kSigmaM));
+  std::vector<double*> same_blocks = {a.q.coeffs().data(), base_point.data(), top_in_a.data()};
+  ASSERT_TRUE(same->Evaluate(same_blocks.data(), r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-9);
+
+  top_in_a = InverseDepthBlock(Ta, top + Eigen::Vector3d(0.1, 0.0, 0.0));
+  ASSERT_TRUE(same->Evaluate(same_blocks.data(), r.data(), nullptr));
+  EXPECT_NEAR(r.x(), 0.1 / kSigmaM, 1e-9);
+  EXPECT_NEAR(r.y(), 0.0, 1e-9);
+
+  base_point += Eigen::Vector3d(0.01, -0.02, 0.1 * base_point.z());
+  b.q = b.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.01, -0.02, 0.01)));
+  ExpectJacobiansMatch<UprightPoleFactor, 2, 4, 3, 3, 4, 3, 3>(UprightPoleFactor(kSigmaM), blocks);
+  ExpectJacobiansMatch<UprightPoleSameAnchorFactor, 2, 4, 3, 3>(
+      UprightPoleSameAnchorFactor(kSigmaM), same_blocks);
+}
+
 TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
   // Five known camera poses see 30 road points (a ground sign's keypoints and lane corners);
   // each camera has its own ground plane. Points (bearings by 0.01, inverse depths by +-30 %)

@@ -189,4 +189,66 @@ class VerticalCoplanarFactor {
   double sqrt_info_;
 };
 
+/// Poles stand upright: a pole object's top lies above its base (keypoints 0 and 1 of every pole
+/// class, sim/world/keypoints.h),
+///   r = (P_top - P_base).xy / sigma   (world frame).
+/// Not in the paper. The two keypoints are seen over the same frames from nearly the same
+/// direction, so each alone is uncertain along the view (far poles, a forward camera); held
+/// upright they share their horizontal position.
+/// Parameter blocks: q_world_anchor, p_world_anchor, point of the base; the same of the top. For a
+/// shared anchor use UprightPoleSameAnchorFactor (Ceres takes a block once per residual).
+class UprightPoleFactor {
+ public:
+  explicit UprightPoleFactor(double sigma_m) : sqrt_info_(1.0 / sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* q_world_base_anchor,
+                  const T* p_world_base_anchor,
+                  const T* base,
+                  const T* q_world_top_anchor,
+                  const T* p_world_top_anchor,
+                  const T* top,
+                  T* residual) const {
+    const Eigen::Matrix<T, 3, 1> d =
+        InverseDepthPoint(q_world_top_anchor, p_world_top_anchor, top) -
+        InverseDepthPoint(q_world_base_anchor, p_world_base_anchor, base);
+    residual[0] = d.x() * sqrt_info_;
+    residual[1] = d.y() * sqrt_info_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double sigma_m) {
+    return new ceres::AutoDiffCostFunction<UprightPoleFactor, 2, 4, 3, 3, 4, 3, 3>(
+        new UprightPoleFactor(sigma_m));
+  }
+
+ private:
+  double sqrt_info_;
+};
+
+/// UprightPoleFactor for a base and top with one anchor: r = (R_world_a (P_a,top - P_a,base)).xy
+/// / sigma (the anchor's position drops out). Parameter blocks: q_world_anchor (4), base (3),
+/// top (3).
+class UprightPoleSameAnchorFactor {
+ public:
+  explicit UprightPoleSameAnchorFactor(double sigma_m) : sqrt_info_(1.0 / sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* q_world_anchor, const T* base, const T* top, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(q_world_anchor);
+    const Eigen::Matrix<T, 3, 1> d = q * (PointInAnchor(top) - PointInAnchor(base));
+    residual[0] = d.x() * sqrt_info_;
+    residual[1] = d.y() * sqrt_info_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double sigma_m) {
+    return new ceres::AutoDiffCostFunction<UprightPoleSameAnchorFactor, 2, 4, 3, 3>(
+        new UprightPoleSameAnchorFactor(sigma_m));
+  }
+
+ private:
+  double sqrt_info_;
+};
+
 }  // namespace semroad
