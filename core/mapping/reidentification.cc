@@ -30,6 +30,7 @@ struct Entity {
   SemanticClass semantic_class = SemanticClass::kRoad;
   int dash_end = -1;  // dash corners: 0 the start (corners 0, 1), 1 the end (2, 3)
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // the keypoints' mean: they move together
   std::set<int> keyframes;
   std::vector<size_t> landmarks;
   std::map<int, Eigen::Vector3d> points;  // by keypoint index
@@ -53,6 +54,8 @@ double KeypointDistance(const Entity& a, const Entity& b) {
 std::string ReidentificationOptions::Check() const {
   if (!(object_radius_m > 0.0)) return "object_radius_m must be > 0";
   if (!(dash_radius_m > 0.0)) return "dash_radius_m must be > 0";
+  if (!(dash_gate_chi2 >= 0.0)) return "dash_gate_chi2 must be >= 0";
+  if (!(dash_wide_radius_m >= dash_radius_m)) return "dash_wide_radius_m must be >= dash_radius_m";
   if (!(object_keypoint_radius_m > 0.0)) return "object_keypoint_radius_m must be > 0";
   return "";
 }
@@ -72,12 +75,14 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     if (l.semantic_class == SemanticClass::kLaneDashed) e.dash_end = l.index >= 2;
     e.points[l.index] = l.PointInWorld(keyframes);
     e.centroid += e.points[l.index];
+    e.covariance += l.covariance;
     for (const KeypointObservation& o : l.observations) e.keyframes.insert(o.keyframe);
     e.landmarks.push_back(i);
   }
   std::vector<Entity> entities;
   for (auto& [track, e] : by_track) {
     e.centroid /= static_cast<double>(e.landmarks.size());
+    e.covariance /= static_cast<double>(e.landmarks.size());
     entities.push_back(std::move(e));
   }
   summary.entities_before = static_cast<int>(entities.size());
@@ -88,8 +93,16 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     for (size_t b = a + 1; b < entities.size(); ++b) {
       const Entity &ea = entities[a], &eb = entities[b];
       if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
-      const double radius = ea.dash_end >= 0 ? options.dash_radius_m : options.object_radius_m;
-      if ((ea.centroid - eb.centroid).norm() >= radius) continue;
+      const Eigen::Vector3d apart = ea.centroid - eb.centroid;
+      if (ea.dash_end >= 0) {
+        if (apart.norm() >= options.dash_wide_radius_m) continue;
+        const Eigen::Matrix3d covariance = ea.covariance + eb.covariance;
+        const bool agree = covariance.determinant() > 0.0 &&
+                           apart.dot(covariance.ldlt().solve(apart)) <= options.dash_gate_chi2;
+        if (apart.norm() >= options.dash_radius_m && !agree) continue;
+      } else if (apart.norm() >= options.object_radius_m) {
+        continue;
+      }
       if (ea.dash_end < 0 && KeypointDistance(ea, eb) >= options.object_keypoint_radius_m) continue;
       const bool together = std::any_of(ea.keyframes.begin(), ea.keyframes.end(),
                                         [&](int k) { return eb.keyframes.count(k) > 0; });

@@ -16,6 +16,13 @@ namespace semroad {
 struct ReidentificationOptions {
   double object_radius_m = 5.0;  // pole objects and ground signs (Sec. II-G)
   double dash_radius_m = 0.5;    // dash ends, as lanes (Sec. II-G)
+  // Dash ends farther apart are still one when their centroids agree within their uncertainty
+  // (squared Mahalanobis distance, 3 dof: 11.34 is the 99 % quantile) and lie within the wider
+  // radius. A track that lost its dash end and found it again a few frames on is often a short,
+  // loosely triangulated one, 0.5-1.3 m off the first (hills). Same ends of two dashes are one
+  // dash period (6 m) or one lane (3.5 m) apart.
+  double dash_gate_chi2 = 11.34;
+  double dash_wide_radius_m = 1.5;
   // Objects within the radius are one only if their keypoints of one index also lie this close
   // (median): two diamonds side by side in adjacent lanes are 3.5 m apart, a track too short to
   // be certain is within 2 m (the candidates' sigma bound).
@@ -30,7 +37,8 @@ struct ReidentificationSummary {
 };
 
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
-/// also the same end), centroids within the radius (for objects also their keypoints), and never
+/// also the same end), centroids within the radius (for objects also their keypoints; for dash
+/// ends also within the wider radius when their covariances agree), and never
 /// seen in the same keyframe (two things in one image are two things). Merged landmarks keep the
 /// first track's id and need triangulating again (they are left untriangulated); the others are
 /// left as they were.

@@ -5,24 +5,28 @@
 namespace semroad {
 namespace {
 
-// A diamond's four keypoints around `centre` (camera frame of keyframe 0, the world here), seen
-// by `track` in `keyframe` only.
+// Keypoint `index` of `track` at `p` (camera frame of keyframe 0, the world here), seen in
+// `keyframe` only.
+SemanticLandmark Keypoint(
+    int track, int index, SemanticClass c, int keyframe, const Eigen::Vector3d& p) {
+  SemanticLandmark l;
+  l.track_id = track;
+  l.index = index;
+  l.semantic_class = c;
+  l.observations = {{keyframe, Eigen::Vector2d::Zero(), 1.0}};
+  l.anchor = 0;
+  l.point = Eigen::Vector3d(p.x() / p.z(), p.y() / p.z(), 1.0 / p.z());
+  l.triangulated = true;
+  return l;
+}
+
+// A diamond's four keypoints around `centre`.
 std::vector<SemanticLandmark> Diamond(int track, int keyframe, const Eigen::Vector3d& centre) {
   const Eigen::Vector3d offsets[4] = {
       {1.5, 0.0, 0.0}, {0.0, 0.0, 0.6}, {-1.5, 0.0, 0.0}, {0.0, 0.0, -0.6}};
   std::vector<SemanticLandmark> out;
-  for (int i = 0; i < 4; ++i) {
-    SemanticLandmark l;
-    l.track_id = track;
-    l.index = i;
-    l.semantic_class = SemanticClass::kDiamond;
-    l.observations = {{keyframe, Eigen::Vector2d::Zero(), 1.0}};
-    l.anchor = 0;
-    const Eigen::Vector3d p = centre + offsets[i];
-    l.point = Eigen::Vector3d(p.x() / p.z(), p.y() / p.z(), 1.0 / p.z());
-    l.triangulated = true;
-    out.push_back(l);
-  }
+  for (int i = 0; i < 4; ++i)
+    out.push_back(Keypoint(track, i, SemanticClass::kDiamond, keyframe, centre + offsets[i]));
   return out;
 }
 
@@ -48,6 +52,37 @@ TEST(ReidentificationTest, MergesOneObjectFoundAgainButNotItsNeighbourInTheNextL
   ReidentificationOptions loose;
   loose.object_keypoint_radius_m = loose.object_radius_m;
   EXPECT_EQ(MergeReidentified(keyframes, loose, &landmarks).entities_after, 1);
+}
+
+// A dash end's two corners (0.15 m apart) around `centre`, each with an isotropic position
+// sigma.
+std::vector<SemanticLandmark> DashEnd(int track,
+                                      int keyframe,
+                                      const Eigen::Vector3d& centre,
+                                      double sigma_m) {
+  std::vector<SemanticLandmark> out;
+  for (int i = 0; i < 2; ++i) {
+    out.push_back(Keypoint(track, i, SemanticClass::kLaneDashed, keyframe,
+                           centre + Eigen::Vector3d(i == 0 ? -0.075 : 0.075, 0.0, 0.0)));
+    out.back().covariance = sigma_m * sigma_m * Eigen::Matrix3d::Identity();
+  }
+  return out;
+}
+
+TEST(ReidentificationTest, DashEndsBeyondTheRadiusAreOneOnlyWhenTheirUncertaintyAllowsIt) {
+  const std::vector<KeyframeState> keyframes(3);
+  // Track 2 found the dash end again, 0.9 m off; loose (0.4 m sigma each): one dash end.
+  std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 20.9}, 0.4)) landmarks.push_back(l);
+  EXPECT_EQ(MergeReidentified(keyframes, {}, &landmarks).entities_after, 1);
+  // The same 0.9 m between two well-placed tracks (5 cm sigma): two dash ends.
+  landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 20.9}, 0.05)) landmarks.push_back(l);
+  EXPECT_EQ(MergeReidentified(keyframes, {}, &landmarks).entities_after, 2);
+  // Beyond the wide radius (the next dash, 6 m on), however loose: two.
+  landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 26.0}, 3.0)) landmarks.push_back(l);
+  EXPECT_EQ(MergeReidentified(keyframes, {}, &landmarks).entities_after, 2);
 }
 
 }  // namespace

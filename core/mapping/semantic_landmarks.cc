@@ -43,6 +43,7 @@ struct FixedCameraReprojection {
 // keyframe poses taken as known.
 struct RefinedPoint {
   Eigen::Vector3d p_world;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   double max_sigma_m = std::numeric_limits<double>::infinity();
 };
 
@@ -76,7 +77,7 @@ RefinedPoint RefineByReprojection(const std::vector<KeyframeState>& keyframes,
   covariance_options.null_space_rank = -1;
   ceres::Covariance covariance(covariance_options);
   const std::vector<std::pair<const double*, const double*>> blocks = {{X.data(), X.data()}};
-  Eigen::Matrix3d cov;
+  Eigen::Matrix3d& cov = refined.covariance;
   if (covariance.Compute(blocks, &problem) &&
       covariance.GetCovarianceBlock(X.data(), X.data(), cov.data())) {
     const double largest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(2);
@@ -196,6 +197,7 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
     const RefinedPoint refined = RefineByReprojection(keyframes, camera, l.observations, *X);
     if (!(refined.max_sigma_m <= options.max_sigma_m)) return;
     X = refined.p_world;
+    l.covariance = refined.covariance;
     // The anchor is the keyframe nearest the point, where a pixel's noise moves it least.
     int anchor = -1;
     double depth = std::numeric_limits<double>::infinity();

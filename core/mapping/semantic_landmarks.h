@@ -39,6 +39,8 @@ struct SemanticLandmark {
   int anchor = -1;
   Eigen::Vector3d point = Eigen::Vector3d::UnitZ();
   bool triangulated = false;
+  // The world position's covariance when triangulated (poses held, the detections' sigmas).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 
   Eigen::Vector3d PointInWorld(const std::vector<KeyframeState>& keyframes) const;
   bool OnGround() const;  // ground signs and dash corners: the coplanar prior takes G
