@@ -48,6 +48,8 @@ std::string LaneOptions::Check() const {
     s << "max_samples_per_view must be >= 1";
   else if (!(merge_distance_m > 0.0 && merge_reach_m > 0.0))
     s << "merge_distance_m and merge_reach_m must be > 0";
+  else if (!(max_contour_offset_m > 0.0))
+    s << "max_contour_offset_m must be > 0";
   else if (!(max_association_m > 0.0 && ambiguity_ratio >= 1.0))
     s << "max_association_m must be > 0 and ambiguity_ratio >= 1";
   else if (min_samples_per_segment < 1)
@@ -138,8 +140,9 @@ Spread SpreadOf(const std::vector<Eigen::Vector2d>& points) {
 // Whether the points near `query` (one of a's points) of two tracks lie on one curve: a line (a
 // parabola where they span more than 6 m, for curved roads) fitted to both along the tracks'
 // direction leaves an RMS under half the merge distance (two parallel contours d apart leave
-// about d / 2), and each track's own direction runs along it (a few points of each of two
-// parallel lines also fit one curve, one that crosses from the first line to the second).
+// about d / 2), the two tracks' points do not keep apart across it by max_contour_offset_m, and
+// each track's own direction runs along it (a few points of each of two parallel lines also fit
+// one curve, one that crosses from the first line to the second).
 std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
                                  const LiftedTrack& a,
                                  const LiftedTrack& b,
@@ -194,8 +197,14 @@ std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
     y[i] = (local[i] - joint.mean).dot(across);
   }
   const Eigen::VectorXd coefficients = A.colPivHouseholderQr().solve(y);
-  const double rms = std::sqrt((A * coefficients - y).squaredNorm() / local.size());
+  const Eigen::VectorXd residuals = A * coefficients - y;
+  const double rms = std::sqrt(residuals.squaredNorm() / local.size());
   if (rms >= 0.5 * o.merge_distance_m) return false;
+  // Side by side, the two contours' residuals keep apart (where they follow one another, the
+  // curve passes through both).
+  const double offset =
+      residuals.head(local_a.size()).mean() - residuals.tail(local_b.size()).mean();
+  if (std::abs(offset) > o.max_contour_offset_m) return false;
   for (const Spread* track : {&spread_a, &spread_b}) {
     if (track->span_m < kMinDirectionSpanM) continue;  // too short to tell
     const double s = (track->mean - joint.mean).dot(along);

@@ -62,6 +62,9 @@ struct LaneOptions {
   double max_lateral_m = 6.0;
   int max_samples_per_view = 4;   // per track and keyframe, evenly along the contour
   double merge_distance_m = 0.5;  // Sec. II-G: contours of one edge closer than this are one
+  // ... unless they run side by side this far apart or more: the same edges of a double centre
+  // line's two lines lie 0.25 m apart, well within merge_distance_m.
+  double max_contour_offset_m = 0.1;
   // Tracks are compared where they come within this of each other; it bridges the gaps between
   // dashes (4 m in town, 9 m on highways) that separate the tracks of a dashed line.
   double merge_reach_m = 12.0;

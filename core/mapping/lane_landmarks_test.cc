@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_camera.h"
+
 namespace semroad {
 namespace {
 
@@ -54,6 +56,61 @@ TEST(CutToObserved, DropsALaneWithoutSamples) {
   int cut = 0;
   EXPECT_TRUE(CutToObserved({lane}, options, &cut).empty());
   EXPECT_EQ(cut, 2);
+}
+
+// Keyframes 1 m apart along the world x axis, the camera 1.5 m over a flat road looking along x.
+std::vector<KeyframeState> KeyframesAlongX(int n) {
+  Eigen::Matrix3d R_world_cam;
+  R_world_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  std::vector<KeyframeState> keyframes(n);
+  for (int k = 0; k < n; ++k) {
+    keyframes[k].q_world_cam = Eigen::Quaterniond(R_world_cam);
+    keyframes[k].p_world_cam = Eigen::Vector3d(k, 0.0, 1.5);
+  }
+  return keyframes;
+}
+
+// A track of a straight contour at world y = `y` (the left edge of its paint as the camera sees
+// it), seen from keyframes [first, last) 5-15 m ahead, a sample every 2 m.
+LaneTrack ContourTrack(int id,
+                       double y,
+                       int first,
+                       int last,
+                       const std::vector<KeyframeState>& keyframes,
+                       const PinholeRadtanCamera& camera) {
+  LaneTrack track;
+  track.track_id = id;
+  for (int k = first; k < last; ++k) {
+    for (double ahead = 5.0; ahead <= 15.0; ahead += 2.0) {
+      const Eigen::Vector3d p(k + ahead, y, 0.0);
+      track.samples.push_back(
+          {k, camera.Project(Inverse(keyframes[k].T_world_cam()) * p).value(), 0.5});
+    }
+  }
+  return track;
+}
+
+// The same edges of a double line's two lines, 0.25 m apart and seen side by side, are two
+// contours; a track that finds one of them again later joins it.
+TEST(BuildLanes, KeepsTheSameEdgesOfADoubleLineApart) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  const std::vector<KeyframeState> keyframes = KeyframesAlongX(60);
+  const std::vector<Eigen::Vector4d> planes(keyframes.size(), Eigen::Vector4d(0, 1, 0, -1.5));
+  const std::vector<LaneTrack> tracks = {ContourTrack(1, 2.0, 0, 20, keyframes, camera),
+                                         ContourTrack(2, 2.25, 0, 40, keyframes, camera),
+                                         ContourTrack(3, 2.0, 22, 40, keyframes, camera)};
+  LaneOptions options;
+  const std::vector<LaneLandmark> lanes = BuildLanes(tracks, keyframes, planes, camera, options);
+  ASSERT_EQ(lanes.size(), 2u);
+  for (const LaneLandmark& lane : lanes) {
+    const double y = lane.spline.Position(0.5 * (lane.spline.t_min() + lane.spline.t_max())).y();
+    const bool inner = lane.track_ids == std::vector<int>{1, 3};
+    EXPECT_TRUE(inner || lane.track_ids == std::vector<int>{2});
+    EXPECT_NEAR(y, inner ? 2.0 : 2.25, 0.02);  // exact pixels: only the spline fit's error
+  }
+  // Without the side-by-side test the merge distance (0.5 m) joins all three.
+  options.max_contour_offset_m = 1.0;
+  EXPECT_EQ(BuildLanes(tracks, keyframes, planes, camera, options).size(), 1u);
 }
 
 }  // namespace

@@ -222,6 +222,7 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
 std::string SemanticBundleOptions::Check() const {
   if (!(cauchy_scale > 0.0)) return "cauchy_scale must be > 0";
   if (!(coplanar_sigma_m > 0.0)) return "coplanar_sigma_m must be > 0";
+  if (!(coplanar_range_m > 0.0)) return "coplanar_range_m must be > 0";
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
   if (!(upright_sigma_m >= 0.0)) return "upright_sigma_m must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
@@ -326,7 +327,10 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
       }
       ++summary.reprojection_factors;
       if (!l.OnGround()) continue;
-      // Eq. 7 in every keyframe that sees the ground point.
+      // Eq. 7 in every keyframe that sees the ground point near enough for its plane to hold.
+      const Eigen::Vector3d p_cam =
+          Inverse((*keyframes)[o.keyframe].T_world_cam()) * l.PointInWorld(*keyframes);
+      if (p_cam.z() > options.coplanar_range_m) continue;
       if (o.keyframe == l.anchor) {
         problem.AddResidualBlock(GroundAnchorCoplanarFactor::Create(options.coplanar_sigma_m),
                                  cauchy, use_plane(o.keyframe), point);
@@ -343,6 +347,7 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
   vertical_planes->clear();
   vertical_planes->reserve(poles.size());  // the blocks' addresses must not move
   for (auto& [track, points] : poles) {
+    if (points.size() < 2) continue;  // one point fixes no plane: the plane would follow it
     std::vector<Eigen::Vector3d> world;
     for (const SemanticLandmark* l : points) world.push_back(l->PointInWorld(*keyframes));
     const Eigen::Vector3d camera_x =

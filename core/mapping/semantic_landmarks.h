@@ -81,7 +81,10 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
 
 struct SemanticBundleOptions {
   double cauchy_scale = 1.0;  // Cauchy loss on every semantic factor (Sec. II-F), whitened units
-  double coplanar_sigma_m = 0.4;   // Eq. 7's Omega = (0.4 m)^2
+  double coplanar_sigma_m = 0.4;  // Eq. 7's Omega = (0.4 m)^2
+  // A keyframe's ground plane takes the ground points it sees up to this far ahead, as it takes
+  // lane samples (LaneOptions::max_range_m): the road bends away from a plane beyond.
+  double coplanar_range_m = 20.0;
   double vertical_reject_m = 0.3;  // pole points farther from their plane are not constrained
   // A pole's top above its base (UprightPoleFactor), to within this; 0 leaves poles free. Street
   // furniture stands within about 0.5 deg of vertical: 5 cm over 6 m.
@@ -105,9 +108,10 @@ struct VerticalPlane {
 };
 
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
-/// ground coplanar prior in every keyframe that sees a ground point, the vertical plane of
-/// every pole (fitted first as a line in XOY), each pole's top above its base, and the lanes'
-/// spline observations (Eq. 6) with their coplanar priors. `ground_planes` (n, d per keyframe, in
+/// ground coplanar prior in every keyframe that sees a ground point within
+/// `coplanar_range_m`, the vertical plane of every pole with two points or more (fitted first as
+/// a line in XOY), each pole's top above its base, and the lanes' spline observations (Eq. 6)
+/// with their coplanar priors. `ground_planes` (n, d per keyframe, in
 /// its camera) are started by the caller, typically from the extrinsics. `lanes` may be null.
 Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
