@@ -216,14 +216,17 @@ std::optional<bool> OneCurveNear(const Eigen::Vector3d& query,
 }
 
 // Sec. II-G for lanes: two tracks of the same class and the same edge (their paint on the same
-// side) are one contour when most of the places where they meet lie on one curve.
-bool SameContour(const LiftedTrack& a, const LiftedTrack& b, const LaneOptions& o) {
-  if (a.track->semantic_class != b.track->semantic_class) return false;
-  if (a.to_paint.dot(b.to_paint) <= 0.0) return false;
+// side) are one contour when most of the places where they meet lie on one curve, and two
+// contours when they meet and most places do not.
+enum class ContourVerdict { kUnrelated, kSame, kApart };
+
+ContourVerdict CompareContours(const LiftedTrack& a, const LiftedTrack& b, const LaneOptions& o) {
+  if (a.track->semantic_class != b.track->semantic_class) return ContourVerdict::kUnrelated;
+  if (a.to_paint.dot(b.to_paint) <= 0.0) return ContourVerdict::kUnrelated;
   const Eigen::Vector2d reach = Eigen::Vector2d::Constant(o.merge_reach_m);
   if (((a.lo - reach).array() > b.hi.array()).any() ||
       ((b.lo - reach).array() > a.hi.array()).any())
-    return false;
+    return ContourVerdict::kUnrelated;
   const LiftedTrack& small = a.points.size() <= b.points.size() ? a : b;
   const LiftedTrack& large = &small == &a ? b : a;
   constexpr int kQueries = 8;
@@ -235,7 +238,8 @@ bool SameContour(const LiftedTrack& a, const LiftedTrack& b, const LaneOptions& 
     ++tested;
     agree += *one ? 1 : 0;
   }
-  return tested > 0 && 2 * agree > tested;
+  if (tested == 0) return ContourVerdict::kUnrelated;
+  return 2 * agree > tested ? ContourVerdict::kSame : ContourVerdict::kApart;
 }
 
 int Find(std::vector<int>& parent, int i) {
@@ -330,13 +334,36 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
     LiftedTrack l = Lift(t, keyframes, ground_planes, camera, o);
     if (l.points.size() >= 3) lifted.push_back(std::move(l));
   }
-  std::vector<int> parent(lifted.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  // Tracks are joined pair by pair, but never into a group that holds two tracks judged apart:
+  // a short track that wanders between the same edges of a double line's two lines would
+  // otherwise join both into one.
+  std::vector<std::pair<int, int>> same;
+  std::vector<std::vector<int>> apart(lifted.size());
   for (size_t i = 0; i < lifted.size(); ++i) {
     for (size_t j = i + 1; j < lifted.size(); ++j) {
-      if (Find(parent, i) != Find(parent, j) && SameContour(lifted[i], lifted[j], o))
-        parent[Find(parent, j)] = Find(parent, i);
+      const ContourVerdict v = CompareContours(lifted[i], lifted[j], o);
+      if (v == ContourVerdict::kSame) same.emplace_back(i, j);
+      if (v == ContourVerdict::kApart) {
+        apart[i].push_back(j);
+        apart[j].push_back(i);
+      }
     }
+  }
+  std::vector<int> parent(lifted.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::vector<int>> members(lifted.size());
+  for (size_t i = 0; i < lifted.size(); ++i) members[i] = {static_cast<int>(i)};
+  for (const auto& [i, j] : same) {
+    const int ri = Find(parent, i), rj = Find(parent, j);
+    if (ri == rj) continue;
+    const bool conflict = std::any_of(members[rj].begin(), members[rj].end(), [&](int m) {
+      return std::any_of(apart[m].begin(), apart[m].end(),
+                         [&](int other) { return Find(parent, other) == ri; });
+    });
+    if (conflict) continue;
+    parent[rj] = ri;
+    members[ri].insert(members[ri].end(), members[rj].begin(), members[rj].end());
+    members[rj].clear();
   }
   std::map<int, std::vector<const LiftedTrack*>> groups;  // ordered by their first track
   for (size_t i = 0; i < lifted.size(); ++i) groups[Find(parent, i)].push_back(&lifted[i]);

@@ -90,12 +90,18 @@ LaneTrack ContourTrack(int id,
   return track;
 }
 
-// The same edges of a double line's two lines, 0.25 m apart and seen side by side, are two
-// contours; a track that finds one of them again later joins it.
-TEST(BuildLanes, KeepsTheSameEdgesOfADoubleLineApart) {
+// 60 keyframes along x over a flat road (its plane y = 1.5 in every camera).
+class BuildLanesOnAStraightRoad : public ::testing::Test {
+ protected:
   const PinholeRadtanCamera camera = testing::TestCamera640x400();
   const std::vector<KeyframeState> keyframes = KeyframesAlongX(60);
-  const std::vector<Eigen::Vector4d> planes(keyframes.size(), Eigen::Vector4d(0, 1, 0, -1.5));
+  const std::vector<Eigen::Vector4d> planes =
+      std::vector<Eigen::Vector4d>(keyframes.size(), Eigen::Vector4d(0, 1, 0, -1.5));
+};
+
+// The same edges of a double line's two lines, 0.25 m apart and seen side by side, are two
+// contours; a track that finds one of them again later joins it.
+TEST_F(BuildLanesOnAStraightRoad, KeepsTheSameEdgesOfADoubleLineApart) {
   const std::vector<LaneTrack> tracks = {ContourTrack(1, 2.0, 0, 20, keyframes, camera),
                                          ContourTrack(2, 2.25, 0, 40, keyframes, camera),
                                          ContourTrack(3, 2.0, 22, 40, keyframes, camera)};
@@ -111,6 +117,20 @@ TEST(BuildLanes, KeepsTheSameEdgesOfADoubleLineApart) {
   // Without the side-by-side test the merge distance (0.5 m) joins all three.
   options.max_contour_offset_m = 1.0;
   EXPECT_EQ(BuildLanes(tracks, keyframes, planes, camera, options).size(), 1u);
+}
+
+// A short track between the two (here within the offset of each) joins one of them, never both:
+// the two long tracks were judged apart.
+TEST_F(BuildLanesOnAStraightRoad, ATrackBetweenTwoContoursDoesNotJoinThem) {
+  const std::vector<LaneTrack> tracks = {ContourTrack(1, 2.125, 0, 15, keyframes, camera),
+                                         ContourTrack(2, 2.0, 0, 40, keyframes, camera),
+                                         ContourTrack(3, 2.25, 0, 40, keyframes, camera)};
+  LaneOptions options;
+  options.max_contour_offset_m = 0.15;  // 0.125 between the short track and each long one
+  const std::vector<LaneLandmark> lanes = BuildLanes(tracks, keyframes, planes, camera, options);
+  ASSERT_EQ(lanes.size(), 2u);
+  EXPECT_EQ(lanes[0].track_ids, (std::vector<int>{1, 2}));
+  EXPECT_EQ(lanes[1].track_ids, (std::vector<int>{3}));
 }
 
 }  // namespace
