@@ -337,15 +337,22 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
   // Tracks are joined pair by pair, but never into a group that holds two tracks judged apart:
   // a short track that wanders between the same edges of a double line's two lines would
   // otherwise join both into one.
+  // Every pair is judged, on `threads` threads (each row of pairs on its own).
+  std::vector<std::vector<std::pair<int, ContourVerdict>>> judged(lifted.size());
+  ParallelFor(static_cast<int>(lifted.size()), threads, [&](int i) {
+    for (size_t j = i + 1; j < lifted.size(); ++j) {
+      const ContourVerdict v = CompareContours(lifted[i], lifted[j], o);
+      if (v != ContourVerdict::kUnrelated) judged[i].emplace_back(static_cast<int>(j), v);
+    }
+  });
   std::vector<std::pair<int, int>> same;
   std::vector<std::vector<int>> apart(lifted.size());
   for (size_t i = 0; i < lifted.size(); ++i) {
-    for (size_t j = i + 1; j < lifted.size(); ++j) {
-      const ContourVerdict v = CompareContours(lifted[i], lifted[j], o);
-      if (v == ContourVerdict::kSame) same.emplace_back(i, j);
+    for (const auto& [j, v] : judged[i]) {
+      if (v == ContourVerdict::kSame) same.emplace_back(static_cast<int>(i), j);
       if (v == ContourVerdict::kApart) {
         apart[i].push_back(j);
-        apart[j].push_back(i);
+        apart[j].push_back(static_cast<int>(i));
       }
     }
   }

@@ -60,7 +60,9 @@ struct LaneOptions {
   // whole of town_loop the lane RMS was 7.9 cm with it, 14.5 cm without (for 32 % more spline
   // length), 9.1 cm with a 12 m range in its place (and the hills' ground normals worse).
   double max_lateral_m = 6.0;
-  int max_samples_per_view = 4;   // per track and keyframe, evenly along the contour
+  // Per track and keyframe, evenly along the contour. On the whole of town_loop 3 against 4 gave
+  // lanes RMS 6.3 against 6.2 cm in 84 against 97 s (the double line's four contours mapped).
+  int max_samples_per_view = 3;
   double merge_distance_m = 0.5;  // Sec. II-G: contours of one edge closer than this are one
   // ... unless they run side by side this far apart or more: the same edges of a double centre
   // line's two lines lie 0.25 m apart, well within merge_distance_m.
