@@ -334,10 +334,9 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
     LiftedTrack l = Lift(t, keyframes, ground_planes, camera, o);
     if (l.points.size() >= 3) lifted.push_back(std::move(l));
   }
-  // Tracks are joined pair by pair, but never into a group that holds two tracks judged apart:
-  // a short track that wanders between the same edges of a double line's two lines would
-  // otherwise join both into one.
-  // Every pair is judged, on `threads` threads (each row of pairs on its own).
+  // Every pair is judged (on `threads` threads, a row of pairs each); tracks are then joined pair
+  // by pair, but never into a group that holds two tracks judged apart: a short track that
+  // wanders between the same edges of a double line's two lines would join both into one.
   std::vector<std::vector<std::pair<int, ContourVerdict>>> judged(lifted.size());
   ParallelFor(static_cast<int>(lifted.size()), threads, [&](int i) {
     for (size_t j = i + 1; j < lifted.size(); ++j) {

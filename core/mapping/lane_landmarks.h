@@ -84,9 +84,9 @@ struct LaneSummary {
 };
 
 /// Lifts the tracks' samples through the keyframes' ground planes ((n, d) in each camera), joins
-/// the tracks of one edge, fits a spline to each, associates every sample and refines its t
-/// alone against its pixel (Sec. II-F). Deterministic: contours are fitted on `threads` threads
-/// at once, with the same results.
+/// the tracks of one edge (never two that run side by side), fits a spline to each, associates
+/// every sample and refines its t alone against its pixel (Sec. II-F). Deterministic: tracks are
+/// compared and contours fitted on `threads` threads at once, with the same results.
 std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
                                      const std::vector<KeyframeState>& keyframes,
                                      const std::vector<Eigen::Vector4d>& ground_planes,

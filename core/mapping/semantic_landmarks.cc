@@ -287,7 +287,8 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
     return (*ground_planes)[k].data();
   };
 
-  const auto add_upright_pole = [&](const std::vector<SemanticLandmark*>& points, double sigma_m) {
+  const auto add_upright_pole = [&](const std::vector<SemanticLandmark*>& points) {
+    const double sigma_m = options.upright_sigma_m;
     const auto find = [&](int index) {
       const auto it = std::find_if(points.begin(), points.end(),
                                    [&](const SemanticLandmark* l) { return l->index == index; });
@@ -363,7 +364,7 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                V.phi_e.data(), q_a, p_a, points[i]->point.data());
       ++summary.vertical_factors;
     }
-    if (options.upright_sigma_m > 0.0) add_upright_pole(points, options.upright_sigma_m);
+    if (options.upright_sigma_m > 0.0) add_upright_pole(points);
   }
 
   if (lanes != nullptr) {
