@@ -317,6 +317,7 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
     problem.AddParameterBlock(point, 3);
     problem.SetParameterLowerBound(point, 2, 1e-3);  // within 1 km, in front
     const auto [q_a, p_a] = pose(l.anchor);
+    const Eigen::Vector3d p_world = l.PointInWorld(*keyframes);
     for (const KeypointObservation& o : l.observations) {
       if (o.keyframe == l.anchor) {
         problem.AddResidualBlock(AnchorReprojectionFactor::Create(o.pixel, o.sigma_px, camera),
@@ -329,9 +330,9 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
       ++summary.reprojection_factors;
       if (!l.OnGround()) continue;
       // Eq. 7 in every keyframe that sees the ground point near enough for its plane to hold.
-      const Eigen::Vector3d p_cam =
-          Inverse((*keyframes)[o.keyframe].T_world_cam()) * l.PointInWorld(*keyframes);
-      if (p_cam.z() > options.coplanar_range_m) continue;
+      if ((Inverse((*keyframes)[o.keyframe].T_world_cam()) * p_world).z() >
+          options.coplanar_range_m)
+        continue;
       if (o.keyframe == l.anchor) {
         problem.AddResidualBlock(GroundAnchorCoplanarFactor::Create(options.coplanar_sigma_m),
                                  cauchy, use_plane(o.keyframe), point);
