@@ -7,6 +7,7 @@
 
 #include "core/common/file_io.h"
 #include "core/geometry/catmull_rom.h"
+#include "core/geometry/point_grid.h"
 
 namespace semroad {
 namespace {
@@ -175,8 +176,11 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
   for (auto& [name, errors] : by_class) out.landmarks_by_class[name] = StatsOf(errors);
 
   const ContourGrid grid(truth.contours);
+  std::vector<Eigen::Vector2d> drive;
+  for (const MapObserver& o : map.observers) drive.push_back(o.p_world_cam.head<2>());
+  const PointGrid2d observers(drive, MapErrors::kNearDriveM);
   constexpr double kStepM = 0.5, kCloseM = 0.2;
-  std::vector<double> lane_errors;
+  std::vector<double> lane_errors, near_drive, off_drive;
   int close = 0;
   for (const MapSpline& s : map.splines) {
     const CatmullRomSpline spline(s.control_points, s.tension);
@@ -189,12 +193,17 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
       Eigen::Vector2d left(-tangent.y(), tangent.x());
       if (left.norm() < 1e-9) continue;
       left.normalize();
-      const double e = grid.Distance(spline.Position(t), s.paint_left ? left : -left);
+      const Eigen::Vector3d p = spline.Position(t);
+      const double e = grid.Distance(p, s.paint_left ? left : -left);
       lane_errors.push_back(e);
+      (observers.Within(p.head<2>(), MapErrors::kNearDriveM).empty() ? off_drive : near_drive)
+          .push_back(e);
       close += e <= kCloseM ? 1 : 0;
     }
   }
   out.lanes = StatsOf(lane_errors);
+  out.lanes_near_drive = StatsOf(near_drive);
+  out.lanes_off_drive = StatsOf(off_drive);
   out.lanes_within_20cm =
       lane_errors.empty() ? 0.0 : static_cast<double>(close) / lane_errors.size();
   return out;

@@ -47,8 +47,12 @@ struct MapErrors {
   // left unmerged (one point mapped twice, from two passes or two tracks).
   static constexpr double kMatchedM = 0.5;
   int duplicated_keypoints = 0;
-  Stats lanes;                 // spline points every 0.5 m to the nearest true contour of its side
-  double lane_length_m = 0.0;  // of the splines
+  Stats lanes;  // spline points every 0.5 m to the nearest true contour of its side
+  // The same split by the points' distance from the drive (the map's observers): a line along
+  // the drive is placed by the ground plane alone, and a plane's error grows to the side.
+  static constexpr double kNearDriveM = 4.0;  // the lines of the car's own lane, not the next's
+  Stats lanes_near_drive, lanes_off_drive;
+  double lane_length_m = 0.0;      // of the splines
   double lanes_within_20cm = 0.0;  // fraction of the spline points within 0.2 m of a contour
 };
 

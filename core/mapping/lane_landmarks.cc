@@ -314,6 +314,22 @@ std::optional<LaneLandmark> FitContour(const std::vector<const LiftedTrack*>& me
   lane.paint_left = paint_left > 0.0;
   return lane;
 }
+
+// The last keyframe from `from` on (the drive's order) that still has `p_world` at least
+// `ahead_m` ahead of its camera: the one that passes nearest while it sees the road there.
+int NearestKeyframeAhead(const std::vector<KeyframeState>& keyframes,
+                         int from,
+                         const Eigen::Vector3d& p_world,
+                         double ahead_m) {
+  constexpr int kMaxKeyframes = 50;  // 60 m at the keyframe spacing, beyond any lifted sample
+  int nearest = from;
+  for (int k = from + 1; k < static_cast<int>(keyframes.size()) && k <= from + kMaxKeyframes; ++k) {
+    if ((Inverse(keyframes[k].T_world_cam()) * p_world).z() < ahead_m) break;
+    nearest = k;
+  }
+  return nearest;
+}
+
 }  // namespace
 
 std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
@@ -465,7 +481,7 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
 }
 
 int AddLaneFactors(const PinholeRadtanCamera& camera,
-                   double coplanar_sigma_m,
+                   const LaneFactorOptions& options,
                    ceres::LossFunction* loss,
                    const std::function<double*(int)>& use_plane,
                    std::vector<KeyframeState>* keyframes,
@@ -485,9 +501,18 @@ int AddLaneFactors(const PinholeRadtanCamera& camera,
       problem->AddResidualBlock(
           SplineObservationFactor::Create(s.pixel, s.sigma_px, k, tension, camera), loss, q, p,
           c[k - 2].data(), c[k - 1].data(), c[k].data(), c[k + 1].data(), t);
-      problem->AddResidualBlock(SplineCoplanarFactor::Create(k, tension, coplanar_sigma_m), loss,
-                                use_plane(s.keyframe), q, p, c[k - 2].data(), c[k - 1].data(),
+      problem->AddResidualBlock(SplineCoplanarFactor::Create(k, tension, options.coplanar_sigma_m),
+                                loss, use_plane(s.keyframe), q, p, c[k - 2].data(), c[k - 1].data(),
                                 c[k].data(), c[k + 1].data(), t);
+      if (options.near_plane_sigma_m > 0.0) {
+        const int n = NearestKeyframeAhead(*keyframes, s.keyframe, lane.spline.Position(*t),
+                                           options.near_plane_ahead_m);
+        KeyframeState& near = (*keyframes)[n];
+        problem->AddResidualBlock(
+            SplineCoplanarFactor::Create(k, tension, options.near_plane_sigma_m), loss,
+            use_plane(n), near.q_world_cam.coeffs().data(), near.p_world_cam.data(),
+            c[k - 2].data(), c[k - 1].data(), c[k].data(), c[k + 1].data(), t);
+      }
       problem->SetParameterLowerBound(t, 0, k);
       problem->SetParameterUpperBound(t, 0, k + 1.0);
       ++added;

@@ -1,6 +1,9 @@
 #include "core/mapping/lane_landmarks.h"
 
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "tests/test_camera.h"
 
@@ -131,6 +134,55 @@ TEST_F(BuildLanesOnAStraightRoad, ATrackBetweenTwoContoursDoesNotJoinThem) {
   ASSERT_EQ(lanes.size(), 2u);
   EXPECT_EQ(lanes[0].track_ids, (std::vector<int>{1, 2}));
   EXPECT_EQ(lanes[1].track_ids, (std::vector<int>{3}));
+}
+
+// A line along the drive, 4 m to the side, is seen from one plane of rays: only its coplanar
+// priors place it, and a height error dh moves it dh * 4 / 1.5 across. Every keyframe's plane is
+// pitched up 0.5 deg about the road under its camera (right there, wrong ahead, as on a
+// vertical curve): Eq. 7 in the keyframes that saw each sample 5-15 m ahead lifts the line by
+// the planes' error there; the plane of the keyframe that passes nearest, by its error 3-4 m
+// ahead.
+TEST_F(BuildLanesOnAStraightRoad, ALineAlongTheDriveFollowsThePlaneNearestIt) {
+  const std::vector<LaneTrack> tracks = {ContourTrack(1, 4.0, 0, 40, keyframes, camera)};
+  const double pitch = 0.5 * M_PI / 180.0;
+  const Eigen::Vector3d n(0.0, std::cos(pitch), std::sin(pitch));  // rises ahead (camera z)
+  const Eigen::Vector4d tilted(n.x(), n.y(), n.z(), -n.dot(Eigen::Vector3d(0.0, 1.5, 0.0)));
+  const auto across_error = [&](double near_plane_sigma_m) {
+    std::vector<KeyframeState> states = keyframes;
+    std::vector<LaneLandmark> lanes = BuildLanes(tracks, states, planes, camera, LaneOptions{});
+    std::vector<Eigen::Vector4d> G(states.size(), tilted);
+    ceres::Problem::Options problem_options;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    for (KeyframeState& k : states) {
+      problem.AddParameterBlock(k.q_world_cam.coeffs().data(), 4,
+                                new ceres::EigenQuaternionManifold);
+      problem.SetParameterBlockConstant(k.q_world_cam.coeffs().data());
+      problem.AddParameterBlock(k.p_world_cam.data(), 3);
+      problem.SetParameterBlockConstant(k.p_world_cam.data());
+    }
+    const auto use_plane = [&](int k) {
+      problem.AddParameterBlock(G[k].data(), 4);
+      problem.SetParameterBlockConstant(G[k].data());
+      return G[k].data();
+    };
+    LaneFactorOptions options;
+    options.near_plane_sigma_m = near_plane_sigma_m;
+    ceres::CauchyLoss loss(1.0);
+    AddLaneFactors(camera, options, &loss, use_plane, &states, &lanes, &problem);
+    ceres::Solver::Options solver;
+    solver.max_num_iterations = 100;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    EXPECT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+    const CatmullRomSpline& spline = lanes.at(0).spline;
+    return std::abs(spline.Position(0.5 * (spline.t_min() + spline.t_max())).y() - 4.0);
+  };
+  const double eq7_alone = across_error(0.0), near = across_error(0.1);
+  EXPECT_GT(eq7_alone, 0.15);
+  // The nearest keyframe sees each sample 3-4 m ahead (keyframes 1 m apart), where its plane is
+  // 2.6-3.5 cm high: 7-9.3 cm across.
+  EXPECT_LT(near, 0.1);
 }
 
 }  // namespace

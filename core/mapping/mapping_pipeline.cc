@@ -374,6 +374,8 @@ Status WriteMappingReport(const Dataset& dataset,
       e["landmarks_by_class"][name] = stats(s);
     e["duplicated_keypoints"] = map_errors->duplicated_keypoints;
     e["lanes"] = stats(map_errors->lanes);
+    e["lanes_near_drive"] = stats(map_errors->lanes_near_drive);
+    e["lanes_off_drive"] = stats(map_errors->lanes_off_drive);
     e["lane_length_m"] = map_errors->lane_length_m;
     e["lanes_within_20cm"] = map_errors->lanes_within_20cm;
     summary += "| map against the world | count | median | RMS | max |\n|---|---|---|---|---|\n";
@@ -385,6 +387,8 @@ Status WriteMappingReport(const Dataset& dataset,
     row("landmarks", map_errors->landmarks);
     for (const auto& [name, s] : map_errors->landmarks_by_class) row("  " + name, s);
     row("lane splines, every 0.5 m", map_errors->lanes);
+    row("  within 4 m of the drive", map_errors->lanes_near_drive);
+    row("  farther (the next lane's far line)", map_errors->lanes_off_drive);
     std::snprintf(line, sizeof(line),
                   "\n%.0f m of lane splines, %.1f %% within 0.2 m of a contour; %d true keypoints "
                   "mapped twice (within 0.5 m)\n\n",

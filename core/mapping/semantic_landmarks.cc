@@ -225,6 +225,9 @@ std::string SemanticBundleOptions::Check() const {
   if (!(coplanar_range_m > 0.0)) return "coplanar_range_m must be > 0";
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
   if (!(upright_sigma_m >= 0.0)) return "upright_sigma_m must be >= 0";
+  if (!(road_contact_sigma_m >= 0.0)) return "road_contact_sigma_m must be >= 0";
+  if (!(near_plane_sigma_m >= 0.0)) return "near_plane_sigma_m must be >= 0";
+  if (!(near_plane_ahead_m >= 0.0)) return "near_plane_ahead_m must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   if (const std::string g = gnss_inertial.Check(); !g.empty()) return "gnss_inertial: " + g;
@@ -370,8 +373,24 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
 
   if (lanes != nullptr) {
     summary.lanes = static_cast<int>(lanes->size());
-    summary.lane_samples = AddLaneFactors(camera, options.coplanar_sigma_m, cauchy, use_plane,
-                                          keyframes, lanes, &problem);
+    const LaneFactorOptions lane_options{options.coplanar_sigma_m, options.near_plane_sigma_m,
+                                         options.near_plane_ahead_m};
+    summary.lane_samples =
+        AddLaneFactors(camera, lane_options, cauchy, use_plane, keyframes, lanes, &problem);
+  }
+
+  if (options.road_contact_sigma_m > 0.0) {
+    const SE3& T_body_cam = dataset.camera_calibration.T_body_cam;
+    const Eigen::Vector3d road_in_body(T_body_cam.translation().x(), T_body_cam.translation().y(),
+                                       0.0);
+    const Eigen::Vector3d road_under_camera = Inverse(T_body_cam) * road_in_body;
+    for (size_t k = 0; k < keyframes->size(); ++k) {
+      if (!plane_used[k]) continue;
+      problem.AddResidualBlock(
+          RoadContactFactor::Create(road_under_camera, options.road_contact_sigma_m), nullptr,
+          (*ground_planes)[k].data());
+      ++summary.road_contact_factors;
+    }
   }
 
   Result<BatchSolveStats> solve =

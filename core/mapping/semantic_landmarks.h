@@ -89,6 +89,14 @@ struct SemanticBundleOptions {
   // A pole's top above its base (UprightPoleFactor), to within this; 0 leaves poles free. Street
   // furniture stands within about 0.5 deg of vertical: 5 cm over 6 m.
   double upright_sigma_m = 0.05;
+  // The road under the camera on each keyframe's ground plane (RoadContactFactor), to within
+  // this; 0 leaves the planes to their points. A plane fitted 0-20 m ahead passes within about
+  // 4 cm of the road at the car on a vertical curve of radius 830 m (hills).
+  double road_contact_sigma_m = 0.05;
+  // Each lane sample also on the plane of the keyframe nearest it (LaneFactorOptions), to within
+  // this; 0 leaves it to its own keyframe's plane (Eq. 7 alone).
+  double near_plane_sigma_m = 0.1;
+  double near_plane_ahead_m = 3.0;
   int max_iterations = 50;
   int threads = 1;
   GnssInertialOptions gnss_inertial;
@@ -97,7 +105,8 @@ struct SemanticBundleOptions {
 
 struct SemanticBundleSummary {
   int keyframes = 0, landmarks = 0, reprojection_factors = 0, ground_factors = 0,
-      vertical_factors = 0, upright_factors = 0, lanes = 0, lane_samples = 0;
+      vertical_factors = 0, upright_factors = 0, road_contact_factors = 0, lanes = 0,
+      lane_samples = 0;
   BatchSolveStats solve;
 };
 

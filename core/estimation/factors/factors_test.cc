@@ -336,6 +336,27 @@ TEST(PointFactorsTest, UprightPoleIsZeroForAnUprightPoleAndJacobiansMatch) {
       UprightPoleSameAnchorFactor(kSigmaM), same_blocks);
 }
 
+TEST(PointFactorsTest, RoadContactIsZeroOnTheRoadAndJacobiansMatch) {
+  // The camera 1.5 m above the road (camera y down): the road under it is (0, 1.5, 0), on the
+  // plane y = 1.5; a plane 0.1 m lower leaves it 0.1 m above, -0.1 / sigma.
+  const Eigen::Vector3d road_under_camera(0.0, 1.5, 0.0);
+  constexpr double kSigmaM = 0.05;
+  Eigen::Vector4d G = PlaneBlock(GroundPlane::FromNormalOffset({0, 1, 0}, -1.5));
+  std::unique_ptr<ceres::CostFunction> contact(
+      RoadContactFactor::Create(road_under_camera, kSigmaM));
+  std::vector<double*> blocks = {G.data()};
+  double r = 1.0;
+  ASSERT_TRUE(contact->Evaluate(blocks.data(), &r, nullptr));
+  EXPECT_NEAR(r, 0.0, 1e-12);
+  G = PlaneBlock(GroundPlane::FromNormalOffset({0, 1, 0}, -1.6));
+  ASSERT_TRUE(contact->Evaluate(blocks.data(), &r, nullptr));
+  EXPECT_NEAR(r, -0.1 / kSigmaM, 1e-9);
+  // A tilted plane: the normal alone moves the contact.
+  G.head<3>() = (G.head<3>() + Eigen::Vector3d(0.02, 0.0, -0.03)).normalized();
+  ExpectJacobiansMatch<RoadContactFactor, 1, 4>(RoadContactFactor(road_under_camera, kSigmaM),
+                                                blocks);
+}
+
 TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
   // Five known camera poses see 30 road points (a ground sign's keypoints and lane corners);
   // each camera has its own ground plane. Points (bearings by 0.01, inverse depths by +-30 %)

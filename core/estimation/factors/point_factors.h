@@ -159,6 +159,34 @@ class GroundAnchorCoplanarFactor {
   double sqrt_info_;
 };
 
+/// The car stands on the road: the road point under the camera (from the extrinsics, the body
+/// frame's z = 0) lies on the camera's ground plane G_c (n, d),
+///   r = (n^T p_c + d) / sigma.
+/// Not in the paper. The ground points ahead place G_c where they are, 3-20 m off; this holds it
+/// at the car, where the lanes beside the car take their height from it (LaneFactorOptions).
+/// Parameter block: G_c (4, PlaneManifold).
+class RoadContactFactor {
+ public:
+  RoadContactFactor(const Eigen::Vector3d& road_under_camera, double sigma_m)
+      : road_(road_under_camera), sqrt_info_(1.0 / sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* plane, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(plane);
+    residual[0] = (n.dot(road_.cast<T>()) + plane[3]) * sqrt_info_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& road_under_camera, double sigma_m) {
+    return new ceres::AutoDiffCostFunction<RoadContactFactor, 1, 4>(
+        new RoadContactFactor(road_under_camera, sigma_m));
+  }
+
+ private:
+  Eigen::Vector3d road_;
+  double sqrt_info_;
+};
+
 /// Eq. 7, pole points: a point of a pole object on its vertical plane
 /// V_a(phi, e) = [cos phi, sin phi, 0]^T x + e = 0 (world frame),
 ///   r = (cos phi X + sin phi Y + e) / sigma,  sigma = 0.4 m.
