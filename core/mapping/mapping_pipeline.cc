@@ -140,7 +140,7 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   // observations, the lanes rebuilt from the adjusted poses and planes (joining the tracks of
   // one contour again), and everything adjusted again.
   result.reidentification =
-      MergeReidentified(result.keyframes, options.reidentification, &landmarks);
+      MergeReidentified(result.keyframes, calibration.camera, options.reidentification, &landmarks);
   TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks,
                        options.threads);
   result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "core/common/check.h"
@@ -49,6 +50,38 @@ double KeypointDistance(const Entity& a, const Entity& b) {
   return d[d.size() / 2];
 }
 
+// Whether every observation of `loose` lies within the gate of `tight`'s keypoint of the same
+// index, the point's uncertainty added to the detection's; false when they share no index or a
+// point falls behind a camera.
+bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
+                    const PinholeRadtanCamera& camera,
+                    const std::vector<SemanticLandmark>& landmarks,
+                    const Entity& loose,
+                    const Entity& tight,
+                    double gate_chi2) {
+  int checked = 0;
+  for (size_t i : loose.landmarks) {
+    const SemanticLandmark& l = landmarks[i];
+    const auto j = std::find_if(tight.landmarks.begin(), tight.landmarks.end(),
+                                [&](size_t j) { return landmarks[j].index == l.index; });
+    if (j == tight.landmarks.end()) continue;
+    const SemanticLandmark& point = landmarks[*j];
+    const Eigen::Vector3d P = point.PointInWorld(keyframes);
+    const double variance_m2 = point.covariance.trace() / 3.0;
+    for (const KeypointObservation& o : l.observations) {
+      const Eigen::Vector3d p_cam = Inverse(keyframes[o.keyframe].T_world_cam()) * P;
+      constexpr double kNearestM = 0.5;
+      const std::optional<Eigen::Vector2d> pixel = camera.Project(p_cam, nullptr, kNearestM);
+      if (!pixel) return false;
+      const double sigma2 =
+          o.sigma_px * o.sigma_px + camera.fx * camera.fx * variance_m2 / (p_cam.z() * p_cam.z());
+      if ((*pixel - o.pixel).squaredNorm() / sigma2 > gate_chi2) return false;
+      ++checked;
+    }
+  }
+  return checked > 0;
+}
+
 }  // namespace
 
 std::string ReidentificationOptions::Check() const {
@@ -57,10 +90,15 @@ std::string ReidentificationOptions::Check() const {
   if (!(dash_gate_chi2 >= 0.0)) return "dash_gate_chi2 must be >= 0";
   if (!(dash_wide_radius_m >= dash_radius_m)) return "dash_wide_radius_m must be >= dash_radius_m";
   if (!(object_keypoint_radius_m > 0.0)) return "object_keypoint_radius_m must be > 0";
+  if (!(seen_gate_chi2 >= 0.0)) return "seen_gate_chi2 must be >= 0";
+  if (!(seen_radius_m >= object_radius_m)) return "seen_radius_m must be >= object_radius_m";
+  if (!(dash_seen_radius_m >= dash_wide_radius_m && dash_seen_radius_m <= seen_radius_m))
+    return "dash_seen_radius_m must lie between dash_wide_radius_m and seen_radius_m";
   return "";
 }
 
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
+                                          const PinholeRadtanCamera& camera,
                                           const ReidentificationOptions& options,
                                           std::vector<SemanticLandmark>* landmarks) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
@@ -94,19 +132,29 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
       const Entity &ea = entities[a], &eb = entities[b];
       if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
       const Eigen::Vector3d apart = ea.centroid - eb.centroid;
+      if (apart.norm() >= options.seen_radius_m) continue;
+      const bool together = std::any_of(ea.keyframes.begin(), ea.keyframes.end(),
+                                        [&](int k) { return eb.keyframes.count(k) > 0; });
+      if (together) continue;
+      bool one = false;
       if (ea.dash_end >= 0) {
-        if (apart.norm() >= options.dash_wide_radius_m) continue;
         const Eigen::Matrix3d covariance = ea.covariance + eb.covariance;
         const bool agree = covariance.determinant() > 0.0 &&
                            apart.dot(covariance.ldlt().solve(apart)) <= options.dash_gate_chi2;
-        if (apart.norm() >= options.dash_radius_m && !agree) continue;
-      } else if (apart.norm() >= options.object_radius_m) {
-        continue;
+        one = apart.norm() < options.dash_radius_m ||
+              (apart.norm() < options.dash_wide_radius_m && agree);
+      } else {
+        one = apart.norm() < options.object_radius_m &&
+              KeypointDistance(ea, eb) < options.object_keypoint_radius_m;
       }
-      if (ea.dash_end < 0 && KeypointDistance(ea, eb) >= options.object_keypoint_radius_m) continue;
-      const bool together = std::any_of(ea.keyframes.begin(), ea.keyframes.end(),
-                                        [&](int k) { return eb.keyframes.count(k) > 0; });
-      if (!together) groups.Union(static_cast<int>(a), static_cast<int>(b));
+      const double seen_radius_m =
+          ea.dash_end >= 0 ? options.dash_seen_radius_m : options.seen_radius_m;
+      if (!one && options.seen_gate_chi2 > 0.0 && apart.norm() < seen_radius_m) {
+        const bool a_looser = ea.covariance.trace() > eb.covariance.trace();
+        one = SeenWithinGate(keyframes, camera, *landmarks, a_looser ? ea : eb, a_looser ? eb : ea,
+                             options.seen_gate_chi2);
+      }
+      if (one) groups.Union(static_cast<int>(a), static_cast<int>(b));
     }
   }
 

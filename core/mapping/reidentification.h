@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/estimation/gnss_inertial.h"
+#include "core/geometry/pinhole_camera.h"
 #include "core/mapping/semantic_landmarks.h"
 
 namespace semroad {
@@ -27,6 +28,17 @@ struct ReidentificationOptions {
   // (median): two diamonds side by side in adjacent lanes are 3.5 m apart, a track too short to
   // be certain is within 2 m (the candidates' sigma bound).
   double object_keypoint_radius_m = 2.0;
+  // Not in the paper. Beyond those rules, within seen_radius_m: the looser of two tracks (the
+  // larger covariance) is the other's entity when every one of its observations lies within the
+  // gate of the other's point (squared pixel distance in sigmas, the detection's and the point's
+  // own; 2 dof: 9.21 is the 99 % quantile). A short track triangulates metres off along its
+  // rays, yet it saw the same thing. 0: no such test. Whole drives, oracle: recall over all
+  // pairs 97.2 -> 99.8 % (town), 93.3 -> 98.8 % (hills); precision 99.8 and 100 -> 99.4 %.
+  double seen_gate_chi2 = 9.21;
+  double seen_radius_m = 10.0;
+  // Dash ends, within this only: 50 m off, the end of the next dash 6 m on projects 1.2 px from
+  // this one's (with 10 m, 92 of town's 513 merged pairs were wrong).
+  double dash_seen_radius_m = 3.0;
   std::string Check() const;
 };
 
@@ -38,11 +50,13 @@ struct ReidentificationSummary {
 
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
 /// also the same end), centroids within the radius (for objects also their keypoints; for dash
-/// ends also within the wider radius when their covariances agree), and never
-/// seen in the same keyframe (two things in one image are two things). Merged landmarks keep the
+/// ends also within the wider radius when their covariances agree) or the looser track's pixels
+/// on the other's points, and never seen in the same keyframe (two things in one image are two
+/// things). Merged landmarks keep the
 /// first track's id and need triangulating again (they are left untriangulated); the others are
 /// left as they were.
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
+                                          const PinholeRadtanCamera& camera,
                                           const ReidentificationOptions& options,
                                           std::vector<SemanticLandmark>* landmarks);
 

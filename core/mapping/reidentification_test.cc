@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_camera.h"
+
 namespace semroad {
 namespace {
 
@@ -38,7 +40,8 @@ TEST(ReidentificationTest, MergesOneObjectFoundAgainButNotItsNeighbourInTheNextL
   // Track 3: the diamond of the next lane, 3.5 m to the side: its centroid is within the 5 m
   // object radius, its keypoints are not.
   for (SemanticLandmark& l : Diamond(3, 2, {3.5, 1.5, 20.0})) landmarks.push_back(l);
-  const ReidentificationSummary s = MergeReidentified(keyframes, {}, &landmarks);
+  const ReidentificationSummary s =
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks);
   EXPECT_EQ(s.entities_before, 3);
   EXPECT_EQ(s.entities_after, 2);
   EXPECT_EQ(s.merged_into.at(2), 1);
@@ -51,7 +54,9 @@ TEST(ReidentificationTest, MergesOneObjectFoundAgainButNotItsNeighbourInTheNextL
   for (SemanticLandmark& l : Diamond(3, 2, {3.5, 1.5, 20.0})) landmarks.push_back(l);
   ReidentificationOptions loose;
   loose.object_keypoint_radius_m = loose.object_radius_m;
-  EXPECT_EQ(MergeReidentified(keyframes, loose, &landmarks).entities_after, 1);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), loose, &landmarks).entities_after,
+      1);
 }
 
 // A dash end's two corners (0.15 m apart) around `centre`, each with an isotropic position
@@ -74,15 +79,47 @@ TEST(ReidentificationTest, DashEndsBeyondTheRadiusAreOneOnlyWhenTheirUncertainty
   // Track 2 found the dash end again, 0.9 m off; loose (0.4 m sigma each): one dash end.
   std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
   for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 20.9}, 0.4)) landmarks.push_back(l);
-  EXPECT_EQ(MergeReidentified(keyframes, {}, &landmarks).entities_after, 1);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 1);
   // The same 0.9 m between two well-placed tracks (5 cm sigma): two dash ends.
   landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
   for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 20.9}, 0.05)) landmarks.push_back(l);
-  EXPECT_EQ(MergeReidentified(keyframes, {}, &landmarks).entities_after, 2);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
   // Beyond the wide radius (the next dash, 6 m on), however loose: two.
   landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
   for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 26.0}, 3.0)) landmarks.push_back(l);
-  EXPECT_EQ(MergeReidentified(keyframes, {}, &landmarks).entities_after, 2);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
+}
+
+TEST(ReidentificationTest, AShortTrackFarOffAlongItsRaysIsTheEntityItsPixelsShow) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  // Driving forward along the camera's z, a keyframe a metre.
+  std::vector<KeyframeState> keyframes(4);
+  for (int k = 0; k < 4; ++k) keyframes[k].p_world_cam = Eigen::Vector3d(0.0, 0.0, k);
+  const Eigen::Vector3d centre(0.0, 1.5, 20.0);
+  // Track 2 saw the diamond of track 1 from keyframes 2 and 3, too briefly to place it: it lies
+  // 6 m beyond (outside the 5 m radius), 1 m sigma. Its pixels are the diamond's, moved by
+  // `offset_px` (sigma 1 px).
+  const auto merge = [&](const Eigen::Vector2d& offset_px) {
+    std::vector<SemanticLandmark> landmarks = Diamond(1, 0, centre);
+    const std::vector<SemanticLandmark> seen = landmarks;
+    for (SemanticLandmark l : Diamond(2, 2, centre + Eigen::Vector3d(0.0, 0.45, 6.0))) {
+      l.covariance = Eigen::Matrix3d::Identity();
+      l.observations.clear();
+      const Eigen::Vector3d truth = seen[l.index].PointInWorld(keyframes);
+      for (int k : {2, 3}) {
+        const Eigen::Vector3d p_cam = Inverse(keyframes[k].T_world_cam()) * truth;
+        l.observations.push_back({k, camera.Project(p_cam).value() + offset_px, 1.0});
+      }
+      landmarks.push_back(l);
+    }
+    return MergeReidentified(keyframes, camera, {}, &landmarks).entities_after;
+  };
+  EXPECT_EQ(merge({0.7, -0.7}), 1);
+  // 4 px off (16 sigma^2 against the 9.21 gate): something else.
+  EXPECT_EQ(merge({4.0, 0.0}), 2);
 }
 
 }  // namespace

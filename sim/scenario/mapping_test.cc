@@ -125,7 +125,8 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
       AdjustSemanticBundle(dataset, first_bundle, &keyframes, &landmarks, &lanes, &planes, &poles);
   SEMROAD_CHECK(summary.ok()) << summary.error().message;
   // Sec. II-G: tracks of one entity merged, triangulated again, lanes rebuilt, adjusted again.
-  const ReidentificationSummary reid = MergeReidentified(keyframes, {}, &landmarks);
+  const ReidentificationSummary reid =
+      MergeReidentified(keyframes, calibration.camera, mapping.reidentification, &landmarks);
   TriangulateLandmarks(keyframes, calibration.camera, mapping.triangulation, &landmarks);
   lanes = BuildLanes(lane_tracks, keyframes, planes, calibration.camera, LaneOptions{});
   SemanticBundleOptions second_bundle = mapping.bundle;
