@@ -480,6 +480,13 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
   return out;
 }
 
+std::string LaneFactorOptions::Check() const {
+  if (!(coplanar_sigma_m > 0.0)) return "coplanar_sigma_m must be > 0";
+  if (!(near_plane_sigma_m >= 0.0)) return "near_plane_sigma_m must be >= 0";
+  if (!(near_plane_ahead_m >= 0.0)) return "near_plane_ahead_m must be >= 0";
+  return "";
+}
+
 int AddLaneFactors(const PinholeRadtanCamera& camera,
                    const LaneFactorOptions& options,
                    ceres::LossFunction* loss,
@@ -487,6 +494,7 @@ int AddLaneFactors(const PinholeRadtanCamera& camera,
                    std::vector<KeyframeState>* keyframes,
                    std::vector<LaneLandmark>* lanes,
                    ceres::Problem* problem) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
   int added = 0;
   for (LaneLandmark& lane : *lanes) {
     std::vector<Eigen::Vector3d>& c = lane.spline.mutable_control();

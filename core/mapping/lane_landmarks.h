@@ -118,6 +118,7 @@ struct LaneFactorOptions {
   // beyond (the next lane's far line); on hills 6.0 cm (7.6), 2.5 and 9.0 cm.
   double near_plane_sigma_m = 0.1;
   double near_plane_ahead_m = 3.0;
+  std::string Check() const;
 };
 
 /// Adds the lanes to a bundle adjustment (Sec. II-F): per sample the spline observation of Eq. 6

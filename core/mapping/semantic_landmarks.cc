@@ -226,8 +226,7 @@ std::string SemanticBundleOptions::Check() const {
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
   if (!(upright_sigma_m >= 0.0)) return "upright_sigma_m must be >= 0";
   if (!(road_contact_sigma_m >= 0.0)) return "road_contact_sigma_m must be >= 0";
-  if (!(near_plane_sigma_m >= 0.0)) return "near_plane_sigma_m must be >= 0";
-  if (!(near_plane_ahead_m >= 0.0)) return "near_plane_ahead_m must be >= 0";
+  if (const std::string l = lane_factors.Check(); !l.empty()) return "lane_factors: " + l;
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   if (const std::string g = gnss_inertial.Check(); !g.empty()) return "gnss_inertial: " + g;
@@ -373,10 +372,8 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
 
   if (lanes != nullptr) {
     summary.lanes = static_cast<int>(lanes->size());
-    const LaneFactorOptions lane_options{options.coplanar_sigma_m, options.near_plane_sigma_m,
-                                         options.near_plane_ahead_m};
     summary.lane_samples =
-        AddLaneFactors(camera, lane_options, cauchy, use_plane, keyframes, lanes, &problem);
+        AddLaneFactors(camera, options.lane_factors, cauchy, use_plane, keyframes, lanes, &problem);
   }
 
   if (options.road_contact_sigma_m > 0.0) {

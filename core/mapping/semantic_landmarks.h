@@ -81,7 +81,7 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
 
 struct SemanticBundleOptions {
   double cauchy_scale = 1.0;  // Cauchy loss on every semantic factor (Sec. II-F), whitened units
-  double coplanar_sigma_m = 0.4;  // Eq. 7's Omega = (0.4 m)^2
+  double coplanar_sigma_m = 0.4;  // Eq. 7's Omega = (0.4 m)^2 for ground and pole points
   // A keyframe's ground plane takes the ground points it sees up to this far ahead, as it takes
   // lane samples (LaneOptions::max_range_m): the road bends away from a plane beyond.
   double coplanar_range_m = 20.0;
@@ -93,10 +93,7 @@ struct SemanticBundleOptions {
   // this; 0 leaves the planes to their points. A plane fitted 0-20 m ahead passes within about
   // 4 cm of the road at the car on a vertical curve of radius 830 m (hills).
   double road_contact_sigma_m = 0.05;
-  // Each lane sample also on the plane of the keyframe nearest it (LaneFactorOptions), to within
-  // this; 0 leaves it to its own keyframe's plane (Eq. 7 alone).
-  double near_plane_sigma_m = 0.1;
-  double near_plane_ahead_m = 3.0;
+  LaneFactorOptions lane_factors;  // Eq. 7 for lane samples, and the plane nearest each
   int max_iterations = 50;
   int threads = 1;
   GnssInertialOptions gnss_inertial;
