@@ -114,9 +114,10 @@ struct LaneFactorOptions {
   // holds best near its camera, whose road contact (RoadContactFactor) fixes its height: a
   // 0.2 deg tilt moves the road 5 m to the side by 1.7 cm, which moves a line there 6 cm across
   // (the camera is 1.5 m up). With both, on the whole of town_loop (oracle) the lanes' RMS was
-  // 5.4 cm (6.3 without), 2.9 cm for the lines within 4 m of the drive and 7.5 cm for those
-  // beyond (the next lane's far line); on hills 6.0 cm (7.6), 2.5 and 9.0 cm.
-  double near_plane_sigma_m = 0.1;
+  // 5.0 cm (6.3 without), 3.9 cm for the lines within 4 m of the drive and 6.1 cm for those
+  // beyond (the next lane's far line); on hills 5.2 cm (7.6), 2.2 and 7.9 cm. A sigma of 0.1 m
+  // gave 5.4 and 6.0 cm, 0.025 m 4.6 and 5.8 cm (hills' ground normals 0.13 -> 0.15 deg).
+  double near_plane_sigma_m = 0.05;
   double near_plane_ahead_m = 3.0;
   std::string Check() const;
 };
