@@ -116,9 +116,10 @@ struct VerticalPlane {
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
 /// ground coplanar prior in every keyframe that sees a ground point within
 /// `coplanar_range_m`, the vertical plane of every pole with two points or more (fitted first as
-/// a line in XOY), each pole's top above its base, and the lanes' spline observations (Eq. 6)
-/// with their coplanar priors. `ground_planes` (n, d per keyframe, in
-/// its camera) are started by the caller, typically from the extrinsics. `lanes` may be null.
+/// a line in XOY), each pole's top above its base, each used ground plane through the road under
+/// its camera, and the lanes' spline observations (Eq. 6) with their coplanar priors
+/// (AddLaneFactors). `ground_planes` (n, d per keyframe, in its camera) are started by the
+/// caller, typically from the extrinsics. `lanes` may be null.
 Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
                                                    std::vector<KeyframeState>* keyframes,
