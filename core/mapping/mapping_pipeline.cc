@@ -300,6 +300,7 @@ Status WriteMappingReport(const Dataset& dataset,
   j["bundle"]["ground_factors"] = result.bundle.ground_factors;
   j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
   j["bundle"]["upright_factors"] = result.bundle.upright_factors;
+  j["bundle"]["road_contact_factors"] = result.bundle.road_contact_factors;
   j["bundle"]["lane_samples"] = result.bundle.lane_samples;
   j["lanes"] = {{"tracks", result.lane_summary.tracks},
                 {"lanes", result.lane_summary.lanes},
@@ -387,7 +388,8 @@ Status WriteMappingReport(const Dataset& dataset,
     row("landmarks", map_errors->landmarks);
     for (const auto& [name, s] : map_errors->landmarks_by_class) row("  " + name, s);
     row("lane splines, every 0.5 m", map_errors->lanes);
-    row("  within 4 m of the drive", map_errors->lanes_near_drive);
+    row("  within " + std::to_string(static_cast<int>(MapErrors::kNearDriveM)) + " m of the drive",
+        map_errors->lanes_near_drive);
     row("  farther (the next lane's far line)", map_errors->lanes_off_drive);
     std::snprintf(line, sizeof(line),
                   "\n%.0f m of lane splines, %.1f %% within 0.2 m of a contour; %d true keypoints "

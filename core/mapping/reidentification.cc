@@ -65,9 +65,8 @@ bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
     const auto j = std::find_if(tight.landmarks.begin(), tight.landmarks.end(),
                                 [&](size_t j) { return landmarks[j].index == l.index; });
     if (j == tight.landmarks.end()) continue;
-    const SemanticLandmark& point = landmarks[*j];
-    const Eigen::Vector3d P = point.PointInWorld(keyframes);
-    const double variance_m2 = point.covariance.trace() / 3.0;
+    const Eigen::Vector3d& P = tight.points.at(l.index);
+    const double variance_m2 = landmarks[*j].covariance.trace() / 3.0;
     for (const KeypointObservation& o : l.observations) {
       const Eigen::Vector3d p_cam = Inverse(keyframes[o.keyframe].T_world_cam()) * P;
       constexpr double kNearestM = 0.5;
