@@ -125,7 +125,10 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
   summary.entities_before = static_cast<int>(entities.size());
   summary.landmarks_before = static_cast<int>(landmarks->size());
 
-  UnionFind groups(static_cast<int>(entities.size()));
+  // Pairs that are one, nearest first; a pair joins its two groups unless some keyframe saw a
+  // track of each (the pairwise rule below, for the groups): a loose track near two dash ends
+  // would otherwise chain them, and union-find never undoes a union.
+  std::vector<std::pair<double, std::pair<int, int>>> pairs;
   for (size_t a = 0; a < entities.size(); ++a) {
     for (size_t b = a + 1; b < entities.size(); ++b) {
       const Entity &ea = entities[a], &eb = entities[b];
@@ -153,8 +156,23 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
         one = SeenWithinGate(keyframes, camera, *landmarks, a_looser ? ea : eb, a_looser ? eb : ea,
                              options.seen_gate_chi2);
       }
-      if (one) groups.Union(static_cast<int>(a), static_cast<int>(b));
+      if (one) pairs.push_back({apart.norm(), {static_cast<int>(a), static_cast<int>(b)}});
     }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  UnionFind groups(static_cast<int>(entities.size()));
+  std::vector<std::set<int>> group_keyframes(entities.size());  // by root
+  for (size_t e = 0; e < entities.size(); ++e) group_keyframes[e] = entities[e].keyframes;
+  for (const auto& [distance, pair] : pairs) {
+    const int a = groups.Find(pair.first), b = groups.Find(pair.second);
+    if (a == b) continue;
+    const std::set<int>&ka = group_keyframes[a], &kb = group_keyframes[b];
+    const bool together = std::any_of(ka.begin(), ka.end(), [&](int k) { return kb.count(k) > 0; });
+    if (together) continue;
+    groups.Union(a, b);
+    const int root = groups.Find(a), other = root == a ? b : a;
+    group_keyframes[root].insert(group_keyframes[other].begin(), group_keyframes[other].end());
+    group_keyframes[other].clear();
   }
 
   // Each group's landmarks, merged by keypoint index into the first track's.

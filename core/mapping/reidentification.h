@@ -51,10 +51,10 @@ struct ReidentificationSummary {
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
 /// also the same end), centroids within the radius (for objects also their keypoints; for dash
 /// ends also within the wider radius when their covariances agree) or the looser track's pixels
-/// on the other's points, and never seen in the same keyframe (two things in one image are two
-/// things). Merged landmarks keep the
-/// first track's id and need triangulating again (they are left untriangulated); the others are
-/// left as they were.
+/// on the other's points. No two tracks of one group were seen in the same keyframe (two things
+/// in one image are two things): pairs join groups nearest first, and a pair whose groups were
+/// seen together is left apart. Merged landmarks keep the first track's id and need
+/// triangulating again (they are left untriangulated); the others are left as they were.
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
                                           const PinholeRadtanCamera& camera,
                                           const ReidentificationOptions& options,

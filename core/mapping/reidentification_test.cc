@@ -93,6 +93,25 @@ TEST(ReidentificationTest, DashEndsBeyondTheRadiusAreOneOnlyWhenTheirUncertainty
       MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
 }
 
+TEST(ReidentificationTest, ALooseTrackDoesNotChainTwoEndsSeenTogether) {
+  // Track 1 holds a dash end well; track 2, loose, found it again 0.4 m off (within the 0.5 m
+  // radius). Track 3, loose too, followed the next dash's end, yet was triangulated 1.2 m from
+  // track 2 (within the wide radius and their uncertainty). Tracks 1 and 3 were seen in one
+  // keyframe: they are two things, and the loose track between them joins the nearer.
+  const std::vector<KeyframeState> keyframes(3);
+  std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 20.4}, 0.6)) landmarks.push_back(l);
+  for (SemanticLandmark& l : DashEnd(3, 2, {0.0, 1.5, 21.6}, 0.9)) {
+    l.observations.push_back({0, Eigen::Vector2d::Zero(), 1.0});
+    landmarks.push_back(l);
+  }
+  const ReidentificationSummary s =
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks);
+  EXPECT_EQ(s.entities_after, 2);
+  EXPECT_EQ(s.merged_into.at(2), 1);
+  EXPECT_EQ(s.merged_into.at(3), 3);
+}
+
 TEST(ReidentificationTest, AShortTrackFarOffAlongItsRaysIsTheEntityItsPixelsShow) {
   const PinholeRadtanCamera camera = testing::TestCamera640x400();
   // Driving forward along the camera's z, a keyframe a metre.
