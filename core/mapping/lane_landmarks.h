@@ -108,17 +108,19 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
 struct LaneFactorOptions {
   double coplanar_sigma_m = 0.4;  // Eq. 7's Omega = (0.4 m)^2, in the sample's keyframe
   // Not in the paper: the sample also lies on the plane of the keyframe nearest it, the last that
-  // still has it this far ahead or more (where that keyframe sees the road), to within
+  // still has it this far ahead or more (0: the keyframe beside it), to within
   // near_plane_sigma_m (0: not added). A line along the drive is seen from one plane of rays,
   // so its samples slide along them: their coplanar prior is all that places them, and a plane
-  // holds best near its camera, whose road contact (RoadContactFactor) fixes its height: a
-  // 0.2 deg tilt moves the road 5 m to the side by 1.7 cm, which moves a line there 6 cm across
-  // (the camera is 1.5 m up). With both, on the whole of town_loop (oracle) the lanes' RMS was
-  // 5.0 cm (6.3 without), 3.9 cm for the lines within 4 m of the drive and 6.1 cm for those
-  // beyond (the next lane's far line); on hills 5.2 cm (7.6), 2.2 and 7.9 cm. A sigma of 0.1 m
-  // gave 5.4 and 6.0 cm, 0.025 m 4.6 and 5.8 cm (hills' ground normals 0.13 -> 0.15 deg).
+  // holds best at its camera, where the road contact (RoadContactFactor) fixes its height and
+  // the body its tilt across the road (RoadLevelAcrossFactor): a 0.2 deg tilt moves the road
+  // 5 m to the side by 1.7 cm, which moves a line there 6 cm across (the camera is 1.5 m up).
+  // 3 m ahead, a plane fitted 3-20 m ahead on a vertical curve (hills) is 2-3 cm off. Whole
+  // drives, oracle, lanes RMS town / hills: Eq. 7 alone 6.3 / 7.6 cm; the keyframe 3 m ahead
+  // 5.0 / 5.2; beside the sample 4.3 / 4.9; beside it with the level-across prior 3.0 / 3.3
+  // (the lines beyond 4 m of the drive 3.9 / 4.8). A sigma of 0.1 m (3 m ahead) gave 5.4 and
+  // 6.0 cm, 0.025 m 4.6 and 5.8 cm.
   double near_plane_sigma_m = 0.05;
-  double near_plane_ahead_m = 3.0;
+  double near_plane_ahead_m = 0.0;
   std::string Check() const;
 };
 

@@ -180,9 +180,9 @@ TEST_F(BuildLanesOnAStraightRoad, ALineAlongTheDriveFollowsThePlaneNearestIt) {
   };
   const double eq7_alone = across_error(0.0), near = across_error(0.1);
   EXPECT_GT(eq7_alone, 0.15);
-  // The nearest keyframe sees each sample 3-4 m ahead (keyframes 1 m apart), where its plane is
-  // 2.6-3.5 cm high: 7-9.3 cm across.
-  EXPECT_LT(near, 0.1);
+  // The nearest keyframe has each sample 0-1 m ahead (keyframes 1 m apart), where its plane is
+  // up to 0.9 cm high: up to 2.3 cm across.
+  EXPECT_LT(near, 0.025) << near;
 }
 
 }  // namespace

@@ -301,6 +301,7 @@ Status WriteMappingReport(const Dataset& dataset,
   j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
   j["bundle"]["upright_factors"] = result.bundle.upright_factors;
   j["bundle"]["road_contact_factors"] = result.bundle.road_contact_factors;
+  j["bundle"]["level_across_factors"] = result.bundle.level_across_factors;
   j["bundle"]["lane_samples"] = result.bundle.lane_samples;
   j["lanes"] = {{"tracks", result.lane_summary.tracks},
                 {"lanes", result.lane_summary.lanes},

@@ -226,6 +226,7 @@ std::string SemanticBundleOptions::Check() const {
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
   if (!(upright_sigma_m >= 0.0)) return "upright_sigma_m must be >= 0";
   if (!(road_contact_sigma_m >= 0.0)) return "road_contact_sigma_m must be >= 0";
+  if (!(level_across_sigma_deg >= 0.0)) return "level_across_sigma_deg must be >= 0";
   if (const std::string l = lane_factors.Check(); !l.empty()) return "lane_factors: " + l;
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
@@ -387,6 +388,17 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
           RoadContactFactor::Create(road_under_camera, options.road_contact_sigma_m), nullptr,
           (*ground_planes)[k].data());
       ++summary.road_contact_factors;
+    }
+  }
+  if (options.level_across_sigma_deg > 0.0) {
+    const Eigen::Vector3d lateral_in_camera =
+        dataset.camera_calibration.T_body_cam.linear().transpose() * Eigen::Vector3d::UnitY();
+    const double sigma_rad = options.level_across_sigma_deg * M_PI / 180.0;
+    for (size_t k = 0; k < keyframes->size(); ++k) {
+      if (!plane_used[k]) continue;
+      problem.AddResidualBlock(RoadLevelAcrossFactor::Create(lateral_in_camera, sigma_rad), nullptr,
+                               (*ground_planes)[k].data());
+      ++summary.level_across_factors;
     }
   }
 

@@ -93,6 +93,11 @@ struct SemanticBundleOptions {
   // this; 0 leaves the planes to their points. A plane fitted 0-20 m ahead passes within about
   // 4 cm of the road at the car on a vertical curve of radius 830 m (hills).
   double road_contact_sigma_m = 0.05;
+  // Each used ground plane level across the drive in the body frame (RoadLevelAcrossFactor), to
+  // within this; 0 leaves the planes' tilt across the road to their points. Whole drives,
+  // oracle: lanes RMS town 4.3 -> 3.0 cm, hills 4.9 -> 3.3 cm, ground normals' median 0.05 ->
+  // 0.04 deg and 0.14 -> 0.05 deg (0.05 deg: town 3.1 cm).
+  double level_across_sigma_deg = 0.1;
   LaneFactorOptions lane_factors;  // Eq. 7 for lane samples, and the plane nearest each
   int max_iterations = 50;
   int threads = 1;
@@ -102,8 +107,8 @@ struct SemanticBundleOptions {
 
 struct SemanticBundleSummary {
   int keyframes = 0, landmarks = 0, reprojection_factors = 0, ground_factors = 0,
-      vertical_factors = 0, upright_factors = 0, road_contact_factors = 0, lanes = 0,
-      lane_samples = 0;
+      vertical_factors = 0, upright_factors = 0, road_contact_factors = 0, level_across_factors = 0,
+      lanes = 0, lane_samples = 0;
   BatchSolveStats solve;
 };
 
@@ -117,9 +122,9 @@ struct VerticalPlane {
 /// ground coplanar prior in every keyframe that sees a ground point within
 /// `coplanar_range_m`, the vertical plane of every pole with two points or more (fitted first as
 /// a line in XOY), each pole's top above its base, each used ground plane through the road under
-/// its camera, and the lanes' spline observations (Eq. 6) with their coplanar priors
-/// (AddLaneFactors). `ground_planes` (n, d per keyframe, in its camera) are started by the
-/// caller, typically from the extrinsics. `lanes` may be null.
+/// its camera and level across the drive, and the lanes' spline observations (Eq. 6) with their
+/// coplanar priors (AddLaneFactors). `ground_planes` (n, d per keyframe, in its camera) are started
+/// by the caller, typically from the extrinsics. `lanes` may be null.
 Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
                                                    std::vector<KeyframeState>* keyframes,

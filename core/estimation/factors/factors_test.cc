@@ -357,6 +357,28 @@ TEST(PointFactorsTest, RoadContactIsZeroOnTheRoadAndJacobiansMatch) {
                                                 blocks);
 }
 
+TEST(PointFactorsTest, LevelAcrossIsTheRollBetweenRoadAndBodyAndJacobiansMatch) {
+  // Camera x right, y down; the body's lateral axis (left) is -x in the camera. A road plane
+  // rolled by 0.2 deg about the viewing direction gives sin(0.2 deg) / sigma; pitching it (about
+  // the camera's x) changes nothing.
+  const Eigen::Vector3d lateral_in_camera(-1.0, 0.0, 0.0);
+  constexpr double kSigmaRad = 0.1 * M_PI / 180.0;
+  const RoadLevelAcrossFactor level(lateral_in_camera, kSigmaRad);
+  const auto residual = [&](const Eigen::Vector3d& normal) {
+    Eigen::Vector4d G = PlaneBlock(GroundPlane::FromNormalOffset(normal, -1.5));
+    double r = 1.0;
+    EXPECT_TRUE(level(G.data(), &r));
+    return r;
+  };
+  const double roll = 0.2 * M_PI / 180.0;
+  EXPECT_NEAR(residual({0, 1, 0}), 0.0, 1e-12);
+  EXPECT_NEAR(residual({0, std::cos(0.05), std::sin(0.05)}), 0.0, 1e-12);
+  EXPECT_NEAR(residual({-std::sin(roll), std::cos(roll), 0}), std::sin(roll) / kSigmaRad, 1e-9);
+  Eigen::Vector4d G = PlaneBlock(GroundPlane::FromNormalOffset({0.01, 1.0, -0.02}, -1.5));
+  std::vector<double*> blocks = {G.data()};
+  ExpectJacobiansMatch<RoadLevelAcrossFactor, 1, 4>(level, blocks);
+}
+
 TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {
   // Five known camera poses see 30 road points (a ground sign's keypoints and lane corners);
   // each camera has its own ground plane. Points (bearings by 0.01, inverse depths by +-30 %)

@@ -187,6 +187,39 @@ class RoadContactFactor {
   double sqrt_info_;
 };
 
+/// The car stands on the road: across the drive, its ground plane G_c (n, d) is level in the
+/// body frame, the normal without a component along the body's lateral axis y_c (in the camera
+/// frame),
+///   r = (n^T y_c) / sigma   (the roll between road and body, radians).
+/// Not in the paper. The points that tilt a plane across the road lie within a lane's width of
+/// the car, and a line two lanes off takes its height from that tilt (LaneFactorOptions): 0.2 deg
+/// is 2 cm at 6 m, and 8 cm across the paint seen from 1.5 m up. The body's roll comes from the
+/// GNSS-inertial trajectory. A real car also rolls on its springs, about 5 deg per g of lateral
+/// acceleration; the simulator's body follows the road's crossfall exactly.
+/// Parameter block: G_c (4, PlaneManifold).
+class RoadLevelAcrossFactor {
+ public:
+  RoadLevelAcrossFactor(const Eigen::Vector3d& body_lateral_in_camera, double sigma_rad)
+      : lateral_(body_lateral_in_camera.normalized()), sqrt_info_(1.0 / sigma_rad) {}
+
+  template <typename T>
+  bool operator()(const T* plane, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(plane);
+    residual[0] = n.dot(lateral_.cast<T>()) * sqrt_info_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& body_lateral_in_camera,
+                                     double sigma_rad) {
+    return new ceres::AutoDiffCostFunction<RoadLevelAcrossFactor, 1, 4>(
+        new RoadLevelAcrossFactor(body_lateral_in_camera, sigma_rad));
+  }
+
+ private:
+  Eigen::Vector3d lateral_;
+  double sqrt_info_;
+};
+
 /// Eq. 7, pole points: a point of a pole object on its vertical plane
 /// V_a(phi, e) = [cos phi, sin phi, 0]^T x + e = 0 (world frame),
 ///   r = (cos phi X + sin phi Y + e) / sigma,  sigma = 0.4 m.
