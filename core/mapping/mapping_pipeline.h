@@ -25,7 +25,17 @@ namespace semroad {
 struct MappingOptions {
   double keyframe_distance_m = 1.0;
   double observer_spacing_m = 5.0;  // keyframes kept as the map's observers
-  TrackerOptions tracker;
+  // GFTT corners are not followed: the adjustment holds no GFTT points yet. On the road, where
+  // they would tilt the ground planes, Lucas-Kanade loses them: on town_loop's road pixels, a
+  // tracked corner is 2 px off its true path after one frame and 9 px after five (median; a
+  // corner 5 m ahead moves 30 px a frame at 40 km/h, and the grain of the asphalt is smeared
+  // along the road). Following them took 7.5 of the 85 s on town_loop and changed no byte of
+  // the map.
+  TrackerOptions tracker = [] {
+    TrackerOptions t;
+    t.max_points = t.min_points = 0;
+    return t;
+  }();
   GnssInertialOptions gnss_inertial;
   TriangulationOptions triangulation;
   // Before re-identification a point only needs a centroid good to the merge radius (5 m): a
