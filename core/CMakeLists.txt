@@ -5,6 +5,7 @@ add_library(semroad_core
   estimation/gnss_inertial.cc
   estimation/gnss_track.cc
   estimation/imu_preintegration.cc
+  eval/map_error_view.cc
   eval/map_eval.cc
   eval/perception_eval.cc
   eval/tracking_eval.cc
@@ -58,6 +59,7 @@ if(SEMROAD_BUILD_TESTS)
     estimation/factors/factors_test.cc
     estimation/factors/spline_observation_factor_test.cc
     estimation/imu_preintegration_test.cc
+    eval/map_error_view_test.cc
     eval/perception_eval_test.cc
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc

@@ -59,7 +59,7 @@ for run in a b; do
   "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/map_$run.smap" --report "$work/map_$run" \
     --truth "$work/town_loop/ground_truth" > "$work/map_$run.log" 2>&1 || { cat "$work/map_$run.log"; fail "map"; }
 done
-for f in trajectory.tum landmarks.csv report.json summary.md; do
+for f in trajectory.tum landmarks.csv report.json summary.md errors.png; do
   [ -s "$work/map_a/$f" ] || fail "map: $f missing"
 done
 cmp -s "$work/map_a/trajectory.tum" "$work/map_b/trajectory.tum" || fail "two mappings differ (trajectory)"

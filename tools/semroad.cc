@@ -341,7 +341,8 @@ int Map(int argc, char** argv) {
   }
   const auto summary = semroad::ReadFile(report + "/summary.md");
   if (summary.ok()) std::cout << summary.value();
-  std::printf("wrote %s/trajectory.tum, landmarks.csv, report.json, summary.md\n", report.c_str());
+  std::printf("wrote %s/trajectory.tum, landmarks.csv, report.json, summary.md%s\n", report.c_str(),
+              errors ? ", errors.png" : "");
   return 0;
 }
 

@@ -170,6 +170,7 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
     if (best <= MapErrors::kMatchedM) mapped[nearest]++;
     all.push_back(best);
     by_class[SemanticClassName(l.semantic_class)].push_back(best);
+    out.landmark_points.push_back({l.p_world.head<2>(), best});
   }
   out.landmarks = StatsOf(all);
   for (const auto& [keypoint, count] : mapped) out.duplicated_keypoints += count > 1;
@@ -196,6 +197,7 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
       const Eigen::Vector3d p = spline.Position(t);
       const double e = grid.Distance(p, s.paint_left ? left : -left);
       lane_errors.push_back(e);
+      out.lane_points.push_back({p.head<2>(), e});
       (observers.Within(p.head<2>(), MapErrors::kNearDriveM).empty() ? off_drive : near_drive)
           .push_back(e);
       close += e <= kCloseM ? 1 : 0;

@@ -54,6 +54,12 @@ struct MapErrors {
   Stats lanes_near_drive, lanes_off_drive;
   double lane_length_m = 0.0;      // of the splines
   double lanes_within_20cm = 0.0;  // fraction of the spline points within 0.2 m of a contour
+  // Where the errors lie (DrawMapErrors): every landmark and spline point judged.
+  struct PointError {
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // ENU, m
+    double error_m = 0.0;
+  };
+  std::vector<PointError> landmark_points, lane_points;
 };
 
 /// The true keypoint of that class and index nearest to `p_world`; null when the world has none.

@@ -13,6 +13,7 @@
 #include "core/common/check.h"
 #include "core/common/file_io.h"
 #include "core/estimation/manifolds.h"
+#include "core/eval/map_error_view.h"
 #include "core/io/tum.h"
 #include "core/mapping/plane_eval.h"
 #include "core/mapping/reidentification_eval.h"
@@ -366,6 +367,13 @@ Status WriteMappingReport(const Dataset& dataset,
     summary += line;
   }
   if (map_errors != nullptr) {
+    std::vector<Eigen::Vector2d> drive;
+    for (const KeyframeState& k : result.keyframes) drive.push_back(k.p_world_cam.head<2>());
+    std::vector<uchar> png;
+    cv::imencode(".png", DrawMapErrors(*map_errors, drive), png);
+    if (Status s = WriteFileAtomic(dir + "/errors.png", std::string(png.begin(), png.end()));
+        !s.ok())
+      return s;
     const auto stats = [](const MapErrors::Stats& s) {
       return nlohmann::json{
           {"count", s.count}, {"median_m", s.median_m}, {"rms_m", s.rms_m}, {"max_m", s.max_m}};
@@ -380,6 +388,7 @@ Status WriteMappingReport(const Dataset& dataset,
     e["lanes_off_drive"] = stats(map_errors->lanes_off_drive);
     e["lane_length_m"] = map_errors->lane_length_m;
     e["lanes_within_20cm"] = map_errors->lanes_within_20cm;
+    summary += "Where the errors lie: `errors.png`.\n\n";
     summary += "| map against the world | count | median | RMS | max |\n|---|---|---|---|---|\n";
     const auto row = [&](const std::string& what, const MapErrors::Stats& s) {
       std::snprintf(line, sizeof(line), "| %s | %d | %.3f m | %.3f m | %.3f m |\n", what.c_str(),
