@@ -28,11 +28,8 @@ cv::Mat DrawMapErrors(const MapErrors& errors,
   for (const Eigen::Vector2d& p : drive) box.extend(p);
   for (const MapErrors::PointError& p : errors.lane_points) box.extend(p.xy);
   for (const MapErrors::PointError& p : errors.landmark_points) box.extend(p.xy);
-  if (box.isEmpty()) box.extend(Eigen::Vector2d::Zero());
-  box.min() -= Eigen::Vector2d::Constant(options.margin_m);
-  box.max() += Eigen::Vector2d::Constant(options.margin_m);
-  const double px_per_m = TopViewCanvas::Scale(box, options.pixels_per_m, options.max_side_px);
-  TopViewCanvas canvas(box, px_per_m, TopViewColors::kBackground);
+  TopViewCanvas canvas =
+      TopViewCanvas::Around(box, options.margin_m, options.pixels_per_m, options.max_side_px);
 
   canvas.Polyline(drive, kDrive, 1);
   std::array<int, 4> lanes{}, landmarks{};
@@ -57,7 +54,7 @@ cv::Mat DrawMapErrors(const MapErrors& errors,
     legend.push_back({label, kBandColor[band]});
   }
   legend.push_back({"the drive", kDrive});
-  DrawLegend(canvas.image(), legend, px_per_m);
+  DrawLegend(canvas.image(), legend, canvas.scale());
   return canvas.image();
 }
 

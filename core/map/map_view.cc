@@ -40,11 +40,9 @@ cv::Mat DrawMapTopView(const SemanticMap& map, const MapViewOptions& options) {
   for (const MapSpline& s : map.splines) {
     for (const Eigen::Vector3d& c : s.control_points) box.extend(c.head<2>());
   }
-  if (box.isEmpty()) box.extend(Eigen::Vector2d::Zero());
-  box.min() -= Eigen::Vector2d::Constant(options.margin_m);
-  box.max() += Eigen::Vector2d::Constant(options.margin_m);
-  const double px_per_m = TopViewCanvas::Scale(box, options.pixels_per_m, options.max_side_px);
-  TopViewCanvas canvas(box, px_per_m, TopViewColors::kBackground);
+  TopViewCanvas canvas =
+      TopViewCanvas::Around(box, options.margin_m, options.pixels_per_m, options.max_side_px);
+  const double px_per_m = canvas.scale();
 
   for (const MapSpline& s : map.splines) {
     const bool dashed = s.semantic_class == SemanticClass::kLaneDashed;

@@ -37,6 +37,11 @@ struct Entity {
   std::map<int, Eigen::Vector3d> points;  // by keypoint index
 };
 
+// Whether some keyframe is in both sets: two things in one image are two things.
+bool SeenTogether(const std::set<int>& a, const std::set<int>& b) {
+  return std::any_of(a.begin(), a.end(), [&](int k) { return b.count(k) > 0; });
+}
+
 // The median distance between the keypoints of one index that both entities hold (0 when they
 // share none: the centroids decide alone).
 double KeypointDistance(const Entity& a, const Entity& b) {
@@ -135,9 +140,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
       if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
       const Eigen::Vector3d apart = ea.centroid - eb.centroid;
       if (apart.norm() >= options.seen_radius_m) continue;
-      const bool together = std::any_of(ea.keyframes.begin(), ea.keyframes.end(),
-                                        [&](int k) { return eb.keyframes.count(k) > 0; });
-      if (together) continue;
+      if (SeenTogether(ea.keyframes, eb.keyframes)) continue;  // before the costlier gates
       bool one = false;
       if (ea.dash_end >= 0) {
         const Eigen::Matrix3d covariance = ea.covariance + eb.covariance;
@@ -166,9 +169,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
   for (const auto& [distance, pair] : pairs) {
     const int a = groups.Find(pair.first), b = groups.Find(pair.second);
     if (a == b) continue;
-    const std::set<int>&ka = group_keyframes[a], &kb = group_keyframes[b];
-    const bool together = std::any_of(ka.begin(), ka.end(), [&](int k) { return kb.count(k) > 0; });
-    if (together) continue;
+    if (SeenTogether(group_keyframes[a], group_keyframes[b])) continue;
     groups.Union(a, b);
     const int root = groups.Find(a), other = root == a ? b : a;
     group_keyframes[root].insert(group_keyframes[other].begin(), group_keyframes[other].end());

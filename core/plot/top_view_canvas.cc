@@ -20,6 +20,17 @@ double TopViewCanvas::Scale(const Eigen::AlignedBox2d& box, double pixels_per_m,
   return std::min(pixels_per_m, max_side_px / std::max(box.sizes().maxCoeff(), 1.0));
 }
 
+TopViewCanvas TopViewCanvas::Around(Eigen::AlignedBox2d content,
+                                    double margin_m,
+                                    double pixels_per_m,
+                                    int max_side_px) {
+  if (content.isEmpty()) content.extend(Eigen::Vector2d::Zero());
+  content.min() -= Eigen::Vector2d::Constant(margin_m);
+  content.max() += Eigen::Vector2d::Constant(margin_m);
+  return TopViewCanvas(content, Scale(content, pixels_per_m, max_side_px),
+                       TopViewColors::kBackground);
+}
+
 cv::Point TopViewCanvas::Px(const Eigen::Vector2d& p) const {
   const double x = (p.x() - box_.min().x()) * scale_;
   const double y = (box_.max().y() - p.y()) * scale_;

@@ -26,6 +26,12 @@ class TopViewCanvas {
   TopViewCanvas(const Eigen::AlignedBox2d& box, double px_per_m, const cv::Scalar& background);
   /// The scale that fits `box` in at most `max_side_px` pixels, no finer than `pixels_per_m`.
   static double Scale(const Eigen::AlignedBox2d& box, double pixels_per_m, int max_side_px);
+  /// A canvas over `content` and `margin_m` around it, at that scale, on the top views'
+  /// background; an empty `content` is the origin.
+  static TopViewCanvas Around(Eigen::AlignedBox2d content,
+                              double margin_m,
+                              double pixels_per_m,
+                              int max_side_px);
 
   // Fixed-point pixels (4 fractional bits) for anti-aliased drawing; north (+y) is up.
   static constexpr int kShift = 4;

@@ -65,10 +65,9 @@ cv::Mat RenderTopView(const World& world,
   for (const auto& path : paths) {
     for (const auto& p : path.points_m) box.extend(p);
   }
-  box.min() -= Eigen::Vector2d::Constant(options.margin_m);
-  box.max() += Eigen::Vector2d::Constant(options.margin_m);
-  const double px_per_m = TopViewCanvas::Scale(box, options.pixels_per_m, options.max_side_px);
-  TopViewCanvas canvas(box, px_per_m, TopViewColors::kBackground);
+  TopViewCanvas canvas =
+      TopViewCanvas::Around(box, options.margin_m, options.pixels_per_m, options.max_side_px);
+  const double px_per_m = canvas.scale();
 
   for (const Entity& e : world.entities) {
     if (e.semantic_class == SemanticClass::kRoad) DrawTriangles(canvas, e.mesh, kRoad);
