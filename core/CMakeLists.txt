@@ -9,6 +9,7 @@ add_library(semroad_core
   eval/map_eval.cc
   eval/perception_eval.cc
   eval/tracking_eval.cc
+  eval/world_surfaces.cc
   geometry/catmull_rom.cc
   geometry/curve_projection.cc
   geometry/geodesy.cc
@@ -61,6 +62,8 @@ if(SEMROAD_BUILD_TESTS)
     estimation/imu_preintegration_test.cc
     eval/map_error_view_test.cc
     eval/perception_eval_test.cc
+    eval/world_surfaces_test.cc
+    perception/point_features_test.cc
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc
     geometry/ground_plane_test.cc

@@ -40,4 +40,9 @@ bool IsPoleClass(SemanticClass c);
 /// Standardized, persistent road elements a semantic map keeps (not background, not the road).
 bool IsMapClass(SemanticClass c);
 
+/// The keypoint index of a classical point: a GFTT corner inside a pole object, kept in the map
+/// descriptor-less beside the object's indexed deep keypoints (Sec. II-C, II-H). Stored in map
+/// files; no class has this many keypoints.
+inline constexpr int kClassicalPointIndex = 127;
+
 }  // namespace semroad

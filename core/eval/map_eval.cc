@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
@@ -138,6 +139,12 @@ Result<WorldTruth> ReadWorldTruth(const std::string& dir) {
   } catch (const std::exception& e) {
     return Error{at + ": " + e.what()};
   }
+  const std::string glb = dir + "/../world.glb";
+  if (std::filesystem::exists(glb)) {
+    Result<std::vector<EntitySurface>> surfaces = ReadPoleSurfaces(glb);
+    if (!surfaces.ok()) return surfaces.error();
+    truth.pole_surfaces = std::move(surfaces.value());
+  }
   return truth;
 }
 
@@ -162,7 +169,13 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_class;
   std::map<const WorldTruth::Keypoint*, int> mapped;  // landmarks within kMatchedM of each
+  std::vector<double> classical;
   for (const MapLandmark& l : map.landmarks) {
+    if (l.index == kClassicalPointIndex) {
+      if (!truth.pole_surfaces.empty())
+        classical.push_back(DistanceToSurfaces(truth.pole_surfaces, l.p_world));
+      continue;
+    }
     const WorldTruth::Keypoint* nearest =
         NearestKeypoint(truth, l.semantic_class, l.index, l.p_world);
     if (nearest == nullptr) continue;  // a class the world does not have
@@ -173,6 +186,7 @@ MapErrors EvaluateMap(const SemanticMap& map, const WorldTruth& truth) {
     out.landmark_points.push_back({l.p_world.head<2>(), best});
   }
   out.landmarks = StatsOf(all);
+  out.classical = StatsOf(classical);
   for (const auto& [keypoint, count] : mapped) out.duplicated_keypoints += count > 1;
   for (auto& [name, errors] : by_class) out.landmarks_by_class[name] = StatsOf(errors);
 

@@ -13,6 +13,7 @@
 
 #include "core/common/result.h"
 #include "core/common/semantic_class.h"
+#include "core/eval/world_surfaces.h"
 #include "core/map/semantic_map.h"
 
 namespace semroad {
@@ -31,9 +32,12 @@ struct WorldTruth {
   };
   std::vector<Keypoint> keypoints;
   std::vector<Contour> contours;
+  // The pole objects' meshes, for the classical points; empty when the world's .glb is absent.
+  std::vector<EntitySurface> pole_surfaces;
 };
 
-/// Reads DIR/entities.json and DIR/lanes.json; an error names the file and the field.
+/// Reads DIR/entities.json and DIR/lanes.json, and DIR/../world.glb when it is there (where
+/// `semroad world` writes it); an error names the file and the field.
 Result<WorldTruth> ReadWorldTruth(const std::string& dir);
 
 struct MapErrors {
@@ -47,6 +51,8 @@ struct MapErrors {
   // left unmerged (one point mapped twice, from two passes or two tracks).
   static constexpr double kMatchedM = 0.5;
   int duplicated_keypoints = 0;
+  // Classical points to the nearest pole object's surface (with the world's meshes only).
+  Stats classical;
   Stats lanes;  // spline points every 0.5 m to the nearest true contour of its side
   // The same split by the points' distance from the drive (the map's observers): a line along
   // the drive is placed by the ground plane alone, and a plane's error grows to the side.

@@ -44,4 +44,14 @@ Mesh MakeEllipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& radii);
 /// A convex polygon (in its own plane) extruded by `thickness_m` along its normal, both faces.
 Mesh MakeSlab(const std::vector<Eigen::Vector3d>& polygon, double thickness_m);
 
+/// The distance from `p` to the segment from `a` to `b`.
+double DistanceToSegment(const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b);
+/// The distance from `p` to the triangle (a, b, c) (to its edges when it is degenerate).
+double DistanceToTriangle(const Eigen::Vector3d& p,
+                          const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& c);
+
 }  // namespace semroad

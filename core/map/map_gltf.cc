@@ -56,17 +56,21 @@ Mesh SplineRibbon(const MapSpline& s) {
 std::string MapToGlb(const SemanticMap& map) {
   GlbBuilder builder("semroad map");
   std::vector<int> children;
-  std::map<SemanticClass, Mesh> markers;
-  std::map<SemanticClass, int> counts;
+  // One node per class, the classical points apart from the deep keypoints.
+  std::map<std::pair<bool, SemanticClass>, Mesh> markers;
+  std::map<std::pair<bool, SemanticClass>, int> counts;
   for (const MapLandmark& l : map.landmarks) {
-    markers[l.semantic_class].Append(LandmarkMarker(l));
-    counts[l.semantic_class]++;
+    const std::pair<bool, SemanticClass> key(l.index == kClassicalPointIndex, l.semantic_class);
+    markers[key].Append(LandmarkMarker(l));
+    counts[key]++;
   }
-  for (const auto& [c, mesh] : markers) {
+  for (const auto& [key, mesh] : markers) {
+    const auto& [classical, c] = key;
     Value::Object extras = EntityExtras(c, -1);
-    extras["landmarks"] = Value(counts[c]);
-    children.push_back(builder.Node(std::string("landmarks_") + SemanticClassName(c),
-                                    {{&mesh, builder.Material(c, false)}}, std::move(extras)));
+    extras["landmarks"] = Value(counts[key]);
+    children.push_back(builder.Node(
+        std::string(classical ? "classical_points_" : "landmarks_") + SemanticClassName(c),
+        {{&mesh, builder.Material(c, false)}}, std::move(extras)));
   }
   for (size_t i = 0; i < map.splines.size(); ++i) {
     const MapSpline& s = map.splines[i];

@@ -57,6 +57,10 @@ cv::Mat DrawMapTopView(const SemanticMap& map, const MapViewOptions& options) {
   for (const bool poles : {false, true}) {
     for (const MapLandmark& l : map.landmarks) {
       if (IsPoleClass(l.semantic_class) != poles) continue;
+      if (l.index == kClassicalPointIndex) {  // a corner of its object, not one to count
+        canvas.Dot(l.p_world.head<2>(), 1.5, ColorOf(l.semantic_class));
+        continue;
+      }
       canvas.Dot(l.p_world.head<2>(), poles ? std::max(3.0, 0.5 * px_per_m) : 1.5,
                  ColorOf(l.semantic_class));
       count[l.semantic_class] += 1;

@@ -253,8 +253,9 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   uint16_t version = 0, count = 0;
   std::memcpy(&version, bytes.data() + 4, 2);
   std::memcpy(&count, bytes.data() + 6, 2);
-  if (version != kSemanticMapVersion) {
+  if (version < kOldestSemanticMapVersion || version > kSemanticMapVersion) {
     return fail("map format version " + std::to_string(version) + ", this reader knows " +
+                std::to_string(kOldestSemanticMapVersion) + " to " +
                 std::to_string(kSemanticMapVersion));
   }
   const size_t body = bytes.size() - 4;

@@ -24,7 +24,10 @@
 
 namespace semroad {
 
-inline constexpr uint16_t kSemanticMapVersion = 2;  // 2: splines
+// 2: splines; 3: classical points (index kClassicalPointIndex). The layout is the same since 2,
+// so this reader reads both.
+inline constexpr uint16_t kSemanticMapVersion = 3;
+inline constexpr uint16_t kOldestSemanticMapVersion = 2;
 
 struct MapObserver {
   int64_t t_ns = 0;
@@ -35,7 +38,9 @@ struct MapObserver {
 
 struct MapLandmark {
   SemanticClass semantic_class = SemanticClass::kRoad;
-  int index = 0;  // keypoint index (sim/world/keypoints.h), or dash corner 0-3
+  // Keypoint index (sim/world/keypoints.h), dash corner 0-3, or kClassicalPointIndex for a GFTT
+  // corner inside the object, kept without its descriptor (Sec. II-H).
+  int index = 0;
   Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  // ENU, m (stored to 1 cm)
   std::vector<int> observers;                         // sorted indices into the observers
 };

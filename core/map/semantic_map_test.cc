@@ -29,7 +29,8 @@ SemanticMap RandomMap(uint64_t seed) {
   for (int i = 0; i < 500; ++i) {
     MapLandmark l;
     l.semantic_class = static_cast<SemanticClass>(random.UniformInt(1, 11));
-    l.index = random.UniformInt(0, 10);
+    // Some are classical points of their object.
+    l.index = random.Bernoulli(0.2) ? kClassicalPointIndex : random.UniformInt(0, 10);
     l.p_world = map.observers[random.UniformInt(0, 199)].p_world_cam +
                 Eigen::Vector3d(random.Gaussian(10.0), random.Gaussian(10.0), random.Uniform(0, 8));
     const int first = random.UniformInt(0, 180);
@@ -128,11 +129,21 @@ TEST(SemanticMapTest, RefusesForeignCorruptTruncatedAndNewerFiles) {
   std::memcpy(broken.data() + broken.size() - 4, &crc, 4);
   EXPECT_NE(message(broken).find("LMRK section: malformed deflate stream"), std::string::npos)
       << message(broken);
-  std::string newer = bytes;
-  newer[4] = kSemanticMapVersion + 1;
-  EXPECT_NE(message(newer).find("version " + std::to_string(kSemanticMapVersion + 1)),
-            std::string::npos)
-      << message(newer);
+  const auto with_version = [&](int version) {
+    std::string b = bytes;
+    b[4] = static_cast<char>(version);
+    const uint32_t crc =
+        static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef *>(b.data()), b.size() - 4));
+    std::memcpy(b.data() + b.size() - 4, &crc, 4);
+    return b;
+  };
+  const std::string newer = message(with_version(kSemanticMapVersion + 1));
+  EXPECT_NE(newer.find("version " + std::to_string(kSemanticMapVersion + 1)), std::string::npos)
+      << newer;
+  EXPECT_NE(message(with_version(kOldestSemanticMapVersion - 1)).find("version 1"),
+            std::string::npos);
+  // Version 2 maps (before classical points) have the same layout and are read.
+  EXPECT_EQ(message(with_version(2)), "accepted");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/common/check.h"
 #include "core/common/file_io.h"
@@ -30,6 +31,7 @@ std::string MappingOptions::Check() const {
   if (threads < 1) return "threads must be >= 1";
   if (first_adjustment_iterations < 1) return "first_adjustment_iterations must be >= 1";
   if (second_adjustment_iterations < 1) return "second_adjustment_iterations must be >= 1";
+  if (!(classical_outside_m >= 0.0)) return "classical_outside_m must be >= 0";
   if (!(candidate_max_sigma_m >= triangulation.max_sigma_m))
     return "candidate_max_sigma_m must be >= triangulation.max_sigma_m";
   if (const std::string s = lanes.Check(); !s.empty()) return "lanes: " + s;
@@ -63,6 +65,8 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   FrameTracker tracker(calibration.camera, GroundPlaneFromExtrinsics(calibration.T_body_cam),
                        options.tracker);
   std::vector<FrameDetections> by_keyframe(keyframe_times.size());
+  std::vector<std::vector<ObjectCorner>> corners_by_keyframe(keyframe_times.size());
+  PointDescriber describer;
   int64_t previous = -1;
   // The next frame is decoded while this one is tracked.
   const auto frame_path = [&](size_t i) {
@@ -88,8 +92,12 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
     previous = f.t_ns;
     TrackedFrame tracked = tracker.Track(image, std::move(detections.value()), T_cam_prevcam);
     const auto k = std::lower_bound(keyframe_times.begin(), keyframe_times.end(), f.t_ns);
-    if (k != keyframe_times.end() && *k == f.t_ns)
+    if (k != keyframe_times.end() && *k == f.t_ns) {
+      cv::Mat gray;
+      cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+      corners_by_keyframe[k - keyframe_times.begin()] = CornersInObjects(tracked, gray, &describer);
       by_keyframe[k - keyframe_times.begin()] = std::move(tracked.detections);
+    }
     if ((i + 1) % 100 == 0 || i + 1 == dataset.frames.size()) {
       progress << "\r  detecting and tracking " << i + 1 << "/" << dataset.frames.size()
                << " frames" << std::flush;
@@ -114,18 +122,35 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
 
   std::vector<SemanticLandmark> landmarks = CollectLandmarks(by_keyframe);
   result.landmark_candidates = static_cast<int>(landmarks.size());
+  std::vector<SemanticLandmark> classical = CollectClassicalLandmarks(corners_by_keyframe);
+  result.classical_candidates = static_cast<int>(classical.size());
+  landmarks.insert(landmarks.end(), std::make_move_iterator(classical.begin()),
+                   std::make_move_iterator(classical.end()));
+  corners_by_keyframe.clear();
   TriangulationOptions candidates = options.triangulation;
   candidates.max_sigma_m = options.candidate_max_sigma_m;
   const int triangulated = TriangulateLandmarks(result.keyframes, calibration.camera, candidates,
                                                 &landmarks, options.threads);
+  const size_t candidate_count = landmarks.size();
+  result.classical_triangulated = static_cast<int>(
+      std::count_if(landmarks.begin(), landmarks.end(),
+                    [](const SemanticLandmark& l) { return l.Classical() && l.triangulated; }));
+  // Untriangulated classical points are dropped too; off_object counts the others.
+  result.classical_off_object =
+      DropClassicalOffObjects(result.keyframes, options.bundle.vertical_reject_m,
+                              options.classical_outside_m, &landmarks) -
+      (result.classical_candidates - result.classical_triangulated);
   result.ground_planes.assign(result.keyframes.size(),
                               PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
   const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
   result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
                             options.lanes, &result.lane_summary, options.threads);
-  progress << "  " << triangulated << " of " << landmarks.size()
-           << " landmark candidates triangulated, " << result.lanes.size() << " lanes from "
-           << lane_tracks.size() << " lane tracks\n  bundle adjustment" << std::flush;
+  progress << "  " << triangulated << " of " << candidate_count
+           << " landmark candidates triangulated (" << result.classical_triangulated << " of "
+           << result.classical_candidates << " classical points, "
+           << result.classical_triangulated - result.classical_off_object << " on their object), "
+           << result.lanes.size() << " lanes from " << lane_tracks.size()
+           << " lane tracks\n  bundle adjustment" << std::flush;
   end_stage("triangulation and lanes");
   SemanticBundleOptions first_bundle = options.bundle;
   first_bundle.max_iterations = options.first_adjustment_iterations;
@@ -144,6 +169,8 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
       MergeReidentified(result.keyframes, calibration.camera, options.reidentification, &landmarks);
   TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &landmarks,
                        options.threads);
+  DropClassicalOffObjects(result.keyframes, options.bundle.vertical_reject_m,
+                          options.classical_outside_m, &landmarks);
   result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
                             options.lanes, &result.lane_summary, options.threads);
   progress << "  re-identification: " << result.reidentification.entities_before
@@ -158,6 +185,19 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
                            &result.ground_planes, &result.poles);
   if (!merged.ok()) return merged.error();
   result.merged_bundle = merged.value();
+  if (!options.bundle.classical_points) {
+    // The adjustments held the classical points apart: they follow the final trajectory.
+    std::vector<SemanticLandmark> classical, others;
+    for (SemanticLandmark& l : landmarks)
+      (l.Classical() ? classical : others).push_back(std::move(l));
+    TriangulateLandmarks(result.keyframes, calibration.camera, options.triangulation, &classical,
+                         options.threads);
+    others.insert(others.end(), std::make_move_iterator(classical.begin()),
+                  std::make_move_iterator(classical.end()));
+    landmarks = std::move(others);
+    DropClassicalOffObjects(result.keyframes, options.bundle.vertical_reject_m,
+                            options.classical_outside_m, &landmarks);
+  }
   progress << ": " << merged->solve.report << "\n";
   end_stage("second adjustment");
   result.lanes =
@@ -267,14 +307,19 @@ Status WriteMappingReport(const Dataset& dataset,
   if (Status s = WriteFileAtomic(dir + "/trajectory.tum", TumTrajectory(poses)); !s.ok()) return s;
 
   std::string csv = "track_id,index,class,x_m,y_m,z_m,observations\n";
-  std::map<std::string, int> by_class;
+  std::map<std::string, int> by_class;  // deep keypoints
+  int classical_in_map = 0;
   for (const SemanticLandmark& l : result.landmarks) {
     const Eigen::Vector3d p = l.PointInWorld(result.keyframes);
     char line[160];
     std::snprintf(line, sizeof(line), "%d,%d,%s,%.4f,%.4f,%.4f,%zu\n", l.track_id, l.index,
                   SemanticClassName(l.semantic_class), p.x(), p.y(), p.z(), l.observations.size());
     csv += line;
-    by_class[SemanticClassName(l.semantic_class)] += 1;
+    if (l.Classical()) {
+      ++classical_in_map;
+    } else {
+      by_class[SemanticClassName(l.semantic_class)] += 1;
+    }
   }
   if (Status s = WriteFileAtomic(dir + "/landmarks.csv", csv); !s.ok()) return s;
 
@@ -283,8 +328,14 @@ Status WriteMappingReport(const Dataset& dataset,
   j["frames"] = result.frames;
   j["keyframes"] = result.keyframes.size();
   j["landmark_candidates"] = result.landmark_candidates;
-  j["landmarks"] = result.landmarks.size();
+  j["landmarks"] = result.landmarks.size() - classical_in_map;
   j["landmarks_by_class"] = by_class;
+  j["classical_points"] = {{"candidates", result.classical_candidates},
+                           {"triangulated", result.classical_triangulated},
+                           {"off_object", result.classical_off_object},
+                           {"before_merging", result.reidentification.classical_before},
+                           {"after_merging", result.reidentification.classical_after},
+                           {"in_map", classical_in_map}};
   j["seconds"] = result.seconds;
   for (const auto& [stage, seconds] : result.stage_seconds)
     j["stage_seconds"].push_back({{"stage", stage}, {"seconds", seconds}});
@@ -317,9 +368,10 @@ Status WriteMappingReport(const Dataset& dataset,
   std::string summary = "# Mapping " + dataset.dir + "\n\n";
   char line[256];
   std::snprintf(line, sizeof(line),
-                "%d frames, %zu keyframes, %zu landmarks (of %d candidates), %.1f s\n\n",
-                result.frames, result.keyframes.size(), result.landmarks.size(),
-                result.landmark_candidates, result.seconds);
+                "%d frames, %zu keyframes, %zu landmarks (of %d candidates) and %d classical "
+                "points, %.1f s\n\n",
+                result.frames, result.keyframes.size(), result.landmarks.size() - classical_in_map,
+                result.landmark_candidates, classical_in_map, result.seconds);
   summary += line;
   summary += "| stage | seconds |\n|---|---|\n";
   for (const auto& [stage, seconds] : result.stage_seconds) {
@@ -383,6 +435,7 @@ Status WriteMappingReport(const Dataset& dataset,
     for (const auto& [name, s] : map_errors->landmarks_by_class)
       e["landmarks_by_class"][name] = stats(s);
     e["duplicated_keypoints"] = map_errors->duplicated_keypoints;
+    e["classical_points_to_surface"] = stats(map_errors->classical);
     e["lanes"] = stats(map_errors->lanes);
     e["lanes_near_drive"] = stats(map_errors->lanes_near_drive);
     e["lanes_off_drive"] = stats(map_errors->lanes_off_drive);
@@ -397,6 +450,8 @@ Status WriteMappingReport(const Dataset& dataset,
     };
     row("landmarks", map_errors->landmarks);
     for (const auto& [name, s] : map_errors->landmarks_by_class) row("  " + name, s);
+    if (map_errors->classical.count > 0)
+      row("classical points, to their object's surface", map_errors->classical);
     row("lane splines, every 0.5 m", map_errors->lanes);
     row("  within " + std::to_string(static_cast<int>(MapErrors::kNearDriveM)) + " m of the drive",
         map_errors->lanes_near_drive);
@@ -465,6 +520,12 @@ Status WriteMappingReport(const Dataset& dataset,
   summary += "| class | landmarks |\n|---|---|\n";
   for (const auto& [name, count] : by_class)
     summary += "| " + name + " | " + std::to_string(count) + " |\n";
+  std::snprintf(line, sizeof(line),
+                "\n%d classical points (GFTT corners inside pole objects, kept descriptor-less): "
+                "%d tracked, %d triangulated, %d off their object, %d after merging\n",
+                classical_in_map, result.classical_candidates, result.classical_triangulated,
+                result.classical_off_object, result.reidentification.classical_after);
+  summary += line;
   if (Status s = WriteFileAtomic(dir + "/report.json", j.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/summary.md", summary);
 }

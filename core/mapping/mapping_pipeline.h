@@ -25,17 +25,23 @@ namespace semroad {
 struct MappingOptions {
   double keyframe_distance_m = 1.0;
   double observer_spacing_m = 5.0;  // keyframes kept as the map's observers
-  // GFTT corners are not followed: the adjustment holds no GFTT points yet. On the road, where
-  // they would tilt the ground planes, Lucas-Kanade loses them: on town_loop's road pixels, a
-  // tracked corner is 2 px off its true path after one frame and 9 px after five (median; a
-  // corner 5 m ahead moves 30 px a frame at 40 km/h, and the grain of the asphalt is smeared
-  // along the road). Following them took 7.5 of the 85 s on town_loop and changed no byte of
-  // the map.
+  // GFTT corners are followed only inside pole objects' boxes, the paper's classical points
+  // (Sec. II-C). On the road, where they would tilt the ground planes, Lucas-Kanade loses them:
+  // on town_loop's road pixels, a tracked corner is 2 px off its true path after one frame and
+  // 9 px after five (median; a corner 5 m ahead moves 30 px a frame at 40 km/h, and the grain of
+  // the asphalt is smeared along the road).
   TrackerOptions tracker = [] {
     TrackerOptions t;
-    t.max_points = t.min_points = 0;
+    t.points_per_object = 12;
+    t.klt_max_round_trip_px = 0.5;
+    t.min_points = 0;
+    t.max_points = 200;
     return t;
   }();
+  // A classical point is the object's when it lies within this of the object its deep points
+  // draw (and within bundle.vertical_reject_m of the pole's plane): else it is the background
+  // seen through the box. A lamp's head reaches 0.4 m from its centre.
+  double classical_outside_m = 0.5;
   GnssInertialOptions gnss_inertial;
   TriangulationOptions triangulation;
   // Before re-identification a point only needs a centroid good to the merge radius (5 m): a
@@ -68,6 +74,9 @@ struct MappingResult {
   std::vector<Eigen::Vector4d> ground_planes;  // per keyframe, (n, d) in its camera
   std::vector<VerticalPlane> poles;
   int frames = 0, landmark_candidates = 0;
+  // Classical points of the first pass: tracked, triangulated, and of those dropped as off
+  // their object (DropClassicalOffObjects).
+  int classical_candidates = 0, classical_triangulated = 0, classical_off_object = 0;
   LaneSummary lane_summary;  // of the lanes built after re-identification
   GnssInertialSummary gnss_inertial;
   SemanticBundleSummary bundle;  // the first adjustment

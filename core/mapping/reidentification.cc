@@ -86,6 +86,83 @@ bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
   return checked > 0;
 }
 
+// How many pairs of the two points' descriptors are within max_hamming of each other.
+int DescriptorVotes(const SemanticLandmark& a, const SemanticLandmark& b, int max_hamming) {
+  int votes = 0;
+  for (const BriskDescriptor& da : a.descriptors) {
+    for (const BriskDescriptor& db : b.descriptors) votes += HammingDistance(da, db) <= max_hamming;
+  }
+  return votes;
+}
+
+std::set<int> KeyframesOf(const SemanticLandmark& l) {
+  std::set<int> out;
+  for (const KeypointObservation& o : l.observations) out.insert(o.keyframe);
+  return out;
+}
+
+void JoinObservations(SemanticLandmark* into, SemanticLandmark* from) {
+  into->observations.insert(into->observations.end(), from->observations.begin(),
+                            from->observations.end());
+  std::stable_sort(into->observations.begin(), into->observations.end(),
+                   [](const KeypointObservation& a, const KeypointObservation& b) {
+                     return a.keyframe < b.keyframe;
+                   });
+  into->descriptors.insert(into->descriptors.end(), from->descriptors.begin(),
+                           from->descriptors.end());
+  into->triangulated = false;
+}
+
+// The classical points follow their object into its group; within each group, points whose
+// descriptors vote them one corner are merged, most votes first, never two seen together.
+void MergeClassical(const std::vector<KeyframeState>& keyframes,
+                    const ReidentificationOptions& options,
+                    const std::map<int, int>& merged_into,
+                    std::vector<SemanticLandmark>* landmarks,
+                    std::vector<bool>* drop) {
+  std::map<int, std::vector<size_t>> by_entity;
+  for (size_t i = 0; i < landmarks->size(); ++i) {
+    SemanticLandmark& l = (*landmarks)[i];
+    if (!l.Classical() || !l.triangulated) continue;
+    if (const auto m = merged_into.find(l.track_id); m != merged_into.end()) l.track_id = m->second;
+    by_entity[l.track_id].push_back(i);
+  }
+  for (const auto& [entity, members] : by_entity) {
+    std::vector<Eigen::Vector3d> p;
+    std::vector<std::set<int>> seen;
+    for (size_t i : members) {
+      p.push_back((*landmarks)[i].PointInWorld(keyframes));
+      seen.push_back(KeyframesOf((*landmarks)[i]));
+    }
+    std::vector<std::pair<std::pair<int, double>, std::pair<int, int>>> pairs;  // (-votes, m)
+    for (size_t a = 0; a < members.size(); ++a) {
+      for (size_t b = a + 1; b < members.size(); ++b) {
+        const double apart = (p[a] - p[b]).norm();
+        if (apart >= options.classical_radius_m || SeenTogether(seen[a], seen[b])) continue;
+        const int votes = DescriptorVotes((*landmarks)[members[a]], (*landmarks)[members[b]],
+                                          options.classical_max_hamming);
+        if (votes >= options.classical_min_votes)
+          pairs.push_back({{-votes, apart}, {static_cast<int>(a), static_cast<int>(b)}});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    UnionFind groups(static_cast<int>(members.size()));
+    for (const auto& [rank, pair] : pairs) {
+      const int a = groups.Find(pair.first), b = groups.Find(pair.second);
+      if (a == b || SeenTogether(seen[a], seen[b])) continue;
+      groups.Union(a, b);
+      const int root = groups.Find(a), other = root == a ? b : a;
+      seen[root].insert(seen[other].begin(), seen[other].end());
+    }
+    for (size_t m = 0; m < members.size(); ++m) {
+      const int root = groups.Find(static_cast<int>(m));
+      if (root == static_cast<int>(m)) continue;
+      JoinObservations(&(*landmarks)[members[root]], &(*landmarks)[members[m]]);
+      (*drop)[members[m]] = true;
+    }
+  }
+}
+
 }  // namespace
 
 std::string ReidentificationOptions::Check() const {
@@ -98,6 +175,10 @@ std::string ReidentificationOptions::Check() const {
   if (!(seen_radius_m >= object_radius_m)) return "seen_radius_m must be >= object_radius_m";
   if (!(dash_seen_radius_m >= dash_wide_radius_m && dash_seen_radius_m <= seen_radius_m))
     return "dash_seen_radius_m must lie between dash_wide_radius_m and seen_radius_m";
+  if (classical_max_hamming < 0 || classical_max_hamming > 512)
+    return "classical_max_hamming must be in [0, 512]";
+  if (classical_min_votes < 1) return "classical_min_votes must be >= 1";
+  if (!(classical_radius_m > 0.0)) return "classical_radius_m must be > 0";
   return "";
 }
 
@@ -111,6 +192,10 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
   for (size_t i = 0; i < landmarks->size(); ++i) {
     const SemanticLandmark& l = (*landmarks)[i];
     if (!l.triangulated) continue;
+    if (l.Classical()) {
+      ++summary.classical_before;
+      continue;  // the deep keypoints tell entities apart
+    }
     Entity& e = by_track[l.track_id];
     e.track_id = l.track_id;
     e.semantic_class = l.semantic_class;
@@ -196,19 +281,16 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
         entities[root].landmarks.push_back(i);
         continue;
       }
-      into->observations.insert(into->observations.end(), from.observations.begin(),
-                                from.observations.end());
-      std::stable_sort(into->observations.begin(), into->observations.end(),
-                       [](const KeypointObservation& a, const KeypointObservation& b) {
-                         return a.keyframe < b.keyframe;
-                       });
-      into->triangulated = false;
+      JoinObservations(into, &from);
       drop[i] = true;
     }
   }
+  MergeClassical(keyframes, options, summary.merged_into, landmarks, &drop);
   std::vector<SemanticLandmark> kept;
   for (size_t i = 0; i < landmarks->size(); ++i) {
-    if (!drop[i]) kept.push_back(std::move((*landmarks)[i]));
+    if (drop[i]) continue;
+    kept.push_back(std::move((*landmarks)[i]));
+    summary.classical_after += kept.back().Classical();
   }
   *landmarks = std::move(kept);
   summary.entities_after = static_cast<int>(roots.size());

@@ -39,12 +39,19 @@ struct ReidentificationOptions {
   // Dash ends, within this only: 50 m off, the end of the next dash 6 m on projects 1.2 px from
   // this one's (with 10 m, 92 of town's 513 merged pairs were wrong).
   double dash_seen_radius_m = 3.0;
+  // Classical points of one entity (its tracks merged) are one corner when their descriptors
+  // vote so (Sec. II-G): at least min_votes pairs of their BRISK descriptors within
+  // max_hamming bits of 512, the points within classical_radius_m, never seen in one keyframe.
+  int classical_max_hamming = 60;
+  int classical_min_votes = 2;
+  double classical_radius_m = 0.3;
   std::string Check() const;
 };
 
 struct ReidentificationSummary {
   int entities_before = 0, entities_after = 0;
   int landmarks_before = 0, landmarks_after = 0;
+  int classical_before = 0, classical_after = 0;
   std::map<int, int> merged_into;  // every entity's track id -> its group's track (itself if alone)
 };
 
@@ -53,8 +60,10 @@ struct ReidentificationSummary {
 /// ends also within the wider radius when their covariances agree) or the looser track's pixels
 /// on the other's points. No two tracks of one group were seen in the same keyframe (two things
 /// in one image are two things): pairs join groups nearest first, and a pair whose groups were
-/// seen together is left apart. Merged landmarks keep the first track's id and need
-/// triangulating again (they are left untriangulated); the others are left as they were.
+/// seen together is left apart. Then the classical points of each entity are merged by
+/// descriptor votes, nearest corners first under the same rule. Merged landmarks keep the first
+/// track's id and need triangulating again (they are left untriangulated); the others are left
+/// as they were.
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
                                           const PinholeRadtanCamera& camera,
                                           const ReidentificationOptions& options,

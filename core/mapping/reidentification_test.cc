@@ -141,5 +141,59 @@ TEST(ReidentificationTest, AShortTrackFarOffAlongItsRaysIsTheEntityItsPixelsShow
   EXPECT_EQ(merge({4.0, 0.0}), 2);
 }
 
+// A classical point of `track` at `p`, seen in `keyframe`, with one descriptor.
+SemanticLandmark Corner(int track,
+                        int corner,
+                        int keyframe,
+                        const Eigen::Vector3d& p,
+                        const BriskDescriptor& descriptor) {
+  SemanticLandmark l = Keypoint(track, kClassicalPointIndex, SemanticClass::kSignPole, keyframe, p);
+  l.corner_id = corner;
+  l.descriptors = {descriptor, descriptor};
+  return l;
+}
+
+TEST(ReidentificationTest, ClassicalPointsOfOneObjectMergeWhenTheirDescriptorsVote) {
+  // A sign pole seen by track 1 and found again as track 2; each saw two panel corners 0.2 m
+  // apart. Corner A's descriptors are alike in both passes (10 bits apart, within 60); corner
+  // B's second pass came out unlike (256 bits): it stays two points.
+  const std::vector<KeyframeState> keyframes(4);
+  const Eigen::Vector3d pole(0.0, 1.0, 20.0);
+  BriskDescriptor a{}, a_again{}, b{}, b_unlike{};
+  a_again[0] = 0xff;
+  a_again[1] = 0x03;
+  b.fill(0x0f);
+  b_unlike.fill(0xf0);
+  std::vector<SemanticLandmark> landmarks;
+  for (int index : {0, 1}) {
+    const Eigen::Vector3d p = pole + Eigen::Vector3d(0.0, index == 0 ? 2.0 : -1.0, 0.0);
+    landmarks.push_back(Keypoint(1, index, SemanticClass::kSignPole, 0, p));
+    landmarks.push_back(Keypoint(2, index, SemanticClass::kSignPole, 2, p));
+  }
+  const Eigen::Vector3d corner_a = pole + Eigen::Vector3d(0.1, -1.2, 0.0);
+  const Eigen::Vector3d corner_b = pole + Eigen::Vector3d(0.3, -1.2, 0.0);
+  landmarks.push_back(Corner(1, 100, 0, corner_a, a));
+  landmarks.push_back(Corner(1, 101, 1, corner_b, b));
+  landmarks.push_back(Corner(2, 200, 2, corner_a + Eigen::Vector3d(0.02, 0, 0), a_again));
+  landmarks.push_back(Corner(2, 201, 3, corner_b, b_unlike));
+  const ReidentificationSummary s =
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks);
+  EXPECT_EQ(s.entities_after, 1);
+  EXPECT_EQ(s.classical_before, 4);
+  EXPECT_EQ(s.classical_after, 3);
+  int merged = 0;
+  for (const SemanticLandmark& l : landmarks) {
+    if (!l.Classical()) continue;
+    EXPECT_EQ(l.track_id, 1) << "every corner follows its object into track 1";
+    if (l.observations.size() == 2) {
+      ++merged;
+      EXPECT_EQ(l.corner_id, 100);
+      EXPECT_FALSE(l.triangulated);  // to be triangulated from both passes
+      EXPECT_EQ(l.descriptors.size(), 4u);
+    }
+  }
+  EXPECT_EQ(merged, 1);
+}
+
 }  // namespace
 }  // namespace semroad

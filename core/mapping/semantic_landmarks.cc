@@ -15,6 +15,7 @@
 #include "core/estimation/batch_solve.h"
 #include "core/estimation/factors/point_factors.h"
 #include "core/estimation/manifolds.h"
+#include "core/geometry/mesh.h"
 
 namespace semroad {
 namespace {
@@ -122,11 +123,71 @@ std::vector<SemanticLandmark> CollectLandmarks(const std::vector<FrameDetections
   return out;
 }
 
+std::vector<ObjectCorner> CornersInObjects(const TrackedFrame& frame,
+                                           const cv::Mat& gray,
+                                           PointDescriber* describer) {
+  std::vector<ObjectCorner> out;
+  std::vector<Eigen::Vector2d> pixels;
+  for (const TrackedPoint& p : frame.points) {
+    const ObjectDetection* owner = nullptr;
+    double owner_area = std::numeric_limits<double>::infinity();
+    for (const ObjectDetection& o : frame.detections.objects) {
+      if (o.track_id < 0 || !IsPoleClass(o.semantic_class)) continue;
+      const double area = (o.box[2] - o.box[0]) * (o.box[3] - o.box[1]);
+      if (p.pixel.x() >= o.box[0] && p.pixel.x() <= o.box[2] && p.pixel.y() >= o.box[1] &&
+          p.pixel.y() <= o.box[3] && area < owner_area) {
+        owner = &o;
+        owner_area = area;
+      }
+    }
+    if (owner == nullptr) continue;
+    out.push_back({p.track_id, owner->track_id, owner->semantic_class, p.pixel, std::nullopt});
+    pixels.push_back(p.pixel);
+  }
+  const std::vector<std::optional<BriskDescriptor>> descriptors = describer->Describe(gray, pixels);
+  for (size_t i = 0; i < out.size(); ++i) out[i].descriptor = descriptors[i];
+  return out;
+}
+
+std::vector<SemanticLandmark> CollectClassicalLandmarks(
+    const std::vector<std::vector<ObjectCorner>>& keyframes, double sigma_px) {
+  // Per corner track, the keyframes of each object box it was seen in.
+  std::map<int, std::map<int, std::vector<std::pair<int, const ObjectCorner*>>>> by_corner;
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    for (const ObjectCorner& c : keyframes[k])
+      by_corner[c.corner_id][c.object_track].emplace_back(static_cast<int>(k), &c);
+  }
+  std::vector<SemanticLandmark> out;
+  for (const auto& [corner, by_object] : by_corner) {
+    const auto owner = std::max_element(
+        by_object.begin(), by_object.end(),
+        [](const auto& a, const auto& b) { return a.second.size() < b.second.size(); });
+    SemanticLandmark l;
+    l.track_id = owner->first;
+    l.index = kClassicalPointIndex;
+    l.corner_id = corner;
+    l.semantic_class = owner->second.front().second->semantic_class;
+    std::vector<BriskDescriptor> described;
+    for (const auto& [keyframe, c] : owner->second) {
+      l.observations.push_back({keyframe, c->pixel, sigma_px});
+      if (c->descriptor) described.push_back(*c->descriptor);
+    }
+    // A few, spread over the track, vote as well as all: the views change slowly.
+    constexpr size_t kMaxDescriptors = 5;
+    const size_t n = std::min(described.size(), kMaxDescriptors);
+    for (size_t i = 0; i < n; ++i)
+      l.descriptors.push_back(described[n == 1 ? 0 : i * (described.size() - 1) / (n - 1)]);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
 std::string TriangulationOptions::Check() const {
   if (min_observations < 2) return "min_observations must be >= 2";
   if (!(min_parallax_deg > 0.0)) return "min_parallax_deg must be > 0";
   if (!(max_depth_m > 0.0)) return "max_depth_m must be > 0";
   if (!(max_reprojection_px > 0.0)) return "max_reprojection_px must be > 0";
+  if (!(classical_max_reprojection_px > 0.0)) return "classical_max_reprojection_px must be > 0";
   if (!(max_sigma_m > 0.0)) return "max_sigma_m must be > 0";
   return "";
 }
@@ -184,7 +245,10 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
       for (size_t i = 0; i < poses.size(); ++i) {
         const Eigen::Vector3d p_cam = Inverse(poses[i]) * *X;
         const auto pixel = camera.Project(p_cam);
-        const double gate = std::max(options.max_reprojection_px, 3.0 * l.observations[i].sigma_px);
+        const double gate =
+            l.Classical()
+                ? std::min(options.classical_max_reprojection_px, 3.0 * l.observations[i].sigma_px)
+                : std::max(options.max_reprojection_px, 3.0 * l.observations[i].sigma_px);
         if (p_cam.z() > 0.0 && pixel && (*pixel - l.observations[i].pixel).norm() <= gate)
           kept.push_back(l.observations[i]);
       }
@@ -257,6 +321,63 @@ Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
 
 }  // namespace
 
+// The distance from `p` to a pole object as its deep points draw it (sim/world/keypoints.h):
+// the skeleton from the base to the top to the head or panel centre (indices 0-2), and the
+// outline it carries (indices 3 on: a sign's panel, a traffic light's face).
+double DistanceToObject(const std::map<int, Eigen::Vector3d>& deep, const Eigen::Vector3d& p) {
+  std::vector<Eigen::Vector3d> skeleton, outline;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [index, q] : deep) {
+    (index <= 2 ? skeleton : outline).push_back(q);
+    best = std::min(best, (p - q).norm());
+  }
+  for (size_t i = 0; i + 1 < skeleton.size(); ++i)
+    best = std::min(best, DistanceToSegment(p, skeleton[i], skeleton[i + 1]));
+  for (size_t i = 1; i + 1 < outline.size(); ++i)
+    best = std::min(best, DistanceToTriangle(p, outline[0], outline[i], outline[i + 1]));
+  return best;
+}
+
+int DropClassicalOffObjects(const std::vector<KeyframeState>& keyframes,
+                            double max_plane_distance_m,
+                            double max_outside_m,
+                            std::vector<SemanticLandmark>* landmarks) {
+  struct Object {
+    std::map<int, Eigen::Vector3d> deep;  // by keypoint index
+    Eigen::Vector2d phi_e = Eigen::Vector2d::Zero();
+    int anchor = 0;
+  };
+  std::map<int, Object> objects;
+  for (const SemanticLandmark& l : *landmarks) {
+    if (!l.triangulated || l.Classical() || !IsPoleClass(l.semantic_class)) continue;
+    Object& o = objects[l.track_id];
+    o.deep[l.index] = l.PointInWorld(keyframes);
+    o.anchor = l.anchor;
+  }
+  for (auto& [track, o] : objects) {
+    if (o.deep.size() < 2) continue;
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& [index, p] : o.deep) points.push_back(p);
+    o.phi_e = FitVerticalPlane(points, keyframes[o.anchor].q_world_cam * Eigen::Vector3d::UnitX());
+  }
+  const auto on_object = [&](const SemanticLandmark& l) {
+    const auto o = objects.find(l.track_id);
+    if (o == objects.end() || o->second.deep.size() < 2) return false;
+    const Eigen::Vector3d p = l.PointInWorld(keyframes);
+    const Eigen::Vector2d& V = o->second.phi_e;
+    const double distance = std::cos(V[0]) * p.x() + std::sin(V[0]) * p.y() + V[1];
+    return std::abs(distance) <= max_plane_distance_m &&
+           DistanceToObject(o->second.deep, p) <= max_outside_m;
+  };
+  const size_t before = landmarks->size();
+  landmarks->erase(std::remove_if(landmarks->begin(), landmarks->end(),
+                                  [&](const SemanticLandmark& l) {
+                                    return l.Classical() && (!l.triangulated || !on_object(l));
+                                  }),
+                   landmarks->end());
+  return static_cast<int>(before - landmarks->size());
+}
+
 Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    const SemanticBundleOptions& options,
                                                    std::vector<KeyframeState>* keyframes,
@@ -315,7 +436,9 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
   std::map<int, std::vector<SemanticLandmark*>> poles;
   for (SemanticLandmark& l : *landmarks) {
     if (!l.triangulated) continue;
+    if (l.Classical() && !options.classical_points) continue;
     ++summary.landmarks;
+    if (l.Classical()) ++summary.classical_points;
     double* point = l.point.data();
     problem.AddParameterBlock(point, 3);
     problem.SetParameterLowerBound(point, 2, 1e-3);  // within 1 km, in front
@@ -352,12 +475,16 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
   vertical_planes->clear();
   vertical_planes->reserve(poles.size());  // the blocks' addresses must not move
   for (auto& [track, points] : poles) {
-    if (points.size() < 2) continue;  // one point fixes no plane: the plane would follow it
-    std::vector<Eigen::Vector3d> world;
-    for (const SemanticLandmark* l : points) world.push_back(l->PointInWorld(*keyframes));
+    // The deep points place the plane; the classical ones only follow it.
+    std::vector<Eigen::Vector3d> world, deep;
+    for (const SemanticLandmark* l : points) {
+      world.push_back(l->PointInWorld(*keyframes));
+      if (!l->Classical()) deep.push_back(world.back());
+    }
+    if (deep.size() < 2) continue;  // one point fixes no plane: the plane would follow it
     const Eigen::Vector3d camera_x =
         (*keyframes)[points.front()->anchor].q_world_cam * Eigen::Vector3d::UnitX();
-    vertical_planes->push_back({track, FitVerticalPlane(world, camera_x)});
+    vertical_planes->push_back({track, FitVerticalPlane(deep, camera_x)});
     VerticalPlane& V = vertical_planes->back();
     for (size_t i = 0; i < points.size(); ++i) {
       const double distance =

@@ -19,6 +19,8 @@
 #include "core/geometry/pinhole_camera.h"
 #include "core/mapping/lane_landmarks.h"
 #include "core/perception/detection.h"
+#include "core/perception/point_features.h"
+#include "core/tracking/frame_tracker.h"
 
 namespace semroad {
 
@@ -31,7 +33,12 @@ struct KeypointObservation {
 /// One keypoint of one tracked entity over the keyframes that saw it.
 struct SemanticLandmark {
   int track_id = 0;  // the tracker's id of the object or dash end
-  int index = 0;     // keypoint index (sim/world/keypoints.h), or dash corner 0-3
+  // Keypoint index (sim/world/keypoints.h), dash corner 0-3, or kClassicalPointIndex.
+  int index = 0;
+  // Classical points: the tracker's corner id, and the corner's BRISK descriptor in each
+  // keyframe that could describe it (for merging by descriptor votes, Sec. II-G).
+  int corner_id = -1;
+  std::vector<BriskDescriptor> descriptors;
   SemanticClass semantic_class = SemanticClass::kRoad;  // kLaneDashed for dash corners
   std::vector<KeypointObservation> observations;
   // Inverse-depth state (core/estimation/factors/point_factors.h): (x, y, rho) in the anchor
@@ -44,17 +51,53 @@ struct SemanticLandmark {
 
   Eigen::Vector3d PointInWorld(const std::vector<KeyframeState>& keyframes) const;
   bool OnGround() const;  // ground signs and dash corners: the coplanar prior takes G
+  bool Classical() const { return index == kClassicalPointIndex; }
 };
 
 /// Gathers the landmarks of tracked keyframes (`keyframes[k]` is keyframe k's detections with
 /// track ids): object keypoints by (track, index), dash corners by (track, corner index).
 std::vector<SemanticLandmark> CollectLandmarks(const std::vector<FrameDetections>& keyframes);
 
+/// A GFTT corner a keyframe saw inside the box of a tracked pole object.
+struct ObjectCorner {
+  int corner_id = 0;  // the tracker's
+  int object_track = 0;
+  SemanticClass semantic_class = SemanticClass::kStreetLamp;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  std::optional<BriskDescriptor> descriptor;
+};
+
+/// The tracked corners of a frame inside the boxes of its tracked pole objects (the smallest box
+/// when several hold one), described by `describer` on the frame's grey image.
+std::vector<ObjectCorner> CornersInObjects(const TrackedFrame& frame,
+                                           const cv::Mat& gray,
+                                           PointDescriber* describer);
+
+/// The classical landmarks (Sec. II-C): one per tracked corner seen in keyframes, owned by the
+/// object whose box held it most often, with the observations in that object's box (GFTT
+/// sigma 1 px, Sec. II-F).
+std::vector<SemanticLandmark> CollectClassicalLandmarks(
+    const std::vector<std::vector<ObjectCorner>>& keyframes, double sigma_px = 1.0);
+
+/// Initialization (Sec. II-F): each pole's vertical plane fitted to its deep points as a line in
+/// XOY, and the classical points of its box that are not on the object dropped: farther than
+/// `max_plane_distance_m` from the plane, or than `max_outside_m` from the object its deep points
+/// draw (the skeleton from base to top to head or panel centre, the panel's or signal face's
+/// outline): the background seen through the box. Points of objects with fewer than two
+/// triangulated deep points are dropped too, and untriangulated ones. Returns how many.
+int DropClassicalOffObjects(const std::vector<KeyframeState>& keyframes,
+                            double max_plane_distance_m,
+                            double max_outside_m,
+                            std::vector<SemanticLandmark>* landmarks);
+
 struct TriangulationOptions {
   int min_observations = 2;
   double min_parallax_deg = 1.0;  // between the most different rays
   double max_depth_m = 60.0;      // in the anchor keyframe
   double max_reprojection_px = 4.0;
+  // Classical points: their tracks slide along edges and silhouettes rather than jump, so an
+  // observation is dropped when it is this far off (and never kept beyond 3 sigma).
+  double classical_max_reprojection_px = 2.0;
   // Points whose position is less certain than this (largest standard deviation, poses known,
   // the detections' sigmas) stay out of the map: a far pole seen from nearly one direction.
   double max_sigma_m = 0.25;
@@ -98,6 +141,13 @@ struct SemanticBundleOptions {
   // oracle: lanes RMS town 4.3 -> 3.0 cm, hills 4.9 -> 3.3 cm, ground normals' median 0.05 ->
   // 0.04 deg and 0.14 -> 0.05 deg (0.05 deg: town 3.1 cm).
   double level_across_sigma_deg = 0.1;
+  // Whether the classical points (GFTT corners inside pole objects) take part, by their
+  // reprojections (GFTT sigma 1 px) and their poles' planes. Off, they are left as they are, to
+  // be triangulated against the adjusted trajectory. Whole drives, oracle, RTK: with them, lanes
+  // RMS town 3.0 -> 3.4 cm, hills 3.3 -> 3.8 cm, and hills' re-identification recall 98.2 ->
+  // 96.9 % (at 2 px: 3.7 and 3.8 cm); trajectory and landmarks were the same, pole planes
+  // 0.138 -> 0.127 m and 0.115 -> 0.119 m.
+  bool classical_points = false;
   LaneFactorOptions lane_factors;  // Eq. 7 for lane samples, and the plane nearest each
   int max_iterations = 50;
   int threads = 1;
@@ -106,9 +156,9 @@ struct SemanticBundleOptions {
 };
 
 struct SemanticBundleSummary {
-  int keyframes = 0, landmarks = 0, reprojection_factors = 0, ground_factors = 0,
-      vertical_factors = 0, upright_factors = 0, road_contact_factors = 0, level_across_factors = 0,
-      lanes = 0, lane_samples = 0;
+  int keyframes = 0, landmarks = 0, classical_points = 0, reprojection_factors = 0,
+      ground_factors = 0, vertical_factors = 0, upright_factors = 0, road_contact_factors = 0,
+      level_across_factors = 0, lanes = 0, lane_samples = 0;
   BatchSolveStats solve;
 };
 

@@ -1,6 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +20,10 @@ struct PointFeatureOptions {
   double quality_level = 0.001;  // of the strongest corner's response (rendered frames are smooth)
   double min_distance_px = 8.0;  // at 640x400; scale with the image
   int block_size = 3;
+  // The neighbourhood BRISK describes. GFTT reports its corners at the block size (3 px), where
+  // BRISK's pattern sees noise: a corner followed one frame on (town_loop, 640x400) came out
+  // 196 bits of 512 from itself, as far as from others (230); over 20 px, 42 against 208.
+  double descriptor_size_px = 20.0;
   std::string Check() const;
 };
 
@@ -26,5 +35,24 @@ struct PointFeatures {
 /// GFTT corners of an 8-bit grey or BGR image, described with BRISK. Corners BRISK cannot
 /// describe (too near the border) are dropped. Deterministic for the same image.
 PointFeatures DetectPointFeatures(const cv::Mat& image, const PointFeatureOptions& options = {});
+
+using BriskDescriptor = std::array<uint8_t, 64>;
+int HammingDistance(const BriskDescriptor& a, const BriskDescriptor& b);
+
+/// BRISK descriptors of corners found elsewhere (the tracker's), sampled over `size_px`: for
+/// telling the same corner seen twice apart from another (re-identification, Sec. II-G). Holds
+/// BRISK's sampling pattern, which takes time to build.
+class PointDescriber {
+ public:
+  explicit PointDescriber(double size_px = PointFeatureOptions{}.descriptor_size_px);
+  /// One descriptor per pixel of an 8-bit grey image; empty where BRISK cannot describe the
+  /// corner (too near the border).
+  std::vector<std::optional<BriskDescriptor>> Describe(const cv::Mat& gray,
+                                                       const std::vector<Eigen::Vector2d>& pixels);
+
+ private:
+  cv::Ptr<cv::Feature2D> brisk_;
+  double size_px_;
+};
 
 }  // namespace semroad

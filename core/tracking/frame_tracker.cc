@@ -212,10 +212,12 @@ std::string TrackerOptions::Check() const {
   if (klt_window_px < 5 || klt_window_px % 2 == 0) return "klt_window_px must be odd and >= 5";
   if (klt_pyramid_levels < 0) return "klt_pyramid_levels must be >= 0";
   if (!(klt_max_error > 0.0)) return "klt_max_error must be > 0";
+  if (!(klt_max_round_trip_px >= 0.0)) return "klt_max_round_trip_px must be >= 0";
   if (max_points < 0 || min_points < 0 || min_points > max_points)
     return "need 0 <= min_points <= max_points";
   if (!(point_quality > 0.0 && point_quality < 1.0)) return "point_quality must be in (0, 1)";
   if (!(point_min_distance_px > 0.0)) return "point_min_distance_px must be > 0";
+  if (points_per_object < 0) return "points_per_object must be >= 0";
   return "";
 }
 
@@ -379,9 +381,23 @@ void FrameTracker::PredictWithFlow(const cv::Mat& gray) {
   }
   objects_ = std::move(objects);
 
+  // A corner is kept when the flow back from where it went returns to where it was: on an edge
+  // or a silhouette, the window slides and the way back differs.
+  std::vector<cv::Point2f> ahead(to.begin() + first_point, to.end()), back;
+  std::vector<uchar> back_status;
+  if (options_.klt_max_round_trip_px > 0.0 && !ahead.empty() && !prev_pyramid_.empty()) {
+    std::vector<float> back_error;
+    cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid_, ahead, back, back_status, back_error, window,
+                             options_.klt_pyramid_levels);
+  }
+  const auto returned = [&](size_t p) {
+    if (back.empty()) return true;
+    const cv::Point2f d = back[p] - from[first_point + p];
+    return back_status[p] && std::hypot(d.x, d.y) <= options_.klt_max_round_trip_px;
+  };
   std::vector<TrackedPoint> points;
   for (size_t p = 0; p < points_.size(); ++p) {
-    if (followed(first_point + p))
+    if (followed(first_point + p) && returned(p))
       points.push_back({points_[p].track_id, {to[first_point + p].x, to[first_point + p].y}});
   }
   points_ = std::move(points);
@@ -445,21 +461,79 @@ void FrameTracker::AssociateCorners(std::vector<LaneCornerPair>* detections) {
   UpdateTracks(assignment, options_.max_missed_frames, &next_id_, detections, &corners_);
 }
 
-void FrameTracker::TrackPoints(const cv::Mat& gray, std::vector<TrackedPoint>* out) {
-  if (static_cast<int>(points_.size()) < options_.min_points) {
-    // Top up with new corners away from the followed ones.
-    cv::Mat mask(gray.size(), CV_8U, cv::Scalar(255));
-    for (const TrackedPoint& p : points_) {
-      cv::circle(mask,
-                 cv::Point(static_cast<int>(std::lround(p.pixel.x())),
-                           static_cast<int>(std::lround(p.pixel.y()))),
-                 static_cast<int>(options_.point_min_distance_px), cv::Scalar(0), cv::FILLED);
+void FrameTracker::AddCorners(const cv::Mat& gray,
+                              const cv::Rect& region,
+                              int wanted,
+                              const cv::Mat& region_mask) {
+  const cv::Rect roi = region & cv::Rect(0, 0, gray.cols, gray.rows);
+  if (wanted <= 0 || roi.width < 3 || roi.height < 3) return;
+  cv::Mat mask =
+      region_mask.empty()
+          ? cv::Mat(roi.size(), CV_8U, cv::Scalar(255))
+          : region_mask(cv::Rect(roi.x - region.x, roi.y - region.y, roi.width, roi.height))
+                .clone();
+  for (const TrackedPoint& p : points_) {
+    cv::circle(mask,
+               cv::Point(static_cast<int>(std::lround(p.pixel.x())) - roi.x,
+                         static_cast<int>(std::lround(p.pixel.y())) - roi.y),
+               static_cast<int>(options_.point_min_distance_px), cv::Scalar(0), cv::FILLED);
+  }
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(gray(roi), corners, wanted, options_.point_quality,
+                          options_.point_min_distance_px, mask);
+  for (const cv::Point2f& c : corners) points_.push_back({next_id_++, {c.x + roi.x, c.y + roi.y}});
+}
+
+cv::Mat ObjectMask(const ObjectDetection& o, const cv::Rect& box) {
+  // The object itself rather than its box, which is mostly the background beside a pole: its
+  // skeleton (base, top, then the lamp head, panel or signal head: sim/world/keypoints.h) drawn
+  // as wide as the pole looks, and the hull of what it carries.
+  cv::Mat mask(box.size(), CV_8U, cv::Scalar(0));
+  const int width = std::max(5, static_cast<int>(0.05 * box.height));
+  std::vector<cv::Point> skeleton, carried;
+  for (const KeypointDetection& k : o.keypoints) {
+    const cv::Point p(static_cast<int>(std::lround(k.pixel.x())) - box.x,
+                      static_cast<int>(std::lround(k.pixel.y())) - box.y);
+    if (k.index <= 2) skeleton.push_back(p);
+    if (k.index >= 2) carried.push_back(p);
+    cv::circle(mask, p, width, cv::Scalar(255), cv::FILLED);
+  }
+  for (size_t i = 0; i + 1 < skeleton.size(); ++i)
+    cv::line(mask, skeleton[i], skeleton[i + 1], cv::Scalar(255), width);
+  if (carried.size() >= 3) {
+    std::vector<cv::Point> hull;
+    cv::convexHull(carried, hull);
+    cv::fillConvexPoly(mask, hull, cv::Scalar(255));
+    cv::polylines(mask, hull, true, cv::Scalar(255), width);
+  }
+  return mask;
+}
+
+void FrameTracker::TrackPoints(const cv::Mat& gray,
+                               const std::vector<ObjectDetection>& objects,
+                               std::vector<TrackedPoint>* out) {
+  if (options_.points_per_object > 0) {
+    for (const ObjectDetection& o : objects) {
+      if (!IsPoleClass(o.semantic_class)) continue;
+      const cv::Rect box(
+          cv::Point(static_cast<int>(std::floor(o.box[0])), static_cast<int>(std::floor(o.box[1]))),
+          cv::Point(static_cast<int>(std::ceil(o.box[2])) + 1,
+                    static_cast<int>(std::ceil(o.box[3])) + 1));
+      if (box.width < 3 || box.height < 3) continue;
+      const cv::Mat mask = ObjectMask(o, box);
+      const int inside = static_cast<int>(
+          std::count_if(points_.begin(), points_.end(), [&](const TrackedPoint& p) {
+            const cv::Point q(static_cast<int>(p.pixel.x()), static_cast<int>(p.pixel.y()));
+            return box.contains(q) && mask.at<uint8_t>(q - box.tl()) > 0;
+          }));
+      AddCorners(gray, box,
+                 std::min(options_.points_per_object - inside,
+                          options_.max_points - static_cast<int>(points_.size())),
+                 mask);
     }
-    std::vector<cv::Point2f> corners;
-    const int wanted = options_.max_points - static_cast<int>(points_.size());
-    cv::goodFeaturesToTrack(gray, corners, wanted, options_.point_quality,
-                            options_.point_min_distance_px, mask);
-    for (const cv::Point2f& c : corners) points_.push_back({next_id_++, {c.x, c.y}});
+  } else if (static_cast<int>(points_.size()) < options_.min_points) {
+    AddCorners(gray, cv::Rect(0, 0, gray.cols, gray.rows),
+               options_.max_points - static_cast<int>(points_.size()), cv::Mat());
   }
   *out = points_;
 }
@@ -481,7 +555,7 @@ TrackedFrame FrameTracker::Track(const cv::Mat& image,
   AssociateLanes(&detections.lanes);
   AssociateCorners(&detections.corner_pairs);
   TrackedFrame out;
-  TrackPoints(gray, &out.points);
+  TrackPoints(gray, detections.objects, &out.points);
   out.detections = std::move(detections);
   return out;
 }

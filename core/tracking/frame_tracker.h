@@ -29,11 +29,18 @@ struct TrackerOptions {
   int klt_window_px = 15;
   int klt_pyramid_levels = 3;
   double klt_max_error = 12.0;  // mean absolute pixel difference of a tracked window
+  // A GFTT corner is lost when the flow back from its new pixel misses its old one by more
+  // (0: no check); the pole keypoints have their detections to fall back on.
+  double klt_max_round_trip_px = 0.0;
   // GFTT corners followed between keyframes: topped up to max_points when fewer remain.
   int max_points = 500;
   int min_points = 400;
   double point_quality = 0.001;
   double point_min_distance_px = 8.0;
+  // When > 0, new corners are found only inside the boxes of the frame's pole objects, up to
+  // this many per box (counting the corners followed into it): the classical points inside
+  // objects that the map keeps (Sec. II-C, II-H). max_points still caps the whole frame.
+  int points_per_object = 0;
   std::string Check() const;
 };
 
@@ -86,7 +93,15 @@ class FrameTracker {
   void AssociateObjects(std::vector<ObjectDetection>* detections);
   void AssociateLanes(std::vector<LaneDetection>* detections);
   void AssociateCorners(std::vector<LaneCornerPair>* detections);
-  void TrackPoints(const cv::Mat& gray, std::vector<TrackedPoint>* out);
+  void TrackPoints(const cv::Mat& gray,
+                   const std::vector<ObjectDetection>& objects,
+                   std::vector<TrackedPoint>* out);
+  // New corners in `region` (clipped to the image) where `region_mask` (of the region's size;
+  // empty: all of it) is set, away from the followed ones.
+  void AddCorners(const cv::Mat& gray,
+                  const cv::Rect& region,
+                  int wanted,
+                  const cv::Mat& region_mask);
   std::vector<Eigen::Vector2d> MoveOnGround(const std::vector<Eigen::Vector2d>& pixels,
                                             const SE3& T_cam_prevcam) const;
 
@@ -102,6 +117,10 @@ class FrameTracker {
   std::vector<CornerTrack> corners_;
   std::vector<TrackedPoint> points_;
 };
+
+/// Where a pole object is in its box (of the mask's size, at the box's corner): its keypoints'
+/// skeleton drawn as wide as the pole looks and the hull of what it carries (head, panel).
+cv::Mat ObjectMask(const ObjectDetection& object, const cv::Rect& box);
 
 /// The road plane z = 0 of the body frame seen from the camera (the tracker's default ground).
 GroundPlane GroundPlaneFromExtrinsics(const SE3& T_body_cam);

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include "tests/test_camera.h"
+
 namespace semroad {
 namespace {
 
@@ -39,6 +43,58 @@ TEST(GroundPlaneFromExtrinsicsTest, TheRoadLiesBelowTheCamera) {
   // A point 10 m ahead on the road is 1.5 m below the camera: y = +1.5 in the camera frame.
   EXPECT_NEAR(G.SignedDistance(Eigen::Vector3d(0.3, 1.5, 10.0)), 0.0, 1e-12);
   EXPECT_NEAR(std::abs(G.SignedDistance(Eigen::Vector3d::Zero())), 1.5, 1e-12);
+}
+
+// A street lamp's detection: base, top and head, the arm reaching 60 px to the right.
+ObjectDetection Lamp() {
+  ObjectDetection lamp;
+  lamp.semantic_class = SemanticClass::kStreetLamp;
+  lamp.box = {95, 95, 170, 305};
+  lamp.keypoints = {{0, {100, 300}, 2.0}, {1, {100, 100}, 2.0}, {2, {160, 100}, 2.0}};
+  return lamp;
+}
+
+TEST(ObjectMaskTest, CoversTheLampsSkeletonNotTheSkyBelowItsArm) {
+  const cv::Rect box(95, 95, 76, 211);
+  const cv::Mat mask = ObjectMask(Lamp(), box);
+  ASSERT_EQ(mask.size(), box.size());
+  const auto at = [&](int u, int v) { return mask.at<uint8_t>(v - box.y, u - box.x) > 0; };
+  EXPECT_TRUE(at(100, 200));   // on the pole
+  EXPECT_TRUE(at(130, 100));   // on the arm
+  EXPECT_TRUE(at(160, 104));   // at the head
+  EXPECT_FALSE(at(150, 250));  // the background inside the box
+  EXPECT_FALSE(at(130, 130));
+}
+
+TEST(FrameTrackerTest, FindsNewCornersOnlyOnPoleObjectsWhenAskedTo) {
+  // A checkerboard everywhere: corners all over the image. With points_per_object, the tracker
+  // takes at most that many, all on the lamp; without, it takes the whole image's.
+  cv::Mat image(400, 640, CV_8U);
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u)
+      image.at<uint8_t>(v, u) = ((u / 12 + v / 12) % 2) * 200 + 20;
+  }
+  FrameDetections detections;
+  detections.objects = {Lamp()};
+  TrackerOptions options;
+  options.points_per_object = 10;
+  FrameTracker on_objects(
+      testing::TestCamera640x400(),
+      GroundPlane::FromNormalPoint(Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 1.5, 0)), options);
+  const TrackedFrame tracked = on_objects.Track(image, detections, SE3::Identity());
+  const cv::Rect box(95, 95, 76, 211);
+  const cv::Mat mask = ObjectMask(Lamp(), box);
+  EXPECT_GT(tracked.points.size(), 3u);
+  EXPECT_LE(tracked.points.size(), 10u);
+  for (const TrackedPoint& p : tracked.points) {
+    const cv::Point q(static_cast<int>(p.pixel.x()), static_cast<int>(p.pixel.y()));
+    ASSERT_TRUE(box.contains(q)) << p.pixel.transpose();
+    EXPECT_GT(mask.at<uint8_t>(q - box.tl()), 0) << p.pixel.transpose();
+  }
+  FrameTracker everywhere(
+      testing::TestCamera640x400(),
+      GroundPlane::FromNormalPoint(Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 1.5, 0)));
+  EXPECT_GT(everywhere.Track(image, detections, SE3::Identity()).points.size(), 400u);
 }
 
 }  // namespace
