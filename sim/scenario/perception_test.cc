@@ -200,8 +200,9 @@ TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
   // 5 px). The tail is corners on the asphalt's fine procedural grain, which aliases as the
   // vehicle moves 1.1 m per frame. BRISK between consecutive frames: a random match lands
   // within 2 px of the truth with probability ~0, so a quarter right shows the descriptors
-  // work; that they are not better is the fragility of conventional points that the paper's
-  // semantic map avoids (measured here, in the note, not assumed).
+  // work (measured: 53 % of 70 described over 20 px; 41 % of 64 over GFTT's 3 px); that they
+  // are not better is the fragility of conventional points that the paper's semantic map
+  // avoids.
   EXPECT_LT(klt_median, 0.5);
   EXPECT_GT(within_1px, 0.5);
   EXPECT_GT(checked, 40);
