@@ -134,7 +134,8 @@ void MergeClassical(const std::vector<KeyframeState>& keyframes,
       p.push_back((*landmarks)[i].PointInWorld(keyframes));
       seen.push_back(KeyframesOf((*landmarks)[i]));
     }
-    std::vector<std::pair<std::pair<int, double>, std::pair<int, int>>> pairs;  // (-votes, m)
+    // ((-votes, distance), (a, b)): most votes first, then nearest.
+    std::vector<std::pair<std::pair<int, double>, std::pair<int, int>>> pairs;
     for (size_t a = 0; a < members.size(); ++a) {
       for (size_t b = a + 1; b < members.size(); ++b) {
         const double apart = (p[a] - p[b]).norm();
