@@ -110,11 +110,9 @@ PlaneErrors EvaluatePlanes(const Dataset& dataset,
     const int instance = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
                            return a.second < b.second;
                          })->first;
-    const Eigen::Vector2d n(std::cos(V.phi_e[0]), std::sin(V.phi_e[0]));
     double farthest = 0.0;
     for (const WorldTruth::Keypoint& t : truth.keypoints) {
-      if (t.instance_id == instance)
-        farthest = std::max(farthest, std::abs(n.dot(t.p_world.head<2>()) + V.phi_e[1]));
+      if (t.instance_id == instance) farthest = std::max(farthest, std::abs(V.Distance(t.p_world)));
     }
     pole_m.push_back(farthest);
   }

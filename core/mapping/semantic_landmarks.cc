@@ -364,9 +364,7 @@ int DropClassicalOffObjects(const std::vector<KeyframeState>& keyframes,
     const auto o = objects.find(l.track_id);
     if (o == objects.end() || o->second.deep.size() < 2) return false;
     const Eigen::Vector3d p = l.PointInWorld(keyframes);
-    const Eigen::Vector2d& V = o->second.phi_e;
-    const double distance = std::cos(V[0]) * p.x() + std::sin(V[0]) * p.y() + V[1];
-    return std::abs(distance) <= max_plane_distance_m &&
+    return std::abs(VerticalPlane::PlaneDistance(o->second.phi_e, p)) <= max_plane_distance_m &&
            DistanceToObject(o->second.deep, p) <= max_outside_m;
   };
   const size_t before = landmarks->size();
@@ -487,8 +485,7 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
     vertical_planes->push_back({track, FitVerticalPlane(deep, camera_x)});
     VerticalPlane& V = vertical_planes->back();
     for (size_t i = 0; i < points.size(); ++i) {
-      const double distance =
-          std::cos(V.phi_e[0]) * world[i].x() + std::sin(V.phi_e[0]) * world[i].y() + V.phi_e[1];
+      const double distance = V.Distance(world[i]);
       if (std::abs(distance) > options.vertical_reject_m) continue;  // Sec. II-F: 0.3 m
       const auto [q_a, p_a] = pose(points[i]->anchor);
       problem.AddResidualBlock(VerticalCoplanarFactor::Create(options.coplanar_sigma_m), cauchy,

@@ -8,6 +8,7 @@
 #include <ceres/problem.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -166,6 +167,11 @@ struct SemanticBundleSummary {
 struct VerticalPlane {
   int track_id = 0;
   Eigen::Vector2d phi_e = Eigen::Vector2d::Zero();
+  /// The signed distance of a world point from the plane.
+  double Distance(const Eigen::Vector3d& p) const { return PlaneDistance(phi_e, p); }
+  static double PlaneDistance(const Eigen::Vector2d& phi_e, const Eigen::Vector3d& p) {
+    return std::cos(phi_e[0]) * p.x() + std::sin(phi_e[0]) * p.y() + phi_e[1];
+  }
 };
 
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
