@@ -32,6 +32,7 @@ add_library(semroad_core
   map/observer_index.cc
   map/semantic_map.cc
   plot/top_view_canvas.cc
+  mapping/ground_initialization.cc
   mapping/lane_landmarks.cc
   mapping/mapping_pipeline.cc
   mapping/plane_eval.cc
@@ -74,6 +75,7 @@ if(SEMROAD_BUILD_TESTS)
     geometry/random_test.cc
     map/map_gltf_test.cc
     map/observer_index_test.cc
+    mapping/ground_initialization_test.cc
     mapping/lane_landmarks_test.cc
     mapping/semantic_landmarks_test.cc
     mapping/plane_eval_test.cc

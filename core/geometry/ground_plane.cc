@@ -1,5 +1,6 @@
 #include "core/geometry/ground_plane.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -39,6 +40,21 @@ std::optional<double> GroundPlane::IntersectRay(const Eigen::Vector3d& origin,
   const double lambda = -(n.dot(origin) + d_m) / denominator;
   if (!(lambda > 0.0)) return std::nullopt;
   return lambda;
+}
+
+PointsPlane FitPlaneToPoints(const std::vector<Eigen::Vector3d>& points) {
+  SEMROAD_CHECK(!points.empty()) << "a plane needs points";
+  PointsPlane out;
+  for (const Eigen::Vector3d& p : points) out.centroid += p;
+  out.centroid /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points)
+    scatter += (p - out.centroid) * (p - out.centroid).transpose();
+  scatter /= static_cast<double>(points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+  out.normal = eigen.eigenvectors().col(0);
+  out.variances_m2 = eigen.eigenvalues();
+  return out;
 }
 
 }  // namespace semroad

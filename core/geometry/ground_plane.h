@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 namespace semroad {
 
@@ -28,5 +29,15 @@ struct GroundPlane {
   std::optional<double> IntersectRay(const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction) const;
 };
+
+/// The least-squares plane of points: their centroid, the unit normal (the direction the points
+/// spread least along; its sign is arbitrary) and the spreads, the scatter matrix's eigenvalues
+/// in ascending order (m^2: the second says how far from collinear the points are).
+struct PointsPlane {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d variances_m2 = Eigen::Vector3d::Zero();
+};
+PointsPlane FitPlaneToPoints(const std::vector<Eigen::Vector3d>& points);
 
 }  // namespace semroad

@@ -27,6 +27,7 @@ std::string MappingOptions::Check() const {
   if (!(observer_spacing_m >= 0.0)) return "observer_spacing_m must be >= 0";
   if (const std::string s = tracker.Check(); !s.empty()) return "tracker: " + s;
   if (const std::string s = gnss_inertial.Check(); !s.empty()) return "gnss_inertial: " + s;
+  if (const std::string s = ground_init.Check(); !s.empty()) return "ground_init: " + s;
   if (const std::string s = triangulation.Check(); !s.empty()) return "triangulation: " + s;
   if (threads < 1) return "threads must be >= 1";
   if (first_adjustment_iterations < 1) return "first_adjustment_iterations must be >= 1";
@@ -66,6 +67,9 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
                        options.tracker);
   std::vector<FrameDetections> by_keyframe(keyframe_times.size());
   std::vector<std::vector<ObjectCorner>> corners_by_keyframe(keyframe_times.size());
+  // Road corners of each keyframe matched into the next (for its initial ground plane).
+  std::vector<RoadMatches> road_matches(keyframe_times.size());
+  cv::Mat previous_keyframe_gray;
   PointDescriber describer;
   int64_t previous = -1;
   // The next frame is decoded while this one is tracked.
@@ -95,8 +99,18 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
     if (k != keyframe_times.end() && *k == f.t_ns) {
       cv::Mat gray;
       cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-      corners_by_keyframe[k - keyframe_times.begin()] = CornersInObjects(tracked, gray, &describer);
-      by_keyframe[k - keyframe_times.begin()] = std::move(tracked.detections);
+      const size_t kf = k - keyframe_times.begin();
+      corners_by_keyframe[kf] = CornersInObjects(tracked, gray, &describer);
+      if (options.ground_init.from_road_corners && kf > 0) {
+        const Result<SE3> T_k_previous = motion.CameraMotion(keyframe_times[kf - 1], f.t_ns);
+        if (T_k_previous.ok()) {
+          road_matches[kf - 1] = MatchRoadCorners(previous_keyframe_gray, by_keyframe[kf - 1], gray,
+                                                  T_k_previous.value(), calibration.camera,
+                                                  calibration.T_body_cam, options.ground_init);
+        }
+      }
+      previous_keyframe_gray = gray;
+      by_keyframe[kf] = std::move(tracked.detections);
     }
     if ((i + 1) % 100 == 0 || i + 1 == dataset.frames.size()) {
       progress << "\r  detecting and tracking " << i + 1 << "/" << dataset.frames.size()
@@ -140,8 +154,11 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
       DropClassicalOffObjects(result.keyframes, options.bundle.vertical_reject_m,
                               options.classical_outside_m, &landmarks) -
       (result.classical_candidates - result.classical_triangulated);
-  result.ground_planes.assign(result.keyframes.size(),
-                              PlaneBlock(GroundPlaneFromExtrinsics(calibration.T_body_cam)));
+  result.initial_ground_planes =
+      InitializeGroundPlanes(result.keyframes, calibration.camera, calibration.T_body_cam,
+                             landmarks, road_matches, options.ground_init);
+  road_matches.clear();
+  result.ground_planes = result.initial_ground_planes.planes;
   const std::vector<LaneTrack> lane_tracks = CollectLaneTracks(by_keyframe);
   result.lanes = BuildLanes(lane_tracks, result.keyframes, result.ground_planes, calibration.camera,
                             options.lanes, &result.lane_summary, options.threads);
@@ -149,8 +166,11 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
            << " landmark candidates triangulated (" << result.classical_triangulated << " of "
            << result.classical_candidates << " classical points, "
            << result.classical_triangulated - result.classical_off_object << " on their object), "
-           << result.lanes.size() << " lanes from " << lane_tracks.size()
-           << " lane tracks\n  bundle adjustment" << std::flush;
+           << result.lanes.size() << " lanes from " << lane_tracks.size() << " lane tracks\n  "
+           << "initial ground planes:";
+  for (const auto& [source, count] : result.initial_ground_planes.CountBySource())
+    progress << " " << count << " " << source;
+  progress << "\n  bundle adjustment" << std::flush;
   end_stage("triangulation and lanes");
   SemanticBundleOptions first_bundle = options.bundle;
   first_bundle.max_iterations = options.first_adjustment_iterations;
@@ -336,6 +356,8 @@ Status WriteMappingReport(const Dataset& dataset,
                            {"before_merging", result.reidentification.classical_before},
                            {"after_merging", result.reidentification.classical_after},
                            {"in_map", classical_in_map}};
+  const std::map<std::string, int> plane_sources = result.initial_ground_planes.CountBySource();
+  j["initial_ground_planes"] = plane_sources;
   j["seconds"] = result.seconds;
   for (const auto& [stage, seconds] : result.stage_seconds)
     j["stage_seconds"].push_back({{"stage", stage}, {"seconds", seconds}});
@@ -465,22 +487,36 @@ Status WriteMappingReport(const Dataset& dataset,
   }
   if (plane_errors != nullptr) {
     const PlaneErrors& p = *plane_errors;
-    j["plane_errors"] = {{"ground_keyframes", p.ground_keyframes},
-                         {"ground_normal_median_deg", p.ground_normal_median_deg},
-                         {"ground_normal_max_deg", p.ground_normal_max_deg},
-                         {"ground_offset_median_m", p.ground_offset.median_m},
-                         {"ground_offset_rms_m", p.ground_offset.rms_m},
-                         {"ground_offset_max_m", p.ground_offset.max_m},
+    j["plane_errors"] = {{"ground_keyframes", p.ground.keyframes},
+                         {"ground_normal_median_deg", p.ground.normal_median_deg},
+                         {"ground_normal_max_deg", p.ground.normal_max_deg},
+                         {"ground_offset_median_m", p.ground.offset.median_m},
+                         {"ground_offset_rms_m", p.ground.offset.rms_m},
+                         {"ground_offset_max_m", p.ground.offset.max_m},
                          {"poles", p.pole_distance.count},
                          {"pole_distance_median_m", p.pole_distance.median_m},
                          {"pole_distance_max_m", p.pole_distance.max_m}};
     summary += "| planes against the world | count | median | max |\n|---|---|---|---|\n";
-    std::snprintf(line, sizeof(line), "| ground normal | %d keyframes | %.2f deg | %.2f deg |\n",
-                  p.ground_keyframes, p.ground_normal_median_deg, p.ground_normal_max_deg);
-    summary += line;
-    std::snprintf(line, sizeof(line), "| ground offset | %d keyframes | %.3f m | %.3f m |\n",
-                  p.ground_keyframes, p.ground_offset.median_m, p.ground_offset.max_m);
-    summary += line;
+    const auto ground_rows = [&](const std::string& what, const GroundPlaneErrors& g) {
+      std::snprintf(line, sizeof(line), "| %s normal | %d keyframes | %.2f deg | %.2f deg |\n",
+                    what.c_str(), g.keyframes, g.normal_median_deg, g.normal_max_deg);
+      summary += line;
+      std::snprintf(line, sizeof(line), "| %s offset | %d keyframes | %.3f m | %.3f m |\n",
+                    what.c_str(), g.keyframes, g.offset.median_m, g.offset.max_m);
+      summary += line;
+    };
+    ground_rows("ground", p.ground);
+    nlohmann::json initial = nlohmann::json::object();
+    for (const auto& [source, g] : p.initial_ground) {
+      initial[GroundPlaneSourceName(source)] = {{"keyframes", g.keyframes},
+                                                {"normal_median_deg", g.normal_median_deg},
+                                                {"normal_max_deg", g.normal_max_deg},
+                                                {"offset_median_m", g.offset.median_m},
+                                                {"offset_max_m", g.offset.max_m}};
+      if (g.keyframes > 0)
+        ground_rows(std::string("initial ground (") + GroundPlaneSourceName(source) + ")", g);
+    }
+    j["plane_errors"]["initial_ground"] = initial;
     std::snprintf(line, sizeof(line), "| pole plane to its pole | %d poles | %.3f m | %.3f m |\n\n",
                   p.pole_distance.count, p.pole_distance.median_m, p.pole_distance.max_m);
     summary += line;
@@ -526,6 +562,10 @@ Status WriteMappingReport(const Dataset& dataset,
                 classical_in_map, result.classical_candidates, result.classical_triangulated,
                 result.classical_off_object, result.reidentification.classical_after);
   summary += line;
+  summary += "\nInitial ground planes (Sec. II-F) by source:";
+  for (const auto& [source, count] : plane_sources)
+    summary += " " + std::to_string(count) + " " + source;
+  summary += "\n";
   if (Status s = WriteFileAtomic(dir + "/report.json", j.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/summary.md", summary);
 }

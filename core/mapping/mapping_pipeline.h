@@ -15,6 +15,7 @@
 #include "core/eval/map_eval.h"
 #include "core/io/dataset.h"
 #include "core/map/semantic_map.h"
+#include "core/mapping/ground_initialization.h"
 #include "core/mapping/reidentification.h"
 #include "core/mapping/semantic_landmarks.h"
 #include "core/perception/detector.h"
@@ -43,6 +44,7 @@ struct MappingOptions {
   // seen through the box. A lamp's head reaches 0.4 m from its centre.
   double classical_outside_m = 0.5;
   GnssInertialOptions gnss_inertial;
+  GroundInitOptions ground_init;
   TriangulationOptions triangulation;
   // Before re-identification a point only needs a centroid good to the merge radius (5 m): a
   // track lost and found again is often too short to be certain alone. After merging, the map
@@ -72,6 +74,7 @@ struct MappingResult {
   std::vector<SemanticLandmark> landmarks;           // the triangulated ones
   std::vector<LaneLandmark> lanes;
   std::vector<Eigen::Vector4d> ground_planes;  // per keyframe, (n, d) in its camera
+  InitialGroundPlanes initial_ground_planes;   // where the adjustments started them
   std::vector<VerticalPlane> poles;
   int frames = 0, landmark_candidates = 0;
   // Classical points of the first pass: tracked, triangulated, and of those dropped as off

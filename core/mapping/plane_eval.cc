@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 
@@ -54,16 +55,20 @@ constexpr double kNearestM = 3.0, kFarthestM = 20.0, kLateralM = 8.0;
 constexpr double kMinAcrossM2 = 1.0;
 constexpr int kMinRoadPoints = 20;
 
-}  // namespace
-
-PlaneErrors EvaluatePlanes(const Dataset& dataset,
-                           const MappingResult& result,
-                           const WorldTruth& truth) {
-  PlaneErrors out;
-  const RoadPoints road(truth);
-  std::vector<double> normal_deg, offset_m;
-  for (size_t k = 0; k < result.keyframes.size() && k < result.ground_planes.size(); ++k) {
-    const std::optional<SE3> T_true = TrueCameraPose(dataset, result.keyframes[k].t_ns);
+// Per keyframe: the angle (deg) between a ground plane's normal and the true road's it looks
+// at, and the distance of that road's centroid from the plane; empty where the road seen is
+// too little to judge by.
+struct GroundError {
+  double normal_deg = 0.0, offset_m = 0.0;
+};
+std::vector<std::optional<GroundError>> JudgeGroundPlanes(
+    const Dataset& dataset,
+    const std::vector<KeyframeState>& keyframes,
+    const std::vector<Eigen::Vector4d>& planes,
+    const RoadPoints& road) {
+  std::vector<std::optional<GroundError>> out(planes.size());
+  for (size_t k = 0; k < keyframes.size() && k < planes.size(); ++k) {
+    const std::optional<SE3> T_true = TrueCameraPose(dataset, keyframes[k].t_ns);
     if (!T_true) continue;
     std::vector<Eigen::Vector3d> seen;
     for (const Eigen::Vector3d& p : road.Within(T_true->translation(), kFarthestM + kLateralM)) {
@@ -72,29 +77,54 @@ PlaneErrors EvaluatePlanes(const Dataset& dataset,
         seen.push_back(p);
     }
     if (static_cast<int>(seen.size()) < kMinRoadPoints) continue;
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& p : seen) centroid += p;
-    centroid /= static_cast<double>(seen.size());
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const Eigen::Vector3d& p : seen) scatter += (p - centroid) * (p - centroid).transpose();
-    scatter /= static_cast<double>(seen.size());
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-    if (eig.eigenvalues()(1) < kMinAcrossM2) continue;
-    const Eigen::Vector3d true_normal = eig.eigenvectors().col(0);
+    const PointsPlane road_plane = FitPlaneToPoints(seen);
+    if (road_plane.variances_m2[1] < kMinAcrossM2) continue;
     // The estimated plane, n^T x + d = 0 in the keyframe's estimated camera, in the world.
-    const SE3 T_est = result.keyframes[k].T_world_cam();
-    const Eigen::Vector4d& G = result.ground_planes[k];
+    const SE3 T_est = keyframes[k].T_world_cam();
+    const Eigen::Vector4d& G = planes[k];
     const Eigen::Vector3d n_world = T_est.linear() * G.head<3>();
     const double d_world = G(3) - n_world.dot(T_est.translation());
-    normal_deg.push_back(std::acos(std::min(1.0, std::abs(n_world.dot(true_normal)))) * 180.0 /
-                         M_PI);
-    offset_m.push_back(std::abs(n_world.dot(centroid) + d_world));
+    out[k] = GroundError{
+        std::acos(std::min(1.0, std::abs(n_world.dot(road_plane.normal)))) * 180.0 / M_PI,
+        std::abs(n_world.dot(road_plane.centroid) + d_world)};
   }
-  out.ground_keyframes = static_cast<int>(normal_deg.size());
-  const MapErrors::Stats normals = StatsOf(normal_deg);
-  out.ground_normal_median_deg = normals.median_m;
-  out.ground_normal_max_deg = normals.max_m;
-  out.ground_offset = StatsOf(offset_m);
+  return out;
+}
+
+}  // namespace
+
+PlaneErrors EvaluatePlanes(const Dataset& dataset,
+                           const MappingResult& result,
+                           const WorldTruth& truth) {
+  PlaneErrors out;
+  const RoadPoints road(truth);
+  const auto stats = [](const std::vector<std::optional<GroundError>>& errors,
+                        const std::function<bool(size_t)>& take) {
+    std::vector<double> normal_deg, offset_m;
+    for (size_t k = 0; k < errors.size(); ++k) {
+      if (!errors[k] || !take(k)) continue;
+      normal_deg.push_back(errors[k]->normal_deg);
+      offset_m.push_back(errors[k]->offset_m);
+    }
+    GroundPlaneErrors g;
+    g.keyframes = static_cast<int>(normal_deg.size());
+    const MapErrors::Stats normals = StatsOf(normal_deg);
+    g.normal_median_deg = normals.median_m;
+    g.normal_max_deg = normals.max_m;
+    g.offset = StatsOf(offset_m);
+    return g;
+  };
+  out.ground = stats(JudgeGroundPlanes(dataset, result.keyframes, result.ground_planes, road),
+                     [](size_t) { return true; });
+  const std::vector<std::optional<GroundError>> initial =
+      JudgeGroundPlanes(dataset, result.keyframes, result.initial_ground_planes.planes, road);
+  for (const GroundPlaneSource source :
+       {GroundPlaneSource::kGroundSigns, GroundPlaneSource::kRoadCorners,
+        GroundPlaneSource::kExtrinsics}) {
+    out.initial_ground.emplace_back(source, stats(initial, [&](size_t k) {
+                                      return result.initial_ground_planes.sources[k] == source;
+                                    }));
+  }
 
   // Poles: the instance most of a plane's points lie nearest to (same class and index).
   std::vector<double> pole_m;

@@ -6,17 +6,24 @@
 
 #include "core/eval/map_eval.h"
 #include "core/io/dataset.h"
+#include "core/mapping/ground_initialization.h"
 #include "core/mapping/mapping_pipeline.h"
 
 namespace semroad {
+
+struct GroundPlaneErrors {
+  int keyframes = 0;
+  double normal_median_deg = 0.0, normal_max_deg = 0.0;
+  MapErrors::Stats offset;
+};
 
 struct PlaneErrors {
   // Per keyframe that sees enough of the road (true lane contours 3-20 m ahead, spread across):
   // the angle between its plane's normal and the normal of the plane fitted to those true points,
   // and the distance of their centroid from its plane.
-  int ground_keyframes = 0;
-  double ground_normal_median_deg = 0.0, ground_normal_max_deg = 0.0;
-  MapErrors::Stats ground_offset;
+  GroundPlaneErrors ground;
+  // The same of the initial planes (ground_initialization.h), per source.
+  std::vector<std::pair<GroundPlaneSource, GroundPlaneErrors>> initial_ground;
   // Per pole plane: the farthest true keypoint of the pole it was fitted to (the instance most
   // of its points lie nearest to) from the plane.
   MapErrors::Stats pole_distance;

@@ -61,10 +61,10 @@ struct FlatRoad {
 TEST(PlaneEvalTest, TrueGroundPlaneHasNoErrorAndATiltedOneItsTilt) {
   FlatRoad road;
   PlaneErrors e = EvaluatePlanes(road.dataset, road.result, road.truth);
-  ASSERT_EQ(e.ground_keyframes, 1);
+  ASSERT_EQ(e.ground.keyframes, 1);
   // Flat true points fit their plane exactly: only rounding is left.
-  EXPECT_NEAR(e.ground_normal_median_deg, 0.0, 1e-6);
-  EXPECT_NEAR(e.ground_offset.median_m, 0.0, 1e-9);
+  EXPECT_NEAR(e.ground.normal_median_deg, 0.0, 1e-6);
+  EXPECT_NEAR(e.ground.offset.median_m, 0.0, 1e-9);
 
   // The plane tilted by 1 degree about the camera's x axis (pitch), through the camera's foot.
   const Eigen::Matrix3d tilt = ExpSO3(Eigen::Vector3d(M_PI / 180.0, 0.0, 0.0));
@@ -72,11 +72,31 @@ TEST(PlaneEvalTest, TrueGroundPlaneHasNoErrorAndATiltedOneItsTilt) {
   const Eigen::Vector3d foot_cam = road.result.ground_planes[0].head<3>() * -1.5;
   road.result.ground_planes[0] << n_c, -n_c.dot(foot_cam);
   e = EvaluatePlanes(road.dataset, road.result, road.truth);
-  EXPECT_NEAR(e.ground_normal_median_deg, 1.0, 1e-6);
+  EXPECT_NEAR(e.ground.normal_median_deg, 1.0, 1e-6);
   // The true points in view (3 to 20 m ahead) have their centroid 11.5 m ahead: the tilted plane
   // passes it about tan(1 deg) x 11.5 m = 0.2 m off.
-  EXPECT_GT(e.ground_offset.median_m, 0.15);
-  EXPECT_LT(e.ground_offset.median_m, 0.25);
+  EXPECT_GT(e.ground.offset.median_m, 0.15);
+  EXPECT_LT(e.ground.offset.median_m, 0.25);
+}
+
+TEST(PlaneEvalTest, InitialPlanesAreJudgedPerSource) {
+  FlatRoad road;
+  // The adjusted plane is the true one; the initial one, from road corners, was tilted by 1 deg.
+  const Eigen::Vector4d level = road.result.ground_planes[0];
+  const Eigen::Vector3d n_c = ExpSO3(Eigen::Vector3d(M_PI / 180.0, 0.0, 0.0)) * level.head<3>();
+  road.result.initial_ground_planes.planes = {
+      (Eigen::Vector4d() << n_c, -n_c.dot(level.head<3>() * -1.5)).finished()};
+  road.result.initial_ground_planes.sources = {GroundPlaneSource::kRoadCorners};
+  const PlaneErrors e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  EXPECT_NEAR(e.ground.normal_median_deg, 0.0, 1e-6);
+  ASSERT_EQ(e.initial_ground.size(), 3u);
+  for (const auto& [source, g] : e.initial_ground) {
+    EXPECT_EQ(g.keyframes, source == GroundPlaneSource::kRoadCorners ? 1 : 0)
+        << GroundPlaneSourceName(source);
+    if (source == GroundPlaneSource::kRoadCorners) {
+      EXPECT_NEAR(g.normal_median_deg, 1.0, 1e-6);
+    }
+  }
 }
 
 TEST(PlaneEvalTest, PolePlaneIsJudgedByItsPolesFarthestKeypoint) {

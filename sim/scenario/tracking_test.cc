@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 
 #include "core/eval/tracking_eval.h"
 #include "core/io/dataset.h"
+#include "core/mapping/ground_initialization.h"
 #include "core/tracking/frame_motion.h"
 #include "core/tracking/frame_tracker.h"
 #include "sensors/dataset_writer.h"
@@ -116,6 +118,78 @@ TEST(FrameTrackerTest, OracleDetectionsKeepTheirIdentityOnARenderedDrive) {
   }
   // GFTT corners are topped up to the tracker's floor every frame.
   EXPECT_GE(min_points, static_cast<size_t>(TrackerOptions{}.min_points));
+}
+
+TEST(RoadCornersTest, FollowTheAsphaltIntoTheNextKeyframeAndGiveTheRoadPlane) {
+  // Two rendered frames of map_summer a keyframe apart (10 Hz, about 1.1 m), the first's lanes
+  // from the oracle (for the hull), the motion between them from the IMU and GNSS as the
+  // mapping has it. Each match is judged against where the first frame's ray meets the scene,
+  // seen from the second's true pose.
+  const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
+  const World world = GenerateWorld(scenario.world);
+  const DriveOptions& drive = *scenario.FindDrive("map_summer");
+  const SimulatedDataset s = SimulateStreams("map_summer");
+  constexpr size_t kA = 300, kB = 301;
+  const std::vector<double> times = {SecondsFromNs(s.dataset.frames[kA].t_ns - kDriveEpochNs),
+                                     SecondsFromNs(s.dataset.frames[kB].t_ns - kDriveEpochNs)};
+  const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
+  FrameMaker maker(scenario, world);
+  maker.StartDrive(drive, trajectory, times);
+  const RenderedFrame a = maker.Make(times[0], s.dataset.frames[kA].t_ns, kA);
+  const RenderedFrame b = maker.Make(times[1], s.dataset.frames[kB].t_ns, kB);
+  cv::Mat gray_a, gray_b;
+  cv::cvtColor(a.image, gray_a, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(b.image, gray_b, cv::COLOR_BGR2GRAY);
+  const FrameMotion motion(s.dataset);
+  const SE3 T_b_a =
+      motion.CameraMotion(s.dataset.frames[kA].t_ns, s.dataset.frames[kB].t_ns).value();
+  const CameraCalibration& calibration = s.dataset.camera_calibration;
+  const OracleDetector oracle("", OracleOptions{});
+  const RoadMatches matches = MatchRoadCorners(gray_a, oracle.FromLabels(a.labels), gray_b, T_b_a,
+                                               calibration.camera, calibration.T_body_cam, {});
+
+  const SE3 T_world_a = s.content.camera_poses[kA].second;
+  const SE3 T_b_world = Inverse(s.content.camera_poses[kB].second);
+  std::vector<double> errors_px;
+  for (size_t i = 0; i < matches.pixels_a.size(); ++i) {
+    const Eigen::Vector3d ray =
+        T_world_a.linear() * calibration.camera.Unproject(matches.pixels_a[i]).normalized();
+    const auto hit = maker.ray_scene().Intersect(T_world_a.translation(), ray, 100.0);
+    ASSERT_TRUE(hit);
+    const auto truth =
+        calibration.camera.Project(T_b_world * (T_world_a.translation() + hit->distance_m * ray));
+    ASSERT_TRUE(truth);
+    errors_px.push_back((matches.pixels_b[i] - *truth).norm());
+  }
+  std::sort(errors_px.begin(), errors_px.end());
+  ASSERT_GE(errors_px.size(), 20u);
+  const double median = errors_px[errors_px.size() / 2];
+  printf("%zu road corners matched, median error %.3f px, 90th percentile %.3f px\n",
+         errors_px.size(), median, errors_px[errors_px.size() * 9 / 10]);
+  // Lucas-Kanade on the warped image finds the corner to a fraction of a pixel (measured: 26
+  // matches, median 0.25 px); unwarped it is about 2 px off after one frame
+  // (MappingOptions::tracker's note).
+  EXPECT_LT(median, 0.4);
+
+  // The plane they give, the keyframes at their true poses: the road here is level.
+  std::vector<KeyframeState> keyframes(2);
+  for (int k = 0; k < 2; ++k) {
+    const SE3& T = s.content.camera_poses[k == 0 ? kA : kB].second;
+    keyframes[k].q_world_cam = Eigen::Quaterniond(T.linear());
+    keyframes[k].p_world_cam = T.translation();
+  }
+  GroundInitOptions options;
+  options.from_road_corners = true;
+  const InitialGroundPlanes planes = InitializeGroundPlanes(
+      keyframes, calibration.camera, calibration.T_body_cam, {}, {matches, {}}, options);
+  ASSERT_EQ(planes.sources[0], GroundPlaneSource::kRoadCorners);
+  const Eigen::Vector3d n_world = keyframes[0].q_world_cam * planes.planes[0].head<3>();
+  const double tilt_deg = std::acos(std::min(1.0, n_world.z())) * 180.0 / M_PI;
+  printf("road plane from them: %.3f deg from level\n", tilt_deg);
+  // Two views a metre apart and a few dozen corners at a quarter pixel fix the tilt to about a
+  // degree (measured: 0.75 deg); the ground signs, where seen, do better, and the adjustment
+  // refines both.
+  EXPECT_LT(tilt_deg, 1.5);
 }
 
 }  // namespace
