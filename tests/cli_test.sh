@@ -74,6 +74,15 @@ if "$semroad" view "$work/map_a/report.json" --out "$work/view_none" 2> "$work/v
   fail "view of a file that is no map accepted"
 fi
 grep -q "not a semroad map" "$work/view.err" || { cat "$work/view.err"; fail "view error message"; }
+# The paper's initialization of the ground planes (the car barely moves in these 4 s: the
+# planes fitted are judged in the unit and rendered tests), and the initial planes reported.
+"$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/map_obs.smap" --report "$work/map_obs" \
+  --ground-init observations > "$work/map_obs.log" 2>&1 || { cat "$work/map_obs.log"; fail "map --ground-init"; }
+grep -q '"initial_ground_planes"' "$work/map_obs/report.json" || fail "map: no initial ground planes in report.json"
+if "$semroad" map "$work/map_data/map_summer" --out "$work/none.smap" --ground-init guess 2> "$work/init.err"; then
+  fail "map with an unknown --ground-init accepted"
+fi
+grep -q "expected extrinsics or observations" "$work/init.err" || { cat "$work/init.err"; fail "--ground-init error message"; }
 if "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/none.smap" --truth "$work/nowhere" \
   2> "$work/map_truth.err"; then
   fail "map with a missing ground truth accepted"

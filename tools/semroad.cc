@@ -54,13 +54,16 @@ usage:
                                           them
   semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle]
               [--truth WORLD_DIR/ground_truth] [--threads N]
+              [--ground-init extrinsics|observations]
                                           offline semantic mapping of a dataset (tracking, the
                                           GNSS-inertial trajectory, landmarks and lane splines
                                           adjusted in one batch, re-identification) into a map
                                           file; the report: DIR/trajectory.tum, landmarks.csv,
                                           report.json, summary.md; with --truth, the map's
                                           landmark and lane errors against the world; N threads
-                                          (default 2) give the same map
+                                          (default 2) give the same map; the ground planes start
+                                          from the extrinsics (default) or, as in the paper, from
+                                          the ground signs and road corners each keyframe sees
   semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
                                           splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -261,13 +264,25 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
 }
 
 int Map(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"detector", "report", "out", "truth", "threads"});
+  const auto args =
+      ParseArgs(argc, argv, 2, {"detector", "report", "out", "truth", "threads", "ground-init"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
-                 "[--detector image|oracle] [--truth WORLD_DIR/ground_truth] [--threads N]\n";
+                 "[--detector image|oracle] [--truth WORLD_DIR/ground_truth] [--threads N] "
+                 "[--ground-init extrinsics|observations]\n";
     return 2;
   }
   semroad::MappingOptions options;
+  if (args->options.count("ground-init")) {
+    const std::string& start = args->options.at("ground-init");
+    if (start != "extrinsics" && start != "observations") {
+      std::cerr << "semroad: --ground-init: expected extrinsics or observations, got '" << start
+                << "'\n";
+      return 2;
+    }
+    options.ground_init.from_ground_signs = options.ground_init.from_road_corners =
+        start == "observations";
+  }
   const auto threads = NumberOption(args->options, "threads", options.threads);
   if (!threads || *threads < 1 || *threads != std::floor(*threads) || *threads > 64) {
     if (threads) std::cerr << "semroad: --threads: expected a whole number from 1 to 64\n";
