@@ -158,19 +158,23 @@ void RoadWarp(const PinholeRadtanCamera& camera,
   }
   *map_x = cv::Mat(rect.size(), CV_32F);
   *map_y = cv::Mat(rect.size(), CV_32F);
+  const auto on_road = [&](int j, int i) { return grid.at<cv::Vec2f>(j, i)[0] > -1e5f; };
   for (int y = 0; y < rect.height; ++y) {
     const int j = y / grid_px;
     const float fy = static_cast<float>(y - j * grid_px) / static_cast<float>(grid_px);
     for (int x = 0; x < rect.width; ++x) {
       const int i = x / grid_px;
       const float fx = static_cast<float>(x - i * grid_px) / static_cast<float>(grid_px);
+      // A cell with a corner off the road (beyond the depth range, above the horizon) is none.
+      if (!(on_road(j, i) && on_road(j, i + 1) && on_road(j + 1, i) && on_road(j + 1, i + 1))) {
+        map_x->at<float>(y, x) = map_y->at<float>(y, x) = -1.0f;
+        continue;
+      }
       const cv::Vec2f v =
           (1 - fy) * ((1 - fx) * grid.at<cv::Vec2f>(j, i) + fx * grid.at<cv::Vec2f>(j, i + 1)) +
           fy * ((1 - fx) * grid.at<cv::Vec2f>(j + 1, i) + fx * grid.at<cv::Vec2f>(j + 1, i + 1));
-      // A cell touching the horizon is no road.
-      const bool road_cell = v[0] > -1e5f;
-      map_x->at<float>(y, x) = road_cell ? v[0] : -1.0f;
-      map_y->at<float>(y, x) = road_cell ? v[1] : -1.0f;
+      map_x->at<float>(y, x) = v[0];
+      map_y->at<float>(y, x) = v[1];
     }
   }
 }

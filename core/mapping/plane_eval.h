@@ -22,7 +22,8 @@ struct PlaneErrors {
   // the angle between its plane's normal and the normal of the plane fitted to those true points,
   // and the distance of their centroid from its plane.
   GroundPlaneErrors ground;
-  // The same of the initial planes (ground_initialization.h), per source.
+  // The same of the initial planes (ground_initialization.h), per source, in the adjusted
+  // keyframes' cameras (a plane is held relative to its camera; RTK moves the poses by cm).
   std::vector<std::pair<GroundPlaneSource, GroundPlaneErrors>> initial_ground;
   // Per pole plane: the farthest true keypoint of the pole it was fitted to (the instance most
   // of its points lie nearest to) from the plane.
