@@ -285,6 +285,7 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
 
 std::string SemanticBundleOptions::Check() const {
   if (!(cauchy_scale > 0.0)) return "cauchy_scale must be > 0";
+  if (!(point_cauchy_scale > 0.0)) return "point_cauchy_scale must be > 0";
   if (!(coplanar_sigma_m > 0.0)) return "coplanar_sigma_m must be > 0";
   if (!(coplanar_range_m > 0.0)) return "coplanar_range_m must be > 0";
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
@@ -385,13 +386,14 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
                                                    std::vector<VerticalPlane>* vertical_planes) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
   SEMROAD_CHECK(ground_planes->size() == keyframes->size()) << "one ground plane per keyframe";
-  // The one Cauchy loss is ours: Ceres would leak it if no factor took it (no landmarks).
+  // The Cauchy losses are ours: Ceres would leak one no factor took (no landmarks).
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  const std::unique_ptr<ceres::LossFunction> cauchy_loss(
-      new ceres::CauchyLoss(options.cauchy_scale));
-  ceres::LossFunction* cauchy = cauchy_loss.get();
+  const std::unique_ptr<ceres::LossFunction> lane_loss(new ceres::CauchyLoss(options.cauchy_scale));
+  const std::unique_ptr<ceres::LossFunction> point_loss(
+      new ceres::CauchyLoss(options.point_cauchy_scale));
+  ceres::LossFunction* cauchy = point_loss.get();
   const Result<GnssInertialSummary> base =
       AddGnssInertialFactors(dataset, options.gnss_inertial, keyframes, &problem);
   if (!base.ok()) return base.error();
@@ -497,8 +499,8 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
 
   if (lanes != nullptr) {
     summary.lanes = static_cast<int>(lanes->size());
-    summary.lane_samples =
-        AddLaneFactors(camera, options.lane_factors, cauchy, use_plane, keyframes, lanes, &problem);
+    summary.lane_samples = AddLaneFactors(camera, options.lane_factors, lane_loss.get(), use_plane,
+                                          keyframes, lanes, &problem);
   }
 
   if (options.road_contact_sigma_m > 0.0) {

@@ -124,7 +124,15 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
                          int threads = 1);
 
 struct SemanticBundleOptions {
-  double cauchy_scale = 1.0;  // Cauchy loss on every semantic factor (Sec. II-F), whitened units
+  // Cauchy loss on every semantic factor (Sec. II-F), whitened units: the lanes' (and their
+  // planes'), and the points' with their coplanar and upright priors. At 1.0 an average
+  // reprojection (s = 2 for two whitened pixels) weighs a third; at 2.385, the Cauchy constant
+  // of 95 % efficiency on Gaussian errors, three quarters. Whole drives, oracle (town / hills):
+  // landmarks median 2.8 / 2.8 -> 2.5 / 2.6 cm, pole planes 0.138 / 0.115 -> 0.124 / 0.109 m,
+  // lanes RMS 3.0 / 3.3 -> 2.9 / 3.4 cm (3.0: 2.5 / 2.5 cm, 0.122 / 0.105 m, 3.2 / 3.4 cm).
+  // The lanes keep 1.0: 2.0 on them too gave 3.2 / 3.8 cm.
+  double cauchy_scale = 1.0;
+  double point_cauchy_scale = 2.385;
   double coplanar_sigma_m = 0.4;  // Eq. 7's Omega = (0.4 m)^2 for ground and pole points
   // A keyframe's ground plane takes the ground points it sees up to this far ahead, as it takes
   // lane samples (LaneOptions::max_range_m): the road bends away from a plane beyond.
