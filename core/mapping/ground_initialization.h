@@ -10,11 +10,10 @@
 // worse lane splines after the adjustments (RMS 2.9-3.8 against 3.0 cm on town, 3.3-4.7
 // against 3.3 cm on hills, variants with the points' Cauchy scale at 1.0; both sources at
 // 2.385: 3.4 against 2.9 and 4.1 against 3.4 cm), though their planes were as near the true
-// road (ground signs:
-// median 0.06 and 0.11 deg) or nearer on hills (largest offset 4 against 26 cm). The
-// extrinsics' plane is the same in every keyframe's camera; the fitted ones differ from one
-// keyframe to the next, and a lane line 5 m to the side moves by 5 / 1.5 of a plane's height
-// error.
+// road (ground signs: median 0.06 and 0.11 deg) or nearer on hills (largest offset 4 against
+// 26 cm). The extrinsics' plane is the same in every keyframe's camera; the fitted ones differ
+// from one keyframe to the next, and a lane line 5 m to the side moves by 5 / 1.5 of a plane's
+// height error.
 //
 // Road corners are matched through the road itself: the next keyframe's image is warped onto
 // this one's road (the extrinsics' plane, the IMU's motion), where the asphalt looks as it does
