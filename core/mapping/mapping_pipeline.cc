@@ -493,9 +493,12 @@ Status WriteMappingReport(const Dataset& dataset,
                          {"ground_offset_median_m", p.ground.offset.median_m},
                          {"ground_offset_rms_m", p.ground.offset.rms_m},
                          {"ground_offset_max_m", p.ground.offset.max_m},
-                         {"poles", p.pole_distance.count},
-                         {"pole_distance_median_m", p.pole_distance.median_m},
-                         {"pole_distance_max_m", p.pole_distance.max_m}};
+                         {"poles", p.poles.to_keypoints.count},
+                         {"pole_distance_median_m", p.poles.to_keypoints.median_m},
+                         {"pole_distance_max_m", p.poles.to_keypoints.max_m},
+                         {"pole_to_true_plane_median_m", p.poles.to_true_plane.median_m},
+                         {"pole_to_true_plane_max_m", p.poles.to_true_plane.max_m},
+                         {"pole_true_off_plane_median_m", p.poles.true_off_plane.median_m}};
     summary += "| planes against the world | count | median | max |\n|---|---|---|---|\n";
     const auto ground_rows = [&](const std::string& what, const GroundPlaneErrors& g) {
       std::snprintf(line, sizeof(line), "| %s normal | %d keyframes | %.2f deg | %.2f deg |\n",
@@ -517,9 +520,30 @@ Status WriteMappingReport(const Dataset& dataset,
         ground_rows(std::string("initial ground (") + GroundPlaneSourceName(source) + ")", g);
     }
     j["plane_errors"]["initial_ground"] = initial;
-    std::snprintf(line, sizeof(line), "| pole plane to its pole | %d poles | %.3f m | %.3f m |\n\n",
-                  p.pole_distance.count, p.pole_distance.median_m, p.pole_distance.max_m);
-    summary += line;
+    const auto pole_rows = [&](const std::string& what, const PlaneErrors::PoleErrors& e) {
+      std::snprintf(line, sizeof(line),
+                    "| %s: farthest keypoint from the plane | %d poles | %.3f m | %.3f m |\n"
+                    "| %s: plane to the true plane, over the pole | %d poles | %.3f m | %.3f m |\n"
+                    "| %s: the true pole off its own plane | %d poles | %.3f m | %.3f m |\n",
+                    what.c_str(), e.to_keypoints.count, e.to_keypoints.median_m,
+                    e.to_keypoints.max_m, what.c_str(), e.to_true_plane.count,
+                    e.to_true_plane.median_m, e.to_true_plane.max_m, what.c_str(),
+                    e.true_off_plane.count, e.true_off_plane.median_m, e.true_off_plane.max_m);
+      summary += line;
+    };
+    pole_rows("poles", p.poles);
+    nlohmann::json by_class = nlohmann::json::object();
+    for (const auto& [semantic_class, e] : p.poles_by_class) {
+      by_class[SemanticClassName(semantic_class)] = {
+          {"poles", e.to_keypoints.count},
+          {"distance_median_m", e.to_keypoints.median_m},
+          {"to_true_plane_median_m", e.to_true_plane.median_m},
+          {"to_true_plane_max_m", e.to_true_plane.max_m},
+          {"true_off_plane_median_m", e.true_off_plane.median_m}};
+      pole_rows(std::string("  ") + SemanticClassName(semantic_class), e);
+    }
+    j["plane_errors"]["poles_by_class"] = by_class;
+    summary += "\n";
   }
   if (reidentification_errors != nullptr) {
     const ReidentificationErrors& r = *reidentification_errors;

@@ -127,26 +127,57 @@ PlaneErrors EvaluatePlanes(const Dataset& dataset,
   }
 
   // Poles: the instance most of a plane's points lie nearest to (same class and index).
-  std::vector<double> pole_m;
+  struct PoleValues {
+    std::vector<double> to_keypoints, to_true_plane, true_off_plane;
+    void Add(double a, double b, double c) {
+      to_keypoints.push_back(a);
+      to_true_plane.push_back(b);
+      true_off_plane.push_back(c);
+    }
+    PlaneErrors::PoleErrors Stats() const {
+      return {StatsOf(to_keypoints), StatsOf(to_true_plane), StatsOf(true_off_plane)};
+    }
+  };
+  PoleValues all;
+  std::map<SemanticClass, PoleValues> by_class;
   for (const VerticalPlane& V : result.poles) {
-    std::map<int, int> votes;
+    std::map<std::pair<int, SemanticClass>, int> votes;
     for (const SemanticLandmark& l : result.landmarks) {
-      if (l.track_id != V.track_id || !IsPoleClass(l.semantic_class)) continue;
+      if (l.track_id != V.track_id || !IsPoleClass(l.semantic_class) || l.Classical()) continue;
       const WorldTruth::Keypoint* nearest =
           NearestKeypoint(truth, l.semantic_class, l.index, l.PointInWorld(result.keyframes));
-      if (nearest) votes[nearest->instance_id]++;
+      if (nearest) votes[{nearest->instance_id, nearest->semantic_class}]++;
     }
     if (votes.empty()) continue;
-    const int instance = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
-                           return a.second < b.second;
-                         })->first;
-    double farthest = 0.0;
+    const auto [instance, semantic_class] =
+        std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
+          return a.second < b.second;
+        })->first;
+    std::vector<Eigen::Vector3d> true_points;
     for (const WorldTruth::Keypoint& t : truth.keypoints) {
-      if (t.instance_id == instance) farthest = std::max(farthest, std::abs(V.Distance(t.p_world)));
+      if (t.instance_id == instance) true_points.push_back(t.p_world);
     }
-    pole_m.push_back(farthest);
+    // The true plane (along the estimate where the keypoints give no direction), its normal
+    // turned to the estimate's (a plane has two).
+    const Eigen::Vector2d normal(std::cos(V.phi_e[0]), std::sin(V.phi_e[0]));
+    VerticalPlane truth_plane{
+        V.track_id, FitVerticalPlane(true_points, Eigen::Vector3d(-normal.y(), normal.x(), 0.0))};
+    if (normal.dot(Eigen::Vector2d(std::cos(truth_plane.phi_e[0]),
+                                   std::sin(truth_plane.phi_e[0]))) < 0.0) {
+      truth_plane.phi_e = {truth_plane.phi_e[0] + M_PI, -truth_plane.phi_e[1]};
+    }
+    double to_keypoints = 0.0, to_true_plane = 0.0, true_off_plane = 0.0;
+    for (const Eigen::Vector3d& p : true_points) {
+      to_keypoints = std::max(to_keypoints, std::abs(V.Distance(p)));
+      to_true_plane = std::max(to_true_plane, std::abs(V.Distance(p) - truth_plane.Distance(p)));
+      true_off_plane = std::max(true_off_plane, std::abs(truth_plane.Distance(p)));
+    }
+    all.Add(to_keypoints, to_true_plane, true_off_plane);
+    by_class[semantic_class].Add(to_keypoints, to_true_plane, true_off_plane);
   }
-  out.pole_distance = StatsOf(pole_m);
+  out.poles = all.Stats();
+  for (const auto& [semantic_class, values] : by_class)
+    out.poles_by_class.emplace_back(semantic_class, values.Stats());
   return out;
 }
 

@@ -25,9 +25,18 @@ struct PlaneErrors {
   // The same of the initial planes (ground_initialization.h), per source, in the adjusted
   // keyframes' cameras (a plane is held relative to its camera; RTK moves the poses by cm).
   std::vector<std::pair<GroundPlaneSource, GroundPlaneErrors>> initial_ground;
-  // Per pole plane: the farthest true keypoint of the pole it was fitted to (the instance most
-  // of its points lie nearest to) from the plane.
-  MapErrors::Stats pole_distance;
+  // Per pole plane, of the pole it was fitted to (the instance most of its points lie nearest
+  // to): its farthest true keypoint from the plane (`to_keypoints`); the largest distance
+  // between the plane and the one the same fit (FitVerticalPlane) gives on those true keypoints,
+  // over the keypoints (`to_true_plane`: the estimate's own error); and the farthest true
+  // keypoint from that true plane (`true_off_plane`: how far the object itself is from planar,
+  // a floor under `to_keypoints`; a sign's pole stands 8 cm behind its panel, a traffic light's
+  // face hangs 15 cm before its arm).
+  struct PoleErrors {
+    MapErrors::Stats to_keypoints, to_true_plane, true_off_plane;
+  };
+  PoleErrors poles;
+  std::vector<std::pair<SemanticClass, PoleErrors>> poles_by_class;
 };
 
 /// Judges the result's ground and pole planes; the dataset's ground truth gives the true camera

@@ -99,12 +99,25 @@ TEST(PlaneEvalTest, InitialPlanesAreJudgedPerSource) {
   }
 }
 
-TEST(PlaneEvalTest, PolePlaneIsJudgedByItsPolesFarthestKeypoint) {
-  const FlatRoad road;
-  const PlaneErrors e = EvaluatePlanes(road.dataset, road.result, road.truth);
-  ASSERT_EQ(e.pole_distance.count, 1);
+TEST(PlaneEvalTest, PolePlaneIsJudgedByItsPolesKeypointsAndByTheirOwnPlane) {
+  FlatRoad road;
+  PlaneErrors e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  ASSERT_EQ(e.poles.to_keypoints.count, 1);
   // The arm's end lies 0.3 m off the plane x = 10; the base and top lie on it.
-  EXPECT_NEAR(e.pole_distance.max_m, 0.3, 1e-12);
+  EXPECT_NEAR(e.poles.to_keypoints.max_m, 0.3, 1e-12);
+  // The lamp's keypoints fix their own plane y = 4, on which all three lie; an estimate y = 4.1
+  // is 0.1 m from it over the whole lamp, and 0.1 m from each keypoint.
+  EXPECT_NEAR(e.poles.true_off_plane.max_m, 0.0, 1e-12);
+  road.result.poles[0].phi_e = Eigen::Vector2d(M_PI / 2.0, -4.1);
+  e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  EXPECT_NEAR(e.poles.to_keypoints.max_m, 0.1, 1e-12);
+  EXPECT_NEAR(e.poles.to_true_plane.max_m, 0.1, 1e-12);
+  // Turned the other way round (normal (0, -1)), it is the same plane.
+  road.result.poles[0].phi_e = Eigen::Vector2d(-M_PI / 2.0, 4.1);
+  e = EvaluatePlanes(road.dataset, road.result, road.truth);
+  EXPECT_NEAR(e.poles.to_true_plane.max_m, 0.1, 1e-12);
+  ASSERT_EQ(e.poles_by_class.size(), 1u);
+  EXPECT_EQ(e.poles_by_class[0].first, SemanticClass::kStreetLamp);
 }
 
 }  // namespace

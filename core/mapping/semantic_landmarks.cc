@@ -299,10 +299,6 @@ std::string SemanticBundleOptions::Check() const {
   return "";
 }
 
-namespace {
-
-// Sec. II-F initialization: V_a as a line in XOY through the pole's points (their principal
-// direction); a pole seen only along its axis gets the plane facing the anchor camera.
 Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
                                  const Eigen::Vector3d& camera_x_world) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -319,8 +315,6 @@ Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
   const Eigen::Vector2d normal(-direction.y(), direction.x());
   return {std::atan2(normal.y(), normal.x()), -normal.dot(mean)};
 }
-
-}  // namespace
 
 // The distance from `p` to a pole object as its deep points draw it (sim/world/keypoints.h):
 // the skeleton from the base to the top to the head or panel centre (indices 0-2), and the

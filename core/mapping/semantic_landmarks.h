@@ -182,6 +182,11 @@ struct VerticalPlane {
   }
 };
 
+/// Sec. II-F initialization: V_a (phi, e) as a line in XOY through the points (their principal
+/// direction); points seen only along one vertical axis get the plane facing `camera_x_world`.
+Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
+                                 const Eigen::Vector3d& camera_x_world);
+
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
 /// ground coplanar prior in every keyframe that sees a ground point within
 /// `coplanar_range_m`, the vertical plane of every pole with two points or more (fitted first as
