@@ -1,6 +1,8 @@
 #include "core/mapping/reidentification.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -55,16 +57,15 @@ double KeypointDistance(const Entity& a, const Entity& b) {
   return d[d.size() / 2];
 }
 
-// Whether every observation of `loose` lies within the gate of `tight`'s keypoint of the same
-// index, the point's uncertainty added to the detection's; false when they share no index or a
-// point falls behind a camera.
-bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
-                    const PinholeRadtanCamera& camera,
-                    const std::vector<SemanticLandmark>& landmarks,
-                    const Entity& loose,
-                    const Entity& tight,
-                    double gate_chi2) {
-  int checked = 0;
+// The squared pixel distance, in sigmas, of every observation of `loose` from `tight`'s keypoint
+// of the same index, the point's uncertainty added to the detection's (2 dof each); empty when
+// they share no index or a point falls behind a camera.
+std::vector<double> GateDistances(const std::vector<KeyframeState>& keyframes,
+                                  const PinholeRadtanCamera& camera,
+                                  const std::vector<SemanticLandmark>& landmarks,
+                                  const Entity& loose,
+                                  const Entity& tight) {
+  std::vector<double> out;
   for (size_t i : loose.landmarks) {
     const SemanticLandmark& l = landmarks[i];
     const auto j = std::find_if(tight.landmarks.begin(), tight.landmarks.end(),
@@ -76,14 +77,44 @@ bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
       const Eigen::Vector3d p_cam = Inverse(keyframes[o.keyframe].T_world_cam()) * P;
       constexpr double kNearestM = 0.5;
       const std::optional<Eigen::Vector2d> pixel = camera.Project(p_cam, nullptr, kNearestM);
-      if (!pixel) return false;
+      if (!pixel) return {};
       const double sigma2 =
           o.sigma_px * o.sigma_px + camera.fx * camera.fx * variance_m2 / (p_cam.z() * p_cam.z());
-      if ((*pixel - o.pixel).squaredNorm() / sigma2 > gate_chi2) return false;
-      ++checked;
+      out.push_back((*pixel - o.pixel).squaredNorm() / sigma2);
     }
   }
-  return checked > 0;
+  return out;
+}
+
+// Whether every observation of `loose` lies within the gate of `tight`'s points.
+bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
+                    const PinholeRadtanCamera& camera,
+                    const std::vector<SemanticLandmark>& landmarks,
+                    const Entity& loose,
+                    const Entity& tight,
+                    double gate_chi2) {
+  const std::vector<double> d = GateDistances(keyframes, camera, landmarks, loose, tight);
+  return !d.empty() && std::all_of(d.begin(), d.end(), [&](double x) { return x <= gate_chi2; });
+}
+
+// The 99 % quantile of the chi-square distribution with `dof` degrees of freedom
+// (Wilson-Hilferty: within 1 % from 10 dof on).
+double ChiSquare99(int dof) {
+  const double k = dof, z = 2.326;  // the standard normal's 99 % quantile
+  return k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3);
+}
+
+// Whether the observations of `loose` together agree with `tight`'s points: their squared
+// distances sum within the 99 % quantile for their degrees of freedom (a track followed for long
+// may stray past the single gate once).
+bool AgreesOverall(const std::vector<KeyframeState>& keyframes,
+                   const PinholeRadtanCamera& camera,
+                   const std::vector<SemanticLandmark>& landmarks,
+                   const Entity& loose,
+                   const Entity& tight) {
+  const std::vector<double> d = GateDistances(keyframes, camera, landmarks, loose, tight);
+  return !d.empty() &&
+         std::accumulate(d.begin(), d.end(), 0.0) <= ChiSquare99(2 * static_cast<int>(d.size()));
 }
 
 // How many pairs of the two points' descriptors are within max_hamming of each other.
@@ -176,6 +207,7 @@ std::string ReidentificationOptions::Check() const {
   if (!(seen_radius_m >= object_radius_m)) return "seen_radius_m must be >= object_radius_m";
   if (!(dash_seen_radius_m >= dash_wide_radius_m && dash_seen_radius_m <= seen_radius_m))
     return "dash_seen_radius_m must lie between dash_wide_radius_m and seen_radius_m";
+  if (!(loose_sigma_m >= 0.0)) return "loose_sigma_m must be >= 0";
   if (classical_max_hamming < 0 || classical_max_hamming > 512)
     return "classical_max_hamming must be in [0, 512]";
   if (classical_min_votes < 1) return "classical_min_votes must be >= 1";
@@ -246,6 +278,30 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
                              options.seen_gate_chi2);
       }
       if (one) pairs.push_back({apart.norm(), {static_cast<int>(a), static_cast<int>(b)}});
+    }
+  }
+  if (options.loose_sigma_m > 0.0) {
+    const auto loose = [&](const Entity& e) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(e.covariance);
+      return eig.eigenvalues().maxCoeff() > options.loose_sigma_m * options.loose_sigma_m;
+    };
+    std::vector<bool> is_loose(entities.size());
+    for (size_t e = 0; e < entities.size(); ++e) is_loose[e] = loose(entities[e]);
+    for (size_t a = 0; a < entities.size(); ++a) {
+      if (!is_loose[a]) continue;
+      const Entity& ea = entities[a];
+      std::vector<size_t> seen_on;
+      for (size_t b = 0; b < entities.size() && seen_on.size() < 2; ++b) {
+        const Entity& eb = entities[b];
+        if (is_loose[b] || eb.semantic_class != ea.semantic_class || eb.dash_end != ea.dash_end ||
+            SeenTogether(ea.keyframes, eb.keyframes))
+          continue;
+        if (AgreesOverall(keyframes, camera, *landmarks, ea, eb)) seen_on.push_back(b);
+      }
+      if (seen_on.size() != 1) continue;
+      const int b = static_cast<int>(seen_on.front());
+      pairs.push_back({(ea.centroid - entities[b].centroid).norm(),
+                       {std::min(static_cast<int>(a), b), std::max(static_cast<int>(a), b)}});
     }
   }
   std::sort(pairs.begin(), pairs.end());

@@ -39,6 +39,13 @@ struct ReidentificationOptions {
   // Dash ends, within this only: 50 m off, the end of the next dash 6 m on projects 1.2 px from
   // this one's (with 10 m, 92 of town's 513 merged pairs were wrong).
   double dash_seen_radius_m = 3.0;
+  // A track the map would not keep alone (its point's largest standard deviation above
+  // loose_sigma_m, triangulation's max_sigma_m) joins, however far along its rays it lies, the
+  // one certain entity whose points its observations see, all together, within the 99 %
+  // chi-square bound of their squared pixel distances (in sigmas, as the seen gate); where two or
+  // more qualify (far off, the next dash's end projects beside this one's) it joins none. 0: no
+  // such test.
+  double loose_sigma_m = 0.25;
   // Classical points of one entity (its tracks merged) are one corner when their descriptors
   // vote so (Sec. II-G): at least min_votes pairs of their BRISK descriptors within
   // max_hamming bits of 512, the points within classical_radius_m, never seen in one keyframe.

@@ -141,6 +141,64 @@ TEST(ReidentificationTest, AShortTrackFarOffAlongItsRaysIsTheEntityItsPixelsShow
   EXPECT_EQ(merge({4.0, 0.0}), 2);
 }
 
+TEST(ReidentificationTest, ALooseDashEndJoinsTheOneEndItsPixelsShowAndNoneOfTwo) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  std::vector<KeyframeState> keyframes(4);
+  for (int k = 0; k < 4; ++k) keyframes[k].p_world_cam = Eigen::Vector3d(0.0, 0.0, k);
+  // Track 1 holds a dash end 20 m ahead. Track 2 saw it from keyframes 2 and 3 only, with its
+  // pixels (0.3 px off, sigma 1 px), and was triangulated 15 m beyond, 2 m sigma: too loose for
+  // the map, and far outside every radius.
+  const auto loose_track = [&](const std::vector<SemanticLandmark>& of) {
+    std::vector<SemanticLandmark> out = DashEnd(2, 2, {0.0, 1.5, 35.0}, 2.0);
+    for (SemanticLandmark& l : out) {
+      const Eigen::Vector3d truth = of[l.index].PointInWorld(keyframes);
+      l.observations.clear();
+      for (int k : {2, 3}) {
+        const Eigen::Vector3d p_cam = Inverse(keyframes[k].T_world_cam()) * truth;
+        l.observations.push_back(
+            {k, camera.Project(p_cam).value() + Eigen::Vector2d(0.3, 0.0), 1.0});
+      }
+    }
+    return out;
+  };
+  std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (const SemanticLandmark& l : loose_track(landmarks)) landmarks.push_back(l);
+  ReidentificationSummary s = MergeReidentified(keyframes, camera, {}, &landmarks);
+  EXPECT_EQ(s.entities_after, 1);
+  EXPECT_EQ(s.merged_into.at(2), 1);
+  // Another certain end, 6 m on and 0.5 m higher, lies nearly on the same rays (0.5 px off in
+  // keyframe 3): either could be what track 2 saw, and it joins neither.
+  landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  const std::vector<SemanticLandmark> first = landmarks;
+  for (const SemanticLandmark& l : DashEnd(3, 1, {0.0, 2.0, 26.0}, 0.05)) landmarks.push_back(l);
+  for (const SemanticLandmark& l : loose_track(first)) landmarks.push_back(l);
+  s = MergeReidentified(keyframes, camera, {}, &landmarks);
+  EXPECT_EQ(s.entities_after, 3);
+  // Followed for long, once 3.5 px off (past the single 9.21 gate): together its observations
+  // still agree (sum 17 against the 99 % bound 64 for 40 dof).
+  std::vector<KeyframeState> drive(12);
+  for (int k = 0; k < 12; ++k) drive[k].p_world_cam = Eigen::Vector3d(0.0, 0.0, 0.5 * k);
+  landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (SemanticLandmark l : DashEnd(2, 2, {0.0, 1.5, 35.0}, 2.0)) {
+    const Eigen::Vector3d truth = landmarks[l.index].PointInWorld(drive);
+    l.observations.clear();
+    for (int k = 2; k < 12; ++k) {
+      const Eigen::Vector3d p_cam = Inverse(drive[k].T_world_cam()) * truth;
+      const double off_px = (k == 7 && l.index == 0) ? 3.5 : 0.5;
+      l.observations.push_back(
+          {k, camera.Project(p_cam).value() + Eigen::Vector2d(off_px, 0.0), 1.0});
+    }
+    landmarks.push_back(l);
+  }
+  EXPECT_EQ(MergeReidentified(drive, camera, {}, &landmarks).entities_after, 1);
+  // Without the rule a far loose track stays apart: the loose-track test is what joins it.
+  ReidentificationOptions no_rule;
+  no_rule.loose_sigma_m = 0.0;
+  landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (const SemanticLandmark& l : loose_track(landmarks)) landmarks.push_back(l);
+  EXPECT_EQ(MergeReidentified(keyframes, camera, no_rule, &landmarks).entities_after, 2);
+}
+
 // A classical point of `track` at `p`, seen in `keyframe`, with one descriptor.
 SemanticLandmark Corner(int track,
                         int corner,
