@@ -521,15 +521,14 @@ Status WriteMappingReport(const Dataset& dataset,
     }
     j["plane_errors"]["initial_ground"] = initial;
     const auto pole_rows = [&](const std::string& what, const PlaneErrors::PoleErrors& e) {
-      std::snprintf(line, sizeof(line),
-                    "| %s: farthest keypoint from the plane | %d poles | %.3f m | %.3f m |\n"
-                    "| %s: plane to the true plane, over the pole | %d poles | %.3f m | %.3f m |\n"
-                    "| %s: the true pole off its own plane | %d poles | %.3f m | %.3f m |\n",
-                    what.c_str(), e.to_keypoints.count, e.to_keypoints.median_m,
-                    e.to_keypoints.max_m, what.c_str(), e.to_true_plane.count,
-                    e.to_true_plane.median_m, e.to_true_plane.max_m, what.c_str(),
-                    e.true_off_plane.count, e.true_off_plane.median_m, e.true_off_plane.max_m);
-      summary += line;
+      for (const auto& [row, stats] : {std::pair<const char*, const MapErrors::Stats&>{
+                                           "farthest keypoint from the plane", e.to_keypoints},
+                                       {"plane to the true plane, over the pole", e.to_true_plane},
+                                       {"the true pole off its own plane", e.true_off_plane}}) {
+        std::snprintf(line, sizeof(line), "| %s: %s | %d poles | %.3f m | %.3f m |\n", what.c_str(),
+                      row, stats.count, stats.median_m, stats.max_m);
+        summary += line;
+      }
     };
     pole_rows("poles", p.poles);
     nlohmann::json by_class = nlohmann::json::object();
