@@ -98,7 +98,7 @@ bool SeenWithinGate(const std::vector<KeyframeState>& keyframes,
 }
 
 // The 99 % quantile of the chi-square distribution with `dof` degrees of freedom
-// (Wilson-Hilferty: within 1 % from 10 dof on).
+// (Wilson-Hilferty: 9.22 for 2 dof against the exact 9.21, 20.12 for 8 against 20.09).
 double ChiSquare99(int dof) {
   const double k = dof, z = 2.326;  // the standard normal's 99 % quantile
   return k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3);
