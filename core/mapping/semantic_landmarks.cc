@@ -114,6 +114,7 @@ std::vector<SemanticLandmark> CollectLandmarks(const std::vector<FrameDetections
         add(o.track_id, k.index, o.semantic_class, keyframe, k);
     }
     for (const LaneCornerPair& pair : keyframes[f].corner_pairs) {
+      if (pair.track_id < 0) continue;  // untracked
       for (const KeypointDetection& k : pair.corners)
         add(pair.track_id, k.index, SemanticClass::kLaneDashed, keyframe, k);
     }

@@ -175,7 +175,8 @@ void UpdateTracks(const std::vector<int>& assignment,
                   int max_missed,
                   int* next_id,
                   std::vector<Detection>* detections,
-                  std::vector<Track>* tracks) {
+                  std::vector<Track>* tracks,
+                  const std::vector<bool>& start_no_track = {}) {
   std::vector<bool> taken(detections->size(), false);
   std::vector<Track> kept;
   for (size_t t = 0; t < tracks->size(); ++t) {
@@ -192,7 +193,7 @@ void UpdateTracks(const std::vector<int>& assignment,
     kept.push_back(track);
   }
   for (size_t d = 0; d < detections->size(); ++d) {
-    if (taken[d]) continue;
+    if (taken[d] || (d < start_no_track.size() && start_no_track[d])) continue;
     Detection& detection = (*detections)[d];
     detection.track_id = (*next_id)++;
     kept.push_back(Track{detection.track_id, detection, 0});
@@ -458,7 +459,19 @@ void FrameTracker::AssociateCorners(std::vector<LaneCornerPair>* detections) {
   }
   std::vector<int> assignment = Assign(cost, options_.max_keypoint_px);
   RejectAmbiguous(cost, options_.ambiguity_ratio, &assignment);
-  UpdateTracks(assignment, options_.max_missed_frames, &next_id_, detections, &corners_);
+  // A detection with another within the gate starts no track: far off, where a line's dashes
+  // crowd into a few pixels, such a track would be matched to the next dash's corners once it
+  // missed its own (its detections stay, untracked).
+  std::vector<bool> crowded(nd, false);
+  for (size_t a = 0; a < nd && options_.skip_crowded_corners; ++a) {
+    for (size_t b = a + 1; b < nd; ++b) {
+      const LaneCornerPair &da = (*detections)[a], &db = (*detections)[b];
+      if (KeypointDistance({da.corners[0], da.corners[1]}, {db.corners[0], db.corners[1]}) <
+          options_.max_keypoint_px)
+        crowded[a] = crowded[b] = true;
+    }
+  }
+  UpdateTracks(assignment, options_.max_missed_frames, &next_id_, detections, &corners_, crowded);
 }
 
 void FrameTracker::AddCorners(const cv::Mat& gray,

@@ -25,6 +25,8 @@ struct TrackerOptions {
   int max_missed_frames = 2;     // a track waits this many frames for its next detection
   // A pixel-wise match is dropped when another candidate's distance is within this factor.
   double ambiguity_ratio = 0.5;
+  // Dash corner pairs with another detected within max_keypoint_px start no track.
+  bool skip_crowded_corners = true;
   // Lucas-Kanade (OpenCV's pyramidal implementation).
   int klt_window_px = 15;
   int klt_pyramid_levels = 3;

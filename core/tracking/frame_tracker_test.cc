@@ -97,5 +97,37 @@ TEST(FrameTrackerTest, FindsNewCornersOnlyOnPoleObjectsWhenAskedTo) {
   EXPECT_GT(everywhere.Track(image, detections, SE3::Identity()).points.size(), 400u);
 }
 
+// A dash start's corner pair (indices 0, 1) at `u`, `v`.
+LaneCornerPair DashStart(double u, double v) {
+  LaneCornerPair pair;
+  pair.corners[0].index = 0;
+  pair.corners[0].pixel = Eigen::Vector2d(u, v);
+  pair.corners[1].index = 1;
+  pair.corners[1].pixel = Eigen::Vector2d(u + 2.0, v);
+  return pair;
+}
+
+TEST(FrameTrackerTest, DashCornersCrowdedWithinTheGateStartNoTrack) {
+  // Far off, two dash starts 2 px apart (within the 5 px gate): either could be taken for the
+  // other, so neither starts a track; one 40 px away does. Without the rule all three do.
+  const cv::Mat image(400, 640, CV_8U, cv::Scalar(100));
+  FrameDetections detections;
+  detections.corner_pairs = {DashStart(300, 200), DashStart(302, 200), DashStart(340, 200)};
+  const GroundPlane road =
+      GroundPlane::FromNormalPoint(Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 1.5, 0));
+  FrameTracker tracker(testing::TestCamera640x400(), road);
+  const TrackedFrame tracked = tracker.Track(image, detections, SE3::Identity());
+  ASSERT_EQ(tracked.detections.corner_pairs.size(), 3u);
+  EXPECT_EQ(tracked.detections.corner_pairs[0].track_id, -1);
+  EXPECT_EQ(tracked.detections.corner_pairs[1].track_id, -1);
+  EXPECT_GE(tracked.detections.corner_pairs[2].track_id, 0);
+  TrackerOptions options;
+  options.skip_crowded_corners = false;
+  FrameTracker every(testing::TestCamera640x400(), road, options);
+  for (const LaneCornerPair& c :
+       every.Track(image, detections, SE3::Identity()).detections.corner_pairs)
+    EXPECT_GE(c.track_id, 0);
+}
+
 }  // namespace
 }  // namespace semroad
