@@ -198,6 +198,21 @@ std::optional<double> DarkBoxContrast(
   return (outer - inside) / n_out - inside / n_in;
 }
 
+// Whether blob `k` of `labels` (its bounding box `box`) is narrow at its top and widest at its
+// bottom, as a warning triangle: yellow signs are all triangles, while a round crown of yellow
+// leaves (autumn) is widest in its middle.
+bool PointsUp(const cv::Mat& labels, int k, const cv::Rect& box) {
+  const int third = std::max(1, box.height / 3);
+  int top_px = 0, bottom_px = 0;
+  for (int i = 0; i < third; ++i) {
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      top_px += labels.at<int>(box.y + i, u) == k ? 1 : 0;
+      bottom_px += labels.at<int>(box.y + box.height - 1 - i, u) == k ? 1 : 0;
+    }
+  }
+  return top_px <= 0.6 * bottom_px;
+}
+
 // A sign panel in the level view.
 struct Panel {
   Eigen::Vector2d centre;
@@ -394,6 +409,7 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
       }
     }
     const int main = static_cast<int>(std::max_element(counts + 1, counts + 4) - counts);
+    if (main == kYellow && !PointsUp(labels, k, cv::Rect(x0, y0, w, h))) continue;
     // The pole below: the lowest edge under the face, within its columns.
     double base_v = -1.0, base_u = 0.5 * (x0 + x1);
     for (const Eigen::Vector3d& run : upright_runs) {

@@ -21,14 +21,16 @@
 namespace semroad::sim {
 namespace {
 
-// Rendered frames of town_loop's loc_summer drive at the given times, judged as `detect`
-// finds them.
-PerceptionEvaluator JudgeOnSummerDrive(
-    const std::vector<double>& times,
-    const std::function<void(const Scenario&, const cv::Mat&, FrameDetections*)>& detect) {
-  const Scenario scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
+using DetectFn = std::function<void(const Scenario&, const cv::Mat&, FrameDetections*)>;
+
+// Rendered frames of a scenario's drive at the given times, judged as `detect` finds them.
+PerceptionEvaluator JudgeOnDrive(const std::string& scenario_file,
+                                 const std::string& drive_name,
+                                 const std::vector<double>& times,
+                                 const DetectFn& detect) {
+  const Scenario scenario = LoadScenario(testing::SourcePath(scenario_file)).value();
   const World world = GenerateWorld(scenario.world);
-  const DriveOptions& drive = *scenario.FindDrive("loc_summer");
+  const DriveOptions& drive = *scenario.FindDrive(drive_name);
   const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
   FrameMaker maker(scenario, world);
   maker.StartDrive(drive, trajectory, times);
@@ -40,6 +42,11 @@ PerceptionEvaluator JudgeOnSummerDrive(
     evaluator.Add(frame.labels, detections);
   }
   return evaluator;
+}
+
+// town_loop's loc_summer drive.
+PerceptionEvaluator JudgeOnSummerDrive(const std::vector<double>& times, const DetectFn& detect) {
+  return JudgeOnDrive("scenarios/town_loop.yaml", "loc_summer", times, detect);
 }
 
 TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
@@ -108,6 +115,27 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_GT(ground.precision(), 0.65);
   EXPECT_GT(ground.recall(), 0.3);
   EXPECT_LT(ground.median_error_px(), 3.0);
+}
+
+// At dusk in autumn the town's tree crowns are yellow, round blobs on trunks, above the
+// horizon as sign faces are; a warning triangle is narrow at its top, a crown is not. On these
+// frames the detector without that test reported 5 crowns as signs beside 3 true signs; with
+// it none, and the same 3 signs. One false sign is allowed for a crown seen oddly lit.
+TEST(ImageDetectorTest, YellowTreeCrownsAtDuskAreNotSigns) {
+  std::vector<double> times;
+  for (double t = 13.0; t < 50.0; t += 1.5) times.push_back(t);
+  std::unique_ptr<PoleDetector> poles;
+  const PerceptionEvaluator evaluator = JudgeOnDrive(
+      "scenarios/seasons.yaml", "autumn_dusk", times,
+      [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        if (!poles)
+          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
+        poles->Detect(image, out);
+      });
+  const GroupStats& sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
+  std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
+              static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
+  EXPECT_LE(sign.false_positives, 1);
 }
 
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
