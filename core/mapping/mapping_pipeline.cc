@@ -72,22 +72,32 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   cv::Mat previous_keyframe_gray;
   PointDescriber describer;
   int64_t previous = -1;
-  // The next frame is decoded while this one is tracked.
+  // The next frame is decoded and detected while this one is tracked. The detector still sees
+  // the frames one at a time and in order, so what it finds does not depend on the threads.
   const auto frame_path = [&](size_t i) {
     return dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
   };
-  const auto read_frame = [&](size_t i) { return cv::imread(frame_path(i), cv::IMREAD_COLOR); };
-  const std::launch read_policy = options.threads > 1 ? std::launch::async : std::launch::deferred;
-  std::future<cv::Mat> next_image;
-  if (!dataset.frames.empty()) next_image = std::async(read_policy, read_frame, 0);
+  struct DetectedFrame {
+    cv::Mat image;
+    Result<FrameDetections> detections;
+  };
+  const auto detect_frame = [&](size_t i) -> DetectedFrame {
+    cv::Mat image = cv::imread(frame_path(i), cv::IMREAD_COLOR);
+    if (image.empty())
+      return {image, Error{frame_path(i) + ": cannot read the frame (mapping needs the images)"}};
+    Result<FrameDetections> detections = detector->Detect(dataset.frames[i].t_ns, image);
+    return {std::move(image), std::move(detections)};
+  };
+  const std::launch policy = options.threads > 1 ? std::launch::async : std::launch::deferred;
+  std::future<DetectedFrame> next_frame;
+  if (!dataset.frames.empty()) next_frame = std::async(policy, detect_frame, 0);
   for (size_t i = 0; i < dataset.frames.size(); ++i) {
     const CameraFrame& f = dataset.frames[i];
-    const cv::Mat image = next_image.get();
-    if (i + 1 < dataset.frames.size()) next_image = std::async(read_policy, read_frame, i + 1);
-    if (image.empty())
-      return Error{frame_path(i) + ": cannot read the frame (mapping needs the images)"};
-    Result<FrameDetections> detections = detector->Detect(f.t_ns, image);
-    if (!detections.ok()) return detections.error();
+    DetectedFrame frame = next_frame.get();
+    if (i + 1 < dataset.frames.size()) next_frame = std::async(policy, detect_frame, i + 1);
+    if (!frame.detections.ok()) return frame.detections.error();
+    const cv::Mat& image = frame.image;
+    Result<FrameDetections>& detections = frame.detections;
     SE3 T_cam_prevcam = SE3::Identity();
     if (previous >= 0) {
       const Result<SE3> T = motion.CameraMotion(previous, f.t_ns);
