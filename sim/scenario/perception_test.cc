@@ -120,7 +120,8 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
 // At dusk in autumn the town's tree crowns are yellow, round blobs on trunks, above the
 // horizon as sign faces are; a warning triangle is narrow at its top, a crown is not. On these
 // frames the detector without that test reported 5 crowns as signs beside 3 true signs; with
-// it none, and the same 3 signs. One false sign is allowed for a crown seen oddly lit.
+// it none, and the same 3 signs. One false sign is allowed for a crown seen oddly lit; the
+// true signs must stay (the rule is not to cost the triangles themselves).
 TEST(ImageDetectorTest, YellowTreeCrownsAtDuskAreNotSigns) {
   std::vector<double> times;
   for (double t = 13.0; t < 50.0; t += 1.5) times.push_back(t);
@@ -136,6 +137,7 @@ TEST(ImageDetectorTest, YellowTreeCrownsAtDuskAreNotSigns) {
   std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
               static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
   EXPECT_LE(sign.false_positives, 1);
+  EXPECT_GE(sign.true_positives, 3);
 }
 
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
