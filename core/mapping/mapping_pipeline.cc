@@ -97,14 +97,13 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
     if (i + 1 < dataset.frames.size()) next_frame = std::async(policy, detect_frame, i + 1);
     if (!frame.detections.ok()) return frame.detections.error();
     const cv::Mat& image = frame.image;
-    Result<FrameDetections>& detections = frame.detections;
     SE3 T_cam_prevcam = SE3::Identity();
     if (previous >= 0) {
       const Result<SE3> T = motion.CameraMotion(previous, f.t_ns);
       if (T.ok()) T_cam_prevcam = T.value();
     }
     previous = f.t_ns;
-    TrackedFrame tracked = tracker.Track(image, std::move(detections.value()), T_cam_prevcam);
+    TrackedFrame tracked = tracker.Track(image, std::move(frame.detections).value(), T_cam_prevcam);
     const auto k = std::lower_bound(keyframe_times.begin(), keyframe_times.end(), f.t_ns);
     if (k != keyframe_times.end() && *k == f.t_ns) {
       cv::Mat gray;
