@@ -39,6 +39,24 @@ add_library(tinygltf_imported INTERFACE)
 target_link_libraries(tinygltf_imported INTERFACE ${TINYGLTF_LIBRARY})
 target_include_directories(tinygltf_imported SYSTEM INTERFACE ${STB_INCLUDE_DIR})
 
+# Precompiled headers: the standard, Eigen and OpenCV headers that most files include (and
+# GoogleTest in tests). Parsing them took a third to a half of a typical file's compile time.
+option(SEMROAD_PRECOMPILE_HEADERS "Precompile the common headers of each target" ON)
+# semroad_precompile_headers(target [extra headers...]) or (target REUSE_FROM other_target).
+function(semroad_precompile_headers target)
+  if(NOT SEMROAD_PRECOMPILE_HEADERS)
+    return()
+  endif()
+  if(ARGV1 STREQUAL "REUSE_FROM")
+    target_precompile_headers(${target} REUSE_FROM ${ARGV2})
+  else()
+    target_precompile_headers(${target} PRIVATE
+      <algorithm> <array> <cmath> <cstdint> <functional> <map> <memory> <optional> <sstream>
+      <string> <vector> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <opencv2/imgproc.hpp>
+      ${ARGN})
+  endif()
+endfunction()
+
 if(SEMROAD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

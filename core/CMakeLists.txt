@@ -2,6 +2,10 @@ add_library(semroad_core
   common/file_io.cc
   common/semantic_class.cc
   estimation/batch_solve.cc
+  estimation/factors/gnss_factor.cc
+  estimation/factors/imu_factor.cc
+  estimation/factors/point_factors.cc
+  estimation/factors/spline_observation_factor.cc
   estimation/gnss_inertial.cc
   estimation/gnss_track.cc
   estimation/imu_preintegration.cc
@@ -53,6 +57,7 @@ add_library(semroad_core
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+semroad_precompile_headers(semroad_core)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test
@@ -85,5 +90,6 @@ if(SEMROAD_BUILD_TESTS)
     geometry/se3_test.cc
   )
   target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gmock GTest::gtest_main ZLIB::ZLIB)
+  semroad_precompile_headers(semroad_core_test <gtest/gtest.h>)
   gtest_discover_tests(semroad_core_test DISCOVERY_TIMEOUT 60)
 endif()

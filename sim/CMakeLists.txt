@@ -33,6 +33,7 @@ add_library(semroad_sim
 target_link_libraries(semroad_sim
   PUBLIC semroad_core semroad_sensors opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE tinygltf_imported nlohmann_json::nlohmann_json yaml-cpp PkgConfig::OSMESA embree)
+semroad_precompile_headers(semroad_sim)
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_sim_test
@@ -51,6 +52,7 @@ if(SEMROAD_BUILD_TESTS)
     world/world_test.cc
   )
   target_link_libraries(semroad_sim_test PRIVATE semroad_sim semroad_test_support tinygltf_imported GTest::gtest_main)
+  semroad_precompile_headers(semroad_sim_test <gtest/gtest.h>)
   gtest_discover_tests(semroad_sim_test DISCOVERY_TIMEOUT 60)
 endif()
 

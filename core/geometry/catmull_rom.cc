@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <unsupported/Eigen/Polynomials>
 
 #include "core/common/check.h"
 
@@ -108,7 +107,6 @@ CurveClosestPoint CatmullRomSpline::ClosestPoint(const Eigen::Vector3d& p,
       {t_first, distance2(t_first), Derivative(t_first).dot(Position(t_first) - p) >= 0});
   candidates.push_back(
       {t_last, distance2(t_last), Derivative(t_last).dot(Position(t_last) - p) <= 0});
-  Eigen::PolynomialSolver<double, Eigen::Dynamic> lower;
   for (int k = first_segment; k <= last_segment; ++k) {
     Eigen::Vector3d a, b, c, d;
     Coefficients(k, &a, &b, &c, &d);
@@ -126,21 +124,18 @@ CurveClosestPoint CatmullRomSpline::ClosestPoint(const Eigen::Vector3d& p,
     std::vector<double> roots;
     if (degree == 1) {
       roots.push_back(-f[0] / f[1]);
-    } else if (degree == 5) {
-      // The common case: eigenvalues of the companion matrix, without the eigenvectors that
+    } else {
+      // Eigenvalues of the companion matrix, without the eigenvectors that Eigen's
       // PolynomialSolver also computes (they cost most of its time).
-      Eigen::Matrix<double, 5, 5> companion = Eigen::Matrix<double, 5, 5>::Zero();
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5> companion =
+          Eigen::MatrixXd::Zero(degree, degree);
       companion.diagonal(-1).setOnes();
-      companion.col(4) = -f.head<5>() / f[5];
-      const Eigen::EigenSolver<Eigen::Matrix<double, 5, 5>> eigen(companion,
-                                                                  /*computeEigenvectors=*/false);
-      for (int i = 0; i < 5; ++i) {
+      companion.col(degree - 1) = -f.head(degree) / f[degree];
+      const Eigen::EigenSolver<decltype(companion)> eigen(companion, /*computeEigenvectors=*/false);
+      for (int i = 0; i < degree; ++i) {
         const std::complex<double> z = eigen.eigenvalues()[i];
         if (std::abs(z.imag()) <= 1e-7 * std::max(1.0, std::abs(z))) roots.push_back(z.real());
       }
-    } else {
-      lower.compute(f.head(degree + 1));
-      lower.realRoots(roots, 1e-7);
     }
     for (double u : roots) {
       if (u < -1e-9 || u > 1 + 1e-9) continue;

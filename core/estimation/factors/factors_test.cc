@@ -26,11 +26,13 @@ struct PoseBlocks {
   SE3 ToSE3() const { return MakeSE3(q, p); }
 };
 
-// Checks a factor's autodiff Jacobians against central differences of the same functor at
-// `blocks` (ambient coordinates; the manifolds only map them to tangent spaces).
+// Checks a factor's autodiff Jacobians (`autodiff`, from its Create) against central
+// differences of the same functor at `blocks` (ambient coordinates; the manifolds only map them
+// to tangent spaces).
 template <typename Functor, int kResiduals, int... kBlocks>
-void ExpectJacobiansMatch(const Functor& functor, const std::vector<double*>& blocks) {
-  ceres::AutoDiffCostFunction<Functor, kResiduals, kBlocks...> autodiff(new Functor(functor));
+void ExpectJacobiansMatch(const ceres::CostFunction& autodiff,
+                          const Functor& functor,
+                          const std::vector<double*>& blocks) {
   ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, kResiduals, kBlocks...> numeric(
       new Functor(functor));
   const std::vector<int> sizes = {kBlocks...};
@@ -133,7 +135,7 @@ TEST(ImuFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
   ma.segment<3>(6) << 0.1, 0.05, -0.2;
   b.p += Eigen::Vector3d(0.2, -0.1, 0.05);
   b.q = b.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.02, 0.01, -0.03)));
-  ExpectJacobiansMatch<ImuFactor, 15, 4, 3, 9, 4, 3, 9>(functor, blocks);
+  ExpectJacobiansMatch<ImuFactor, 15, 4, 3, 9, 4, 3, 9>(*f, functor, blocks);
 }
 
 TEST(TurnOnBiasPriorTest, WeighsEachBiasByItsSigmaAndJacobiansMatch) {
@@ -148,7 +150,7 @@ TEST(TurnOnBiasPriorTest, WeighsEachBiasByItsSigmaAndJacobiansMatch) {
   expected << 1.0, 0.0, -2.0, 0.0, 1.0, 0.5;
   EXPECT_LT((r - expected).norm(), 1e-12);
   std::vector<double*> mutable_blocks = {motion.data()};
-  ExpectJacobiansMatch<TurnOnBiasPrior, 6, 9>(TurnOnBiasPrior(0.0175, 0.196), mutable_blocks);
+  ExpectJacobiansMatch<TurnOnBiasPrior, 6, 9>(*f, TurnOnBiasPrior(0.0175, 0.196), mutable_blocks);
 }
 
 TEST(GnssFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
@@ -168,7 +170,7 @@ TEST(GnssFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
   ASSERT_TRUE(f->Evaluate(blocks.data(), r.data(), nullptr));
   EXPECT_NEAR(r.norm(), 1.0, 0.01);
   pose.q = pose.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.05, -0.02, 0.1)));
-  ExpectJacobiansMatch<GnssFactor, 3, 4, 3>(GnssFactor(fix, cov, s.p_cam_antenna), blocks);
+  ExpectJacobiansMatch<GnssFactor, 3, 4, 3>(*f, GnssFactor(fix, cov, s.p_cam_antenna), blocks);
 }
 
 TEST(ImuGnssProblemTest, ConvergesToTheTruthFromAPerturbedStart) {
@@ -293,14 +295,14 @@ TEST(PointFactorsTest, ZeroAtTheTruthAndJacobiansMatch) {
   G_c.head<3>() = (G_c.head<3>() + Eigen::Vector3d(0.02, 0.0, -0.03)).normalized();
   V << 0.1, -11.5;
   ExpectJacobiansMatch<PointReprojectionFactor, 2, 4, 3, 4, 3, 3>(
-      PointReprojectionFactor(pixel, 0.8, camera), blocks);
+      *reprojection, PointReprojectionFactor(pixel, 0.8, camera), blocks);
   ExpectJacobiansMatch<AnchorReprojectionFactor, 2, 3>(
-      AnchorReprojectionFactor(anchor_pixel, 0.8, camera), anchor_blocks);
-  ExpectJacobiansMatch<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 3>(GroundCoplanarFactor(),
+      *anchor, AnchorReprojectionFactor(anchor_pixel, 0.8, camera), anchor_blocks);
+  ExpectJacobiansMatch<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 3>(*ground, GroundCoplanarFactor(),
                                                                   ground_blocks);
-  ExpectJacobiansMatch<GroundAnchorCoplanarFactor, 1, 4, 3>(GroundAnchorCoplanarFactor(),
+  ExpectJacobiansMatch<GroundAnchorCoplanarFactor, 1, 4, 3>(*anchored, GroundAnchorCoplanarFactor(),
                                                             anchored_blocks);
-  ExpectJacobiansMatch<VerticalCoplanarFactor, 1, 2, 4, 3, 3>(VerticalCoplanarFactor(),
+  ExpectJacobiansMatch<VerticalCoplanarFactor, 1, 2, 4, 3, 3>(*vertical, VerticalCoplanarFactor(),
                                                               vertical_blocks);
 }
 
@@ -331,9 +333,10 @@ TEST(PointFactorsTest, UprightPoleIsZeroForAnUprightPoleAndJacobiansMatch) {
 
   base_point += Eigen::Vector3d(0.01, -0.02, 0.1 * base_point.z());
   b.q = b.q * Eigen::Quaterniond(ExpSO3(Eigen::Vector3d(0.01, -0.02, 0.01)));
-  ExpectJacobiansMatch<UprightPoleFactor, 2, 4, 3, 3, 4, 3, 3>(UprightPoleFactor(kSigmaM), blocks);
+  ExpectJacobiansMatch<UprightPoleFactor, 2, 4, 3, 3, 4, 3, 3>(*upright, UprightPoleFactor(kSigmaM),
+                                                               blocks);
   ExpectJacobiansMatch<UprightPoleSameAnchorFactor, 2, 4, 3, 3>(
-      UprightPoleSameAnchorFactor(kSigmaM), same_blocks);
+      *same, UprightPoleSameAnchorFactor(kSigmaM), same_blocks);
 }
 
 TEST(PointFactorsTest, RoadContactIsZeroOnTheRoadAndJacobiansMatch) {
@@ -353,8 +356,8 @@ TEST(PointFactorsTest, RoadContactIsZeroOnTheRoadAndJacobiansMatch) {
   EXPECT_NEAR(r, -0.1 / kSigmaM, 1e-9);
   // A tilted plane: the normal alone moves the contact.
   G.head<3>() = (G.head<3>() + Eigen::Vector3d(0.02, 0.0, -0.03)).normalized();
-  ExpectJacobiansMatch<RoadContactFactor, 1, 4>(RoadContactFactor(road_under_camera, kSigmaM),
-                                                blocks);
+  ExpectJacobiansMatch<RoadContactFactor, 1, 4>(
+      *contact, RoadContactFactor(road_under_camera, kSigmaM), blocks);
 }
 
 TEST(PointFactorsTest, LevelAcrossIsTheRollBetweenRoadAndBodyAndJacobiansMatch) {
@@ -376,7 +379,10 @@ TEST(PointFactorsTest, LevelAcrossIsTheRollBetweenRoadAndBodyAndJacobiansMatch) 
   EXPECT_NEAR(residual({-std::sin(roll), std::cos(roll), 0}), std::sin(roll) / kSigmaRad, 1e-9);
   Eigen::Vector4d G = PlaneBlock(GroundPlane::FromNormalOffset({0.01, 1.0, -0.02}, -1.5));
   std::vector<double*> blocks = {G.data()};
-  ExpectJacobiansMatch<RoadLevelAcrossFactor, 1, 4>(level, blocks);
+  ExpectJacobiansMatch<RoadLevelAcrossFactor, 1, 4>(
+      *std::unique_ptr<ceres::CostFunction>(
+          RoadLevelAcrossFactor::Create(lateral_in_camera, kSigmaRad)),
+      level, blocks);
 }
 
 TEST(PointFactorsTest, GroundPointsAndPlanesConvergeFromPerturbedStarts) {

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -34,10 +34,7 @@ class GnssFactor {
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& p_world_fix,
                                      const Eigen::Matrix3d& covariance_m2,
-                                     const Eigen::Vector3d& p_cam_antenna) {
-    return new ceres::AutoDiffCostFunction<GnssFactor, 3, 4, 3>(
-        new GnssFactor(p_world_fix, covariance_m2, p_cam_antenna));
-  }
+                                     const Eigen::Vector3d& p_cam_antenna);
 
  private:
   Eigen::Vector3d p_world_fix_;

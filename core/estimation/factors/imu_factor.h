@@ -1,6 +1,6 @@
 #pragma once
 
-#include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 #include <ceres/rotation.h>
 
 #include <Eigen/Cholesky>
@@ -90,10 +90,7 @@ class ImuFactor {
                                      const Eigen::Vector3d& g_world,
                                      const SE3& T_cam_imu,
                                      double gyro_random_walk,
-                                     double accel_random_walk) {
-    return new ceres::AutoDiffCostFunction<ImuFactor, 15, 4, 3, 9, 4, 3, 9>(
-        new ImuFactor(pre, g_world, T_cam_imu, gyro_random_walk, accel_random_walk));
-  }
+                                     double accel_random_walk);
 
  private:
   ImuPreintegration pre_;
@@ -121,10 +118,7 @@ class TurnOnBiasPrior {
     return true;
   }
 
-  static ceres::CostFunction* Create(double gyro_sigma, double accel_sigma) {
-    return new ceres::AutoDiffCostFunction<TurnOnBiasPrior, 6, 9>(
-        new TurnOnBiasPrior(gyro_sigma, accel_sigma));
-  }
+  static ceres::CostFunction* Create(double gyro_sigma, double accel_sigma);
 
  private:
   double gyro_sigma_, accel_sigma_;

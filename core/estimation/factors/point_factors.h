@@ -7,7 +7,7 @@
 // The bearing is estimated with the depth, so the anchor's own pixel is a measurement like any
 // other (AnchorReprojectionFactor) rather than a constant.
 
-#include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -66,10 +66,7 @@ class PointReprojectionFactor {
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& pixel,
                                      double sigma_px,
-                                     const PinholeRadtanCamera& camera) {
-    return new ceres::AutoDiffCostFunction<PointReprojectionFactor, 2, 4, 3, 4, 3, 3>(
-        new PointReprojectionFactor(pixel, sigma_px, camera));
-  }
+                                     const PinholeRadtanCamera& camera);
 
  private:
   Eigen::Vector2d pixel_;
@@ -93,10 +90,7 @@ class AnchorReprojectionFactor {
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& pixel,
                                      double sigma_px,
-                                     const PinholeRadtanCamera& camera) {
-    return new ceres::AutoDiffCostFunction<AnchorReprojectionFactor, 2, 3>(
-        new AnchorReprojectionFactor(pixel, sigma_px, camera));
-  }
+                                     const PinholeRadtanCamera& camera);
 
  private:
   Eigen::Vector2d pixel_;
@@ -128,10 +122,7 @@ class GroundCoplanarFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(double sigma_m = 0.4) {
-    return new ceres::AutoDiffCostFunction<GroundCoplanarFactor, 1, 4, 4, 3, 4, 3, 3>(
-        new GroundCoplanarFactor(sigma_m));
-  }
+  static ceres::CostFunction* Create(double sigma_m = 0.4);
 
  private:
   double sqrt_info_;
@@ -150,10 +141,7 @@ class GroundAnchorCoplanarFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(double sigma_m = 0.4) {
-    return new ceres::AutoDiffCostFunction<GroundAnchorCoplanarFactor, 1, 4, 3>(
-        new GroundAnchorCoplanarFactor(sigma_m));
-  }
+  static ceres::CostFunction* Create(double sigma_m = 0.4);
 
  private:
   double sqrt_info_;
@@ -177,10 +165,7 @@ class RoadContactFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& road_under_camera, double sigma_m) {
-    return new ceres::AutoDiffCostFunction<RoadContactFactor, 1, 4>(
-        new RoadContactFactor(road_under_camera, sigma_m));
-  }
+  static ceres::CostFunction* Create(const Eigen::Vector3d& road_under_camera, double sigma_m);
 
  private:
   Eigen::Vector3d road_;
@@ -210,10 +195,7 @@ class RoadLevelAcrossFactor {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& body_lateral_in_camera,
-                                     double sigma_rad) {
-    return new ceres::AutoDiffCostFunction<RoadLevelAcrossFactor, 1, 4>(
-        new RoadLevelAcrossFactor(body_lateral_in_camera, sigma_rad));
-  }
+                                     double sigma_rad);
 
  private:
   Eigen::Vector3d lateral_;
@@ -241,10 +223,7 @@ class VerticalCoplanarFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(double sigma_m = 0.4) {
-    return new ceres::AutoDiffCostFunction<VerticalCoplanarFactor, 1, 2, 4, 3, 3>(
-        new VerticalCoplanarFactor(sigma_m));
-  }
+  static ceres::CostFunction* Create(double sigma_m = 0.4);
 
  private:
   double sqrt_info_;
@@ -278,10 +257,7 @@ class UprightPoleFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(double sigma_m) {
-    return new ceres::AutoDiffCostFunction<UprightPoleFactor, 2, 4, 3, 3, 4, 3, 3>(
-        new UprightPoleFactor(sigma_m));
-  }
+  static ceres::CostFunction* Create(double sigma_m);
 
  private:
   double sqrt_info_;
@@ -303,10 +279,7 @@ class UprightPoleSameAnchorFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(double sigma_m) {
-    return new ceres::AutoDiffCostFunction<UprightPoleSameAnchorFactor, 2, 4, 3, 3>(
-        new UprightPoleSameAnchorFactor(sigma_m));
-  }
+  static ceres::CostFunction* Create(double sigma_m);
 
  private:
   double sqrt_info_;

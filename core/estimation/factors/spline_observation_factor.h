@@ -1,6 +1,6 @@
 #pragma once
 
-#include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -63,10 +63,7 @@ class SplineObservationFactor {
                                      double sigma_px,
                                      int segment,
                                      double tension,
-                                     const PinholeRadtanCamera& camera) {
-    return new ceres::AutoDiffCostFunction<SplineObservationFactor, 2, 4, 3, 3, 3, 3, 3, 1>(
-        new SplineObservationFactor(pixel, sigma_px, segment, tension, camera));
-  }
+                                     const PinholeRadtanCamera& camera);
 
  private:
   Eigen::Vector2d pixel_;
@@ -104,10 +101,7 @@ class SplineCoplanarFactor {
     return true;
   }
 
-  static ceres::CostFunction* Create(int segment, double tension, double sigma_m) {
-    return new ceres::AutoDiffCostFunction<SplineCoplanarFactor, 1, 4, 4, 3, 3, 3, 3, 3, 1>(
-        new SplineCoplanarFactor(segment, tension, sigma_m));
-  }
+  static ceres::CostFunction* Create(int segment, double tension, double sigma_m);
 
  private:
   int segment_;
