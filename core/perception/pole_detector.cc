@@ -410,14 +410,23 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
     }
     const int main = static_cast<int>(std::max_element(counts + 1, counts + 4) - counts);
     if (main == kYellow && !PointsUp(labels, k, cv::Rect(x0, y0, w, h))) continue;
-    // The pole below: the lowest edge under the face, within its columns.
+    // The pole below: the lowest edge under the face, within its columns. Where the pole's
+    // background changes (sky to grass) its edge may go on in another channel (grey to
+    // saturation, in the haze of rain), past a few rows where it shows in neither: a run in the
+    // same column that starts within half the pole's length so far below the last one goes on.
     double base_v = -1.0, base_u = 0.5 * (x0 + x1);
-    for (const Eigen::Vector3d& run : upright_runs) {
-      if (run.x() < x0 - 1 || run.x() > x1 + 1 || run.y() > y1 + 1.5 * h + 2 ||
-          run.z() < y1 + 0.5 * h || run.z() <= base_v)
-        continue;
-      base_v = run.z() + 0.5;
-      base_u = run.x();
+    for (bool longer = true; longer;) {
+      longer = false;
+      for (const Eigen::Vector3d& run : upright_runs) {
+        if (run.x() < x0 - 1 || run.x() > x1 + 1 || run.z() <= base_v) continue;
+        const bool under_face = run.y() <= y1 + 1.5 * h + 2 && run.z() >= y1 + 0.5 * h;
+        const bool goes_on = base_v > 0.0 && std::abs(run.x() - base_u) <= 1.5 &&
+                             run.y() <= base_v + 3.0 + 0.5 * (base_v - y1);
+        if (!under_face && !goes_on) continue;
+        base_v = run.z() + 0.5;
+        base_u = run.x();
+        longer = true;
+      }
     }
     if (base_v < cy_ + 1.0) continue;
     const double depth = camera_height * f_ / (base_v - cy_);

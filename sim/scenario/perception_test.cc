@@ -140,6 +140,31 @@ TEST(ImageDetectorTest, YellowTreeCrownsAtDuskAreNotSigns) {
   EXPECT_GE(sign.true_positives, 3);
 }
 
+// In the rain's haze a sign's pole is grey before grey sky down to the horizon and shows only
+// in saturation before the grass below it, with a few rows between where it shows in neither:
+// its base is where the saturation edge ends, not the grey one (the face would read two to
+// three times too far away and too wide). Frames as seven signs of four kinds pass within 20 m:
+// without following the pole past that gap the detector found none of them (0 true, 0 false),
+// with it 3 true and none false. Two are required (one may be lost to an unrelated change of
+// the edges), and one false sign allowed.
+TEST(ImageDetectorTest, SignPolesInTheRainAreFollowedDownToTheirBase) {
+  const std::vector<double> times = {22.0, 22.5, 23.0, 31.0, 31.5, 32.0, 44.0, 44.5, 45.0,
+                                     55.5, 56.0, 67.5, 68.0, 76.5, 77.0, 94.0, 94.5, 95.0};
+  std::unique_ptr<PoleDetector> poles;
+  const PerceptionEvaluator evaluator = JudgeOnDrive(
+      "scenarios/seasons.yaml", "rain_day", times,
+      [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        if (!poles)
+          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
+        poles->Detect(image, out);
+      });
+  const GroupStats& sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
+  std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
+              static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
+  EXPECT_GE(sign.true_positives, 2);
+  EXPECT_LE(sign.false_positives, 1);
+}
+
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
   // Consecutive frames of a drive: corners of the first, their true positions in the second
   // from the ray-cast depth and the known poses; then KLT tracks and BRISK matches against it.
