@@ -117,6 +117,22 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
+// The sign group of the pole detector on `times` of a seasons drive, printed.
+GroupStats JudgeSigns(const std::string& drive, const std::vector<double>& times) {
+  std::unique_ptr<PoleDetector> poles;
+  const PerceptionEvaluator evaluator = JudgeOnDrive(
+      "scenarios/seasons.yaml", drive, times,
+      [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        if (!poles)
+          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
+        poles->Detect(image, out);
+      });
+  const GroupStats sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
+  std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
+              static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
+  return sign;
+}
+
 // At dusk in autumn the town's tree crowns are yellow, round blobs on trunks, above the
 // horizon as sign faces are; a warning triangle is narrow at its top, a crown is not. On these
 // frames the detector without that test reported 5 crowns as signs beside 3 true signs; with
@@ -125,17 +141,7 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
 TEST(ImageDetectorTest, YellowTreeCrownsAtDuskAreNotSigns) {
   std::vector<double> times;
   for (double t = 13.0; t < 50.0; t += 1.5) times.push_back(t);
-  std::unique_ptr<PoleDetector> poles;
-  const PerceptionEvaluator evaluator = JudgeOnDrive(
-      "scenarios/seasons.yaml", "autumn_dusk", times,
-      [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-        if (!poles)
-          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
-        poles->Detect(image, out);
-      });
-  const GroupStats& sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
-  std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
-              static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
+  const GroupStats sign = JudgeSigns("autumn_dusk", times);
   EXPECT_LE(sign.false_positives, 1);
   EXPECT_GE(sign.true_positives, 3);
 }
@@ -150,17 +156,7 @@ TEST(ImageDetectorTest, YellowTreeCrownsAtDuskAreNotSigns) {
 TEST(ImageDetectorTest, SignPolesInTheRainAreFollowedDownToTheirBase) {
   const std::vector<double> times = {22.0, 22.5, 23.0, 31.0, 31.5, 32.0, 44.0, 44.5, 45.0,
                                      55.5, 56.0, 67.5, 68.0, 76.5, 77.0, 94.0, 94.5, 95.0};
-  std::unique_ptr<PoleDetector> poles;
-  const PerceptionEvaluator evaluator = JudgeOnDrive(
-      "scenarios/seasons.yaml", "rain_day", times,
-      [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-        if (!poles)
-          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
-        poles->Detect(image, out);
-      });
-  const GroupStats& sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
-  std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
-              static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
+  const GroupStats sign = JudgeSigns("rain_day", times);
   EXPECT_GE(sign.true_positives, 2);
   EXPECT_LE(sign.false_positives, 1);
 }
