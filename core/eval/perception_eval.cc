@@ -266,6 +266,9 @@ cv::Mat Histogram(const GroupStats& g, const std::string& title) {
 
 // Lane stripes are numbered line * kStripesPerLine + the index of the dash's far end.
 constexpr int64_t kStripesPerLine = 1000000;
+// A lane sample names a stripe only when every other stripe is this much farther from it: a
+// detector's error is a fraction of a pixel (Table I: 0.52 px median).
+constexpr double kVoteMarginPx = 1.0;
 
 // JSON null for NaN (no data), else the number.
 nlohmann::json Number(double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); }
@@ -404,20 +407,28 @@ DetectionTruthIds TruthIdsOf(const FrameLabels& labels,
   for (const LaneDetection& d : detections.lanes) {
     std::map<int64_t, int> votes;
     for (const Eigen::Vector2d& p : d.samples) {
-      // A sample within match_px of two stripes (lines converging far away) names neither.
+      // A sample names the stripe nearest to it within match_px, unless another lies less than
+      // a pixel farther (lines converging far away, the two lines of a double line).
       int64_t near_id = -1;
-      bool ambiguous = false;
+      double nearest = options.match_px, second = std::numeric_limits<double>::infinity();
       for (const auto& [id, line] : stripes) {
-        if (PolylineDistance(p, line) > options.match_px || id == near_id) continue;
-        ambiguous = near_id >= 0;
-        near_id = id;
-        if (ambiguous) break;
+        const double distance = PolylineDistance(p, line);
+        if (id == near_id) {
+          nearest = std::min(nearest, distance);
+        } else if (distance <= nearest) {
+          if (near_id >= 0) second = nearest;
+          nearest = distance;
+          near_id = id;
+        } else {
+          second = std::min(second, distance);
+        }
       }
-      if (near_id >= 0 && !ambiguous) votes[near_id] += 1;
+      if (near_id >= 0 && second >= nearest + kVoteMarginPx) votes[near_id] += 1;
     }
-    // The line the most samples voted for, and every stripe of it they lie on.
+    // The line the most samples voted for, and every stripe of it they lie on; fewer votes than
+    // a label needs to be asked for (samples beyond max_depth_m do not vote) judge nothing.
     int64_t id = -1;
-    int most = 0;
+    int most = options.min_lane_samples - 1;
     for (const auto& [key, n] : votes) {
       if (n > most) {
         most = n;

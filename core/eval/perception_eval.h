@@ -30,8 +30,10 @@ PerceptionGroup GroupOfClass(SemanticClass c);
 
 struct PerceptionEvalOptions {
   // What a detector can be asked to find (smaller or more hidden things count neither way).
+  // One keypoint is enough: a pole passed at a few metres shows only its base, its top and
+  // what it carries above the image.
   int min_visible_px = 30;
-  int min_visible_keypoints = 2;
+  int min_visible_keypoints = 1;
   int min_lane_samples = 4;    // consecutive visible samples of a contour
   double max_depth_m = 40.0;   // lane samples and corners further away are too thin to ask for
   double min_box_iou = 0.5;    // a detection and a label of the same class match above this

@@ -156,5 +156,43 @@ TEST(PerceptionEvalTest, RecallIsSplitByTheLabelsDistance) {
             std::string::npos);
 }
 
+TEST(PerceptionEvalTest, ALaneIsNamedOnlyWhereItsLineCanBeToldFromTheNext) {
+  // The two lines of a double line, upright in the image, 6 px apart in rows 391-300, 2 px in
+  // rows 290-200 and 0.5 px in rows 190-100 (far, where a detector's error is as large). A
+  // detection 0.2 px off the first line names it where the second lies 5.8 or 1.8 px from its
+  // samples (within match_px, 3 px, of both, but clearly nearer one); where the second lies
+  // 0.3 px away it names nothing; nor does a detection of fewer samples than a label needs (4).
+  FrameLabels l;
+  l.width = 640;
+  l.height = 400;
+  constexpr double kApartPx[3] = {6.0, 2.0, 0.5};
+  for (const int id : {7, 9}) {
+    LaneLabel line;
+    line.instance_id = id;
+    for (int i = 0; i < 30; ++i) {
+      const double u = 300.0 + (id == 9 ? kApartPx[i / 10] : 0.0);
+      line.samples.push_back({i, Eigen::Vector2d(u, 390.0 - 10 * i), 5.0 + i, true});
+    }
+    l.lanes.push_back(line);
+  }
+  FrameDetections d;
+  const auto detection = [&](int first_sample, int n) {
+    LaneDetection lane;
+    for (int i = first_sample; i < first_sample + n; ++i)
+      lane.samples.emplace_back(300.2, 390.0 - 10 * i);
+    d.lanes.push_back(lane);
+  };
+  detection(0, 10);
+  detection(11, 8);  // the joins between the parts left out
+  detection(21, 9);
+  detection(0, 3);
+  const DetectionTruthIds ids = TruthIdsOf(l, d, PerceptionEvalOptions{});
+  ASSERT_EQ(ids.lanes.size(), 4u);
+  EXPECT_EQ(ids.lanes[0], 7);
+  EXPECT_EQ(ids.lanes[1], 7);
+  EXPECT_EQ(ids.lanes[2], -1);
+  EXPECT_EQ(ids.lanes[3], -1);
+}
+
 }  // namespace
 }  // namespace semroad

@@ -88,7 +88,10 @@ Result<FrameDetections> OracleDetector::Detect(int64_t t_ns, const cv::Mat&) {
 FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
   FrameDetections out;
   out.t_ns = labels.t_ns;
-  Random random(MixSeed(options_.seed, static_cast<uint64_t>(labels.t_ns)));
+  // One random stream per kind of output, so that what one kind reports does not change the
+  // noise of another.
+  const uint64_t frame_seed = MixSeed(options_.seed, static_cast<uint64_t>(labels.t_ns));
+  Random random(MixSeed(frame_seed, 1));
   const auto group_options = [&](PerceptionGroup g) -> const OracleGroupOptions& {
     return g == PerceptionGroup::kPoles   ? options_.poles
            : g == PerceptionGroup::kSigns ? options_.signs
@@ -128,6 +131,7 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
   }
 
   // Lanes: each contour's visible samples, split where something hides them.
+  random = Random(MixSeed(frame_seed, 2));
   std::vector<std::pair<int, int>> lane_of_detection;  // (instance id, detection id)
   const OracleGroupOptions& ls = options_.lane_samples;
   for (const LaneLabel& l : labels.lanes) {
@@ -152,6 +156,7 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
   }
 
   // Corner pairs: both corners of one end of a dash in view.
+  random = Random(MixSeed(frame_seed, 3));
   const OracleGroupOptions& lc = options_.lane_corners;
   for (size_t i = 0; i < labels.corners.size(); ++i) {
     const CornerLabel& a = labels.corners[i];

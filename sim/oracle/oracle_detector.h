@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/eval/perception_eval.h"
 #include "core/geometry/random.h"
 #include "core/perception/detector.h"
 #include "sim/raycast/labeler.h"
@@ -25,10 +26,11 @@ struct OracleOptions {
   OracleGroupOptions ground{1.077 / 1.1774};
   OracleGroupOptions lane_samples{0.524 / 1.1774};
   OracleGroupOptions lane_corners{0.717 / 1.1774};
-  double confusion = 0.0;         // share of objects reported with a wrong class of their group
-  int min_visible_px = 30;        // smaller objects are not detectable
-  int min_visible_keypoints = 2;  // nor objects with fewer keypoints in view
-  int min_lane_samples = 4;       // nor shorter pieces of lane contour
+  double confusion = 0.0;  // share of objects reported with a wrong class of their group
+  // What is detectable at all: what the evaluation asks a detector for.
+  int min_visible_px = PerceptionEvalOptions{}.min_visible_px;
+  int min_visible_keypoints = PerceptionEvalOptions{}.min_visible_keypoints;
+  int min_lane_samples = PerceptionEvalOptions{}.min_lane_samples;
   uint64_t seed = 1;
   std::string Check() const;
 };
