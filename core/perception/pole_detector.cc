@@ -290,6 +290,8 @@ std::string PoleDetectorOptions::Check() const {
   if (!(min_head_contrast > 0.0)) return "min_head_contrast: expected > 0";
   if (!(min_edge_px >= 4)) return "min_edge_px: expected at least 4";
   if (!(min_width_m > 0.0 && max_width_m > min_width_m)) return "widths: expected 0 < min < max";
+  if (!(min_cut_lamp_width_m > 0.0 && max_cut_lamp_width_m > min_cut_lamp_width_m))
+    return "cut lamp widths: expected 0 < min < max";
   if (!(max_sign_height_m < min_light_height_m && min_light_height_m < min_lamp_height_m &&
         min_lamp_height_m < max_height_m))
     return "heights: expected sign < light < lamp < max";
@@ -674,6 +676,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     size_t left, right;
     int v0, v1;
     double score;
+    std::vector<size_t> above;  // the runs of the pieces above joined to it
   };
   std::vector<Pair> pairs;
   constexpr double kMaxGapPx = 30.0;
@@ -690,7 +693,44 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       const double mid = 0.5 * (std::max(l.v0, r.v0) + std::min(l.v1, r.v1));
       const double gap = r.U(mid) - l.U(mid);
       if (gap < 1.0 || gap > kMaxGapPx || std::abs(l.b - r.b) > 0.06) continue;
-      pairs.push_back({i, j, v0, v1, overlap - 2.0 * gap});
+      pairs.push_back({i, j, v0, v1, overlap - 2.0 * gap, {}});
+    }
+  }
+  // A pole before changing backgrounds (sky, a facade, a tree, grass) shows as pieces in one
+  // column, each where it differs from what lies behind: pieces above a pair, on its line and
+  // as wide, join it (it gives the base, they the top), nearest first. Only a pole passed close
+  // by, its top cut by the image, is taken so (below): taken everywhere, the joins added twice
+  // as many false poles as true ones (every fourth frame of summer_noon and hills: 178 and 80).
+  {
+    const auto centre = [&](const Pair& p, double v) {
+      return 0.5 * (runs[p.left].U(v) + runs[p.right].U(v));
+    };
+    const auto width = [&](const Pair& p, double v) {
+      return runs[p.right].U(v) - runs[p.left].U(v);
+    };
+    const size_t n = pairs.size();
+    for (size_t i = 0; i < n; ++i) {
+      Pair joined = pairs[i];
+      const double w = width(pairs[i], pairs[i].v1);
+      const double tolerance = std::max(1.5, 0.25 * w);
+      for (;;) {
+        const Pair* next = nullptr;
+        for (size_t j = 0; j < n; ++j) {
+          const Pair& q = pairs[j];
+          const double v = 0.5 * (q.v0 + q.v1);
+          if (q.v1 >= joined.v0 || (next && q.v1 <= next->v1) ||
+              std::abs(centre(q, v) - centre(pairs[i], v)) > tolerance ||
+              std::abs(width(q, v) - w) > tolerance)
+            continue;
+          next = &q;
+        }
+        if (!next) break;
+        joined.v0 = next->v0;
+        joined.score += next->score;
+        joined.above.push_back(next->left);
+        joined.above.push_back(next->right);
+      }
+      if (!joined.above.empty()) pairs.push_back(std::move(joined));
     }
   }
   std::sort(pairs.begin(), pairs.end(),
@@ -704,7 +744,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     std::sort(lines.begin(), lines.end(),
               [](const EdgeRun& x, const EdgeRun& y) { return x.length() > y.length(); });
     for (const EdgeRun& line : lines) {
-      pairs.push_back({runs.size(), runs.size(), line.v0, line.v1, 0.0});
+      pairs.push_back({runs.size(), runs.size(), line.v0, line.v1, 0.0, {}});
       runs.push_back(line);
     }
   }
@@ -719,7 +759,9 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   const double camera_height = T_body_cam_.translation().z();
 
   for (const Pair& pair : pairs) {
-    if (used[pair.left] || used[pair.right]) continue;
+    if (used[pair.left] || used[pair.right] ||
+        std::any_of(pair.above.begin(), pair.above.end(), [&](size_t i) { return used[i]; }))
+      continue;
     const EdgeRun &l = runs[pair.left], &r = runs[pair.right];
     const auto centre_u = [&](double v) { return 0.5 * (l.U(v) + r.U(v)); };
     const double v_base = pair.v1 + 0.5, v_top = pair.v0 - 0.5;
@@ -741,9 +783,14 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       width_m = options_.stout_pole_width_m;
       if (depth > options_.max_distance_m) continue;
     }
-    // A top cut by the frame's border is not the pole's: its head and arm are out of view.
-    if (const auto top_px = ImagePixel({centre_u(v_top), v_top}); !top_px || top_px->y() < 2.0)
+    // A top cut by the frame's border is not the pole's: its head and arm are out of view, and
+    // only a stout pole on the ground, by its width, tells what it is.
+    const auto top_px = ImagePixel({centre_u(v_top), v_top});
+    const bool top_cut = !top_px || top_px->y() < 2.0;
+    if (top_cut && (thin || !base_seen || width_m < options_.min_cut_lamp_width_m ||
+                    width_m > options_.max_cut_lamp_width_m))
       continue;
+    if (!pair.above.empty() && !top_cut) continue;
     // A hidden base stands where the ground lies at the pole's distance.
     const double v_bottom = base_seen ? v_base : std::max(v_base, cy_ + camera_height * f_ / depth);
     height_m = (v_bottom - v_top) * depth / f_;
@@ -773,8 +820,10 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     std::optional<Eigen::Vector2d> lamp_head;
     Eigen::Vector3d signal_head = Eigen::Vector3d::Zero();
     std::optional<Panel> panel;
-    if (base_seen && height_m <= options_.max_sign_height_m &&
-        width_m <= options_.max_sign_width_m) {
+    if (top_cut) {
+      cls = SemanticClass::kStreetLamp;
+    } else if (base_seen && height_m <= options_.max_sign_height_m &&
+               width_m <= options_.max_sign_width_m) {
       // Thin lines under a sign's face were taken by DetectSignFaces; others are not signs.
       if (thin) continue;
       panel = FindPanel(level, hsv, centre_u(v_top), v_top, 0.85 * f_ / depth);
@@ -808,6 +857,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       continue;
     }
     used[pair.left] = used[pair.right] = true;
+    for (const size_t i : pair.above) used[i] = true;
     const double u_mid = centre_u(0.5 * (pair.v0 + pair.v1));
     if (std::any_of(found.begin(), found.end(), [&](const Eigen::Vector3d& f) {
           return std::abs(f.x() - u_mid) < 4.0 &&
@@ -832,9 +882,11 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     if (base_seen) add(0, {centre_u(v_base), v_base});
 
     if (cls == SemanticClass::kStreetLamp) {
-      add(1, {centre_u(v_top), v_top});
-      // The keypoint is the head's underside.
-      add(2, *lamp_head + Eigen::Vector2d(0.0, 0.08 * f_ / depth));
+      if (!top_cut) {
+        add(1, {centre_u(v_top), v_top});
+        // The keypoint is the head's underside.
+        add(2, *lamp_head + Eigen::Vector2d(0.0, 0.08 * f_ / depth));
+      }
     } else if (cls == SemanticClass::kTrafficLight) {
       add(1, {centre_u(v_top), v_top});
       {

@@ -117,20 +117,30 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
-// The sign group of the pole detector on `times` of a seasons drive, printed.
-GroupStats JudgeSigns(const std::string& drive, const std::vector<double>& times) {
+// One group of the pole detector on `times` of a drive, printed.
+GroupStats JudgePoleDetector(const std::string& scenario_file,
+                             const std::string& drive,
+                             const std::vector<double>& times,
+                             PerceptionGroup group) {
   std::unique_ptr<PoleDetector> poles;
   const PerceptionEvaluator evaluator = JudgeOnDrive(
-      "scenarios/seasons.yaml", drive, times,
+      scenario_file, drive, times,
       [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
         if (!poles)
           poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
         poles->Detect(image, out);
       });
-  const GroupStats sign = evaluator.overall()[static_cast<int>(PerceptionGroup::kSigns)];
-  std::printf("signs: %ld true, %ld false, %ld missed\n", static_cast<long>(sign.true_positives),
-              static_cast<long>(sign.false_positives), static_cast<long>(sign.false_negatives));
-  return sign;
+  const GroupStats g = evaluator.overall()[static_cast<int>(group)];
+  std::printf("%s: %ld true, %ld false, %ld missed; within 20 m %ld of %ld\n",
+              PerceptionGroupName(group), static_cast<long>(g.true_positives),
+              static_cast<long>(g.false_positives), static_cast<long>(g.false_negatives),
+              static_cast<long>(g.found_by_distance[0] + g.found_by_distance[1]),
+              static_cast<long>(g.asked_by_distance[0] + g.asked_by_distance[1]));
+  return g;
+}
+
+GroupStats JudgeSigns(const std::string& drive, const std::vector<double>& times) {
+  return JudgePoleDetector("scenarios/seasons.yaml", drive, times, PerceptionGroup::kSigns);
 }
 
 // At dusk in autumn the town's tree crowns are yellow, round blobs on trunks, above the
@@ -159,6 +169,21 @@ TEST(ImageDetectorTest, SignPolesInTheRainAreFollowedDownToTheirBase) {
   const GroupStats sign = JudgeSigns("rain_day", times);
   EXPECT_GE(sign.true_positives, 2);
   EXPECT_LE(sign.false_positives, 1);
+}
+
+// A lamp passed close by shows its pole from the ground up, its top, arm and head above the
+// image, and before changing backgrounds (grass, a facade, a tree, the sky) in pieces: it is
+// reported by its base, the pieces of one column and width joined. 16 frames as a lamp comes
+// from 30 m to 3 m: without the rule the detector found no lamp of the 8 labelled within 20 m
+// (10 true poles, 2 false in all), with it 4 (14 true, the same 2 false). 3 are required within
+// 20 m; the 2 false poles (found either way) are allowed.
+TEST(ImageDetectorTest, LampsPassedCloseByAreReportedByTheirBase) {
+  std::vector<double> times;
+  for (double t = 23.0; t < 26.2; t += 0.2) times.push_back(t);
+  const GroupStats poles =
+      JudgePoleDetector("scenarios/town_loop.yaml", "map_summer", times, PerceptionGroup::kPoles);
+  EXPECT_GE(poles.found_by_distance[0] + poles.found_by_distance[1], 3);
+  EXPECT_LE(poles.false_positives, 2);
 }
 
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
