@@ -764,8 +764,26 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       continue;
     const EdgeRun &l = runs[pair.left], &r = runs[pair.right];
     const auto centre_u = [&](double v) { return 0.5 * (l.U(v) + r.U(v)); };
-    const double v_base = pair.v1 + 0.5, v_top = pair.v0 - 0.5;
     const bool thin = pair.left >= first_line;
+    // Where the pole's background changes (a facade or a tree above grass) its edges may stop
+    // and go on a few rows lower, in another run of either edge: a run on one of its edge lines
+    // that starts within a quarter of the pole's length so far below carries the base on.
+    double v_low = pair.v1;
+    for (bool longer = !thin; longer;) {
+      longer = false;
+      const auto begin =
+          std::lower_bound(runs.begin(), runs.begin() + first_line, l.U(v_low) - 2.0,
+                           [](const EdgeRun& run, double u) { return run.mean_u() < u; });
+      for (auto run = begin; run != runs.begin() + first_line && run->mean_u() <= r.U(v_low) + 2.0;
+           ++run) {
+        if (run->v1 <= v_low || run->v0 > v_low + 3.0 + 0.25 * (v_low - pair.v0)) continue;
+        const double u = run->U(run->v0);
+        if (std::abs(u - l.U(run->v0)) > 1.5 && std::abs(u - r.U(run->v0)) > 1.5) continue;
+        v_low = run->v1;
+        longer = true;
+      }
+    }
+    const double v_base = v_low + 0.5, v_top = pair.v0 - 0.5;
     const double width_px = r.U(0.5 * (pair.v0 + pair.v1)) - l.U(0.5 * (pair.v0 + pair.v1));
     // The base on the flat road gives the distance ahead, then the pole's size in metres. A
     // hidden base (behind a vehicle or a wall, or lost in fog) ends the edges too high, and the

@@ -173,17 +173,20 @@ TEST(ImageDetectorTest, SignPolesInTheRainAreFollowedDownToTheirBase) {
 
 // A lamp passed close by shows its pole from the ground up, its top, arm and head above the
 // image, and before changing backgrounds (grass, a facade, a tree, the sky) in pieces: it is
-// reported by its base, the pieces of one column and width joined. 16 frames as a lamp comes
-// from 30 m to 3 m: without the rule the detector found no lamp of the 8 labelled within 20 m
-// (10 true poles, 2 false in all), with it 4 (14 true, the same 2 false). 3 are required within
-// 20 m; the 2 false poles (found either way) are allowed.
+// reported by its base, the pieces of one column and width joined, and its edges followed down
+// past a change of background to the base. Four frames of each of eight lamps passing within
+// 20 m (36 labels there): the detector found 2 of them without these rules, 10 with the cut
+// top and the joined pieces, 16 with the base followed down too (7 false poles in all three).
+// 13 are required; 8 false poles allowed.
 TEST(ImageDetectorTest, LampsPassedCloseByAreReportedByTheirBase) {
   std::vector<double> times;
-  for (double t = 23.0; t < 26.2; t += 0.2) times.push_back(t);
+  for (const double pass : {18.1, 24.5, 30.3, 38.3, 46.3, 51.3, 57.2, 64.8}) {
+    for (int k = 0; k < 4; ++k) times.push_back(pass + 0.4 * k);
+  }
   const GroupStats poles =
       JudgePoleDetector("scenarios/town_loop.yaml", "map_summer", times, PerceptionGroup::kPoles);
-  EXPECT_GE(poles.found_by_distance[0] + poles.found_by_distance[1], 3);
-  EXPECT_LE(poles.false_positives, 2);
+  EXPECT_GE(poles.found_by_distance[0] + poles.found_by_distance[1], 13);
+  EXPECT_LE(poles.false_positives, 8);
 }
 
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
