@@ -767,9 +767,20 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const bool thin = pair.left >= first_line;
     // Where the pole's background changes (a facade or a tree above grass) its edges may stop
     // and go on a few rows lower, in another run of either edge: a run on one of its edge lines
-    // that starts within a quarter of the pole's length so far below carries the base on.
+    // that starts within a quarter of the pole's length so far below carries the base on. Not
+    // under what already reads as a sign pole (thin, short, on the ground), and a pole followed
+    // down is no sign pole: otherwise panels are sought at the wrong size (every fourth frame
+    // of winter, rain and night: sign precision 95.8 -> 90.0 %).
+    const auto sign_like = [&] {
+      const double v = pair.v1 + 0.5;
+      if (v < cy_ + 3.0) return false;
+      const double depth = camera_height * f_ / (v - cy_);
+      return depth <= options_.max_distance_m &&
+             (r.U(v) - l.U(v)) * depth / f_ <= options_.max_sign_width_m &&
+             (v - pair.v0 + 0.5) * depth / f_ <= options_.max_sign_height_m;
+    };
     double v_low = pair.v1;
-    for (bool longer = !thin; longer;) {
+    for (bool longer = !thin && !sign_like(); longer;) {
       longer = false;
       const auto begin =
           std::lower_bound(runs.begin(), runs.begin() + first_line, l.U(v_low) - 2.0,
@@ -842,8 +853,9 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       cls = SemanticClass::kStreetLamp;
     } else if (base_seen && height_m <= options_.max_sign_height_m &&
                width_m <= options_.max_sign_width_m) {
-      // Thin lines under a sign's face were taken by DetectSignFaces; others are not signs.
-      if (thin) continue;
+      // Thin lines under a sign's face were taken by DetectSignFaces; others are not signs, nor
+      // a pole that reads as one only with its base followed down.
+      if (thin || v_low > pair.v1) continue;
       panel = FindPanel(level, hsv, centre_u(v_top), v_top, 0.85 * f_ / depth);
       if (!panel) continue;
       cls = SemanticClass::kSignPole;
