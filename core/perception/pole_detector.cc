@@ -771,10 +771,14 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     // under what already reads as a sign pole (thin, short, on the ground), and a pole followed
     // down is no sign pole: otherwise panels are sought at the wrong size (every fourth frame
     // of winter, rain and night: sign precision 95.8 -> 90.0 %).
+    // The distance of a base at row v on the flat road (none near the horizon).
+    const auto road_depth = [&](double v) {
+      return v >= cy_ + 3.0 ? camera_height * f_ / (v - cy_)
+                            : std::numeric_limits<double>::infinity();
+    };
     const auto sign_like = [&] {
       const double v = pair.v1 + 0.5;
-      if (v < cy_ + 3.0) return false;
-      const double depth = camera_height * f_ / (v - cy_);
+      const double depth = road_depth(v);
       return depth <= options_.max_distance_m &&
              (r.U(v) - l.U(v)) * depth / f_ <= options_.max_sign_width_m &&
              (v - pair.v0 + 0.5) * depth / f_ <= options_.max_sign_height_m;
@@ -800,8 +804,7 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     // hidden base (behind a vehicle or a wall, or lost in fog) ends the edges too high, and the
     // pole comes out too far, wide and tall: its width then gives the distance, at a stout
     // pole's, and it reaches down to the ground there.
-    double depth = v_base >= cy_ + 3.0 ? camera_height * f_ / (v_base - cy_)
-                                       : std::numeric_limits<double>::infinity();
+    double depth = road_depth(v_base);
     double width_m = width_px * depth / f_, height_m = (v_base - v_top) * depth / f_;
     bool base_seen = true;
     if (depth > options_.max_distance_m || height_m > options_.max_height_m ||
