@@ -44,6 +44,7 @@ add_library(semroad_core
   mapping/reidentification.cc
   mapping/semantic_landmarks.cc
   mapping/spline_initialization.cc
+  perception/components.cc
   perception/ground_view.cc
   perception/ground_sign_detector.cc
   perception/image_detector.cc
@@ -69,6 +70,7 @@ if(SEMROAD_BUILD_TESTS)
     eval/map_error_view_test.cc
     eval/perception_eval_test.cc
     eval/world_surfaces_test.cc
+    perception/components_test.cc
     perception/point_features_test.cc
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc

@@ -8,6 +8,7 @@
 
 #include "core/common/check.h"
 #include "core/geometry/marking_shapes.h"
+#include "core/perception/components.h"
 
 namespace semroad {
 namespace {
@@ -234,9 +235,8 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
                    cv::getStructuringElement(cv::MORPH_RECT, {window, window}));
   cv::threshold(contrast, paint, options_.min_contrast_dn, 255, cv::THRESH_BINARY);
   paint &= seen & white;
-  cv::Mat labels, stats, centroids;
-  const int components =
-      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
+  const Components components = LabelComponents(paint);
+  const cv::Mat& labels = components.labels;
 
   // What lies at a ground point: white paint, yellow paint (the centre line), bare asphalt, or
   // something else (a vehicle standing on the road, out of view) that may hide a sign's end.
@@ -281,10 +281,9 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   const int ring_width = 2 * static_cast<int>(std::lround(0.25 / cell)) + 1;
 
   std::vector<GroundRect> bars;
-  for (int k = 1; k < components; ++k) {
-    if (stats.at<int>(k, cv::CC_STAT_AREA) * cell * cell < 0.15) continue;
-    const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-                       stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+  for (int k = 1; k < components.count(); ++k) {
+    if (components.areas[k] * cell * cell < 0.15) continue;
+    const cv::Rect& box = components.boxes[k];
     const cv::Rect roi = (box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
                          cv::Rect(0, 0, paint.cols, paint.rows);
     // The piece's own paint at half its contrast: edges where a blurred step is halfway.

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/check.h"
+#include "core/perception/components.h"
 
 namespace semroad {
 namespace {
@@ -112,20 +113,17 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
                       options_.min_contrast_dn);
   }();
   cv::threshold(top_hat, paint, contrast_dn, 255, cv::THRESH_BINARY);
-  cv::Mat labels, stats, centroids;
-  const int components =
-      cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8, CV_32S);
+  const Components components = LabelComponents(paint);
+  const cv::Mat& labels = components.labels;
 
   const int step_rows =
       std::max(1, static_cast<int>(std::lround(options_.sample_step_m / options_.cell_m)));
-  for (int k = 1; k < components; ++k) {
-    const int top = stats.at<int>(k, cv::CC_STAT_TOP),
-              height = stats.at<int>(k, cv::CC_STAT_HEIGHT);
-    const int left = stats.at<int>(k, cv::CC_STAT_LEFT),
-              width = stats.at<int>(k, cv::CC_STAT_WIDTH);
+  for (int k = 1; k < components.count(); ++k) {
+    const cv::Rect& box = components.boxes[k];
+    const int top = box.y, height = box.height, left = box.x, width = box.width;
     const double length_m = height * options_.cell_m;
     if (length_m < options_.min_length_m) continue;
-    const double mean_width_m = stats.at<int>(k, cv::CC_STAT_AREA) * options_.cell_m / height;
+    const double mean_width_m = components.areas[k] * options_.cell_m / height;
     // Yellow paint (centre lines) may be two lines seen as one.
     const bool yellow = [&] {
       int yellow_cells = 0;
@@ -136,7 +134,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
           yellow_cells += hsv[0] >= 15 && hsv[0] <= 35 && hsv[1] >= 60 ? 1 : 0;
         }
       }
-      return yellow_cells > stats.at<int>(k, cv::CC_STAT_AREA) / 2;
+      return yellow_cells > components.areas[k] / 2;
     }();
     const double max_width_m =
         yellow ? options_.max_double_line_width_m : options_.max_paint_width_m;

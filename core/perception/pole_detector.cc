@@ -5,10 +5,12 @@
 #include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 #include <vector>
 
 #include "core/common/check.h"
 #include "core/geometry/marking_shapes.h"
+#include "core/perception/components.h"
 
 namespace semroad {
 namespace {
@@ -43,8 +45,10 @@ struct EdgeRun {
 // crosses a column, or where the background is as grey as the pole): the same column within
 // 1.2 px. Runs are looked up by column, so that this stays linear in their number.
 std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
-  std::sort(runs.begin(), runs.end(),
-            [](const EdgeRun& x, const EdgeRun& y) { return x.v0 < y.v0; });
+  // A total order, so that the joins do not depend on the order the runs were found in.
+  std::sort(runs.begin(), runs.end(), [](const EdgeRun& x, const EdgeRun& y) {
+    return std::tie(x.v0, x.v1, x.su, x.sign) < std::tie(y.v0, y.v1, y.su, y.sign);
+  });
   std::map<int, std::vector<size_t>> by_column;  // each in order of v0
   for (size_t i = 0; i < runs.size(); ++i)
     by_column[static_cast<int>(std::lround(runs[i].mean_u()))].push_back(i);
@@ -89,61 +93,102 @@ std::vector<EdgeRun> JoinRuns(std::vector<EdgeRun> runs, int min_length) {
 }
 
 // `gx` is a signed response along rows (CV_16S): an edge's gradient or a thin line's ridge.
+// Its row-wise maxima of each sign, 8-connected from row to row, are the runs' pixels. Two
+// maxima of one row are never side by side (one of them is not a maximum), so a component joins
+// rows only; the maxima are few, and are labelled by union-find over them rather than over the
+// image (six labellings of the whole image took a fifth of a frame's perception).
 std::vector<EdgeRun> UprightRuns(const cv::Mat& gx, int channel, int t, int min_length) {
-  const cv::Mat& gray = gx;  // for its size
-  cv::Mat rising(gray.size(), CV_8U, cv::Scalar(0)), falling(gray.size(), CV_8U, cv::Scalar(0));
-  for (int v = 0; v < gray.rows; ++v) {
+  struct Maximum {
+    int v, u, m;
+    int parent;
+  };
+  std::vector<Maximum> maxima;
+  const auto root = [&](int i) {
+    while (maxima[i].parent != i) i = maxima[i].parent = maxima[maxima[i].parent].parent;
+    return i;
+  };
+  // The maxima of the row above, by column and sign (index + 1, 0 for none).
+  std::vector<int> above[2] = {std::vector<int>(gx.cols, 0), std::vector<int>(gx.cols, 0)};
+  std::vector<int> current[2] = {std::vector<int>(gx.cols, 0), std::vector<int>(gx.cols, 0)};
+  std::vector<int> current_columns, above_columns;
+  for (int v = 0; v < gx.rows; ++v) {
     const int16_t* g = gx.ptr<int16_t>(v);
-    for (int u = 1; u + 1 < gray.cols; ++u) {
+    for (int u = 1; u + 1 < gx.cols; ++u) {
       const int m = std::abs(g[u]);
       if (m < t || m < std::abs(g[u - 1]) || m <= std::abs(g[u + 1])) continue;
-      (g[u] > 0 ? rising : falling).at<uint8_t>(v, u) = 255;
+      const int s = g[u] > 0 ? 0 : 1;
+      const int i = static_cast<int>(maxima.size());
+      maxima.push_back({v, u, m, i});
+      for (int du = -1; du <= 1; ++du) {
+        const int j = above[s][u + du] - 1;
+        if (j < 0) continue;
+        const int a = root(i), b = root(j);
+        if (a != b) maxima[std::max(a, b)].parent = std::min(a, b);
+      }
+      current[s][u] = i + 1;
+      current_columns.push_back(u);
     }
+    for (const int u : above_columns) above[0][u] = above[1][u] = 0;
+    std::swap(above[0], current[0]);
+    std::swap(above[1], current[1]);
+    std::swap(above_columns, current_columns);
+    current_columns.clear();
+  }
+  // Components in order of their first maximum, each with its maxima in raster order.
+  std::vector<std::vector<int>> components;
+  std::vector<int> component_of(maxima.size(), -1);
+  for (size_t i = 0; i < maxima.size(); ++i) {
+    const int r = root(static_cast<int>(i));
+    if (component_of[r] < 0) {
+      component_of[r] = static_cast<int>(components.size());
+      components.emplace_back();
+    }
+    components[component_of[r]].push_back(static_cast<int>(i));
   }
   std::vector<EdgeRun> runs;
-  for (const int sign : {1, -1}) {
-    const cv::Mat& mask = sign > 0 ? rising : falling;
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-    for (int k = 1; k < n; ++k) {
-      const int top = stats.at<int>(k, cv::CC_STAT_TOP), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
-      const int left = stats.at<int>(k, cv::CC_STAT_LEFT), w = stats.at<int>(k, cv::CC_STAT_WIDTH);
-      if (h < 5 || w > 2 + h / 8) continue;
-      // One sub-pixel position per row (the strongest), then least squares u = a + b v.
-      EdgeRun run;
-      run.channel = channel;
-      run.sign = sign;
-      run.v0 = top;
-      run.v1 = top + h - 1;
-      std::vector<Eigen::Vector2d> points;
-      for (int v = top; v < top + h; ++v) {
-        int best = -1, best_m = 0;
-        for (int u = left; u < left + w; ++u) {
-          if (labels.at<int>(v, u) != k) continue;
-          const int m = std::abs(gx.at<int16_t>(v, u));
-          if (m > best_m) {
-            best_m = m;
-            best = u;
-          }
-        }
-        if (best < 1 || best + 1 >= gray.cols) continue;
-        const double l = std::abs(gx.at<int16_t>(v, best - 1)), c = best_m,
-                     r = std::abs(gx.at<int16_t>(v, best + 1));
-        const double den = l - 2 * c + r;
-        const double u = best + (den != 0.0 ? 0.5 * (l - r) / den : 0.0);
-        points.emplace_back(u, v);
-        run.sv += v;
-        run.su += u;
-        run.svv += static_cast<double>(v) * v;
-        run.suv += u * v;
-        run.n += 1;
-      }
-      if (run.n < 4 || !run.Fit()) continue;
-      double rms = 0.0;
-      for (const Eigen::Vector2d& p : points) rms += std::pow(p.x() - run.U(p.y()), 2);
-      if (std::sqrt(rms / run.n) > 0.7) continue;
-      runs.push_back(run);
+  std::vector<Eigen::Vector2d> points;
+  for (const std::vector<int>& component : components) {
+    const Maximum& first = maxima[component.front()];
+    int left = first.u, right = first.u;
+    for (const int i : component) {
+      left = std::min(left, maxima[i].u);
+      right = std::max(right, maxima[i].u);
     }
+    const int top = first.v, h = maxima[component.back()].v - top + 1, w = right - left + 1;
+    if (h < 5 || w > 2 + h / 8) continue;
+    // One sub-pixel position per row (the strongest, the leftmost of equals), then least
+    // squares u = a + b v.
+    EdgeRun run;
+    run.channel = channel;
+    run.sign = gx.at<int16_t>(first.v, first.u) > 0 ? 1 : -1;
+    run.v0 = top;
+    run.v1 = top + h - 1;
+    points.clear();
+    for (size_t k = 0; k < component.size();) {
+      const int v = maxima[component[k]].v;
+      int best = maxima[component[k]].u, best_m = maxima[component[k]].m;
+      for (++k; k < component.size() && maxima[component[k]].v == v; ++k) {
+        if (maxima[component[k]].m > best_m) {
+          best_m = maxima[component[k]].m;
+          best = maxima[component[k]].u;
+        }
+      }
+      const int16_t* g = gx.ptr<int16_t>(v);
+      const double l = std::abs(g[best - 1]), c = best_m, r = std::abs(g[best + 1]);
+      const double den = l - 2 * c + r;
+      const double u = best + (den != 0.0 ? 0.5 * (l - r) / den : 0.0);
+      points.emplace_back(u, v);
+      run.sv += v;
+      run.su += u;
+      run.svv += static_cast<double>(v) * v;
+      run.suv += u * v;
+      run.n += 1;
+    }
+    if (run.n < 4 || !run.Fit()) continue;
+    double rms = 0.0;
+    for (const Eigen::Vector2d& p : points) rms += std::pow(p.x() - run.U(p.y()), 2);
+    if (std::sqrt(rms / run.n) > 0.7) continue;
+    runs.push_back(run);
   }
   return JoinRuns(std::move(runs), min_length);
 }
@@ -394,13 +439,14 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
       colour.at<uint8_t>(v, u) = c;
     }
   }
-  cv::Mat mask = colour > 0, labels, stats, centroids;
+  cv::Mat mask = colour > 0;
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const Components components = LabelComponents(mask);
+  const cv::Mat& labels = components.labels;
   const double camera_height = T_body_cam_.translation().z();
-  for (int k = 1; k < n; ++k) {
-    const int x0 = stats.at<int>(k, cv::CC_STAT_LEFT), y0 = stats.at<int>(k, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+  for (int k = 1; k < components.count(); ++k) {
+    const cv::Rect& blob = components.boxes[k];
+    const int x0 = blob.x, y0 = blob.y, w = blob.width, h = blob.height;
     if (w < 3 || h < 3 || w > 120 || h > 2 * w || w > 2 * h) continue;
     const int x1 = x0 + w - 1, y1 = y0 + h - 1;
     // The face's colour: the most common one in the blob.
