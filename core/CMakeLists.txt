@@ -46,6 +46,7 @@ add_library(semroad_core
   mapping/spline_initialization.cc
   perception/components.cc
   perception/ground_view.cc
+  perception/image_resampler.cc
   perception/ground_sign_detector.cc
   perception/image_detector.cc
   perception/pole_detector.cc
@@ -71,6 +72,7 @@ if(SEMROAD_BUILD_TESTS)
     eval/perception_eval_test.cc
     eval/world_surfaces_test.cc
     perception/components_test.cc
+    perception/image_resampler_test.cc
     perception/point_features_test.cc
     geometry/curve_projection_test.cc
     geometry/geodesy_test.cc

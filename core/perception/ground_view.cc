@@ -33,6 +33,7 @@ GroundView::GroundView(const PinholeRadtanCamera& camera,
     }
   }
   seen_ = map_x_ >= 0.0f;
+  resampler_ = ImageResampler(map_x_, map_y_);
 }
 
 Eigen::Vector2d GroundView::GroundOfCell(double row, double col) const {
@@ -58,10 +59,6 @@ bool GroundView::Sees(int row, int col) const {
   return row >= 0 && row < rows_ && col >= 0 && col < cols_ && map_x_.at<float>(row, col) >= 0.0f;
 }
 
-cv::Mat GroundView::Warp(const cv::Mat& image) const {
-  cv::Mat view;
-  cv::remap(image, view, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  return view;
-}
+cv::Mat GroundView::Warp(const cv::Mat& image) const { return resampler_.Apply(image); }
 
 }  // namespace semroad

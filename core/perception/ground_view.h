@@ -6,6 +6,7 @@
 
 #include "core/geometry/pinhole_camera.h"
 #include "core/geometry/se3.h"
+#include "core/perception/image_resampler.h"
 
 namespace semroad {
 
@@ -55,6 +56,7 @@ class GroundView {
   int rows_ = 0, cols_ = 0;
   cv::Mat map_x_, map_y_;  // image pixel of each cell, -1 outside the image
   cv::Mat seen_;
+  ImageResampler resampler_;
 };
 
 }  // namespace semroad

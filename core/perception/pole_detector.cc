@@ -384,7 +384,7 @@ PoleDetector::PoleDetector(const PinholeRadtanCamera& camera,
       map_y_.at<float>(v, u) = inside ? static_cast<float>(p->y()) : -1.0f;
     }
   }
-  cv::convertMaps(map_x_, map_y_, fixed_map_, fixed_weights_, CV_16SC2);  // faster remapping
+  level_view_ = ImageResampler(map_x_, map_y_);
 }
 
 std::optional<Eigen::Vector2d> PoleDetector::ImagePixel(const Eigen::Vector2d& level_px) const {
@@ -692,11 +692,7 @@ std::optional<PoleDetector::Arm> PoleDetector::TraceArm(const cv::Mat& gray,
   return best;
 }
 
-cv::Mat PoleDetector::LevelView(const cv::Mat& image) const {
-  cv::Mat view;
-  cv::remap(image, view, fixed_map_, fixed_weights_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  return view;
-}
+cv::Mat PoleDetector::LevelView(const cv::Mat& image) const { return level_view_.Apply(image); }
 
 void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const {
   SEMROAD_CHECK(image_bgr.type() == CV_8UC3 && image_bgr.cols == camera_.width &&

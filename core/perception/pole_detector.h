@@ -10,6 +10,7 @@
 #include "core/geometry/pinhole_camera.h"
 #include "core/geometry/se3.h"
 #include "core/perception/detection.h"
+#include "core/perception/image_resampler.h"
 
 namespace semroad {
 
@@ -107,8 +108,8 @@ class PoleDetector {
   PoleDetectorOptions options_;
   double f_ = 0.0, cx_ = 0.0, cy_ = 0.0;  // the level view's pinhole
   int width_ = 0, height_ = 0;
-  cv::Mat map_x_, map_y_;              // image pixel of each level-view pixel
-  cv::Mat fixed_map_, fixed_weights_;  // the same in fixed point
+  cv::Mat map_x_, map_y_;  // image pixel of each level-view pixel
+  ImageResampler level_view_;
 };
 
 }  // namespace semroad

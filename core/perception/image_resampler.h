@@ -1,0 +1,28 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace semroad {
+
+/// A fixed bilinear resampling of images onto another grid (a bird's-eye view, a levelled
+/// view), zero where the grid leaves the image: cv::remap with BORDER_CONSTANT, to the bit.
+/// Faster: OpenCV's remap takes a slow path, a border lookup per pixel, for every grid pixel
+/// whose four neighbours are not all inside the image, and most of a bird's-eye view lies
+/// outside it. The image is resampled from a copy in a frame of zeros instead, which holds the
+/// neighbours of every pixel within half a pixel of the image and of the detectors' "none"
+/// (-1, -1), so that all of them take the fast path.
+class ImageResampler {
+ public:
+  ImageResampler() = default;
+  /// `map_x`, `map_y` (CV_32F): the image pixel of each grid pixel.
+  ImageResampler(const cv::Mat& map_x, const cv::Mat& map_y);
+
+  /// The image resampled onto the grid (any depth and channels cv::remap takes).
+  cv::Mat Apply(const cv::Mat& image) const;
+
+ private:
+  static constexpr int kFrame = 1;  // pixels of zeros around the image
+  cv::Mat xy_, weights_;            // cv::convertMaps' fixed point, in the framed image
+};
+
+}  // namespace semroad

@@ -1,0 +1,35 @@
+#include "core/perception/image_resampler.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+namespace semroad {
+namespace {
+
+// A grid that looks at an image from every side: inside, across its edges (the half pixel
+// beyond the first and last centres), at the detectors' "no pixel" (-1, -1), and far outside.
+TEST(ImageResamplerTest, IsRemapWithAZeroBorderToTheBit) {
+  cv::Mat image(40, 60, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+  cv::Mat map_x(50, 70, CV_32F), map_y(50, 70, CV_32F);
+  cv::RNG rng(5);
+  for (int v = 0; v < map_x.rows; ++v) {
+    for (int u = 0; u < map_x.cols; ++u) {
+      const int kind = rng.uniform(0, 5);
+      map_x.at<float>(v, u) = kind == 0 ? -1.0f : kind == 1 ? -7.0f : rng.uniform(-0.5f, 59.5f);
+      map_y.at<float>(v, u) = kind == 0 ? -1.0f : kind == 1 ? 80.0f : rng.uniform(-0.5f, 39.5f);
+    }
+  }
+  cv::Mat expected;
+  cv::remap(image, expected, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  const cv::Mat resampled = ImageResampler(map_x, map_y).Apply(image);
+  ASSERT_EQ(resampled.size(), expected.size());
+  ASSERT_EQ(resampled.type(), expected.type());
+  cv::Mat differs;
+  cv::compare(resampled.reshape(1), expected.reshape(1), differs, cv::CMP_NE);
+  EXPECT_EQ(cv::countNonZero(differs), 0);
+}
+
+}  // namespace
+}  // namespace semroad
