@@ -59,6 +59,4 @@ bool GroundView::Sees(int row, int col) const {
   return row >= 0 && row < rows_ && col >= 0 && col < cols_ && map_x_.at<float>(row, col) >= 0.0f;
 }
 
-cv::Mat GroundView::Warp(const cv::Mat& image) const { return resampler_.Apply(image); }
-
 }  // namespace semroad

@@ -47,7 +47,11 @@ class GroundView {
   const cv::Mat& seen() const { return seen_; }
 
   /// An image resampled onto the grid (cells outside the image are 0).
-  cv::Mat Warp(const cv::Mat& image) const;
+  cv::Mat Warp(const cv::Mat& image) const { return resampler_.Apply(image); }
+  /// The cells `cells` of Warp(image) (clipped to the grid), from ImageResampler::Frame(image).
+  cv::Mat WarpCells(const cv::Mat& framed, const cv::Rect& cells) const {
+    return resampler_.Apply(framed, cells & cv::Rect(0, 0, cols_, rows_));
+  }
 
  private:
   PinholeRadtanCamera camera_;

@@ -15,11 +15,20 @@ ImageResampler::ImageResampler(const cv::Mat& map_x, const cv::Mat& map_y) {
   cv::add(xy_, cv::Scalar(kFrame, kFrame), xy_);
 }
 
-cv::Mat ImageResampler::Apply(const cv::Mat& image) const {
-  cv::Mat framed, out;
+cv::Mat ImageResampler::Frame(const cv::Mat& image) {
+  cv::Mat framed;
   cv::copyMakeBorder(image, framed, kFrame, kFrame, kFrame, kFrame, cv::BORDER_CONSTANT,
                      cv::Scalar::all(0));
-  cv::remap(framed, out, xy_, weights_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return framed;
+}
+
+cv::Mat ImageResampler::Apply(const cv::Mat& image) const {
+  return Apply(Frame(image), cv::Rect(0, 0, xy_.cols, xy_.rows));
+}
+
+cv::Mat ImageResampler::Apply(const cv::Mat& framed, const cv::Rect& roi) const {
+  cv::Mat out;
+  cv::remap(framed, out, xy_(roi), weights_(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   return out;
 }
 

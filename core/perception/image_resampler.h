@@ -19,6 +19,10 @@ class ImageResampler {
 
   /// The image resampled onto the grid (any depth and channels cv::remap takes).
   cv::Mat Apply(const cv::Mat& image) const;
+  /// Part of the grid (`roi`, inside it) resampled, from the image as Frame gives it: for
+  /// callers that need the view only around what they found.
+  cv::Mat Apply(const cv::Mat& framed, const cv::Rect& roi) const;
+  static cv::Mat Frame(const cv::Mat& image);
 
  private:
   static constexpr int kFrame = 1;  // pixels of zeros around the image

@@ -23,12 +23,19 @@ TEST(ImageResamplerTest, IsRemapWithAZeroBorderToTheBit) {
   }
   cv::Mat expected;
   cv::remap(image, expected, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  const cv::Mat resampled = ImageResampler(map_x, map_y).Apply(image);
-  ASSERT_EQ(resampled.size(), expected.size());
-  ASSERT_EQ(resampled.type(), expected.type());
-  cv::Mat differs;
-  cv::compare(resampled.reshape(1), expected.reshape(1), differs, cv::CMP_NE);
-  EXPECT_EQ(cv::countNonZero(differs), 0);
+  const auto differing = [](const cv::Mat& a, const cv::Mat& b) {
+    EXPECT_EQ(a.size(), b.size());
+    EXPECT_EQ(a.type(), b.type());
+    if (a.size() != b.size() || a.type() != b.type()) return -1;
+    cv::Mat differs;
+    cv::compare(a.reshape(1), b.reshape(1), differs, cv::CMP_NE);
+    return cv::countNonZero(differs);
+  };
+  const ImageResampler resampler(map_x, map_y);
+  EXPECT_EQ(differing(resampler.Apply(image), expected), 0);
+  // A part of the grid, from the framed image.
+  const cv::Rect part(13, 7, 21, 30);
+  EXPECT_EQ(differing(resampler.Apply(ImageResampler::Frame(image), part), expected(part)), 0);
 }
 
 }  // namespace

@@ -83,9 +83,9 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   cv::Mat gray8, gray;
   cv::cvtColor(image_bgr, gray8, cv::COLOR_BGR2GRAY);
   gray8.convertTo(gray, CV_32F);
-  cv::Mat ground, ground_hsv;
-  ground = ground_.Warp(gray8);
-  cv::cvtColor(ground_.Warp(image_bgr), ground_hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat ground = ground_.Warp(gray8);
+  // Colour is looked at only on and beside the pieces of paint found in grey.
+  const cv::Mat framed_bgr = ImageResampler::Frame(image_bgr);
 
   // Paint: brighter than the asphalt beside it, narrower than the top-hat's window (which
   // holds a double centre line whole: further away than about 10 m the gap between its lines
@@ -124,14 +124,22 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const double length_m = height * options_.cell_m;
     if (length_m < options_.min_length_m) continue;
     const double mean_width_m = components.areas[k] * options_.cell_m / height;
+    constexpr int kSideCells = 4;  // the asphalt beside paint, below
+    cv::Mat hsv;
+    const cv::Rect hsv_cells = cv::Rect(left - kSideCells, top, width + 2 * kSideCells, height) &
+                               cv::Rect(0, 0, ground_.cols(), ground_.rows());
+    cv::cvtColor(ground_.WarpCells(framed_bgr, hsv_cells), hsv, cv::COLOR_BGR2HSV);
+    const auto hsv_at = [&](int r, int c) {
+      return hsv.at<cv::Vec3b>(r - hsv_cells.y, c - hsv_cells.x);
+    };
     // Yellow paint (centre lines) may be two lines seen as one.
     const bool yellow = [&] {
       int yellow_cells = 0;
       for (int r = top; r < top + height; ++r) {
         for (int c = left; c < left + width; ++c) {
           if (labels.at<int>(r, c) != k) continue;
-          const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(r, c);
-          yellow_cells += hsv[0] >= 15 && hsv[0] <= 35 && hsv[1] >= 60 ? 1 : 0;
+          const cv::Vec3b h = hsv_at(r, c);
+          yellow_cells += h[0] >= 15 && h[0] <= 35 && h[1] >= 60 ? 1 : 0;
         }
       }
       return yellow_cells > components.areas[k] / 2;
@@ -175,11 +183,10 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         ++paint_count;
       }
       for (int side = 0; side < 2; ++side) {
-        for (int d = 2; d <= 4; ++d) {
+        for (int d = 2; d <= kSideCells; ++d) {
           const int c = side == 0 ? row.first - d : row.last + d;
           if (c < 0 || c >= ground_.cols()) continue;
-          const cv::Vec3b hsv = ground_hsv.at<cv::Vec3b>(row.row, c);
-          side_saturation[side] += hsv[1];
+          side_saturation[side] += hsv_at(row.row, c)[1];
           side_value[side] += ground.at<uint8_t>(row.row, c);
           ++side_count[side];
         }
