@@ -316,14 +316,16 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     // half their bounding rectangle (bars fill it), and lie on bare asphalt: the ring around
     // the piece is dark. Things above the road (vehicles) smear over the ground view and fail.
     const GroundRect extent = FitRect(GroundPoints(ground_, sharp, roi.tl()), cell);
+    if (extent.length < 1.2 || extent.length > 7.0 || extent.width < 0.45 || extent.width > 2.2 ||
+        extent.fill > 0.65 || extent.centre.x() > options_.shape_far_m)
+      continue;  // no shape, cut or not (most pieces are lane lines: the ring below costs)
     cv::Mat ring;
     cv::dilate(piece, ring, cv::getStructuringElement(cv::MORPH_ELLIPSE, {ring_width, ring_width}));
     ring &= ~piece;
     // A piece cut by the border of the view may be any part of a shape.
     const bool cut = cv::countNonZero(ring & ~seen(roi)) > 0;
     ring &= seen(roi);
-    if (extent.length < (cut ? 1.2 : 2.4) || extent.length > 7.0 || extent.width < 0.45 ||
-        extent.width > 2.2 || extent.fill > 0.65 || extent.centre.x() > options_.shape_far_m ||
+    if (extent.length < (cut ? 1.2 : 2.4) ||
         cv::mean(contrast(roi), ring)[0] > options_.max_ring_contrast * half * 2)
       continue;
     const cv::Mat seen_roi = seen(roi);
