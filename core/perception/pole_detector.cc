@@ -441,33 +441,67 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
   }
   cv::Mat mask = colour > 0;
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  const Components components = LabelComponents(mask);
-  const cv::Mat& labels = components.labels;
+  Components components = LabelComponents(mask);
+  cv::Mat& labels = components.labels;
+  // Each face's colour: the most common one in its blob.
+  std::vector<std::array<int, 4>> counts(components.count(), {0, 0, 0, 0});
+  for (int v = 0; v < std::min(horizon + 1, hsv.rows); ++v) {
+    for (int u = 0; u < hsv.cols; ++u) ++counts[labels.at<int>(v, u)][colour.at<uint8_t>(v, u)];
+  }
+  const auto main_colour = [&](int k) {
+    return static_cast<int>(std::max_element(counts[k].begin() + 1, counts[k].end()) -
+                            counts[k].begin());
+  };
+  // A blue face's white symbol (an arrow from its top edge to its bottom) may cut it in two:
+  // blue blobs as tall, side by side over the same rows and less than one of them apart, are
+  // one face.
+  std::vector<cv::Rect>& boxes = components.boxes;
+  for (int a = 1; a < components.count(); ++a) {
+    if (boxes[a].empty() || main_colour(a) != kBlue) continue;
+    for (int b = a + 1; b < components.count(); ++b) {
+      if (boxes[b].empty() || main_colour(b) != kBlue) continue;
+      const cv::Rect &p = boxes[a].x < boxes[b].x ? boxes[a] : boxes[b],
+                     &q = boxes[a].x < boxes[b].x ? boxes[b] : boxes[a];
+      const int gap = q.x - (p.x + p.width);
+      const int rows = std::min(p.y + p.height, q.y + q.height) - std::max(p.y, q.y);
+      const int low = std::min(p.height, q.height), high = std::max(p.height, q.height);
+      if (gap < 0 || gap > std::max(p.width, q.width) || rows < 0.8 * low || high > 1.25 * low)
+        continue;
+      for (int v = boxes[b].y; v < boxes[b].y + boxes[b].height; ++v) {
+        for (int u = boxes[b].x; u < boxes[b].x + boxes[b].width; ++u) {
+          if (labels.at<int>(v, u) == b) labels.at<int>(v, u) = a;
+        }
+      }
+      boxes[a] |= boxes[b];
+      boxes[b] = cv::Rect();
+      for (int c = 0; c < 4; ++c) counts[a][c] += counts[b][c];
+    }
+  }
   const double camera_height = T_body_cam_.translation().z();
   for (int k = 1; k < components.count(); ++k) {
-    const cv::Rect& blob = components.boxes[k];
+    const cv::Rect& blob = boxes[k];
     const int x0 = blob.x, y0 = blob.y, w = blob.width, h = blob.height;
     if (w < 3 || h < 3 || w > 120 || h > 2 * w || w > 2 * h) continue;
     const int x1 = x0 + w - 1, y1 = y0 + h - 1;
-    // The face's colour: the most common one in the blob.
-    int counts[4] = {0, 0, 0, 0};
-    for (int v = y0; v <= y1; ++v) {
-      for (int u = x0; u <= x1; ++u) {
-        if (labels.at<int>(v, u) == k) ++counts[colour.at<uint8_t>(v, u)];
-      }
-    }
-    const int main = static_cast<int>(std::max_element(counts + 1, counts + 4) - counts);
+    const int main = main_colour(k);
     if (main == kYellow && !PointsUp(labels, k, cv::Rect(x0, y0, w, h))) continue;
-    // The pole below: the lowest edge under the face, within its columns. Where the pole's
-    // background changes (sky to grass) its edge may go on in another channel (grey to
-    // saturation, in the haze of rain), past a few rows where it shows in neither: a run in the
-    // same column that starts within half the pole's length so far below the last one goes on.
-    double base_v = -1.0, base_u = 0.5 * (x0 + x1);
+    // The pole below: the lowest edge under the face, within its columns, starting right under
+    // it, or under its centre further down (a thin grey pole before a bright sky shows only
+    // lower, before a fence or grass: summer_noon's, every fourth frame, half the faces 10-30 m
+    // away). Where the pole's background changes (sky to grass) its edge may go on in another
+    // channel (grey to saturation, in the haze of rain), past a few rows where it shows in
+    // neither: a run in the same column that starts within half the pole's length so far below
+    // the last one goes on.
+    const double face_u = 0.5 * (x0 + x1);
+    double base_v = -1.0, base_u = face_u;
     for (bool longer = true; longer;) {
       longer = false;
       for (const Eigen::Vector3d& run : upright_runs) {
         if (run.x() < x0 - 1 || run.x() > x1 + 1 || run.z() <= base_v) continue;
-        const bool under_face = run.y() <= y1 + 1.5 * h + 2 && run.z() >= y1 + 0.5 * h;
+        const bool under_face = (run.y() <= y1 + 1.5 * h + 2 ||
+                                 (std::abs(run.x() - face_u) <= std::max(2.0, 0.25 * w) &&
+                                  run.y() <= y1 + 3.5 * h + 2)) &&
+                                run.z() >= y1 + 0.5 * h;
         const bool goes_on = base_v > 0.0 && std::abs(run.x() - base_u) <= 1.5 &&
                              run.y() <= base_v + 3.0 + 0.5 * (base_v - y1);
         if (!under_face && !goes_on) continue;

@@ -171,6 +171,21 @@ TEST(ImageDetectorTest, SignPolesInTheRainAreFollowedDownToTheirBase) {
   EXPECT_LE(sign.false_positives, 1);
 }
 
+// A sign's face: a thin grey pole below it shows only lower down where its background differs
+// (before a bright sky it does not), and a blue face's white arrow may cut the face in two.
+// Frames as eight summer signs of four kinds pass 10-30 m away (20 labels, others farther or
+// facing away among them): with the pole required right under the face and the face in one
+// piece, the detector found 2 (1 of the 8 within 20 m); with the pole found under the face's
+// centre lower down and the halves of a blue face joined, 9 (7 of 8), none false in both. Six
+// are required, and one false sign allowed.
+TEST(ImageDetectorTest, SignFacesAreFoundWhereTheirPoleShowsOnlyLowerDown) {
+  const std::vector<double> times = {30.2, 30.6, 31.0, 43.4, 54.2,  54.6,  55.0,  66.6,
+                                     67.0, 67.4, 93.4, 93.8, 132.2, 132.6, 133.0, 141.8};
+  const GroupStats sign = JudgeSigns("summer_noon", times);
+  EXPECT_GE(sign.true_positives, 6);
+  EXPECT_LE(sign.false_positives, 1);
+}
+
 // A lamp passed close by shows its pole from the ground up, its top, arm and head above the
 // image, and before changing backgrounds (grass, a facade, a tree, the sky) in pieces: it is
 // reported by its base, the pieces of one column and width joined, and its edges followed down
