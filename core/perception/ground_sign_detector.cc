@@ -72,26 +72,36 @@ std::vector<ShapeTemplate> ArrowAndDiamondTemplates() {
   return out;
 }
 
-// The ground points (metres) of the set cells of a mask laid over the view at `origin` (cell).
-std::vector<cv::Point2f> GroundPoints(const GroundView& view,
-                                      const cv::Mat& mask,
-                                      const cv::Point& origin) {
-  std::vector<cv::Point2f> points;
+// The smallest rectangle around the set cells (each a cell_m square) of a mask laid over the
+// view at `origin` (cell), and how much of it they fill. The rectangle is that of their ground
+// points' hull, whose corners are among each row's first and last cells: only those are
+// passed to OpenCV (a lane line's piece has thousands of cells, two per row of them).
+GroundRect FitCells(const GroundView& view,
+                    const cv::Mat& mask,
+                    const cv::Point& origin,
+                    double cell_m) {
+  std::vector<cv::Point2f> ends;
+  int cells = 0;
+  const auto add = [&](int r, int c) {
+    const Eigen::Vector2d g = view.GroundOfCell(origin.y + r + 0.5, origin.x + c + 0.5);
+    ends.emplace_back(static_cast<float>(g.x()), static_cast<float>(g.y()));
+  };
   for (int r = 0; r < mask.rows; ++r) {
+    const uint8_t* m = mask.ptr<uint8_t>(r);
+    int first = -1, last = -1;
     for (int c = 0; c < mask.cols; ++c) {
-      if (!mask.at<uint8_t>(r, c)) continue;
-      const Eigen::Vector2d g = view.GroundOfCell(origin.y + r + 0.5, origin.x + c + 0.5);
-      points.emplace_back(static_cast<float>(g.x()), static_cast<float>(g.y()));
+      if (!m[c]) continue;
+      if (first < 0) first = c;
+      last = c;
+      ++cells;
     }
+    if (first < 0) continue;
+    add(r, first);
+    if (last != first) add(r, last);
   }
-  return points;
-}
-
-// The smallest rectangle around the cells (each a cell_m square), and how much of it they fill.
-GroundRect FitRect(const std::vector<cv::Point2f>& points, double cell_m) {
   GroundRect rect;
-  if (points.size() < 3) return rect;
-  const cv::RotatedRect r = cv::minAreaRect(points);
+  if (cells < 3) return rect;
+  const cv::RotatedRect r = cv::minAreaRect(ends);
   const double w = r.size.width + cell_m, h = r.size.height + cell_m;
   const double angle = r.angle * M_PI / 180.0;
   Eigen::Vector2d along(std::cos(angle), std::sin(angle));  // the side of size.width
@@ -100,7 +110,7 @@ GroundRect FitRect(const std::vector<cv::Point2f>& points, double cell_m) {
   rect.axis = along;
   rect.length = std::max(w, h);
   rect.width = std::min(w, h);
-  rect.fill = points.size() * cell_m * cell_m / (rect.length * rect.width);
+  rect.fill = cells * cell_m * cell_m / (rect.length * rect.width);
   return rect;
 }
 
@@ -124,18 +134,22 @@ void Rasterize(const GroundView& view,
   }
 }
 
-// Intersection over union of a placed shape and the paint, over the cells the camera sees.
+// Intersection over union of a placed shape and the paint (`paint_cells` of them, all seen),
+// over the cells the camera sees.
 double PlacementIou(const GroundView& view,
                     const GroundSignShape& shape,
                     const Placement& placement,
                     const cv::Mat& paint,
+                    int paint_cells,
                     const cv::Mat& seen,
                     const cv::Point& origin,
                     cv::Mat* scratch) {
   Rasterize(view, shape, placement, origin, scratch);
   cv::bitwise_and(*scratch, seen, *scratch);
-  const int inter = cv::countNonZero(*scratch & paint);
-  const int uni = cv::countNonZero(*scratch | paint);
+  const int shape_cells = cv::countNonZero(*scratch);
+  cv::bitwise_and(*scratch, paint, *scratch);
+  const int inter = cv::countNonZero(*scratch);
+  const int uni = shape_cells + paint_cells - inter;
   return uni > 0 ? static_cast<double>(inter) / uni : 0.0;
 }
 
@@ -304,7 +318,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     cv::morphologyEx(sharp, wide, cv::MORPH_OPEN, bar_element);
     const int bar_count = cv::connectedComponents(wide, bar_labels, 8, CV_32S);
     for (int b = 1; b < bar_count; ++b) {
-      const GroundRect rect = FitRect(GroundPoints(ground_, bar_labels == b, roi.tl()), cell);
+      const GroundRect rect = FitCells(ground_, bar_labels == b, roi.tl(), cell);
       // Far away, one image row covers much ground along x: bars seen across grow deeper.
       const double smear = ground_.RowFootprintM(rect.centre.x()) * std::abs(rect.axis.y());
       if (rect.length >= 1.0 && rect.width >= 0.25 && rect.width <= 0.7 + smear &&
@@ -315,7 +329,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     // Arrows and diamonds: the shape whose placement covers the piece best. They fill at most
     // half their bounding rectangle (bars fill it), and lie on bare asphalt: the ring around
     // the piece is dark. Things above the road (vehicles) smear over the ground view and fail.
-    const GroundRect extent = FitRect(GroundPoints(ground_, sharp, roi.tl()), cell);
+    const GroundRect extent = FitCells(ground_, sharp, roi.tl(), cell);
     if (extent.length < 1.2 || extent.length > 7.0 || extent.width < 0.45 || extent.width > 2.2 ||
         extent.fill > 0.65 || extent.centre.x() > options_.shape_far_m)
       continue;  // no shape, cut or not (most pieces are lane lines: the ring below costs)
@@ -329,6 +343,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
         cv::mean(contrast(roi), ring)[0] > options_.max_ring_contrast * half * 2)
       continue;
     const cv::Mat seen_roi = seen(roi);
+    const int sharp_cells = cv::countNonZero(sharp);  // all seen: of the paint
     cv::Mat scratch(roi.size(), CV_8U);
     struct Candidate {
       const ShapeTemplate* shape;
@@ -347,8 +362,9 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
           Placement p;
           p.heading = heading;
           p.t = extent.centre - (p(t.centroid + Eigen::Vector2d(shift, 0.0)) - p.t);
-          candidates.push_back(
-              {&t, p, PlacementIou(ground_, t.shape, p, sharp, seen_roi, roi.tl(), &scratch)});
+          candidates.push_back({&t, p,
+                                PlacementIou(ground_, t.shape, p, sharp, sharp_cells, seen_roi,
+                                             roi.tl(), &scratch)});
         }
       }
     }
@@ -366,8 +382,8 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
                 p.t[parameter] += sign * step;
               else
                 p.heading += sign * step * 0.4363;  // 0.16 m <-> 4 degrees
-              const double iou =
-                  PlacementIou(ground_, c.shape->shape, p, sharp, seen_roi, roi.tl(), &scratch);
+              const double iou = PlacementIou(ground_, c.shape->shape, p, sharp, sharp_cells,
+                                              seen_roi, roi.tl(), &scratch);
               if (iou <= c.iou) break;
               c.iou = iou;
               c.placement = p;
