@@ -33,7 +33,7 @@ GroundView::GroundView(const PinholeRadtanCamera& camera,
     }
   }
   seen_ = map_x_ >= 0.0f;
-  resampler_ = ImageResampler(map_x_, map_y_);
+  resampler_ = ImageResampler(map_x_, map_y_, cv::Size(camera.width, camera.height));
 }
 
 Eigen::Vector2d GroundView::GroundOfCell(double row, double col) const {

@@ -384,7 +384,7 @@ PoleDetector::PoleDetector(const PinholeRadtanCamera& camera,
       map_y_.at<float>(v, u) = inside ? static_cast<float>(p->y()) : -1.0f;
     }
   }
-  level_view_ = ImageResampler(map_x_, map_y_);
+  level_view_ = ImageResampler(map_x_, map_y_, cv::Size(camera.width, camera.height));
 }
 
 std::optional<Eigen::Vector2d> PoleDetector::ImagePixel(const Eigen::Vector2d& level_px) const {
