@@ -185,6 +185,7 @@ std::vector<SemanticLandmark> CollectClassicalLandmarks(
 
 std::string TriangulationOptions::Check() const {
   if (min_observations < 2) return "min_observations must be >= 2";
+  if (min_ground_observations < 2) return "min_ground_observations must be >= 2";
   if (!(min_parallax_deg > 0.0)) return "min_parallax_deg must be > 0";
   if (!(max_depth_m > 0.0)) return "max_depth_m must be > 0";
   if (!(max_reprojection_px > 0.0)) return "max_reprojection_px must be > 0";
@@ -227,12 +228,13 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
   ParallelFor(static_cast<int>(landmarks->size()), threads, [&](int index) {
     SemanticLandmark& l = (*landmarks)[index];
     l.triangulated = false;
-    if (static_cast<int>(l.observations.size()) < options.min_observations) return;
+    const int min_observations = IsGroundClass(l.semantic_class) ? options.min_ground_observations
+                                                                 : options.min_observations;
+    if (static_cast<int>(l.observations.size()) < min_observations) return;
     // Triangulate, drop the observations that disagree (beyond max_reprojection_px or 3 sigma),
     // and again from the rest.
     std::optional<Eigen::Vector3d> X;
-    for (int round = 0;
-         round < 2 && static_cast<int>(l.observations.size()) >= options.min_observations;
+    for (int round = 0; round < 2 && static_cast<int>(l.observations.size()) >= min_observations;
          ++round) {
       std::vector<SE3> poses;
       std::vector<Eigen::Vector3d> bearings;
@@ -258,7 +260,7 @@ int TriangulateLandmarks(const std::vector<KeyframeState>& keyframes,
       if (all_kept) break;
       X.reset();
     }
-    if (!X || static_cast<int>(l.observations.size()) < options.min_observations) return;
+    if (!X || static_cast<int>(l.observations.size()) < min_observations) return;
     const RefinedPoint refined = RefineByReprojection(keyframes, camera, l.observations, *X);
     if (!(refined.max_sigma_m <= options.max_sigma_m)) return;
     X = refined.p_world;

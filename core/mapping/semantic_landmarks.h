@@ -93,6 +93,12 @@ int DropClassicalOffObjects(const std::vector<KeyframeState>& keyframes,
 
 struct TriangulationOptions {
   int min_observations = 2;
+  // Paint (ground signs, dash corners) needs more keyframes: a detector's false paint (a
+  // crosswalk stripe's corner, a junction's markings taken for an arrow) is often tracked over
+  // two, and triangulates as well as true paint. Whole drives, image detector: landmarks of two
+  // observations were off by more than 0.3 m in 47 % (hills) and 27 % (town_loop), of six or
+  // more in 3 % and 2 %. A pole keeps two: its plane needs every point it has.
+  int min_ground_observations = 3;
   double min_parallax_deg = 1.0;  // between the most different rays
   double max_depth_m = 60.0;      // in the anchor keyframe
   double max_reprojection_px = 4.0;

@@ -60,6 +60,35 @@ TEST(TriangulationTest, KeepsPointsTheKeyframesFixAndDropsTheUncertain) {
   EXPECT_LT((landmarks[1].PointInWorld(drive.keyframes) - far).norm(), 1e-3);
 }
 
+// Paint seen in two keyframes only is not mapped (a detector's false paint is often tracked
+// over two), a pole's point is; from three keyframes on both are.
+TEST(TriangulationTest, PaintNeedsMoreKeyframesThanAPole) {
+  const Drive drive;
+  const Eigen::Vector3d beside(12.0, 3.0, 0.0);
+  const auto seen_in = [&](SemanticClass c, int keyframes) {
+    SemanticLandmark l = drive.Seen(beside);  // from all nine keyframes, 0 to 8
+    l.semantic_class = c;
+    l.observations = keyframes == 2
+                         ? std::vector<KeypointObservation>{l.observations[0], l.observations[8]}
+                         : std::vector<KeypointObservation>{l.observations[0], l.observations[4],
+                                                            l.observations[8]};
+    return l;
+  };
+  std::vector<SemanticLandmark> landmarks = {
+      seen_in(SemanticClass::kStreetLamp, 2), seen_in(SemanticClass::kArrowStraight, 2),
+      seen_in(SemanticClass::kLaneDashed, 2), seen_in(SemanticClass::kArrowStraight, 3),
+      seen_in(SemanticClass::kLaneDashed, 3)};
+  // The first and last keyframes (and the middle one): 23 deg of parallax.
+  TriangulationOptions options;
+  ASSERT_EQ(options.min_ground_observations, 3);
+  EXPECT_EQ(TriangulateLandmarks(drive.keyframes, drive.camera, options, &landmarks), 3);
+  EXPECT_TRUE(landmarks[0].triangulated);
+  EXPECT_FALSE(landmarks[1].triangulated);
+  EXPECT_FALSE(landmarks[2].triangulated);
+  EXPECT_TRUE(landmarks[3].triangulated);
+  EXPECT_TRUE(landmarks[4].triangulated);
+}
+
 TEST(ClassicalLandmarksTest, ACornerBelongsToTheObjectWhoseBoxHeldItMost) {
   // Corner 7 lies in lamp 1's box in keyframes 0-2 and in sign 2's (nearer, in front) in
   // keyframe 3; corner 8 only in sign 2's, described in 7 keyframes of 8.
