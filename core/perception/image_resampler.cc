@@ -55,6 +55,9 @@ cv::Mat ImageResampler::Apply(const cv::Mat& image) const {
 }
 
 cv::Mat ImageResampler::Apply(const cv::Mat& framed, const cv::Rect& roi) const {
+  SEMROAD_CHECK(framed.cols == image_size_.width + 2 * kFrame &&
+                framed.rows == image_size_.height + 2 * kFrame)
+      << "resampler: expected an image from Frame()";
   cv::Mat out;
   cv::remap(framed, out, xy_(roi), weights_(roi), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   return out;

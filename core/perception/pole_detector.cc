@@ -442,7 +442,7 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
   cv::Mat mask = colour > 0;
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   Components components = LabelComponents(mask);
-  cv::Mat& labels = components.labels;
+  const cv::Mat& labels = components.labels;
   // Each face's colour: the most common one in its blob.
   std::vector<std::array<int, 4>> counts(components.count(), {0, 0, 0, 0});
   for (int v = 0; v < std::min(horizon + 1, hsv.rows); ++v) {
@@ -454,7 +454,7 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
   };
   // A blue face's white symbol (an arrow from its top edge to its bottom) may cut it in two:
   // blue blobs as tall, side by side over the same rows and less than one of them apart, are
-  // one face.
+  // one face (its box and colours; the labels are read again for yellow faces only).
   std::vector<cv::Rect>& boxes = components.boxes;
   for (int a = 1; a < components.count(); ++a) {
     if (boxes[a].empty() || main_colour(a) != kBlue) continue;
@@ -467,11 +467,6 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
       const int low = std::min(p.height, q.height), high = std::max(p.height, q.height);
       if (gap < 0 || gap > std::max(p.width, q.width) || rows < 0.8 * low || high > 1.25 * low)
         continue;
-      for (int v = boxes[b].y; v < boxes[b].y + boxes[b].height; ++v) {
-        for (int u = boxes[b].x; u < boxes[b].x + boxes[b].width; ++u) {
-          if (labels.at<int>(v, u) == b) labels.at<int>(v, u) = a;
-        }
-      }
       boxes[a] |= boxes[b];
       boxes[b] = cv::Rect();
       for (int c = 0; c < 4; ++c) counts[a][c] += counts[b][c];
