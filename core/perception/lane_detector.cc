@@ -83,7 +83,16 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
   cv::Mat gray8, gray;
   cv::cvtColor(image_bgr, gray8, cv::COLOR_BGR2GRAY);
   gray8.convertTo(gray, CV_32F);
-  const cv::Mat ground = ground_.Warp(gray8);
+  // Paint is segmented in the brightest channel (HSV's value): yellow paint is as bright there
+  // as white paint, where the grey's weights make it dim (far away at dusk, no brighter than
+  // the asphalt's grain).
+  const cv::Mat ground = [&] {
+    cv::Mat channels[3], value;
+    cv::split(image_bgr, channels);
+    cv::max(channels[0], channels[1], value);
+    cv::max(value, channels[2], value);
+    return ground_.Warp(value);
+  }();
   // Colour is looked at only on and beside the pieces of paint found in grey.
   const cv::Mat framed_bgr = ImageResampler::Frame(image_bgr);
 
@@ -169,8 +178,20 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     for (const Row& row : rows) widths.push_back(row.last - row.first + 1);
     std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
     const int median_width = widths[widths.size() / 2];
+    // Far away one line of a double centre line fades from the paint in some rows: there, rows
+    // one line wide are as steady as those two lines wide.
+    const int single_width = [&] {
+      std::vector<int> narrow;
+      for (int w : widths) {
+        if (w <= median_width / 2 + 1) narrow.push_back(w);
+      }
+      if (!yellow || narrow.empty()) return -100;
+      std::nth_element(narrow.begin(), narrow.begin() + narrow.size() / 2, narrow.end());
+      return narrow[narrow.size() / 2];
+    }();
     const size_t steady = std::count_if(rows.begin(), rows.end(), [&](const Row& row) {
-      return std::abs(row.last - row.first + 1 - median_width) <= 2;
+      const int w = row.last - row.first + 1;
+      return std::abs(w - median_width) <= 2 || std::abs(w - single_width) <= 2;
     });
     if (steady < 0.8 * rows.size()) continue;
     // Paint lies on asphalt: grey (unsaturated) and darker on both sides. Poles seen against
@@ -185,7 +206,8 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       for (int side = 0; side < 2; ++side) {
         for (int d = 2; d <= kSideCells; ++d) {
           const int c = side == 0 ? row.first - d : row.last + d;
-          if (c < 0 || c >= ground_.cols()) continue;
+          // Other paint beside (the second line of a double centre line) is not the asphalt.
+          if (c < 0 || c >= ground_.cols() || paint.at<uint8_t>(row.row, c) != 0) continue;
           side_saturation[side] += hsv_at(row.row, c)[1];
           side_value[side] += ground.at<uint8_t>(row.row, c);
           ++side_count[side];

@@ -14,11 +14,15 @@ namespace semroad::sim {
 struct RenderOptions {
   SceneRenderOptions scene;
   CameraEffectOptions effects;
+  // Each pixel is the mean of supersampling x supersampling rasterized samples: a camera's pixel
+  // integrates the light over its area, so a thin line far away stays a faint line. Sampled
+  // once per pixel, a line thinner than a pixel breaks into dashes (aliasing).
+  int supersampling = 2;
   std::string Check() const;
 };
 
-/// Camera frames of a world: the rasterizer through the ideal pinhole, then the lens and sensor
-/// of the calibrated camera.
+/// Camera frames of a world: the rasterizer through the ideal pinhole (supersampled), then the
+/// lens and sensor of the calibrated camera.
 class FrameRenderer {
  public:
   FrameRenderer(const World& world,
@@ -32,7 +36,12 @@ class FrameRenderer {
                  const std::vector<DynamicObject>& objects,
                  uint64_t noise_seed);
 
-  SceneRenderer& scene() { return scene_; }
+  /// The linear radiance (CV_32FC4) of one pose through the sensor's pinhole (render_camera()):
+  /// drawn at `supersampling` times its resolution and averaged down.
+  cv::Mat RenderPinhole(const SE3& T_world_cam,
+                        const Appearance& appearance,
+                        const std::vector<DynamicObject>& objects);
+
   const CameraSensor& sensor() const { return sensor_; }
   const RenderOptions& options() const { return options_; }
 

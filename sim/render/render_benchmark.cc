@@ -67,10 +67,10 @@ void BM_RenderAndLabel(benchmark::State& state) {
 void BM_RenderStageScene(benchmark::State& state) {
   Setup s(static_cast<int>(state.range(0)));
   size_t k = 0;
-  cv::Mat radiance;
   for (auto _ : state) {
-    s.maker->renderer().scene().Render(s.Camera(k), s.maker->appearance(),
-                                       s.maker->TrafficAt(s.Time(k)), &radiance);
+    const cv::Mat radiance = s.maker->renderer().RenderPinhole(s.Camera(k), s.maker->appearance(),
+                                                               s.maker->TrafficAt(s.Time(k)));
+    benchmark::DoNotOptimize(radiance.data);
     ++k;
   }
   Finish(state, s, k);
@@ -78,8 +78,8 @@ void BM_RenderStageScene(benchmark::State& state) {
 
 void BM_RenderStageSensor(benchmark::State& state) {
   Setup s(static_cast<int>(state.range(0)));
-  cv::Mat radiance;
-  s.maker->renderer().scene().Render(s.Camera(0), s.maker->appearance(), {}, &radiance);
+  const cv::Mat radiance =
+      s.maker->renderer().RenderPinhole(s.Camera(0), s.maker->appearance(), {});
   size_t k = 0;
   for (auto _ : state) {
     cv::Mat image = s.maker->renderer().sensor().Expose(radiance, k);

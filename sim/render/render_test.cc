@@ -21,6 +21,24 @@ SE3 LookingNorth() {
   return T;
 }
 
+// No noise, vignetting or shadows: what the geometry alone draws.
+RenderOptions NoiselessOptions() {
+  RenderOptions options;
+  options.scene.shadow_map_px = 0;
+  options.effects.read_noise_dn = 0.0;
+  options.effects.full_well_dn = 0.0;
+  options.effects.vignetting = 0.0;
+  return options;
+}
+
+// A black sky, lit from the camera.
+Appearance LitFromTheCamera(const SE3& T_world_cam) {
+  Appearance dark;
+  dark.sun_direction_world = T_world_cam.linear() * Eigen::Vector3d(0, 0, -1);
+  dark.sun_radiance = Eigen::Vector3f::Constant(1.0f);
+  return dark;
+}
+
 TEST(RenderTest, MarkersLandWhereTheCalibratedCameraProjectsThem) {
   // Small bright disks facing the camera on a black background, across the whole image
   // (corners included, where the distortion is strongest). Their centroids in the rendered,
@@ -52,16 +70,8 @@ TEST(RenderTest, MarkersLandWhereTheCalibratedCameraProjectsThem) {
       expected.push_back(*camera.Project(p_cam));
     }
   }
-  RenderOptions options;
-  options.scene.shadow_map_px = 0;
-  options.effects.read_noise_dn = 0.0;
-  options.effects.full_well_dn = 0.0;
-  options.effects.vignetting = 0.0;
-  FrameRenderer renderer(world, camera, options);
-  Appearance dark;  // black sky, light from the camera
-  dark.sun_direction_world = T_world_cam.linear() * Eigen::Vector3d(0, 0, -1);
-  dark.sun_radiance = Eigen::Vector3f::Constant(1.0f);
-  const cv::Mat image = renderer.Render({T_world_cam}, dark, {}, 1);
+  FrameRenderer renderer(world, camera, NoiselessOptions());
+  const cv::Mat image = renderer.Render({T_world_cam}, LitFromTheCamera(T_world_cam), {}, 1);
 
   cv::Mat gray, mask, labels, stats, centroids;
   cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
@@ -88,6 +98,63 @@ TEST(RenderTest, MarkersLandWhereTheCalibratedCameraProjectsThem) {
     worst = std::max(worst, best);
   }
   std::printf("markers: worst centroid error %.3f px\n", worst);
+}
+
+TEST(RenderTest, SupersamplingKeepsALineThinnerThanAPixelWhole) {
+  // A white line 0.6 px thick on black, crossing the rows at a slant as a side road's edge far
+  // away does. Sampled once per pixel it is drawn only where it covers a pixel's centre, and
+  // breaks into dashes; a camera's pixel integrates the light over its area, as 2x2 samples
+  // (0.5 px apart, closer than the line is thick) do. Measured at 200 points along the line:
+  // the brightest pixel within 2 px of each.
+  const PinholeRadtanCamera camera = sensors::Ar0144Camera().Scaled(0.5);
+  const SE3 T_world_cam = LookingNorth();
+  constexpr double kDepthM = 10.0, kThicknessPx = 0.6, kSlope = 0.05;
+  const auto on_line = [&](double f, double offset_px) {  // f in [0, 1] along the line
+    const double u = camera.cx + (f - 0.5) * 0.6 * camera.width;
+    const double v = camera.cy + kSlope * (u - camera.cx) + offset_px;
+    return Eigen::Vector3d((u - camera.cx) / camera.fx * kDepthM,
+                           (v - camera.cy) / camera.fy * kDepthM, kDepthM);
+  };
+  World world;
+  Entity e;
+  e.instance_id = 1;
+  e.semantic_class = SemanticClass::kDiamond;  // drawn as white paint
+  e.mesh.AddConvexPolygon(
+      {T_world_cam * on_line(0, -kThicknessPx / 2), T_world_cam * on_line(1, -kThicknessPx / 2),
+       T_world_cam * on_line(1, kThicknessPx / 2), T_world_cam * on_line(0, kThicknessPx / 2)});
+  world.entities.push_back(e);
+  const auto dark_points = [&](int supersampling) {
+    RenderOptions options = NoiselessOptions();
+    options.supersampling = supersampling;
+    FrameRenderer renderer(world, camera, options);
+    cv::Mat gray;
+    cv::cvtColor(renderer.Render({T_world_cam}, LitFromTheCamera(T_world_cam), {}, 1), gray,
+                 cv::COLOR_BGR2GRAY);
+    std::vector<double> brightness;
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::Vector2d p = *camera.Project(on_line(0.02 + 0.96 * i / 199.0, 0.0));
+      double best = 0.0;
+      for (int dv = -2; dv <= 2; ++dv) {
+        for (int du = -2; du <= 2; ++du) {
+          best =
+              std::max<double>(best, gray.at<uint8_t>(static_cast<int>(std::lround(p.y())) + dv,
+                                                      static_cast<int>(std::lround(p.x())) + du));
+        }
+      }
+      brightness.push_back(best);
+    }
+    std::vector<double> sorted = brightness;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    // A gap: darker than a third of the line's median brightness.
+    return std::count_if(brightness.begin(), brightness.end(),
+                         [&](double b) { return b < median / 3.0; });
+  };
+  const int gaps_one = dark_points(1), gaps_2x2 = dark_points(2);
+  std::printf("line 0.6 px thick: %d of 200 points dark with 1 sample per pixel, %d with 2x2\n",
+              gaps_one, gaps_2x2);
+  EXPECT_GT(gaps_one, 15);  // the aliasing supersampling is there for (measured: 29)
+  EXPECT_EQ(gaps_2x2, 0);
 }
 
 class TownFrames : public ::testing::Test {

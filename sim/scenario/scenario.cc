@@ -341,6 +341,7 @@ void ReadRender(MapReader m, Scenario* s) {
   s->labels.threads = r.scene.threads;
   r.scene.shadow_map_px = m.Integer("shadow_map_px", r.scene.shadow_map_px, 0, 8192);
   r.scene.draw_distance_m = m.Number("draw_distance_m", r.scene.draw_distance_m, 20, 5000);
+  r.supersampling = m.Integer("supersampling", r.supersampling, 1, 4);
   r.effects.read_noise_dn = m.Number("read_noise_dn", r.effects.read_noise_dn, 0, 50);
   r.effects.vignetting = m.Number("vignetting", r.effects.vignetting, 0, 0.9);
   r.effects.motion_blur_samples =
