@@ -33,6 +33,12 @@ class GroundView {
   Eigen::Vector2d CellOfGround(const Eigen::Vector2d& xy) const;
   /// The image pixel of a ground point, if it lies in front of the camera.
   std::optional<Eigen::Vector2d> PixelOfGround(const Eigen::Vector2d& xy) const;
+  /// The ground point below the camera: a vertical edge in the world (a facade's, a pole's)
+  /// lies on the grid along a ray from here.
+  Eigen::Vector2d CameraFoot() const {
+    const Eigen::Vector3d p = Inverse(T_cam_body_).translation();
+    return {p.x(), p.y()};
+  }
   /// The ground one image row covers along x at a distance x ahead (on the body's axis): far
   /// away, detail along x is smeared over this.
   double RowFootprintM(double x) const;

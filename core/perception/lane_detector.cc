@@ -64,6 +64,8 @@ std::string LaneDetectorOptions::Check() const {
   if (!(paint_contrast_fraction > 0.0)) return "paint_contrast_fraction: expected > 0";
   if (!(min_dash_gap_m > 0.0)) return "min_dash_gap_m: expected > 0";
   if (!(sample_step_m >= cell_m)) return "sample_step_m: expected at least one cell";
+  if (!(ray_angle_rad >= 0.0 && ray_angle_rad < 0.5)) return "ray_angle_rad: expected 0 to 0.5";
+  if (!(max_ray_offset_m >= 0.0)) return "max_ray_offset_m: expected >= 0";
   return "";
 }
 
@@ -132,7 +134,28 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const int top = box.y, height = box.height, left = box.x, width = box.width;
     const double length_m = height * options_.cell_m;
     if (length_m < options_.min_length_m) continue;
-    const double mean_width_m = components.areas[k] * options_.cell_m / height;
+    // Paint is as wide as it is above half its contrast: a fixed threshold meets a blurred edge
+    // further out the stronger the paint (white paint 0.15 m wide by day measured 0.32-0.42 m).
+    const uint8_t half = [&] {
+      std::vector<uint8_t> peaks;
+      for (int r = top; r < top + height; ++r) {
+        uint8_t peak = 0;
+        for (int c = left; c < left + width; ++c) {
+          if (labels.at<int>(r, c) == k) peak = std::max(peak, top_hat.at<uint8_t>(r, c));
+        }
+        if (peak > 0) peaks.push_back(peak);
+      }
+      std::nth_element(peaks.begin(), peaks.begin() + peaks.size() / 2, peaks.end());
+      return static_cast<uint8_t>(std::max(contrast_dn, 0.5 * peaks[peaks.size() / 2]));
+    }();
+    const auto is_paint = [&](int r, int c) {
+      return labels.at<int>(r, c) == k && top_hat.at<uint8_t>(r, c) >= half;
+    };
+    int paint_cells = 0;
+    for (int r = top; r < top + height; ++r) {
+      for (int c = left; c < left + width; ++c) paint_cells += is_paint(r, c) ? 1 : 0;
+    }
+    const double mean_width_m = paint_cells * options_.cell_m / height;
     constexpr int kSideCells = 4;  // the asphalt beside paint, below
     cv::Mat hsv;
     const cv::Rect hsv_cells = cv::Rect(left - kSideCells, top, width + 2 * kSideCells, height) &
@@ -146,36 +169,46 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       int yellow_cells = 0;
       for (int r = top; r < top + height; ++r) {
         for (int c = left; c < left + width; ++c) {
-          if (labels.at<int>(r, c) != k) continue;
+          if (!is_paint(r, c)) continue;
           const cv::Vec3b h = hsv_at(r, c);
           yellow_cells += h[0] >= 15 && h[0] <= 35 && h[1] >= 60 ? 1 : 0;
         }
       }
-      return yellow_cells > components.areas[k] / 2;
+      return yellow_cells > paint_cells / 2;
     }();
     const double max_width_m =
         yellow ? options_.max_double_line_width_m : options_.max_paint_width_m;
     if (mean_width_m < options_.min_paint_width_m || mean_width_m > max_width_m) continue;
-    // The stripe's edges row by row (cell boundaries), where it is one narrow run.
+    // The stripe's edges row by row (cell boundaries), where it is one narrow run; its width
+    // is that above half the paint's contrast.
     struct Row {
-      int row, first, last;
+      int row, first, last, width;
     };
     std::vector<Row> rows;
     for (int r = top; r < top + height; ++r) {
       int first = -1, last = -1;
+      int core_first = -1, core_last = -1;
       for (int c = left; c < left + width; ++c) {
         if (labels.at<int>(r, c) != k) continue;
         if (first < 0) first = c;
         last = c;
+        if (!is_paint(r, c)) continue;
+        if (core_first < 0) core_first = c;
+        core_last = c;
       }
-      if (first >= 0 && (last - first + 1) * options_.cell_m <= max_width_m)
-        rows.push_back({r, first, last});
+      const int core_width = core_first >= 0 ? core_last - core_first + 1 : 0;
+      // Rows of the blurred ends (below half the contrast) have no width; they keep the ends.
+      if (first >= 0 && core_width * options_.cell_m <= max_width_m)
+        rows.push_back({r, first, last, core_width});
     }
     if (rows.size() < 3) continue;
     // Paint has one width along a line: a stripe whose rows vary much is something else (an
     // arrow, a vehicle's edge, a patch of light).
     std::vector<int> widths;
-    for (const Row& row : rows) widths.push_back(row.last - row.first + 1);
+    for (const Row& row : rows) {
+      if (row.width > 0) widths.push_back(row.width);
+    }
+    if (widths.size() < 3) continue;
     std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
     const int median_width = widths[widths.size() / 2];
     // Far away one line of a double centre line fades from the paint in some rows: there, rows
@@ -190,10 +223,22 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       return narrow[narrow.size() / 2];
     }();
     const size_t steady = std::count_if(rows.begin(), rows.end(), [&](const Row& row) {
-      const int w = row.last - row.first + 1;
-      return std::abs(w - median_width) <= 2 || std::abs(w - single_width) <= 2;
+      return std::abs(row.width - median_width) <= 2 || std::abs(row.width - single_width) <= 2;
     });
-    if (steady < 0.8 * rows.size()) continue;
+    if (steady < 0.8 * widths.size()) continue;
+    // A vertical edge (a window's frame, a pole, a vehicle's corner) lies on the grid along a
+    // ray from the camera's foot; paint along the road does so only straight ahead.
+    const bool vertical_edge = [&] {
+      const auto centre = [&](const Row& row) {
+        return ground_.GroundOfCell(row.row + 0.5, 0.5 * (row.first + row.last + 1));
+      };
+      const Eigen::Vector2d near = centre(rows.back()), far = centre(rows.front());
+      const Eigen::Vector2d along = (far - near).normalized();
+      const Eigen::Vector2d ray = (0.5 * (near + far) - ground_.CameraFoot()).normalized();
+      return std::abs(near.y() - ground_.CameraFoot().y()) > options_.max_ray_offset_m &&
+             std::abs(along.x() * ray.y() - along.y() * ray.x()) < std::sin(options_.ray_angle_rad);
+    }();
+    if (vertical_edge) continue;
     // Paint lies on asphalt: grey (unsaturated) and darker on both sides. Poles seen against
     // grass, kerbs and vehicles' edges fail this.
     double side_saturation[2] = {0, 0}, side_value[2] = {0, 0}, paint_value = 0;

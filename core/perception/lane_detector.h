@@ -31,9 +31,13 @@ struct LaneDetectorOptions {
   double min_contrast_floor_dn = 8.0;     // what dim frames (rain, dusk) lower it to at most
   double paint_contrast_fraction = 0.25;  // of the frame's brightest paint
   double max_asphalt_saturation = 60.0;   // HSV saturation (0-255) of what paint lies on
-  double sample_step_m = 0.5;             // contour samples along x
-  double corner_far_m = 22.0;             // dash corners further ahead are too small to place
-  double sigma_px = 0.524;                // reported per sample (the paper's median, Table I)
+  // Pieces along a ray from the camera's foot (within this angle) that lie further aside than
+  // this are vertical edges, not paint.
+  double ray_angle_rad = 0.05;
+  double max_ray_offset_m = 2.5;
+  double sample_step_m = 0.5;  // contour samples along x
+  double corner_far_m = 22.0;  // dash corners further ahead are too small to place
+  double sigma_px = 0.524;     // reported per sample (the paper's median, Table I)
   double corner_sigma_px = 0.717;
   std::string Check() const;
 };

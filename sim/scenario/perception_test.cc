@@ -76,6 +76,37 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   EXPECT_LT(corners.median_error_px(), 1.0);
 }
 
+// At dusk the town's facades beside the road are as grey and as dark as asphalt, and their
+// window frames are bright thin stripes on them: on the ground grid a vertical edge lies along a
+// ray from the camera's foot, which paint aside of the car's lane does not. Without that rule
+// the window frames of these frames gave most of the false lane samples.
+TEST(ImageDetectorTest, WindowFramesAtDuskAreNotLanes) {
+  const std::vector<double> times = {32.0, 32.5, 33.0, 44.0, 44.5, 45.0, 46.5};
+  const auto judge = [&](const LaneDetectorOptions& options) {
+    std::unique_ptr<LaneDetector> lanes;
+    const PerceptionEvaluator evaluator =
+        JudgeOnDrive("scenarios/seasons.yaml", "autumn_dusk", times,
+                     [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+                       if (!lanes) {
+                         lanes = std::make_unique<LaneDetector>(scenario.rig.camera,
+                                                                scenario.rig.T_body_cam, options);
+                       }
+                       lanes->Detect(image, out);
+                     });
+    const GroupStats g = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
+    std::printf("lane samples: %ld true, %ld false (ray angle %.3f rad)\n",
+                static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
+                options.ray_angle_rad);
+    return g;
+  };
+  LaneDetectorOptions without_rule;
+  without_rule.ray_angle_rad = 0.0;
+  const GroupStats with = judge({}), without = judge(without_rule);
+  // Measured: false samples 1972 -> 214, true ones 1381 -> 1239.
+  EXPECT_LT(with.false_positives, 0.25 * without.false_positives);
+  EXPECT_GT(with.true_positives, 0.85 * without.true_positives);  // most paint stays
+}
+
 TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   std::vector<double> times;
   for (double t = 1.0; t < 80.0; t += 1.3) times.push_back(t);
