@@ -95,7 +95,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     cv::max(value, channels[2], value);
     return ground_.Warp(value);
   }();
-  // Colour is looked at only on and beside the pieces of paint found in grey.
+  // Colour is looked at only on and beside the pieces of paint found in the value channel.
   const cv::Mat framed_bgr = ImageResampler::Frame(image_bgr);
 
   // Paint: brighter than the asphalt beside it, narrower than the top-hat's window (which
