@@ -65,6 +65,8 @@ std::string LaneDetectorOptions::Check() const {
   if (!(min_dash_gap_m > 0.0)) return "min_dash_gap_m: expected > 0";
   if (!(sample_step_m >= cell_m)) return "sample_step_m: expected at least one cell";
   if (!(ray_angle_rad >= 0.0 && ray_angle_rad < 0.5)) return "ray_angle_rad: expected 0 to 0.5";
+  if (!(min_two_line_rows > 0.0 && min_two_line_rows <= 1.0))
+    return "min_two_line_rows: expected in (0, 1]";
   if (!(max_ray_offset_m >= 0.0)) return "max_ray_offset_m: expected >= 0";
   return "";
 }
@@ -176,8 +178,25 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       }
       return yellow_cells > paint_cells / 2;
     }();
+    // Two lines side by side, where the view resolves them (their colour may be lost in haze):
+    // rows of two runs of paint with asphalt between.
+    const bool two_lines = [&] {
+      int two_run_rows = 0, paint_rows = 0;
+      for (int r = top; r < top + height; ++r) {
+        int runs = 0;
+        bool inside = false;
+        for (int c = left; c < left + width; ++c) {
+          const bool p = is_paint(r, c);
+          runs += p && !inside ? 1 : 0;
+          inside = p;
+        }
+        paint_rows += runs > 0 ? 1 : 0;
+        two_run_rows += runs == 2 ? 1 : 0;
+      }
+      return two_run_rows >= options_.min_two_line_rows * paint_rows;
+    }();
     const double max_width_m =
-        yellow ? options_.max_double_line_width_m : options_.max_paint_width_m;
+        yellow || two_lines ? options_.max_double_line_width_m : options_.max_paint_width_m;
     if (mean_width_m < options_.min_paint_width_m || mean_width_m > max_width_m) continue;
     // The stripe's edges row by row (cell boundaries), where it is one narrow run; its width
     // is that above half the paint's contrast.
@@ -218,7 +237,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       for (int w : widths) {
         if (w <= median_width / 2 + 1) narrow.push_back(w);
       }
-      if (!yellow || narrow.empty()) return -100;
+      if (!(yellow || two_lines) || narrow.empty()) return -100;
       std::nth_element(narrow.begin(), narrow.begin() + narrow.size() / 2, narrow.end());
       return narrow[narrow.size() / 2];
     }();

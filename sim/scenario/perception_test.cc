@@ -76,35 +76,54 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   EXPECT_LT(corners.median_error_px(), 1.0);
 }
 
+// The lane samples of the lane detector with `options` on `times` of a seasons drive, printed.
+GroupStats JudgeLanes(const std::string& drive,
+                      const std::vector<double>& times,
+                      const LaneDetectorOptions& options) {
+  std::unique_ptr<LaneDetector> lanes;
+  const PerceptionEvaluator evaluator =
+      JudgeOnDrive("scenarios/seasons.yaml", drive, times,
+                   [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+                     if (!lanes) {
+                       lanes = std::make_unique<LaneDetector>(scenario.rig.camera,
+                                                              scenario.rig.T_body_cam, options);
+                     }
+                     lanes->Detect(image, out);
+                   });
+  const GroupStats g = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
+  std::printf("lane samples: %ld true, %ld false, recall %.3f\n",
+              static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
+              g.recall());
+  return g;
+}
+
 // At dusk the town's facades beside the road are as grey and as dark as asphalt, and their
 // window frames are bright thin stripes on them: on the ground grid a vertical edge lies along a
 // ray from the camera's foot, which paint aside of the car's lane does not. Without that rule
 // the window frames of these frames gave most of the false lane samples.
 TEST(ImageDetectorTest, WindowFramesAtDuskAreNotLanes) {
   const std::vector<double> times = {32.0, 32.5, 33.0, 44.0, 44.5, 45.0, 46.5};
-  const auto judge = [&](const LaneDetectorOptions& options) {
-    std::unique_ptr<LaneDetector> lanes;
-    const PerceptionEvaluator evaluator =
-        JudgeOnDrive("scenarios/seasons.yaml", "autumn_dusk", times,
-                     [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-                       if (!lanes) {
-                         lanes = std::make_unique<LaneDetector>(scenario.rig.camera,
-                                                                scenario.rig.T_body_cam, options);
-                       }
-                       lanes->Detect(image, out);
-                     });
-    const GroupStats g = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
-    std::printf("lane samples: %ld true, %ld false (ray angle %.3f rad)\n",
-                static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
-                options.ray_angle_rad);
-    return g;
-  };
   LaneDetectorOptions without_rule;
   without_rule.ray_angle_rad = 0.0;
-  const GroupStats with = judge({}), without = judge(without_rule);
-  // Measured: false samples 1972 -> 214, true ones 1381 -> 1239.
+  const GroupStats with = JudgeLanes("autumn_dusk", times, {}),
+                   without = JudgeLanes("autumn_dusk", times, without_rule);
+  // Measured: false samples 1950 -> 214, true ones 1381 -> 1239.
   EXPECT_LT(with.false_positives, 0.25 * without.false_positives);
   EXPECT_GT(with.true_positives, 0.85 * without.true_positives);  // most paint stays
+}
+
+// In the rain's haze the double centre line's yellow fades to the asphalt's saturation: it is
+// not known as yellow, and two lines wide it is too wide for one line of white paint. Where the
+// view resolves its two lines it is known as a double line by them.
+TEST(ImageDetectorTest, ADoubleCentreLineInTheRainIsKnownByItsTwoLines) {
+  const std::vector<double> times = {40.0, 42.0, 44.0, 46.0, 48.0, 50.0};
+  LaneDetectorOptions without_rule;
+  without_rule.min_two_line_rows = 1.0;  // every row two runs: never
+  const GroupStats with = JudgeLanes("rain_day", times, {}),
+                   without = JudgeLanes("rain_day", times, without_rule);
+  // Measured: recall 0.254 -> 0.477, precision 0.763 -> 0.806.
+  EXPECT_GT(with.recall(), without.recall() + 0.1);
+  EXPECT_GT(with.precision(), without.precision() - 0.02);
 }
 
 TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
