@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <vector>
@@ -114,24 +115,41 @@ GroundRect FitCells(const GroundView& view,
   return rect;
 }
 
-// The shape rasterized into cells of a mask laid over the view at `origin`.
-void Rasterize(const GroundView& view,
-               const GroundSignShape& shape,
-               const Placement& placement,
-               const cv::Point& origin,
-               cv::Mat* mask) {
+// The shape rasterized into cells of a mask laid over the view at `origin`: the cells it covers
+// are set, the others of the returned rectangle (clipped to the mask) cleared; cells outside
+// that rectangle are left as they were (the template search rasterizes thousands of
+// placements, each a small part of the mask).
+cv::Rect Rasterize(const GroundView& view,
+                   const GroundSignShape& shape,
+                   const Placement& placement,
+                   const cv::Point& origin,
+                   cv::Mat* mask) {
   constexpr int kShift = 4;  // sub-cell vertex positions, 1/16 cell
-  mask->setTo(0);
+  std::vector<std::vector<cv::Point>> polygons;
+  cv::Point lo(std::numeric_limits<int>::max(), std::numeric_limits<int>::max());
+  cv::Point hi(std::numeric_limits<int>::min(), std::numeric_limits<int>::min());
   for (const auto& piece : shape.pieces) {
-    std::vector<cv::Point> polygon;
+    std::vector<cv::Point>& polygon = polygons.emplace_back();
     for (const Eigen::Vector2d& p : piece) {
       const Eigen::Vector2d cell = view.CellOfGround(placement(p));
       // Cell (r, c) covers [c, c + 1): its centre is at c + 0.5, pixel centres at integers.
-      polygon.emplace_back(static_cast<int>(std::lround((cell.y() - origin.x - 0.5) * 16)),
-                           static_cast<int>(std::lround((cell.x() - origin.y - 0.5) * 16)));
+      const cv::Point& v =
+          polygon.emplace_back(static_cast<int>(std::lround((cell.y() - origin.x - 0.5) * 16)),
+                               static_cast<int>(std::lround((cell.x() - origin.y - 0.5) * 16)));
+      lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
+      hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
     }
-    cv::fillConvexPoly(*mask, polygon, cv::Scalar(255), cv::LINE_8, kShift);
   }
+  // A cell beyond the vertices' rounded extent on each side: the fill never reaches further.
+  const auto floor_cell = [](int v) { return v >> kShift; };  // arithmetic shift: a floor
+  const cv::Rect drawn = cv::Rect(cv::Point(floor_cell(lo.x) - 1, floor_cell(lo.y) - 1),
+                                  cv::Point(floor_cell(hi.x) + 3, floor_cell(hi.y) + 3)) &
+                         cv::Rect(0, 0, mask->cols, mask->rows);
+  if (drawn.empty()) return drawn;
+  (*mask)(drawn).setTo(0);
+  for (const auto& polygon : polygons)
+    cv::fillConvexPoly(*mask, polygon, cv::Scalar(255), cv::LINE_8, kShift);
+  return drawn;
 }
 
 // Intersection over union of a placed shape and the paint (`paint_cells` of them, all seen),
@@ -144,11 +162,17 @@ double PlacementIou(const GroundView& view,
                     const cv::Mat& seen,
                     const cv::Point& origin,
                     cv::Mat* scratch) {
-  Rasterize(view, shape, placement, origin, scratch);
-  cv::bitwise_and(*scratch, seen, *scratch);
-  const int shape_cells = cv::countNonZero(*scratch);
-  cv::bitwise_and(*scratch, paint, *scratch);
-  const int inter = cv::countNonZero(*scratch);
+  const cv::Rect drawn = Rasterize(view, shape, placement, origin, scratch);
+  int shape_cells = 0, inter = 0;
+  for (int r = drawn.y; r < drawn.y + drawn.height; ++r) {
+    const uint8_t* s = scratch->ptr<uint8_t>(r);
+    const uint8_t* v = seen.ptr<uint8_t>(r);
+    const uint8_t* p = paint.ptr<uint8_t>(r);
+    for (int c = drawn.x; c < drawn.x + drawn.width; ++c) {  // the masks are 0 or 255
+      shape_cells += (s[c] & v[c]) >> 7;
+      inter += (s[c] & v[c] & p[c]) >> 7;
+    }
+  }
   const int uni = shape_cells + paint_cells - inter;
   return uni > 0 ? static_cast<double>(inter) / uni : 0.0;
 }
@@ -298,27 +322,35 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   for (int k = 1; k < components.count(); ++k) {
     if (components.areas[k] * cell * cell < 0.15) continue;
     const cv::Rect& box = components.boxes[k];
-    const cv::Rect roi = (box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
-                         cv::Rect(0, 0, paint.cols, paint.rows);
+    const cv::Rect bounds(0, 0, paint.cols, paint.rows);
+    const auto grown = [&](int cells) {
+      return (box + cv::Size(2 * cells, 2 * cells) - cv::Point(cells, cells)) & bounds;
+    };
+    // The piece alone and what bars it holds, in its box and as far beyond as the opening
+    // below reaches (most pieces are lane lines: this is most of the time a frame takes).
+    const cv::Rect near = grown(bar_width + 1);
     // The piece's own paint at half its contrast: edges where a blurred step is halfway.
-    const cv::Mat piece = labels(roi) == k;
+    const cv::Mat near_piece = labels(near) == k;
     std::vector<uint8_t> values;
-    for (int r = 0; r < piece.rows; ++r) {
-      for (int c = 0; c < piece.cols; ++c) {
-        if (piece.at<uint8_t>(r, c)) values.push_back(contrast(roi).at<uint8_t>(r, c));
+    for (int r = 0; r < near.height; ++r) {
+      const uint8_t* m = near_piece.ptr<uint8_t>(r);
+      const uint8_t* v = contrast.ptr<uint8_t>(near.y + r) + near.x;
+      for (int c = 0; c < near.width; ++c) {
+        if (m[c]) values.push_back(v[c]);
       }
     }
     std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
     const double half = std::max(options_.min_contrast_dn, 0.5 * values[values.size() / 2]);
-    cv::Mat sharp = (contrast(roi) >= half) & piece;
+    const cv::Mat near_sharp = (contrast(near) >= half) & near_piece;
 
     // Bars (stop lines, crosswalk stripes): what stays of the piece without its thin lines,
     // straight or curved.
     cv::Mat wide, bar_labels;
-    cv::morphologyEx(sharp, wide, cv::MORPH_OPEN, bar_element);
-    const int bar_count = cv::connectedComponents(wide, bar_labels, 8, CV_32S);
+    cv::morphologyEx(near_sharp, wide, cv::MORPH_OPEN, bar_element);
+    const int bar_count =
+        cv::countNonZero(wide) > 0 ? cv::connectedComponents(wide, bar_labels, 8, CV_32S) : 1;
     for (int b = 1; b < bar_count; ++b) {
-      const GroundRect rect = FitCells(ground_, bar_labels == b, roi.tl(), cell);
+      const GroundRect rect = FitCells(ground_, bar_labels == b, near.tl(), cell);
       // Far away, one image row covers much ground along x: bars seen across grow deeper.
       const double smear = ground_.RowFootprintM(rect.centre.x()) * std::abs(rect.axis.y());
       if (rect.length >= 1.0 && rect.width >= 0.25 && rect.width <= 0.7 + smear &&
@@ -329,10 +361,15 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     // Arrows and diamonds: the shape whose placement covers the piece best. They fill at most
     // half their bounding rectangle (bars fill it), and lie on bare asphalt: the ring around
     // the piece is dark. Things above the road (vehicles) smear over the ground view and fail.
-    const GroundRect extent = FitCells(ground_, sharp, roi.tl(), cell);
+    const GroundRect extent = FitCells(ground_, near_sharp, near.tl(), cell);
     if (extent.length < 1.2 || extent.length > 7.0 || extent.width < 0.45 || extent.width > 2.2 ||
         extent.fill > 0.65 || extent.centre.x() > options_.shape_far_m)
       continue;  // no shape, cut or not (most pieces are lane lines: the ring below costs)
+    // A shape may reach beyond the piece: it is placed in a metre's margin around it.
+    const cv::Rect roi = grown(margin);
+    cv::Mat piece(roi.size(), CV_8U, cv::Scalar(0)), sharp(roi.size(), CV_8U, cv::Scalar(0));
+    near_piece.copyTo(piece(near - roi.tl()));
+    near_sharp.copyTo(sharp(near - roi.tl()));
     cv::Mat ring;
     cv::dilate(piece, ring, cv::getStructuringElement(cv::MORPH_ELLIPSE, {ring_width, ring_width}));
     ring &= ~piece;
@@ -400,6 +437,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     d.semantic_class = best->shape->semantic_class;
     d.score = best->iou;
     // The box of the shape's part in view (a label's box holds the pixels one sees).
+    scratch.setTo(0);
     Rasterize(ground_, best->shape->shape, best->placement, roi.tl(), &scratch);
     scratch &= seen_roi;
     const auto image_box = CellsBox(ground_, scratch, roi.tl());

@@ -138,26 +138,57 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     if (length_m < options_.min_length_m) continue;
     // Paint is as wide as it is above half its contrast: a fixed threshold meets a blurred edge
     // further out the stronger the paint (white paint 0.15 m wide by day measured 0.32-0.42 m).
-    const uint8_t half = [&] {
-      std::vector<uint8_t> peaks;
-      for (int r = top; r < top + height; ++r) {
-        uint8_t peak = 0;
-        for (int c = left; c < left + width; ++c) {
-          if (labels.at<int>(r, c) == k) peak = std::max(peak, top_hat.at<uint8_t>(r, c));
-        }
-        if (peak > 0) peaks.push_back(peak);
+    // One pass over the box: each row's cells of the piece (its span) and its strongest paint.
+    struct Span {
+      int first = -1, last = -1;  // of the piece's cells; -1 where the row has none
+    };
+    std::vector<Span> spans(height);
+    std::vector<uint8_t> peaks;
+    for (int r = top; r < top + height; ++r) {
+      const int* l = labels.ptr<int>(r);
+      const uint8_t* t = top_hat.ptr<uint8_t>(r);
+      Span& span = spans[r - top];
+      uint8_t peak = 0;
+      for (int c = left; c < left + width; ++c) {
+        if (l[c] != k) continue;
+        if (span.first < 0) span.first = c;
+        span.last = c;
+        peak = std::max(peak, t[c]);
       }
-      std::nth_element(peaks.begin(), peaks.begin() + peaks.size() / 2, peaks.end());
-      return static_cast<uint8_t>(std::max(contrast_dn, 0.5 * peaks[peaks.size() / 2]));
-    }();
+      if (peak > 0) peaks.push_back(peak);
+    }
+    std::nth_element(peaks.begin(), peaks.begin() + peaks.size() / 2, peaks.end());
+    const uint8_t half = static_cast<uint8_t>(std::max(contrast_dn, 0.5 * peaks[peaks.size() / 2]));
     const auto is_paint = [&](int r, int c) {
       return labels.at<int>(r, c) == k && top_hat.at<uint8_t>(r, c) >= half;
     };
-    int paint_cells = 0;
+    // The paint of each row: its cells, its runs (two where a double line shows both lines),
+    // the first and last of them (the core, without the blurred edges).
+    struct Core {
+      int first = -1, last = -1, runs = 0;
+    };
+    std::vector<Core> cores(height);
+    int paint_cells = 0, paint_rows = 0, two_run_rows = 0;
     for (int r = top; r < top + height; ++r) {
-      for (int c = left; c < left + width; ++c) paint_cells += is_paint(r, c) ? 1 : 0;
+      const Span& span = spans[r - top];
+      Core& core = cores[r - top];
+      bool inside = false;
+      for (int c = span.first; span.first >= 0 && c <= span.last; ++c) {
+        const bool p = is_paint(r, c);
+        core.runs += p && !inside ? 1 : 0;
+        inside = p;
+        if (!p) continue;
+        ++paint_cells;
+        if (core.first < 0) core.first = c;
+        core.last = c;
+      }
+      paint_rows += core.runs > 0 ? 1 : 0;
+      two_run_rows += core.runs == 2 ? 1 : 0;
     }
     const double mean_width_m = paint_cells * options_.cell_m / height;
+    if (mean_width_m < options_.min_paint_width_m ||
+        mean_width_m > options_.max_double_line_width_m)
+      continue;
     constexpr int kSideCells = 4;  // the asphalt beside paint, below
     cv::Mat hsv;
     const cv::Rect hsv_cells = cv::Rect(left - kSideCells, top, width + 2 * kSideCells, height) &
@@ -166,11 +197,15 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const auto hsv_at = [&](int r, int c) {
       return hsv.at<cv::Vec3b>(r - hsv_cells.y, c - hsv_cells.x);
     };
+    // Two lines side by side, where the view resolves them (their colour may be lost in haze):
+    // rows of two runs of paint with asphalt between.
+    const bool two_lines = two_run_rows >= options_.min_two_line_rows * paint_rows;
     // Yellow paint (centre lines) may be two lines seen as one.
-    const bool yellow = [&] {
+    const bool yellow = !two_lines && [&] {
       int yellow_cells = 0;
       for (int r = top; r < top + height; ++r) {
-        for (int c = left; c < left + width; ++c) {
+        const Core& core = cores[r - top];
+        for (int c = core.first; core.first >= 0 && c <= core.last; ++c) {
           if (!is_paint(r, c)) continue;
           const cv::Vec3b h = hsv_at(r, c);
           yellow_cells += h[0] >= 15 && h[0] <= 35 && h[1] >= 60 ? 1 : 0;
@@ -178,26 +213,9 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       }
       return yellow_cells > paint_cells / 2;
     }();
-    // Two lines side by side, where the view resolves them (their colour may be lost in haze):
-    // rows of two runs of paint with asphalt between.
-    const bool two_lines = [&] {
-      int two_run_rows = 0, paint_rows = 0;
-      for (int r = top; r < top + height; ++r) {
-        int runs = 0;
-        bool inside = false;
-        for (int c = left; c < left + width; ++c) {
-          const bool p = is_paint(r, c);
-          runs += p && !inside ? 1 : 0;
-          inside = p;
-        }
-        paint_rows += runs > 0 ? 1 : 0;
-        two_run_rows += runs == 2 ? 1 : 0;
-      }
-      return two_run_rows >= options_.min_two_line_rows * paint_rows;
-    }();
     const double max_width_m =
         yellow || two_lines ? options_.max_double_line_width_m : options_.max_paint_width_m;
-    if (mean_width_m < options_.min_paint_width_m || mean_width_m > max_width_m) continue;
+    if (mean_width_m > max_width_m) continue;
     // The stripe's edges row by row (cell boundaries), where it is one narrow run; its width
     // is that above half the paint's contrast.
     struct Row {
@@ -205,20 +223,12 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     };
     std::vector<Row> rows;
     for (int r = top; r < top + height; ++r) {
-      int first = -1, last = -1;
-      int core_first = -1, core_last = -1;
-      for (int c = left; c < left + width; ++c) {
-        if (labels.at<int>(r, c) != k) continue;
-        if (first < 0) first = c;
-        last = c;
-        if (!is_paint(r, c)) continue;
-        if (core_first < 0) core_first = c;
-        core_last = c;
-      }
-      const int core_width = core_first >= 0 ? core_last - core_first + 1 : 0;
+      const Span& span = spans[r - top];
+      const Core& core = cores[r - top];
+      const int core_width = core.first >= 0 ? core.last - core.first + 1 : 0;
       // Rows of the blurred ends (below half the contrast) have no width; they keep the ends.
-      if (first >= 0 && core_width * options_.cell_m <= max_width_m)
-        rows.push_back({r, first, last, core_width});
+      if (span.first >= 0 && core_width * options_.cell_m <= max_width_m)
+        rows.push_back({r, span.first, span.last, core_width});
     }
     if (rows.size() < 3) continue;
     // Paint has one width along a line: a stripe whose rows vary much is something else (an
