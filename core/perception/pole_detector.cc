@@ -216,9 +216,10 @@ std::vector<EdgeRun> UprightLines(const cv::Mat& image,
     const uint8_t* p = image.ptr<uint8_t>(v);
     int16_t* r = ridge.ptr<int16_t>(v);
     for (int u = 2; u + 2 < image.cols; ++u) {
+      // Without branches (the compiler vectorizes it): at most one of the two terms is not 0.
       const int left = p[u] - p[u - 2], right = p[u] - p[u + 2];
-      if (left > 0 && right > 0) r[u] = static_cast<int16_t>(std::min(left, right));
-      if (left < 0 && right < 0) r[u] = static_cast<int16_t>(std::max(left, right));
+      r[u] = static_cast<int16_t>(std::max(0, std::min(left, right)) +
+                                  std::min(0, std::max(left, right)));
     }
   }
   return UprightRuns(ridge, channel, static_cast<int>(min_contrast), min_length);

@@ -49,16 +49,22 @@ PerceptionEvaluator JudgeOnSummerDrive(const std::vector<double>& times, const D
   return JudgeOnDrive("scenarios/town_loop.yaml", "loc_summer", times, detect);
 }
 
+// A detector of type D, built with `options` from the scenario's rig on the first frame.
+template <typename D, typename... Options>
+DetectFn DetectWith(const Options&... options) {
+  auto detector = std::make_shared<std::unique_ptr<D>>();
+  return
+      [detector, options...](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        if (!*detector)
+          *detector = std::make_unique<D>(scenario.rig.camera, scenario.rig.T_body_cam, options...);
+        (*detector)->Detect(image, out);
+      };
+}
+
 TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   std::vector<double> times;
   for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
-  std::unique_ptr<LaneDetector> lanes;
-  const PerceptionEvaluator evaluator = JudgeOnSummerDrive(
-      times, [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-        if (!lanes)
-          lanes = std::make_unique<LaneDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
-        lanes->Detect(image, out);
-      });
+  const PerceptionEvaluator evaluator = JudgeOnSummerDrive(times, DetectWith<LaneDetector>());
   const GroupStats& samples = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
   const GroupStats& corners = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneCorners)];
   std::printf(
@@ -80,16 +86,8 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
 GroupStats JudgeLanes(const std::string& drive,
                       const std::vector<double>& times,
                       const LaneDetectorOptions& options) {
-  std::unique_ptr<LaneDetector> lanes;
   const PerceptionEvaluator evaluator =
-      JudgeOnDrive("scenarios/seasons.yaml", drive, times,
-                   [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-                     if (!lanes) {
-                       lanes = std::make_unique<LaneDetector>(scenario.rig.camera,
-                                                              scenario.rig.T_body_cam, options);
-                     }
-                     lanes->Detect(image, out);
-                   });
+      JudgeOnDrive("scenarios/seasons.yaml", drive, times, DetectWith<LaneDetector>(options));
   const GroupStats g = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
   std::printf("lane samples: %ld true, %ld false, recall %.3f\n",
               static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
@@ -129,17 +127,11 @@ TEST(ImageDetectorTest, ADoubleCentreLineInTheRainIsKnownByItsTwoLines) {
 TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   std::vector<double> times;
   for (double t = 1.0; t < 80.0; t += 1.3) times.push_back(t);
-  std::unique_ptr<GroundSignDetector> ground_signs;
-  std::unique_ptr<PoleDetector> poles;
   const PerceptionEvaluator evaluator = JudgeOnSummerDrive(
-      times, [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-        if (!poles) {
-          ground_signs =
-              std::make_unique<GroundSignDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
-          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
-        }
-        ground_signs->Detect(image, out);
-        poles->Detect(image, out);
+      times, [ground_signs = DetectWith<GroundSignDetector>(), poles = DetectWith<PoleDetector>()](
+                 const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
+        ground_signs(scenario, image, out);
+        poles(scenario, image, out);
       });
   for (const PerceptionGroup g :
        {PerceptionGroup::kPoles, PerceptionGroup::kSigns, PerceptionGroup::kGround}) {
@@ -172,14 +164,8 @@ GroupStats JudgePoleDetector(const std::string& scenario_file,
                              const std::string& drive,
                              const std::vector<double>& times,
                              PerceptionGroup group) {
-  std::unique_ptr<PoleDetector> poles;
-  const PerceptionEvaluator evaluator = JudgeOnDrive(
-      scenario_file, drive, times,
-      [&](const Scenario& scenario, const cv::Mat& image, FrameDetections* out) {
-        if (!poles)
-          poles = std::make_unique<PoleDetector>(scenario.rig.camera, scenario.rig.T_body_cam);
-        poles->Detect(image, out);
-      });
+  const PerceptionEvaluator evaluator =
+      JudgeOnDrive(scenario_file, drive, times, DetectWith<PoleDetector>());
   const GroupStats g = evaluator.overall()[static_cast<int>(group)];
   std::printf("%s: %ld true, %ld false, %ld missed; within 20 m %ld of %ld\n",
               PerceptionGroupName(group), static_cast<long>(g.true_positives),
