@@ -263,6 +263,8 @@ bool PointsUp(const cv::Mat& labels, int k, const cv::Rect& box) {
 struct Panel {
   Eigen::Vector2d centre;
   std::array<Eigen::Vector2d, 4> box_corners;
+  double width_px = 0.0, height_px = 0.0;
+  double saturation = 0.0;  // mean of its pixels (HSV, 0-255)
 };
 
 // The panel on top of a thin pole: the blob above the pole's top, about a panel wide, that
@@ -326,6 +328,9 @@ std::optional<Panel> FindPanel(
                y1 = y0 + stats.at<int>(best, cv::CC_STAT_HEIGHT);
   panel.box_corners = {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1),
                        Eigen::Vector2d(x0, y1)};
+  panel.width_px = stats.at<int>(best, cv::CC_STAT_WIDTH);
+  panel.height_px = stats.at<int>(best, cv::CC_STAT_HEIGHT);
+  panel.saturation = cv::mean(patch_hsv, labels == best)[1];
   return panel;
 }
 
@@ -900,8 +905,14 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     height_m = (v_bottom - v_top) * depth / f_;
     if ((!thin && width_m < options_.min_width_m) || height_m > options_.max_height_m) continue;
     if (height_m < 1.5) continue;
-    // Metal poles are grey; tree trunks are brown.
-    {
+    // Metal poles are grey; tree trunks are brown. A thin line is sampled along itself (a
+    // column beside it is its background).
+    if (thin) {
+      double saturation = 0.0;
+      for (int v = pair.v0; v <= pair.v1; ++v)
+        saturation += hsv.at<cv::Vec3b>(v, static_cast<int>(std::lround(l.U(v))))[1];
+      if (saturation / (pair.v1 - pair.v0 + 1) > options_.max_pole_saturation) continue;
+    } else {
       const cv::Rect inside(static_cast<int>(std::ceil(l.U(0.5 * (pair.v0 + pair.v1)))), pair.v0,
                             std::max(1, static_cast<int>(r.U(0.5 * (pair.v0 + pair.v1)) -
                                                          l.U(0.5 * (pair.v0 + pair.v1)) - 1)),
@@ -928,11 +939,31 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       cls = SemanticClass::kStreetLamp;
     } else if (base_seen && height_m <= options_.max_sign_height_m &&
                width_m <= options_.max_sign_width_m) {
-      // Thin lines under a sign's face were taken by DetectSignFaces; others are not signs, nor
-      // a pole that reads as one only with its base followed down.
-      if (thin || v_low > pair.v1) continue;
-      panel = FindPanel(level, hsv, centre_u(v_top), v_top, 0.85 * f_ / depth);
+      // A pole that reads as a sign pole only with its base followed down is none.
+      if (v_low > pair.v1) continue;
+      const double panel_px = 0.85 * f_ / depth;
+      panel = FindPanel(level, hsv, centre_u(v_top), v_top, panel_px);
       if (!panel) continue;
+      // A thin line (a far sign's pole, a pixel or two wide) carries much that is no sign: a
+      // tree's crown on its trunk, a window on its frame, a bare tree's trunk going on up
+      // among its branches. There only a sign's back is taken: a grey panel centred on the
+      // line, as wide as it is tall at least (panels are; seen obliquely, a little less), on
+      // a line that is not the shading inside a wider pole (a trunk).
+      const auto inside_wider_pole = [&] {
+        for (const Pair& q : pairs) {
+          if (q.left >= first_line) break;  // the lines follow the pairs
+          const int v0 = std::max(q.v0, pair.v0), v1 = std::min(q.v1, pair.v1);
+          const double v = 0.5 * (v0 + v1);
+          if (v1 - v0 >= 0.5 * (pair.v1 - pair.v0) && runs[q.left].U(v) + 1.0 < l.U(v) &&
+              l.U(v) < runs[q.right].U(v) - 1.0)
+            return true;
+        }
+        return false;
+      };
+      if (thin && (panel->saturation > options_.max_back_saturation ||
+                   std::abs(panel->centre.x() - centre_u(v_top)) > 0.2 * panel_px ||
+                   panel->width_px < 0.85 * panel->height_px || inside_wider_pole()))
+        continue;
       cls = SemanticClass::kSignPole;
     } else if (height_m >= options_.min_light_height_m) {
       // Without its arm an object's extent (and its head) is unknown, and the pole alone is

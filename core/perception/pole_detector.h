@@ -34,6 +34,7 @@ struct PoleDetectorOptions {
   double min_cut_lamp_width_m = 0.17, max_cut_lamp_width_m = 0.24;
   double max_pole_saturation = 70;   // HSV (0-255): metal is grey, tree trunks brown
   double min_face_saturation = 110;  // sign faces are saturated red, yellow or blue
+  double max_back_saturation = 40;   // the backs of sign panels are grey
   double pole_sigma_px = 1.952;      // reported per keypoint (the paper's medians, Table I)
   double sign_sigma_px = 1.405;
   std::string Check() const;

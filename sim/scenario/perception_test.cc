@@ -163,9 +163,10 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
 GroupStats JudgePoleDetector(const std::string& scenario_file,
                              const std::string& drive,
                              const std::vector<double>& times,
-                             PerceptionGroup group) {
+                             PerceptionGroup group,
+                             const PoleDetectorOptions& options = {}) {
   const PerceptionEvaluator evaluator =
-      JudgeOnDrive(scenario_file, drive, times, DetectWith<PoleDetector>());
+      JudgeOnDrive(scenario_file, drive, times, DetectWith<PoleDetector>(options));
   const GroupStats g = evaluator.overall()[static_cast<int>(group)];
   std::printf("%s: %ld true, %ld false, %ld missed; within 20 m %ld of %ld\n",
               PerceptionGroupName(group), static_cast<long>(g.true_positives),
@@ -175,8 +176,26 @@ GroupStats JudgePoleDetector(const std::string& scenario_file,
   return g;
 }
 
-GroupStats JudgeSigns(const std::string& drive, const std::vector<double>& times) {
-  return JudgePoleDetector("scenarios/seasons.yaml", drive, times, PerceptionGroup::kSigns);
+GroupStats JudgeSigns(const std::string& drive,
+                      const std::vector<double>& times,
+                      const PoleDetectorOptions& options = {}) {
+  return JudgePoleDetector("scenarios/seasons.yaml", drive, times, PerceptionGroup::kSigns,
+                           options);
+}
+
+// Signs for the oncoming traffic show us their backs: grey panels, 20-40 m away on poles a
+// pixel or two wide, which only a thin line's test finds (faces are found by their colour).
+// Frames as six backs pass: without the backs' rule the detector found 5 signs (faces), with
+// it 12, none false in both. Six more are required, and one false sign allowed.
+TEST(ImageDetectorTest, TheGreyBacksOfFarSignsAreSigns) {
+  const std::vector<double> times = {4.4,   4.8,   21.6,  51.2,  93.2,  100.8,
+                                     101.2, 101.6, 102.0, 102.4, 139.2, 164.8};
+  PoleDetectorOptions without_rule;
+  without_rule.max_back_saturation = -1.0;  // no panel is that grey
+  const GroupStats with = JudgeSigns("summer_noon", times),
+                   without = JudgeSigns("summer_noon", times, without_rule);
+  EXPECT_GE(with.true_positives, without.true_positives + 6);
+  EXPECT_LE(with.false_positives, 1);
 }
 
 // At dusk in autumn the town's tree crowns are yellow, round blobs on trunks, above the
