@@ -302,6 +302,11 @@ std::optional<Panel> FindPanel(
       if (distance > 45 && !foliage) mask.at<uint8_t>(r, c) = 255;
     }
   }
+  // A row that differs from the background across the window is a band of what lies behind
+  // (the far tree line at the horizon below a panel), not the panel, which it would join.
+  for (int r = 0; r < patch.rows; ++r) {
+    if (cv::countNonZero(mask.row(r)) >= 0.9 * patch.cols) mask.row(r).setTo(0);
+  }
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   int best = -1, best_area = 0;
