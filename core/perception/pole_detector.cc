@@ -524,7 +524,10 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
       continue;
     // The shape: yellow warning triangles, blue guide rectangles, red rings (a white disc
     // within) or red octagons (red within).
-    const double left = x0 - 0.5, right = x1 + 0.5, top = y0 - 0.5, bottom = y1 + 0.5;
+    // The face's outline lies beyond the blob of its saturated pixels by its blurred rim.
+    const double rim = options_.face_rim_px;
+    const double left = x0 - 0.5 - rim, right = x1 + 0.5 + rim, top = y0 - 0.5 - rim,
+                 bottom = y1 + 0.5 + rim;
     const double cu = 0.5 * (left + right), cv_mid = 0.5 * (top + bottom);
     std::vector<Eigen::Vector2d> outline;
     Eigen::Vector2d centre(cu, cv_mid);
@@ -557,8 +560,9 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
       const auto px = ImagePixel(level_px);
       if (px && camera_.InImage(*px)) d.keypoints.push_back({index, *px, options_.sign_sigma_px});
     };
-    add(0, {base_u, base_v});
-    add(1, {base_u, top});
+    // The pole stands under the face's centre (base_u is one of its edges).
+    add(0, {face_u, base_v});
+    add(1, {face_u, top});
     add(2, centre);
     for (size_t i = 0; i < outline.size(); ++i) add(3 + static_cast<int>(i), outline[i]);
     const auto box = ImageBox(extent);

@@ -35,7 +35,10 @@ struct PoleDetectorOptions {
   double max_pole_saturation = 70;   // HSV (0-255): metal is grey, tree trunks brown
   double min_face_saturation = 110;  // sign faces are saturated red, yellow or blue
   double max_back_saturation = 40;   // the backs of sign panels are grey
-  double pole_sigma_px = 1.952;      // reported per keypoint (the paper's medians, Table I)
+  // A face's outline lies beyond the blob of its saturated pixels by its blurred rim (the
+  // blob's box fell 1.2-1.7 px short on each side: summer_noon, every fourth frame).
+  double face_rim_px = 1.5;
+  double pole_sigma_px = 1.952;  // reported per keypoint (the paper's medians, Table I)
   double sign_sigma_px = 1.405;
   std::string Check() const;
 };
