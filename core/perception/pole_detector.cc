@@ -631,14 +631,16 @@ std::optional<Eigen::Vector2d> PoleDetector::FindLampHead(const cv::Mat& integra
     }
   }
   if (!best_centre) return std::nullopt;
-  // The arm is dark too, and far away as thick as the head: the head is the far end of what
-  // stands out along the best box's row on its side.
+  // The arm is dark too, and far away as thick as the head: the head ends where what stands
+  // out along the best box's row on its side ends. A box there lies on the head's far end,
+  // whose centre is half the head's length (0.4 m) from that end.
   const int side = best_centre->x() > tu ? 1 : -1;
   const int row = static_cast<int>(best_centre->y());
   for (int du = side * far; du != static_cast<int>(best_centre->x()) - tu; du -= side) {
     const std::optional<double> contrast =
         DarkBoxContrast(integral, tu + du, row, half_w, half_h, ring);
-    if (contrast && *contrast >= 0.7 * best) return Eigen::Vector2d(tu + du, row);
+    if (contrast && *contrast >= 0.7 * best)
+      return Eigen::Vector2d(tu + du - side * (0.4 * px_per_m - half_w), row);
   }
   return best_centre;
 }
@@ -1026,14 +1028,17 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     };
     if (base_seen) add(0, {centre_u(v_base), v_base});
 
+    // The top keypoint is the arm's axis, which leaves the pole below its top (a lamp's by
+    // 0.05 m, a traffic light's by 0.1 m).
+    const auto below_top = [&](double m) { return v_top + m * f_ / depth; };
     if (cls == SemanticClass::kStreetLamp) {
       if (!top_cut) {
-        add(1, {centre_u(v_top), v_top});
+        add(1, {centre_u(below_top(0.05)), below_top(0.05)});
         // The keypoint is the head's underside.
         add(2, *lamp_head + Eigen::Vector2d(0.0, 0.08 * f_ / depth));
       }
     } else if (cls == SemanticClass::kTrafficLight) {
-      add(1, {centre_u(v_top), v_top});
+      add(1, {centre_u(below_top(0.1)), below_top(0.1)});
       {
         // The head faces the traffic of the road its arm reaches over, which drives on the
         // right: the arm points to the drivers' left.
