@@ -147,11 +147,13 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   // Floors a little under the detector's measured level on this drive, so that a regression
   // shows; the 95 % precision and 90 % recall are not reached (most labelled poles
   // stand 30 to 80 m away, one or two pixels wide). Keypoint errors: a few pixels at most for
-  // what is found (the paper's medians are 1-2 px); a sign's within 1.2 px, its outline placed
-  // beyond its face's blob by the blurred rim (measured 0.96 px; 1.71 px without the rim).
+  // what is found (the paper's medians are 1-2 px); poles' and signs' within 1.2 px, a sign's
+  // outline placed beyond its face's blob by the blurred rim and a lamp's head at its centre
+  // (measured: signs 0.96 px, 1.71 without the rim; poles 0.95 px, 1.19 with heads at their
+  // far end).
   EXPECT_GT(pole.precision(), 0.55);
   EXPECT_GT(pole.recall(), 0.2);
-  EXPECT_LT(pole.median_error_px(), 3.0);
+  EXPECT_LT(pole.median_error_px(), 1.2);
   EXPECT_GT(sign.precision(), 0.7);
   EXPECT_GT(sign.recall(), 0.1);
   EXPECT_LT(sign.median_error_px(), 1.2);
