@@ -319,10 +319,10 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   const int ring_width = 2 * static_cast<int>(std::lround(0.25 / cell)) + 1;
 
   std::vector<GroundRect> bars;
+  const cv::Rect bounds(0, 0, paint.cols, paint.rows);
   for (int k = 1; k < components.count(); ++k) {
     if (components.areas[k] * cell * cell < 0.15) continue;
     const cv::Rect& box = components.boxes[k];
-    const cv::Rect bounds(0, 0, paint.cols, paint.rows);
     const auto grown = [&](int cells) {
       return (box + cv::Size(2 * cells, 2 * cells) - cv::Point(cells, cells)) & bounds;
     };

@@ -920,8 +920,10 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     // column beside it is its background).
     if (thin) {
       double saturation = 0.0;
-      for (int v = pair.v0; v <= pair.v1; ++v)
-        saturation += hsv.at<cv::Vec3b>(v, static_cast<int>(std::lround(l.U(v))))[1];
+      for (int v = pair.v0; v <= pair.v1; ++v) {
+        const int u = std::clamp(static_cast<int>(std::lround(l.U(v))), 0, width_ - 1);
+        saturation += hsv.at<cv::Vec3b>(v, u)[1];
+      }
       if (saturation / (pair.v1 - pair.v0 + 1) > options_.max_pole_saturation) continue;
     } else {
       const cv::Rect inside(static_cast<int>(std::ceil(l.U(0.5 * (pair.v0 + pair.v1)))), pair.v0,
