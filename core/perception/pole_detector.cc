@@ -524,10 +524,13 @@ void PoleDetector::DetectSignFaces(const cv::Mat& hsv,
       continue;
     // The shape: yellow warning triangles, blue guide rectangles, red rings (a white disc
     // within) or red octagons (red within).
-    // The face's outline lies beyond the blob of its saturated pixels by its blurred rim.
+    // The face's outline lies beyond the blob of its saturated pixels by its blurred rim: its
+    // edges by the rim, a vertex of angle a by the rim / sin(a / 2) along its bisector (a
+    // triangle's apex by twice the rim, its base corners by 1.7 rims sideways).
     const double rim = options_.face_rim_px;
-    const double left = x0 - 0.5 - rim, right = x1 + 0.5 + rim, top = y0 - 0.5 - rim,
-                 bottom = y1 + 0.5 + rim;
+    const double side_rim = main == kYellow ? std::sqrt(3.0) * rim : rim;
+    const double left = x0 - 0.5 - side_rim, right = x1 + 0.5 + side_rim,
+                 top = y0 - 0.5 - (main == kYellow ? 2.0 : 1.0) * rim, bottom = y1 + 0.5 + rim;
     const double cu = 0.5 * (left + right), cv_mid = 0.5 * (top + bottom);
     std::vector<Eigen::Vector2d> outline;
     Eigen::Vector2d centre(cu, cv_mid);
