@@ -149,7 +149,7 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   // stand 30 to 80 m away, one or two pixels wide). Keypoint errors: a few pixels at most for
   // what is found (the paper's medians are 1-2 px); poles' and signs' within 1.2 px, a sign's
   // outline placed beyond its face's blob by the blurred rim and a lamp's head at its centre
-  // (measured: signs 0.96 px, 1.71 without the rim; poles 0.95 px, 1.19 with heads at their
+  // (measured: signs 0.99 px, 1.71 without the rim; poles 0.95 px, 1.19 with heads at their
   // far end).
   EXPECT_GT(pole.precision(), 0.55);
   EXPECT_GT(pole.recall(), 0.2);
