@@ -263,7 +263,6 @@ bool PointsUp(const cv::Mat& labels, int k, const cv::Rect& box) {
 struct Panel {
   Eigen::Vector2d centre;
   std::array<Eigen::Vector2d, 4> box_corners;
-  double width_px = 0.0, height_px = 0.0;
   double saturation = 0.0;  // mean of its pixels (HSV, 0-255)
 };
 
@@ -333,8 +332,6 @@ std::optional<Panel> FindPanel(
                y1 = y0 + stats.at<int>(best, cv::CC_STAT_HEIGHT);
   panel.box_corners = {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1),
                        Eigen::Vector2d(x0, y1)};
-  panel.width_px = stats.at<int>(best, cv::CC_STAT_WIDTH);
-  panel.height_px = stats.at<int>(best, cv::CC_STAT_HEIGHT);
   panel.saturation = cv::mean(patch_hsv, labels == best)[1];
   return panel;
 }
@@ -978,7 +975,9 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       };
       if (thin && (panel->saturation > options_.max_back_saturation ||
                    std::abs(panel->centre.x() - centre_u(v_top)) > 0.2 * panel_px ||
-                   panel->width_px < 0.85 * panel->height_px || inside_wider_pole()))
+                   panel->box_corners[1].x() - panel->box_corners[0].x() <
+                       0.85 * (panel->box_corners[2].y() - panel->box_corners[1].y()) ||
+                   inside_wider_pole()))
         continue;
       cls = SemanticClass::kSignPole;
     } else if (height_m >= options_.min_light_height_m) {
