@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -18,6 +19,7 @@ DatasetContent SmallContent() {
   c.rig = DefaultRig();
   c.rig.camera = c.rig.camera.Scaled(0.5);
   c.gnss_receiver = "rtk";
+  for (int i = 0; i < 256; ++i) c.inverse_response.push_back(255.0 * std::pow(i / 255.0, 2.2));
   Random random(9);
   for (int k = 0; k < 50; ++k) {
     ImuMeasurement m;
@@ -100,6 +102,7 @@ TEST_F(DatasetTest, RoundTripGivesIdenticalValues) {
   EXPECT_EQ(d->frames[2].filename, c.frames[2].filename);
   EXPECT_EQ(d->camera_calibration.camera.fx, c.rig.camera.fx);
   EXPECT_EQ(d->camera_calibration.camera.k1, c.rig.camera.k1);
+  EXPECT_EQ(d->camera_calibration.inverse_response, c.inverse_response);
   EXPECT_TRUE(d->camera_calibration.T_body_cam.isApprox(c.rig.T_body_cam, 1e-15));
   EXPECT_EQ(d->gnss_calibration.p_body_antenna, c.rig.p_body_antenna);
   EXPECT_EQ(d->imu_calibration.gyroscope_noise_density, c.imu_options.noise.gyro_noise_density);
@@ -155,6 +158,23 @@ TEST_F(DatasetTest, BadFixTypeAndCalibrationAreNamed) {
   EditLine("mav0/imu0/sensor.yaml", 8, "rate_hz: fast");
   EXPECT_NE(ReadError().find("imu0/sensor.yaml:8: rate_hz: expected a number"), std::string::npos)
       << ReadError();
+}
+
+// The photometric calibration is optional; when present it must be a whole inverse response.
+TEST_F(DatasetTest, ThePhotometricCalibrationIsOptionalButWhole) {
+  const std::string path = dir_ + "/mav0/cam0/pcalib.txt";
+  std::filesystem::remove(path);
+  const Result<Dataset> without = ReadDataset(dir_);
+  ASSERT_TRUE(without.ok()) << without.error().message;
+  EXPECT_TRUE(without->camera_calibration.inverse_response.empty());
+  std::ofstream(path) << "0 1 2 3\n";
+  EXPECT_EQ(ReadError(),
+            path + ": expected 256 values (the exposure of each 8-bit grey value), got 4");
+  std::ofstream(path) << "0 2 1\n";
+  EXPECT_EQ(ReadError(),
+            path + ": value 3: expected values that do not decrease (an inverse response)");
+  std::ofstream(path) << "0 bright\n";
+  EXPECT_EQ(ReadError(), path + ": value 2: expected a number, got 'bright'");
 }
 
 }  // namespace

@@ -94,6 +94,13 @@ Status WriteDataset(const DatasetContent& c, const std::string& dir) {
                        << YAML::BeginSeq << k.k1 << k.k2 << k.p1 << k.p2 << YAML::EndSeq;
                    })});
 
+  if (!c.inverse_response.empty()) {
+    // DSO's photometric calibration: one line, the exposure of each grey value.
+    std::string line;
+    for (double v : c.inverse_response) line += (line.empty() ? "" : " ") + Num(v);
+    files.push_back({mav0 + "/cam0/" + layout::kInverseResponseFile, line + "\n"});
+  }
+
   std::ostringstream gnss;
   gnss << Header(layout::kGnssColumns);
   for (const GnssMeasurement& m : c.gnss) {

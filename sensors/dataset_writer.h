@@ -23,6 +23,8 @@ struct DatasetContent {
   std::vector<GroundTruthState> ground_truth;         // of the IMU frame, at the IMU rate
   std::vector<std::pair<int64_t, SE3>> camera_poses;  // T_world_cam per frame (ground truth)
   double true_time_offset_s = 0.0;                    // IMU clock minus camera clock
+  // The camera's inverse response (mav0/cam0/pcalib.txt), 256 values; empty: not written.
+  std::vector<double> inverse_response;
 };
 
 /// Writes the dataset in the layout of core/io/dataset.h under `dir` (the folder that will hold

@@ -3,8 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
+#include "core/common/file_io.h"
 #include "core/io/csv.h"
 
 namespace semroad {
@@ -134,6 +137,32 @@ Status ReadImu(const std::string& mav0, Dataset* d) {
                   });
 }
 
+// An optional file: absent, the response stays unknown (empty).
+Status ReadInverseResponse(const std::string& path, std::vector<double>* response) {
+  if (!std::filesystem::exists(path)) return OkStatus();
+  const Result<std::string> text = ReadFile(path);
+  if (!text.ok()) return text.error();
+  std::istringstream numbers(text.value());
+  std::string word;
+  while (numbers >> word) {
+    const std::string where = path + ": value " + std::to_string(response->size() + 1) + ": ";
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (end != word.c_str() + word.size() || !std::isfinite(v))
+      return Error{where + "expected a number, got '" + word + "'"};
+    if (!response->empty() && v < response->back())
+      return Error{where + "expected values that do not decrease (an inverse response)"};
+    response->push_back(v);
+  }
+  if (response->size() != 256) {
+    return Error{path + ": expected 256 values (the exposure of each 8-bit grey value), got " +
+                 std::to_string(response->size())};
+  }
+  if (!(response->back() > response->front()))
+    return Error{path + ": expected the last value above the first"};
+  return OkStatus();
+}
+
 Status ReadCamera(const std::string& mav0, Dataset* d) {
   Result<YamlFile> y = YamlFile::Open(mav0 + "/cam0/sensor.yaml");
   if (!y.ok()) return y.error();
@@ -164,6 +193,11 @@ Status ReadCamera(const std::string& mav0, Dataset* d) {
   c.camera.p2 = (*distortion)[3];
   if (const std::string problem = c.camera.Check(); !problem.empty()) {
     return Error{y->Where(y->root()["intrinsics"]) + "camera: " + problem};
+  }
+  if (Status s = ReadInverseResponse(mav0 + "/cam0/" + dataset_layout::kInverseResponseFile,
+                                     &c.inverse_response);
+      !s.ok()) {
+    return s;
   }
   return ReadRows(mav0 + "/cam0/data.csv", dataset_layout::kCameraColumns,
                   [&](CsvReader& csv, const std::vector<std::string>& f, int64_t t) {

@@ -14,6 +14,7 @@ namespace semroad {
 // The dataset on disk: the EuRoC/ASL layout that VIO systems read, plus GNSS and a georeference.
 //   mav0/imu0/data.csv, sensor.yaml          IMU samples (kImuColumns)
 //   mav0/cam0/data.csv, sensor.yaml, data/   frames (kCameraColumns), images <ns>.png
+//   mav0/cam0/pcalib.txt                     (optional) the camera's inverse response, DSO's format
 //   mav0/gnss0/data.csv, sensor.yaml         fixes (kGnssColumns): WGS84, ENU covariance, fix type
 //   mav0/georeference.yaml                   the local ENU frame's origin
 //   mav0/state_groundtruth_estimate0/        (simulated data only) true IMU states
@@ -44,6 +45,8 @@ inline const std::vector<std::string> kGroundTruthColumns = {"timestamp",
                                                              "b_a_RS_S_x [m s^-2]",
                                                              "b_a_RS_S_y [m s^-2]",
                                                              "b_a_RS_S_z [m s^-2]"};
+// DSO's photometric calibration: one line of 256 numbers, the exposure of each grey value.
+inline const std::string kInverseResponseFile = "pcalib.txt";
 }  // namespace dataset_layout
 
 /// Calibration of the IMU (imu0/sensor.yaml): extrinsics and Kalibr-style noise densities.
@@ -56,11 +59,14 @@ struct ImuCalibration {
   double accelerometer_random_walk = 0.0;    // m/s^3/sqrt(Hz)
 };
 
-/// Calibration of the camera (cam0/sensor.yaml).
+/// Calibration of the camera (cam0/sensor.yaml, cam0/pcalib.txt).
 struct CameraCalibration {
   SE3 T_body_cam = SE3::Identity();
   double rate_hz = 10.0;
   PinholeRadtanCamera camera;
+  // The exposure (linear light, 0-255) of each 8-bit grey value, non-decreasing; empty when the
+  // dataset has no photometric calibration.
+  std::vector<double> inverse_response;
 };
 
 /// The GNSS antenna (gnss0/sensor.yaml): its lever arm is T_BS's translation.

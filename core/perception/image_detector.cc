@@ -6,7 +6,7 @@ ImageDetector::ImageDetector(const CameraCalibration& calibration,
                              const LaneDetectorOptions& lanes,
                              const GroundSignDetectorOptions& ground_signs,
                              const PoleDetectorOptions& poles)
-    : lanes_(calibration.camera, calibration.T_body_cam, lanes),
+    : lanes_(calibration.camera, calibration.T_body_cam, lanes, calibration.inverse_response),
       ground_signs_(calibration.camera, calibration.T_body_cam, ground_signs),
       poles_(calibration.camera, calibration.T_body_cam, poles) {}
 

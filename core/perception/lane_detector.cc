@@ -22,30 +22,49 @@ double Sample(const cv::Mat& gray, const Eigen::Vector2d& p) {
          fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
 }
 
-// Moves an edge point along `inward` (unit, towards the paint) to the strongest rise of the
-// grey value within +-3 px, with a parabola through the peak for sub-pixel precision.
-Eigen::Vector2d RefineEdge(const cv::Mat& gray,
-                           const Eigen::Vector2d& p,
-                           const Eigen::Vector2d& inward) {
+// Where an edge lies along `inward` (unit, towards the paint) from p: the centroid of the grey's
+// rise within +-3 px, more precise than its steepest point, measured again about the edge found
+// until it stays (a rise the window cuts pulls its centroid towards the window's centre). With a
+// `spread` (along the edge) the profile is the mean of those through p - spread, p, p + spread.
+double EdgeOffset(const cv::Mat& gray,
+                  const Eigen::Vector2d& p,
+                  const Eigen::Vector2d& inward,
+                  const Eigen::Vector2d& spread = Eigen::Vector2d::Zero()) {
   constexpr double kStep = 0.25, kReach = 3.0;
   constexpr int n = static_cast<int>(2 * kReach / kStep) + 1;
-  double values[n + 2];
-  for (int i = 0; i < n + 2; ++i)
-    values[i] = Sample(gray, p + (-kReach + (i - 1) * kStep) * inward);
-  int best = -1;
-  double best_rise = 0.0;
-  double rises[n];
-  for (int i = 0; i < n; ++i) {
-    rises[i] = values[i + 2] - values[i];
-    if (rises[i] > best_rise) {
-      best_rise = rises[i];
-      best = i;
+  const int lines = spread.isZero() ? 0 : 1;
+  const auto centroid = [&](double offset) {
+    double values[n + 2] = {};
+    for (int i = 0; i < n + 2; ++i) {
+      for (int k = -lines; k <= lines; ++k)
+        values[i] += Sample(gray, p + k * spread + (offset - kReach + (i - 1) * kStep) * inward);
     }
+    double rises[n];
+    int best = 0;
+    for (int i = 0; i < n; ++i) {
+      rises[i] = values[i + 2] - values[i];
+      if (rises[i] > rises[best]) best = i;
+    }
+    if (rises[best] <= 0.0) return offset;
+    // The rise about the steepest point, down to a third of it.
+    int first = best, last = best;
+    while (first > 0 && rises[first - 1] > rises[best] / 3) --first;
+    while (last < n - 1 && rises[last + 1] > rises[best] / 3) ++last;
+    double sum = 0.0, moment = 0.0;
+    for (int i = first; i <= last; ++i) {
+      sum += rises[i];
+      moment += rises[i] * (-kReach + i * kStep);
+    }
+    return offset + moment / sum;
+  };
+  double offset = 0.0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const double next = std::clamp(centroid(offset), -kReach, kReach);
+    const bool settled = std::abs(next - offset) < 0.05;
+    offset = next;
+    if (settled) break;
   }
-  if (best <= 0 || best >= n - 1) return p;
-  const double a = rises[best - 1], b = rises[best], c = rises[best + 1];
-  const double offset = (a - 2 * b + c) != 0.0 ? 0.5 * (a - c) / (a - 2 * b + c) : 0.0;
-  return p + (-kReach + (best + offset) * kStep) * inward;
+  return offset;
 }
 
 }  // namespace
@@ -73,20 +92,31 @@ std::string LaneDetectorOptions::Check() const {
 
 LaneDetector::LaneDetector(const PinholeRadtanCamera& camera,
                            const SE3& T_body_cam,
-                           const LaneDetectorOptions& options)
+                           const LaneDetectorOptions& options,
+                           const std::vector<double>& inverse_response)
     : options_(options),
       ground_(
-          camera, T_body_cam, options.near_m, options.far_m, options.half_width_m, options.cell_m) {
+          camera, T_body_cam, options.near_m, options.far_m, options.half_width_m, options.cell_m),
+      linear_light_(1, 256, CV_32F) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  SEMROAD_CHECK(inverse_response.empty() || inverse_response.size() == 256)
+      << "inverse_response: expected 256 values, got " << inverse_response.size();
+  for (int i = 0; i < 256; ++i) {
+    linear_light_.at<float>(i) = static_cast<float>(
+        inverse_response.empty() ? 255.0 * std::pow(i / 255.0, 2.2) : inverse_response[i]);
+  }
 }
 
 void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const {
   SEMROAD_CHECK(image_bgr.type() == CV_8UC3 && image_bgr.cols == camera().width &&
                 image_bgr.rows == camera().height)
       << "expected a " << camera().width << "x" << camera().height << " BGR frame";
-  cv::Mat gray8, gray;
+  // Edges are placed in linear light, where the blur that spreads them is symmetric about them:
+  // the camera's response compresses bright light, which moves a bright edge's rise outwards
+  // (0.4 px at a dash's end in grey values, 0.2 px with sRGB's gamma undone).
+  cv::Mat gray8, light;
   cv::cvtColor(image_bgr, gray8, cv::COLOR_BGR2GRAY);
-  gray8.convertTo(gray, CV_32F);
+  cv::LUT(gray8, linear_light_, light);
   // Paint is segmented in the brightest channel (HSV's value): yellow paint is as bright there
   // as white paint, where the grey's weights make it dim (far away at dusk, no brighter than
   // the asphalt's grain).
@@ -321,9 +351,10 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         const auto p = ground_.PixelOfGround(side == 0 ? left_edge : right_edge);
         if (!p || !centre || !camera().InImage(*p, 2.0)) continue;
         const Eigen::Vector2d to_centre = *centre - *p;
-        // Refine along the image direction towards the paint's centre (across the stripe).
+        // Refined along the image direction towards the paint's centre (across the stripe).
         if (to_centre.norm() < 1e-3) continue;
-        contours[side].samples.push_back(RefineEdge(gray, *p, to_centre.normalized()));
+        const Eigen::Vector2d inward = to_centre.normalized();
+        contours[side].samples.push_back(*p + EdgeOffset(light, *p, inward) * inward);
       }
     }
     int ids[2] = {-1, -1};
@@ -368,29 +399,39 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       const auto a = ground_.PixelOfGround(ground_.GroundOfCell(end_row, row.first));
       const auto b = ground_.PixelOfGround(ground_.GroundOfCell(end_row, row.last + 1.0));
       if (!a || !b || !camera().InImage(*a, 8.0) || !camera().InImage(*b, 8.0)) continue;
-      // The cascaded stage: a 64x64 patch about the pair, corners refined inside it.
+      // The cascaded stage: a 64x64 patch about the pair, where the corners are placed on the
+      // image's edges: the end on the rise of the light along the dash (the segmentation's
+      // threshold, a quarter of the paint's contrast, lies outside it on the blurred end), each
+      // corner's side on the rise across the dash just inside the end. cv::cornerSubPix, which
+      // this replaces, needs a window within the dash (0.15 m: 4 px wide at 15 m).
       const Eigen::Vector2d mid = 0.5 * (*a + *b);
       const cv::Rect patch(static_cast<int>(mid.x()) - 32, static_cast<int>(mid.y()) - 32, 64, 64);
-      const cv::Rect inside = patch & cv::Rect(0, 0, gray8.cols, gray8.rows);
+      const cv::Rect inside = patch & cv::Rect(0, 0, light.cols, light.rows);
       if (inside != patch) continue;
-      std::vector<cv::Point2f> corners = {
-          cv::Point2f(static_cast<float>(a->x() - patch.x), static_cast<float>(a->y() - patch.y)),
-          cv::Point2f(static_cast<float>(b->x() - patch.x), static_cast<float>(b->y() - patch.y))};
-      // The search windows of the two corners must not overlap, or both converge on one.
-      const int window = std::min(3, static_cast<int>((*a - *b).norm() / 2.0) - 1);
-      if (window >= 1) {
-        cv::cornerSubPix(
-            gray8(patch), corners, cv::Size(window, window), cv::Size(-1, -1),
-            cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+      const double inward_rows =
+          (near_end ? -1.0 : 1.0) * options_.corner_inset_m / options_.cell_m;
+      const auto mid_in = ground_.PixelOfGround(
+          ground_.GroundOfCell(end_row + inward_rows, 0.5 * (row.first + row.last + 1.0)));
+      if (!mid_in || (*mid_in - mid).norm() < 1e-3) continue;
+      const cv::Mat patch_light = light(patch);
+      const Eigen::Vector2d origin(patch.x, patch.y);
+      const Eigen::Vector2d along = (*mid_in - mid).normalized();  // into the dash
+      const Eigen::Vector2d across = (*b - *a).normalized();
+      const double width_px = (*b - *a).norm();
+      const Eigen::Vector2d end_shift =
+          EdgeOffset(patch_light, mid - origin, along, 0.25 * width_px * across) * along;
+      Eigen::Vector2d corners[2] = {*a + end_shift, *b + end_shift};
+      const double inset_px = (*mid_in - mid).norm();
+      for (int i = 0; i < 2; ++i) {
+        const Eigen::Vector2d to_centre = i == 0 ? across : Eigen::Vector2d(-across);
+        const Eigen::Vector2d side = corners[i] + (*mid_in - mid) - origin;
+        corners[i] += EdgeOffset(patch_light, side, to_centre, 0.5 * inset_px * along) * to_centre;
       }
       LaneCornerPair pair;
       pair.lane_id = ids[0];
       const int index_a = near_end ? 0 : 3, index_b = near_end ? 1 : 2;
-      pair.corners = {
-          KeypointDetection{
-              index_a, {corners[0].x + patch.x, corners[0].y + patch.y}, options_.corner_sigma_px},
-          KeypointDetection{
-              index_b, {corners[1].x + patch.x, corners[1].y + patch.y}, options_.corner_sigma_px}};
+      pair.corners = {KeypointDetection{index_a, corners[0], options_.corner_sigma_px},
+                      KeypointDetection{index_b, corners[1], options_.corner_sigma_px}};
       out->corner_pairs.push_back(pair);
     }
   }

@@ -36,9 +36,10 @@ struct LaneDetectorOptions {
   // this are vertical edges, not paint.
   double ray_angle_rad = 0.05;
   double max_ray_offset_m = 2.5;
-  double sample_step_m = 0.5;  // contour samples along x
-  double corner_far_m = 22.0;  // dash corners further ahead are too small to place
-  double sigma_px = 0.524;     // reported per sample (the paper's median, Table I)
+  double sample_step_m = 0.5;    // contour samples along x
+  double corner_far_m = 22.0;    // dash corners further ahead are too small to place
+  double corner_inset_m = 0.25;  // inside a dash's end, where its sides are found
+  double sigma_px = 0.524;       // reported per sample (the paper's median, Table I)
   double corner_sigma_px = 0.717;
   std::string Check() const;
 };
@@ -46,14 +47,16 @@ struct LaneDetectorOptions {
 /// Lane paint from pixels alone: the frame is warped onto the ground plane through the camera's
 /// calibration and mount (a flat road under the vehicle), paint is segmented there as thin
 /// bright stripes (a lateral top-hat), each stripe's left and right edges are sampled every
-/// half metre and refined to sub-pixel precision on the image's gradient, and the ends of
-/// dashes give corner pairs, refined on 64x64 patches with cv::cornerSubPix (Sec. II-C's
-/// cascaded stage).
+/// half metre and placed to sub-pixel precision on the image's edge (in linear light, through
+/// the camera's inverse response), and the ends of dashes give corner pairs, placed on the
+/// dash's end and sides within 64x64 patches (Sec. II-C's cascaded stage).
 class LaneDetector {
  public:
+  /// `inverse_response`: the camera's (CameraCalibration's); empty: sRGB's gamma is assumed.
   LaneDetector(const PinholeRadtanCamera& camera,
                const SE3& T_body_cam,
-               const LaneDetectorOptions& options = {});
+               const LaneDetectorOptions& options = {},
+               const std::vector<double>& inverse_response = {});
 
   /// Appends the lanes and corner pairs of one 8-bit BGR frame.
   void Detect(const cv::Mat& image_bgr, FrameDetections* out) const;
@@ -66,6 +69,7 @@ class LaneDetector {
  private:
   LaneDetectorOptions options_;
   GroundView ground_;
+  cv::Mat linear_light_;  // CV_32F lookup table: 8-bit grey to exposure
 };
 
 }  // namespace semroad

@@ -9,6 +9,24 @@
 #include "core/geometry/random.h"
 
 namespace semroad::sim {
+namespace {
+
+// The response: a filmic shoulder that reaches 255 DN at an exposure of 2.4, then gamma.
+constexpr float kShoulderDn = 318.75f, kShoulderKnee = 0.6f;
+constexpr double kGammaExponent = 2.2;
+
+}  // namespace
+
+std::vector<double> InverseResponse() {
+  std::vector<double> exposure(256);
+  for (int dn = 0; dn < 256; ++dn) {
+    const double linear_dn = 255.0 * std::pow(dn / 255.0, kGammaExponent);
+    exposure[dn] = kShoulderKnee * linear_dn / (kShoulderDn - linear_dn);
+  }
+  const double top = exposure.back();
+  for (double& e : exposure) e *= 255.0 / top;
+  return exposure;
+}
 
 std::string CameraEffectOptions::Check() const {
   if (!(exposure_key > 0.0 && exposure_key < 1.0)) return "exposure_key: expected in (0, 1)";
@@ -106,8 +124,8 @@ cv::Mat CameraSensor::Expose(const cv::Mat& radiance_pinhole, uint64_t noise_see
   static const std::vector<uint8_t> kGamma = [] {
     std::vector<uint8_t> lut(256 * kLutSteps);
     for (size_t i = 0; i < lut.size(); ++i) {
-      lut[i] = static_cast<uint8_t>(
-          std::lround(255.0 * std::pow(static_cast<double>(i) / (lut.size() - 1), 1.0 / 2.2)));
+      lut[i] = static_cast<uint8_t>(std::lround(
+          255.0 * std::pow(static_cast<double>(i) / (lut.size() - 1), 1.0 / kGammaExponent)));
     }
     return lut;
   }();
@@ -131,7 +149,7 @@ cv::Mat CameraSensor::Expose(const cv::Mat& radiance_pinhole, uint64_t noise_see
           // A filmic shoulder, then shot noise (Poisson, Gaussian at these counts) and read
           // noise.
           const float exposed = in[u][c] * vignette[u] * static_cast<float>(gain);
-          const float dn = std::min(255.0f, 318.75f * exposed / (exposed + 0.6f));
+          const float dn = std::min(255.0f, kShoulderDn * exposed / (exposed + kShoulderKnee));
           const float sigma = std::sqrt(dn * dn_per_electron + read_variance);
           const float noisy = std::clamp(dn + sigma * n[3 * u + c], 0.0f, 255.0f);
           out[u][2 - c] = kGamma[static_cast<size_t>(noisy * (kGamma.size() - 1) / 255.0f)];

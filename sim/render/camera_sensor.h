@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "core/geometry/pinhole_camera.h"
 
@@ -21,6 +22,11 @@ struct CameraEffectOptions {
   double exposure_time_s = 0.008;
   std::string Check() const;
 };
+
+/// The camera's response without noise, inverted: the exposure (linear light) of each 8-bit
+/// value, scaled to 0-255 (DSO's pcalib.txt). The response is a filmic shoulder, then sRGB-like
+/// gamma; photometric calibration is what measures it on a real camera.
+std::vector<double> InverseResponse();
 
 /// The lens and sensor of a pinhole-radtan camera: the world is rendered through an ideal pinhole
 /// (render_camera()) wide enough to cover the distorted image, then warped through the exact

@@ -143,7 +143,8 @@ void BM_DetectAndTrack(benchmark::State& state) {
   std::vector<cv::Mat> frames;
   for (size_t k = 0; k < kFrames; ++k)
     frames.push_back(s.maker->Make(s.Time(k), kDriveEpochNs, k).image);
-  ImageDetector detector(CameraCalibration{s.scenario.rig.T_body_cam, 10.0, s.scenario.rig.camera});
+  ImageDetector detector(
+      CameraCalibration{s.scenario.rig.T_body_cam, 10.0, s.scenario.rig.camera, InverseResponse()});
   const GroundPlane ground = GroundPlaneFromExtrinsics(s.scenario.rig.T_body_cam);
   auto tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground);
   cv::setNumThreads(1);

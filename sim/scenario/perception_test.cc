@@ -13,6 +13,7 @@
 #include "core/perception/lane_detector.h"
 #include "core/perception/point_features.h"
 #include "core/perception/pole_detector.h"
+#include "sim/render/camera_sensor.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
@@ -64,7 +65,8 @@ DetectFn DetectWith(const Options&... options) {
 TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   std::vector<double> times;
   for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
-  const PerceptionEvaluator evaluator = JudgeOnSummerDrive(times, DetectWith<LaneDetector>());
+  const PerceptionEvaluator evaluator =
+      JudgeOnSummerDrive(times, DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()));
   const GroupStats& samples = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
   const GroupStats& corners = evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneCorners)];
   std::printf(
@@ -73,13 +75,30 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
       samples.precision(), samples.recall(), samples.median_error_px(), corners.precision(),
       corners.recall(), corners.median_error_px());
   // Floors at the detector's measured level on this drive (the 95 % / 90 % are not
-  // reached yet), so that a regression shows. Sample errors: the 0.7 px bound.
+  // reached yet), so that a regression shows. Errors: well within the 0.7 px (samples)
+  // and 1.0 px (corners), measured 0.19 and 0.48 px.
   EXPECT_GT(samples.precision(), 0.85);
   EXPECT_GT(samples.recall(), 0.55);
-  EXPECT_LT(samples.median_error_px(), 0.7);
+  EXPECT_LT(samples.median_error_px(), 0.3);
   EXPECT_GT(corners.precision(), 0.65);
   EXPECT_GT(corners.recall(), 0.25);
-  EXPECT_LT(corners.median_error_px(), 1.0);
+  EXPECT_LT(corners.median_error_px(), 0.65);
+}
+
+// The camera's response compresses bright light, so that paint's blurred edges lie outside the
+// paint's outline in grey values. The corner stage finds edges in linear light through the
+// camera's photometric calibration; sRGB's gamma alone leaves the filmic shoulder's part.
+TEST(ImageDetectorTest, DashCornersAreFoundInLinearLight) {
+  std::vector<double> times;
+  for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
+  const auto corner_median = [&](const std::vector<double>& inverse_response) {
+    const PerceptionEvaluator evaluator = JudgeOnSummerDrive(
+        times, DetectWith<LaneDetector>(LaneDetectorOptions{}, inverse_response));
+    return evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneCorners)].median_error_px();
+  };
+  const double calibrated = corner_median(InverseResponse()), srgb = corner_median({});
+  std::printf("corner median: %.3f px calibrated, %.3f px with sRGB's gamma\n", calibrated, srgb);
+  EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.48 and 0.67 px
 }
 
 // The lane samples of the lane detector with `options` on `times` of a seasons drive, printed.

@@ -15,6 +15,7 @@
 #include "core/common/file_io.h"
 #include "sensors/gnss.h"
 #include "sensors/imu.h"
+#include "sim/render/camera_sensor.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/world_job.h"
 
@@ -32,6 +33,7 @@ sensors::DatasetContent SimulateDrive(const Scenario& scenario,
   c.rig = scenario.rig;
   c.imu_options = scenario.imu;
   c.true_time_offset_s = scenario.imu_time_offset_s;
+  c.inverse_response = InverseResponse();
 
   const double gravity = NormalGravityMagnitude(world.options.origin);
   const std::vector<ImuMeasurement> ideal = sensors::IdealImu(
