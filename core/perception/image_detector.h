@@ -9,7 +9,8 @@
 namespace semroad {
 
 /// The detector from pixels alone, for any dataset with a camera calibration: lanes and dash
-/// corners (LaneDetector), ground signs (GroundSignDetector), pole objects (PoleDetector).
+/// corners (LaneDetector), ground signs (GroundSignDetector), pole objects (PoleDetector). Lanes
+/// found on a ground sign are the sign's paint, and dropped.
 class ImageDetector : public Detector {
  public:
   explicit ImageDetector(const CameraCalibration& calibration,

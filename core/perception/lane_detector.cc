@@ -76,6 +76,8 @@ std::string LaneDetectorOptions::Check() const {
   if (!(min_paint_width_m > 0.0 && max_paint_width_m > min_paint_width_m &&
         max_double_line_width_m >= max_paint_width_m))
     return "paint widths: expected 0 < min < max <= max_double_line";
+  if (!(max_dash_width_m > min_paint_width_m))
+    return "max_dash_width_m: expected > min_paint_width_m";
   if (!(min_length_m > 0.0 && dashed_max_length_m > min_length_m))
     return "lengths: expected 0 < min_length < dashed_max_length";
   if (!(min_contrast_floor_dn > 0.0 && min_contrast_dn >= min_contrast_floor_dn))
@@ -336,6 +338,9 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const bool standard_dash =
         std::any_of(options_.dash_lengths_m.begin(), options_.dash_lengths_m.end(),
                     [&](double l) { return std::abs(length_m - l) <= length_tolerance_m; });
+    // A short stripe wider than paint and not of a dash's length is an arrow's stem.
+    if (dashed && !standard_dash && median_width * options_.cell_m > options_.max_dash_width_m)
+      continue;
     const SemanticClass type = dashed ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
     LaneDetection contours[2];
     for (LaneDetection& d : contours) {

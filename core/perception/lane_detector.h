@@ -20,6 +20,7 @@ struct LaneDetectorOptions {
       0.30;  // wider bright things (crosswalk bars, stop lines) are not lanes
   double min_paint_width_m = 0.05;
   double max_double_line_width_m = 0.55;  // a yellow double centre line seen as one piece
+  double max_dash_width_m = 0.2;          // paint is 0.15 m wide; an arrow's stem (0.22 m) is wider
   double min_two_line_rows = 0.3;         // share of a piece's rows with two runs: a double line
   double min_length_m = 1.2;              // shorter pieces are not lanes (arrow heads, stains)
   double dashed_max_length_m = 6.6;       // a whole piece shorter than this is a dash

@@ -10,6 +10,7 @@
 
 #include "core/eval/perception_eval.h"
 #include "core/perception/ground_sign_detector.h"
+#include "core/perception/image_detector.h"
 #include "core/perception/lane_detector.h"
 #include "core/perception/point_features.h"
 #include "core/perception/pole_detector.h"
@@ -24,24 +25,32 @@ namespace {
 
 using DetectFn = std::function<void(const Scenario&, const cv::Mat&, FrameDetections*)>;
 
-// Rendered frames of a scenario's drive at the given times, judged as `detect` finds them.
-PerceptionEvaluator JudgeOnDrive(const std::string& scenario_file,
-                                 const std::string& drive_name,
-                                 const std::vector<double>& times,
-                                 const DetectFn& detect) {
+// Renders a scenario's drive at the given times, each frame handed to `look`.
+void ForEachFrame(const std::string& scenario_file,
+                  const std::string& drive_name,
+                  const std::vector<double>& times,
+                  const std::function<void(const Scenario&, const RenderedFrame&)>& look) {
   const Scenario scenario = LoadScenario(testing::SourcePath(scenario_file)).value();
   const World world = GenerateWorld(scenario.world);
   const DriveOptions& drive = *scenario.FindDrive(drive_name);
   const Trajectory trajectory = DriveTrajectory(scenario, world, drive).value();
   FrameMaker maker(scenario, world);
   maker.StartDrive(drive, trajectory, times);
+  for (double t : times) look(scenario, maker.Make(t, kDriveEpochNs, 0));
+}
+
+// Rendered frames of a scenario's drive at the given times, judged as `detect` finds them.
+PerceptionEvaluator JudgeOnDrive(const std::string& scenario_file,
+                                 const std::string& drive_name,
+                                 const std::vector<double>& times,
+                                 const DetectFn& detect) {
   PerceptionEvaluator evaluator;
-  for (double t : times) {
-    const RenderedFrame frame = maker.Make(t, kDriveEpochNs, 0);
-    FrameDetections detections;
-    detect(scenario, frame.image, &detections);
-    evaluator.Add(frame.labels, detections);
-  }
+  ForEachFrame(scenario_file, drive_name, times,
+               [&](const Scenario& scenario, const RenderedFrame& frame) {
+                 FrameDetections detections;
+                 detect(scenario, frame.image, &detections);
+                 evaluator.Add(frame.labels, detections);
+               });
   return evaluator;
 }
 
@@ -99,6 +108,57 @@ TEST(ImageDetectorTest, DashCornersAreFoundInLinearLight) {
   const double calibrated = corner_median(InverseResponse()), srgb = corner_median({});
   std::printf("corner median: %.3f px calibrated, %.3f px with sRGB's gamma\n", calibrated, srgb);
   EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.48 and 0.67 px
+}
+
+// An arrow's stem is a stripe of paint as narrow as a lane's and shorter than a dash, which the
+// map would hold as a dashed line in the middle of a lane. The lane detector refuses short
+// stripes wider than paint that are not of a dash's length, and the image detector drops the
+// lanes on the ground signs it finds.
+TEST(ImageDetectorTest, AnArrowsStemIsNotALane) {
+  std::vector<double> times;
+  for (double t = 1.0; t < 90.0; t += 1.0) times.push_back(t);
+  std::unique_ptr<LaneDetector> without_rules;
+  std::unique_ptr<ImageDetector> image;
+  int on_arrows[2] = {0, 0}, elsewhere[2] = {0, 0};  // lane samples without and with the rules
+  ForEachFrame("scenarios/town_loop.yaml", "loc_summer", times,
+               [&](const Scenario& scenario, const RenderedFrame& frame) {
+                 if (!image) {
+                   const CameraCalibration calibration{scenario.rig.T_body_cam, 10.0,
+                                                       scenario.rig.camera, InverseResponse()};
+                   LaneDetectorOptions any_width;
+                   any_width.max_dash_width_m = any_width.max_double_line_width_m;
+                   without_rules =
+                       std::make_unique<LaneDetector>(calibration.camera, calibration.T_body_cam,
+                                                      any_width, calibration.inverse_response);
+                   image = std::make_unique<ImageDetector>(calibration);
+                 }
+                 FrameDetections alone;
+                 without_rules->Detect(frame.image, &alone);
+                 const FrameDetections all = image->Detect(0, frame.image).value();
+                 const auto count = [&](const FrameDetections& d, int k) {
+                   for (const LaneDetection& lane : d.lanes) {
+                     for (const Eigen::Vector2d& p : lane.samples) {
+                       const bool on_arrow = std::any_of(
+                           frame.labels.objects.begin(), frame.labels.objects.end(),
+                           [&](const ObjectLabel& o) {
+                             const bool arrow = o.semantic_class == SemanticClass::kArrowStraight ||
+                                                o.semantic_class == SemanticClass::kArrowLeft ||
+                                                o.semantic_class == SemanticClass::kArrowRight;
+                             return arrow && p.x() >= o.box[0] && p.x() <= o.box[2] &&
+                                    p.y() >= o.box[1] && p.y() <= o.box[3];
+                           });
+                       ++(on_arrow ? on_arrows : elsewhere)[k];
+                     }
+                   }
+                 };
+                 count(alone, 0);
+                 count(all, 1);
+               });
+  std::printf("lane samples on arrows %d -> %d, elsewhere %d -> %d\n", on_arrows[0], on_arrows[1],
+              elsewhere[0], elsewhere[1]);
+  // Measured: on arrows 288 -> 69, elsewhere 19016 -> 18586 (some of those false too).
+  EXPECT_LT(on_arrows[1], 0.35 * on_arrows[0]);
+  EXPECT_GT(elsewhere[1], 0.95 * elsewhere[0]);
 }
 
 // The lane samples of the lane detector with `options` on `times` of a seasons drive, printed.
