@@ -78,8 +78,9 @@ std::string LaneDetectorOptions::Check() const {
     return "paint widths: expected 0 < min < max <= max_double_line";
   if (!(max_dash_width_m > min_paint_width_m))
     return "max_dash_width_m: expected > min_paint_width_m";
-  if (!(min_length_m > 0.0 && dashed_max_length_m > min_length_m))
-    return "lengths: expected 0 < min_length < dashed_max_length";
+  if (!(min_cut_length_m > 0.0 && min_length_m >= min_cut_length_m &&
+        dashed_max_length_m > min_length_m))
+    return "lengths: expected 0 < min_cut_length <= min_length < dashed_max_length";
   if (!(min_contrast_floor_dn > 0.0 && min_contrast_dn >= min_contrast_floor_dn))
     return "min_contrast_floor_dn, min_contrast_dn: expected 0 < floor <= min";
   if (!(paint_contrast_fraction > 0.0)) return "paint_contrast_fraction: expected > 0";
@@ -167,7 +168,10 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     const cv::Rect& box = components.boxes[k];
     const int top = box.y, height = box.height, left = box.x, width = box.width;
     const double length_m = height * options_.cell_m;
-    if (length_m < options_.min_length_m) continue;
+    // A dash's far end just ahead of the car shows as a short piece the image's bottom cuts.
+    const int below = top + height;
+    const bool cut_near = below >= ground_.rows() || !ground_.Sees(below, left + width / 2);
+    if (length_m < (cut_near ? options_.min_cut_length_m : options_.min_length_m)) continue;
     // Paint is as wide as it is above half its contrast: a fixed threshold meets a blurred edge
     // further out the stronger the paint (white paint 0.15 m wide by day measured 0.32-0.42 m).
     // One pass over the box: each row's cells of the piece (its span) and its strongest paint.
@@ -410,9 +414,10 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       // corner's side on the rise across the dash just inside the end. cv::cornerSubPix, which
       // this replaces, needs a window within the dash (0.15 m: 4 px wide at 15 m).
       const Eigen::Vector2d mid = 0.5 * (*a + *b);
-      const cv::Rect patch(static_cast<int>(mid.x()) - 32, static_cast<int>(mid.y()) - 32, 64, 64);
-      const cv::Rect inside = patch & cv::Rect(0, 0, light.cols, light.rows);
-      if (inside != patch) continue;
+      // Cut by the image's border near the car (the corners themselves lie 8 px inside it).
+      const cv::Rect patch =
+          cv::Rect(static_cast<int>(mid.x()) - 32, static_cast<int>(mid.y()) - 32, 64, 64) &
+          cv::Rect(0, 0, light.cols, light.rows);
       const double inward_rows =
           (near_end ? -1.0 : 1.0) * options_.corner_inset_m / options_.cell_m;
       const auto mid_in = ground_.PixelOfGround(

@@ -23,6 +23,7 @@ struct LaneDetectorOptions {
   double max_dash_width_m = 0.2;          // paint is 0.15 m wide; an arrow's stem (0.22 m) is wider
   double min_two_line_rows = 0.3;         // share of a piece's rows with two runs: a double line
   double min_length_m = 1.2;              // shorter pieces are not lanes (arrow heads, stains)
+  double min_cut_length_m = 0.3;          // the same for pieces the view cuts near the car
   double dashed_max_length_m = 6.6;       // a whole piece shorter than this is a dash
   // Dashes are standardized (2 m and 6 m here): only pieces of those lengths, with paint-free
   // gaps beyond both ends, give corners; other short pieces are fragments.

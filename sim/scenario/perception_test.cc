@@ -85,7 +85,7 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
       corners.recall(), corners.median_error_px());
   // Floors at the detector's measured level on this drive (the 95 % / 90 % are not
   // reached yet), so that a regression shows. Errors: well within the 0.7 px (samples)
-  // and 1.0 px (corners), measured 0.19 and 0.48 px.
+  // and 1.0 px (corners), measured 0.19 and 0.50 px.
   EXPECT_GT(samples.precision(), 0.85);
   EXPECT_GT(samples.recall(), 0.55);
   EXPECT_LT(samples.median_error_px(), 0.3);
@@ -107,7 +107,7 @@ TEST(ImageDetectorTest, DashCornersAreFoundInLinearLight) {
   };
   const double calibrated = corner_median(InverseResponse()), srgb = corner_median({});
   std::printf("corner median: %.3f px calibrated, %.3f px with sRGB's gamma\n", calibrated, srgb);
-  EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.48 and 0.67 px
+  EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.50 and 0.67 px
 }
 
 // An arrow's stem is a stripe of paint as narrow as a lane's and shorter than a dash, which the
