@@ -2,7 +2,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sensors/rig.h"
 #include "sim/raycast/labeler.h"
+#include "sim/render/camera_sensor.h"
 #include "sim/render/frame_renderer.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
@@ -357,6 +359,33 @@ TEST_F(TownFrames, TrafficKeepsClearOfTheEgoVehicle) {
       }
     }
   }
+}
+
+// The photometric calibration the simulator writes (pcalib.txt) inverts what its sensor does:
+// at a fixed gain without noise or vignetting, the exposure of a uniform light lies between
+// the inverse response of the grey value it gives and of its neighbours (the 8-bit step).
+TEST(RenderTest, TheInverseResponseUndoesTheSensorsResponse) {
+  CameraEffectOptions effects;
+  effects.read_noise_dn = 0.0;
+  effects.full_well_dn = 0.0;
+  effects.vignetting = 0.0;
+  effects.min_gain = effects.max_gain = 1.0;
+  const CameraSensor sensor(sensors::DefaultRig().camera.Scaled(0.05), effects);
+  const std::vector<double> inverse = InverseResponse();
+  ASSERT_EQ(inverse.size(), 256u);
+  const double scale = inverse.back() / 2.4;  // the shoulder reaches 255 DN at an exposure of 2.4
+  int checked = 0;
+  for (double exposure = 0.01; exposure < 2.3; exposure *= 1.15) {
+    const cv::Mat radiance(sensor.render_camera().height, sensor.render_camera().width, CV_32FC4,
+                           cv::Scalar::all(exposure));
+    const int dn = sensor.Expose(radiance, 1).at<cv::Vec3b>(0, 0)[1];
+    ASSERT_GT(dn, 0);
+    ASSERT_LT(dn, 255);
+    EXPECT_GE(exposure * scale, inverse[dn - 1]) << "exposure " << exposure << ", " << dn << " DN";
+    EXPECT_LE(exposure * scale, inverse[dn + 1]) << "exposure " << exposure << ", " << dn << " DN";
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
 }
 
 }  // namespace
