@@ -423,19 +423,17 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       const auto mid_in = ground_.PixelOfGround(
           ground_.GroundOfCell(end_row + inward_rows, 0.5 * (row.first + row.last + 1.0)));
       if (!mid_in || (*mid_in - mid).norm() < 1e-3) continue;
+      const Eigen::Vector2d inset = *mid_in - mid, along = inset.normalized();  // into the dash
       const cv::Mat patch_light = light(patch);
       const Eigen::Vector2d origin(patch.x, patch.y);
-      const Eigen::Vector2d along = (*mid_in - mid).normalized();  // into the dash
       const Eigen::Vector2d across = (*b - *a).normalized();
-      const double width_px = (*b - *a).norm();
       const Eigen::Vector2d end_shift =
-          EdgeOffset(patch_light, mid - origin, along, 0.25 * width_px * across) * along;
+          EdgeOffset(patch_light, mid - origin, along, 0.25 * (*b - *a).norm() * across) * along;
       Eigen::Vector2d corners[2] = {*a + end_shift, *b + end_shift};
-      const double inset_px = (*mid_in - mid).norm();
       for (int i = 0; i < 2; ++i) {
         const Eigen::Vector2d to_centre = i == 0 ? across : Eigen::Vector2d(-across);
-        const Eigen::Vector2d side = corners[i] + (*mid_in - mid) - origin;
-        corners[i] += EdgeOffset(patch_light, side, to_centre, 0.5 * inset_px * along) * to_centre;
+        const Eigen::Vector2d side = corners[i] + inset - origin;
+        corners[i] += EdgeOffset(patch_light, side, to_centre, 0.5 * inset) * to_centre;
       }
       LaneCornerPair pair;
       pair.lane_id = ids[0];
