@@ -100,12 +100,25 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
 TEST(ImageDetectorTest, DashCornersAreFoundInLinearLight) {
   std::vector<double> times;
   for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
-  const auto corner_median = [&](const std::vector<double>& inverse_response) {
-    const PerceptionEvaluator evaluator = JudgeOnSummerDrive(
-        times, DetectWith<LaneDetector>(LaneDetectorOptions{}, inverse_response));
-    return evaluator.overall()[static_cast<int>(PerceptionGroup::kLaneCorners)].median_error_px();
+  // One pass over the frames, each judged with the camera's response and with sRGB's gamma.
+  const DetectFn detect[2] = {
+      DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()),
+      DetectWith<LaneDetector>(LaneDetectorOptions{}, std::vector<double>{})};
+  PerceptionEvaluator evaluators[2];
+  ForEachFrame("scenarios/town_loop.yaml", "loc_summer", times,
+               [&](const Scenario& scenario, const RenderedFrame& frame) {
+                 for (int k = 0; k < 2; ++k) {
+                   FrameDetections detections;
+                   detect[k](scenario, frame.image, &detections);
+                   evaluators[k].Add(frame.labels, detections);
+                 }
+               });
+  const auto corner_median = [&](int k) {
+    return evaluators[k]
+        .overall()[static_cast<int>(PerceptionGroup::kLaneCorners)]
+        .median_error_px();
   };
-  const double calibrated = corner_median(InverseResponse()), srgb = corner_median({});
+  const double calibrated = corner_median(0), srgb = corner_median(1);
   std::printf("corner median: %.3f px calibrated, %.3f px with sRGB's gamma\n", calibrated, srgb);
   EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.50 and 0.67 px
 }
