@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -54,6 +55,8 @@ std::string LaneOptions::Check() const {
     s << "max_association_m must be > 0 and ambiguity_ratio >= 1";
   else if (min_samples_per_segment < 1)
     s << "min_samples_per_segment must be >= 1";
+  else if (!(max_held_residual_px > 0.0 && max_held_range_m > 0.0))
+    s << "max_held_residual_px and max_held_range_m must be > 0";
   return s.str();
 }
 
@@ -414,7 +417,30 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
 // Pieces shorter than this are not kept (a spline of the map is at least a dash long).
 constexpr double kMinPieceM = 2.0;
 
+namespace {
+
+// A sample's associated curve point seen from its keyframe: how far it lies from the sample's
+// pixel (infinite when behind the camera) and how far ahead.
+struct SampleView {
+  double residual_px = 0.0, depth_m = 0.0;
+};
+SampleView ViewOfSample(const LaneLandmark& lane,
+                        size_t j,
+                        const std::vector<KeyframeState>& keyframes,
+                        const PinholeRadtanCamera& camera) {
+  const LaneSampleObservation& s = lane.samples[j];
+  const KeyframeState& pose = keyframes[s.keyframe];
+  const Eigen::Vector3d p_cam =
+      pose.q_world_cam.conjugate() * (lane.spline.Position(lane.t[j]) - pose.p_world_cam);
+  const std::optional<Eigen::Vector2d> pixel = camera.Project(p_cam);
+  return {pixel ? (*pixel - s.pixel).norm() : std::numeric_limits<double>::infinity(), p_cam.z()};
+}
+
+}  // namespace
+
 std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
+                                        const std::vector<KeyframeState>& keyframes,
+                                        const PinholeRadtanCamera& camera,
                                         const LaneOptions& o,
                                         int* segments_cut) {
   std::vector<LaneLandmark> out;
@@ -422,8 +448,17 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
   for (const LaneLandmark& lane : lanes) {
     const CatmullRomSpline& spline = lane.spline;
     const int first = spline.first_segment(), last = spline.last_segment();
+    // Only samples the adjusted curve explains hold their segment: where the adjustment gave up
+    // on them (the Cauchy loss), the curve went where no paint was seen.
     std::vector<int> segment_of(lane.t.size()), held(last + 1, 0);
-    for (size_t j = 0; j < lane.t.size(); ++j) ++held[segment_of[j] = spline.Segment(lane.t[j])];
+    std::vector<bool> explained(lane.t.size());
+    for (size_t j = 0; j < lane.t.size(); ++j) {
+      segment_of[j] = spline.Segment(lane.t[j]);
+      const SampleView view = ViewOfSample(lane, j, keyframes, camera);
+      explained[j] =
+          view.residual_px <= o.max_held_residual_px && view.depth_m <= o.max_held_range_m;
+      if (explained[j]) ++held[segment_of[j]];
+    }
     const double spacing = spline.Length() / spline.num_segments();
     for (int k = first; k <= last;) {
       if (held[k] < o.min_samples_per_segment) {
@@ -435,7 +470,7 @@ std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
       while (end + 1 <= last && held[end + 1] >= o.min_samples_per_segment) ++end;
       double t0 = end + 1.0, t1 = k;
       for (size_t j = 0; j < lane.t.size(); ++j) {
-        if (segment_of[j] < k || segment_of[j] > end) continue;
+        if (!explained[j] || segment_of[j] < k || segment_of[j] > end) continue;
         t0 = std::min(t0, lane.t[j]);
         t1 = std::max(t1, lane.t[j]);
       }

@@ -75,6 +75,17 @@ struct LaneOptions {
   // A map spline keeps a segment that holds at least this many samples (one view's worth): a
   // lone sample, an outlier as often as not, would carry the spline's end along with it.
   int min_samples_per_segment = 4;
+  // ... counting only samples the adjusted curve passes within this of (pixels, in their
+  // keyframe): 4 cm at 4 m, the nearest lifted samples, is 3.8 px; a curve that swung off its
+  // paint by a metre leaves 19 px even at the 20 m range.
+  double max_held_residual_px = 4.0;
+  // ... and seen from at most this far (the curve point's depth in the keyframe): a lifting
+  // error grows with the square of the range, and a contour seen only from afar was mostly
+  // mapped again from nearer (on the hills' image map 4.1 of 21.4 km of splines, all but 0.3 km
+  // of it within 0.3 m of a spline seen nearer) or was paint mistaken for a line (town: a side
+  // road's crosswalk stripe seen past a fence's end, as a 13 m line). Lanes RMS on town and the
+  // hills: 13.1 and 11.6 cm with no range, 12.6 / 10.1 at 18 m, 9.2 / 6.9 at 15, 3.9 / 4.2 at 12.
+  double max_held_range_m = 12.0;
   std::string Check() const;
 };
 
@@ -96,12 +107,16 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
                                      int threads = 1);
 
 /// The lanes cut to the stretches their samples support: a spline is split where a segment holds
-/// fewer than `min_samples_per_segment` associated samples (where it was carried across a
-/// junction, only its shape terms placed it), and each piece runs from its first sample's t to
-/// its last, no farther (its ends were free to swing beyond them), resampled at the spline's
+/// fewer than `min_samples_per_segment` associated samples that it explains (within
+/// `max_held_residual_px` of their pixels seen from their keyframes, from no farther than
+/// `max_held_range_m`: where it was carried across a junction, only its shape terms placed it),
+/// and each piece runs from its first such sample's t
+/// to its last, no farther (its ends were free to swing beyond them), resampled at the spline's
 /// spacing (SubSpline). Pieces keep their samples, re-associated; `segments_cut`, if given,
 /// counts the segments dropped.
 std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
+                                        const std::vector<KeyframeState>& keyframes,
+                                        const PinholeRadtanCamera& camera,
                                         const LaneOptions& options,
                                         int* segments_cut = nullptr);
 

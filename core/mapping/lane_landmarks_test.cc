@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/test_camera.h"
@@ -10,10 +11,27 @@
 namespace semroad {
 namespace {
 
-// A straight 70 m line with knots 10 m apart (segments 2 .. 8), two samples in each of segments
-// 2, 3, 6 and 7, and a lone one in 8: with two asked for, segments 4, 5 and 8 go, and each of the
-// two pieces runs exactly from its first sample to its last.
-TEST(CutToObserved, SplitsAtEmptySegmentsAndEndsAtTheSamples) {
+// Keyframes 1 m apart along the world x axis, the camera 1.5 m over a flat road looking along x.
+std::vector<KeyframeState> KeyframesAlongX(int n) {
+  Eigen::Matrix3d R_world_cam;
+  R_world_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  std::vector<KeyframeState> keyframes(n);
+  for (int k = 0; k < n; ++k) {
+    keyframes[k].q_world_cam = Eigen::Quaterniond(R_world_cam);
+    keyframes[k].p_world_cam = Eigen::Vector3d(k, 0.0, 1.5);
+  }
+  return keyframes;
+}
+
+// A straight 70 m line on the ground along x (knots 10 m apart, segments 2 .. 8), each sample
+// seen from its own keyframe `behind_m` before it at its exact pixel, or `off_px` beside it in
+// the segments listed in `off_segments`.
+LaneLandmark SampledLine(const std::vector<double>& ts,
+                         const std::vector<int>& off_segments,
+                         double off_px,
+                         const PinholeRadtanCamera& camera,
+                         std::vector<KeyframeState>* keyframes,
+                         double behind_m = 8.0) {
   std::vector<Eigen::Vector3d> control;
   for (int i = -1; i <= 8; ++i) control.emplace_back(10.0 * i, 0.0, 0.0);
   LaneLandmark lane;
@@ -21,16 +39,34 @@ TEST(CutToObserved, SplitsAtEmptySegmentsAndEndsAtTheSamples) {
   lane.paint_left = true;
   lane.track_ids = {4, 9};
   lane.spline = CatmullRomSpline(control);
-  ASSERT_EQ(lane.spline.num_segments(), 7);
-  const std::vector<double> ts = {2.3, 2.9, 3.5, 3.8, 6.1, 6.6, 7.2, 7.7, 8.5};
+  *keyframes = KeyframesAlongX(static_cast<int>(ts.size()));
   for (size_t j = 0; j < ts.size(); ++j) {
-    lane.samples.push_back({static_cast<int>(j), Eigen::Vector2d(100.0 + j, 200.0), 0.5});
+    const Eigen::Vector3d p = lane.spline.Position(ts[j]);
+    (*keyframes)[j].p_world_cam.x() = p.x() - behind_m;
+    const bool off =
+        std::count(off_segments.begin(), off_segments.end(), lane.spline.Segment(ts[j])) > 0;
+    const Eigen::Vector2d pixel =
+        camera.Project(Inverse((*keyframes)[j].T_world_cam()) * p).value() +
+        Eigen::Vector2d(off ? off_px : 0.0, 0.0);
+    lane.samples.push_back({static_cast<int>(j), pixel, 0.5});
     lane.t.push_back(ts[j]);
   }
+  return lane;
+}
+
+// Two samples in each of segments 2, 3, 6 and 7, and a lone one in 8: with two asked for,
+// segments 4, 5 and 8 go, and each of the two pieces runs exactly from its first sample to its
+// last.
+TEST(CutToObserved, SplitsAtEmptySegmentsAndEndsAtTheSamples) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  const std::vector<double> ts = {2.3, 2.9, 3.5, 3.8, 6.1, 6.6, 7.2, 7.7, 8.5};
+  std::vector<KeyframeState> keyframes;
+  const LaneLandmark lane = SampledLine(ts, {}, 0.0, camera, &keyframes);
+  ASSERT_EQ(lane.spline.num_segments(), 7);
   LaneOptions options;
   options.min_samples_per_segment = 2;
   int cut = 0;
-  const std::vector<LaneLandmark> pieces = CutToObserved({lane}, options, &cut);
+  const std::vector<LaneLandmark> pieces = CutToObserved({lane}, keyframes, camera, options, &cut);
   EXPECT_EQ(cut, 3);
   ASSERT_EQ(pieces.size(), 2u);
   // x = 10 (t - 2) on this line; the first piece covers t 2.3 .. 3.8, the second 6.1 .. 7.7.
@@ -52,25 +88,48 @@ TEST(CutToObserved, SplitsAtEmptySegmentsAndEndsAtTheSamples) {
   EXPECT_EQ(pieces[0].samples.size() + pieces[1].samples.size(), ts.size() - 1);
 }
 
+// Samples the curve passes 6 px from (beyond max_held_residual_px, 4 px) do not hold their
+// segments: the curve went where their paint is not. At 3 px they still do.
+TEST(CutToObserved, SamplesTheCurveDoesNotExplainHoldNothing) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  const std::vector<double> ts = {2.3, 2.9, 3.5, 3.8, 6.1, 6.6, 7.2, 7.7};
+  LaneOptions options;
+  options.min_samples_per_segment = 2;
+  std::vector<KeyframeState> keyframes;
+  int cut = 0;
+  const std::vector<LaneLandmark> pieces = CutToObserved(
+      {SampledLine(ts, {6, 7}, 6.0, camera, &keyframes)}, keyframes, camera, options, &cut);
+  EXPECT_EQ(cut, 5);  // segments 4 and 5 held nothing, 6 and 7 nothing explained, 8 nothing
+  ASSERT_EQ(pieces.size(), 1u);
+  EXPECT_NEAR(pieces[0].spline.Position(pieces[0].spline.t_max()).x(), 18.0, 1e-9);
+  EXPECT_EQ(
+      CutToObserved({SampledLine(ts, {6, 7}, 3.0, camera, &keyframes)}, keyframes, camera, options)
+          .size(),
+      2u);
+}
+
+// Samples seen only from farther than max_held_range_m (12 m) hold nothing: such a contour is
+// mostly a copy of one mapped from nearer, or paint the detector mistook.
+TEST(CutToObserved, SamplesSeenOnlyFromAfarHoldNothing) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  const std::vector<double> ts = {2.3, 2.9, 3.5, 3.8};
+  LaneOptions options;
+  options.min_samples_per_segment = 2;
+  std::vector<KeyframeState> keyframes;
+  for (const double behind_m : {11.5, 12.5}) {
+    const LaneLandmark lane = SampledLine(ts, {}, 0.0, camera, &keyframes, behind_m);
+    EXPECT_EQ(CutToObserved({lane}, keyframes, camera, options).size(), behind_m < 12.0 ? 1u : 0u)
+        << behind_m;
+  }
+}
+
 TEST(CutToObserved, DropsALaneWithoutSamples) {
   LaneLandmark lane;
   lane.spline = CatmullRomSpline({{-10, 0, 0}, {0, 0, 0}, {10, 0, 0}, {20, 0, 0}, {30, 0, 0}});
   const LaneOptions options;
   int cut = 0;
-  EXPECT_TRUE(CutToObserved({lane}, options, &cut).empty());
+  EXPECT_TRUE(CutToObserved({lane}, {}, testing::TestCamera640x400(), options, &cut).empty());
   EXPECT_EQ(cut, 2);
-}
-
-// Keyframes 1 m apart along the world x axis, the camera 1.5 m over a flat road looking along x.
-std::vector<KeyframeState> KeyframesAlongX(int n) {
-  Eigen::Matrix3d R_world_cam;
-  R_world_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  std::vector<KeyframeState> keyframes(n);
-  for (int k = 0; k < n; ++k) {
-    keyframes[k].q_world_cam = Eigen::Quaterniond(R_world_cam);
-    keyframes[k].p_world_cam = Eigen::Vector3d(k, 0.0, 1.5);
-  }
-  return keyframes;
 }
 
 // A track of a straight contour at world y = `y` (the left edge of its paint as the camera sees

@@ -229,8 +229,8 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   }
   progress << ": " << merged->solve.report << "\n";
   end_stage("second adjustment");
-  result.lanes =
-      CutToObserved(std::move(result.lanes), options.lanes, &result.lane_summary.segments_cut);
+  result.lanes = CutToObserved(std::move(result.lanes), result.keyframes, calibration.camera,
+                               options.lanes, &result.lane_summary.segments_cut);
   for (SemanticLandmark& l : landmarks) {
     if (l.triangulated) result.landmarks.push_back(std::move(l));
   }
