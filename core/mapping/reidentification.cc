@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -55,6 +56,17 @@ double KeypointDistance(const Entity& a, const Entity& b) {
   if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d[d.size() / 2];
+}
+
+// The least distance between keypoints of one index that both entities hold (infinite when they
+// share none).
+double NearestKeypointDistance(const Entity& a, const Entity& b) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& [index, p] : a.points) {
+    const auto q = b.points.find(index);
+    if (q != b.points.end()) nearest = std::min(nearest, (p - q->second).norm());
+  }
+  return nearest;
 }
 
 // The squared pixel distance, in sigmas, of every observation of `loose` from `tight`'s keypoint
@@ -202,6 +214,7 @@ std::string ReidentificationOptions::Check() const {
   if (!(dash_radius_m > 0.0)) return "dash_radius_m must be > 0";
   if (!(dash_gate_chi2 >= 0.0)) return "dash_gate_chi2 must be >= 0";
   if (!(dash_wide_radius_m >= dash_radius_m)) return "dash_wide_radius_m must be >= dash_radius_m";
+  if (!(dash_corner_radius_m >= 0.0)) return "dash_corner_radius_m must be >= 0";
   if (!(object_keypoint_radius_m > 0.0)) return "object_keypoint_radius_m must be > 0";
   if (!(seen_gate_chi2 >= 0.0)) return "seen_gate_chi2 must be >= 0";
   if (!(seen_radius_m >= object_radius_m)) return "seen_radius_m must be >= object_radius_m";
@@ -265,7 +278,8 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
         const bool agree = covariance.determinant() > 0.0 &&
                            apart.dot(covariance.ldlt().solve(apart)) <= options.dash_gate_chi2;
         one = apart.norm() < options.dash_radius_m ||
-              (apart.norm() < options.dash_wide_radius_m && agree);
+              (apart.norm() < options.dash_wide_radius_m && agree) ||
+              NearestKeypointDistance(ea, eb) < options.dash_corner_radius_m;
       } else {
         one = apart.norm() < options.object_radius_m &&
               KeypointDistance(ea, eb) < options.object_keypoint_radius_m;

@@ -24,6 +24,13 @@ struct ReidentificationOptions {
   // dash period (6 m) or one lane (3.5 m) apart.
   double dash_gate_chi2 = 11.34;
   double dash_wide_radius_m = 1.5;
+  // ... or when a corner of one index of each lies this close to the other's, wherever their
+  // other corners are (one view of a track's other corner may have been of something else).
+  // Town's image map held one dash end twice: the two tracks' corners of index 3 lay 6 cm apart,
+  // their centroids 0.98 m. Whole drives, recall over all pairs: town, image 98.04 -> 98.69 %
+  // (over the pairs in the map 99.30 -> 100 %); hills, oracle 98.72 -> 99.15 %; precision and
+  // the others unchanged. 0: no such test.
+  double dash_corner_radius_m = 0.2;
   // Objects within the radius are one only if their keypoints of one index also lie this close
   // (median): two diamonds side by side in adjacent lanes are 3.5 m apart, a track too short to
   // be certain is within 2 m (the candidates' sigma bound).
@@ -64,7 +71,8 @@ struct ReidentificationSummary {
 
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
 /// also the same end), centroids within the radius (for objects also their keypoints; for dash
-/// ends also within the wider radius when their covariances agree) or the looser track's pixels
+/// ends also within the wider radius when their covariances agree, or one corner of each close)
+/// or the looser track's pixels
 /// on the other's points. No two tracks of one group were seen in the same keyframe (two things
 /// in one image are two things): pairs join groups nearest first, and a pair whose groups were
 /// seen together is left apart. Then the classical points of each entity are merged by

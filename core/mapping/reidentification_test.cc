@@ -93,6 +93,30 @@ TEST(ReidentificationTest, DashEndsBeyondTheRadiusAreOneOnlyWhenTheirUncertainty
       MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
 }
 
+// Track 2 found the dash end again with corner 0 6 cm from track 1's, but one of its views of
+// corner 1 was of something else: that corner lies 1.9 m off, their centroids 0.95 m apart,
+// both tracks well placed (5 cm sigma). One corner of each this close makes them one end.
+TEST(ReidentificationTest, DashEndsWithOneCornerInCommonAreOne) {
+  const std::vector<KeyframeState> keyframes(3);
+  const auto two_tracks = [] {
+    std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+    std::vector<SemanticLandmark> found_again = DashEnd(2, 1, {0.0, 1.5, 20.0}, 0.05);
+    found_again[0].point = Eigen::Vector3d(-0.015 / 20.0, 1.5 / 20.0, 1.0 / 20.0);
+    found_again[1].point = Eigen::Vector3d(0.075 / 21.9, 1.5 / 21.9, 1.0 / 21.9);
+    landmarks.insert(landmarks.end(), found_again.begin(), found_again.end());
+    return landmarks;
+  };
+  std::vector<SemanticLandmark> landmarks = two_tracks();
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 1);
+  ReidentificationOptions centroids_only;
+  centroids_only.dash_corner_radius_m = 0.0;
+  landmarks = two_tracks();
+  EXPECT_EQ(MergeReidentified(keyframes, testing::TestCamera640x400(), centroids_only, &landmarks)
+                .entities_after,
+            2);
+}
+
 TEST(ReidentificationTest, ALooseTrackDoesNotChainTwoEndsSeenTogether) {
   // Track 1 holds a dash end well; track 2, loose, found it again 0.4 m off (within the 0.5 m
   // radius). Track 3, loose too, followed the next dash's end, yet was triangulated 1.2 m from
