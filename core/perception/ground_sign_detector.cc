@@ -241,6 +241,7 @@ std::string GroundSignDetectorOptions::Check() const {
   if (!(min_contrast_dn > 0.0)) return "min_contrast_dn: expected > 0";
   if (!(min_template_iou > 0.0 && min_template_iou < 1.0))
     return "min_template_iou: expected (0, 1)";
+  if (!(shape_smear_rows >= 0.0)) return "shape_smear_rows: expected >= 0";
   return "";
 }
 
@@ -362,8 +363,11 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     // half their bounding rectangle (bars fill it), and lie on bare asphalt: the ring around
     // the piece is dark. Things above the road (vehicles) smear over the ground view and fail.
     const GroundRect extent = FitCells(ground_, near_sharp, near.tl(), cell);
-    if (extent.length < 1.2 || extent.length > 7.0 || extent.width < 0.45 || extent.width > 2.2 ||
-        extent.fill > 0.65 || extent.centre.x() > options_.shape_far_m)
+    const double extent_smear = options_.shape_smear_rows *
+                                ground_.RowFootprintM(extent.centre.x()) *
+                                std::abs(extent.axis.y());
+    if (extent.length < 1.2 || extent.length > 7.0 || extent.width - extent_smear < 0.45 ||
+        extent.width > 2.2 || extent.fill > 0.65 || extent.centre.x() > options_.shape_far_m)
       continue;  // no shape, cut or not (most pieces are lane lines: the ring below costs)
     // A shape may reach beyond the piece: it is placed in a metre's margin around it.
     const cv::Rect roi = grown(margin);

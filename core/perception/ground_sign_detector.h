@@ -25,6 +25,12 @@ struct GroundSignDetectorOptions {
   double min_bar_width_m = 0.3;
   double min_template_iou = 0.7;  // arrows and diamonds: mask against the fitted shape
   double shape_far_m = 22.0;      // arrows and diamonds further ahead are too flat to recognize
+  // A piece is as wide as a shape only beyond what this many image rows' ground smears it by
+  // across its axis: far off, a dash at an angle to the drive (the next road's, on a curve)
+  // blurs over a row or so either way, as wide as a diamond. Every fourth frame of summer_noon
+  // and autumn_dusk: ground-sign precision 68.8 % with none, 72.9 % with 1, 75.1 % with 2, the
+  // same 393 found.
+  double shape_smear_rows = 2.0;
   // Arrows and diamonds: the mean contrast of the ground 25 cm around them over the paint's.
   double max_ring_contrast = 0.25;
   double min_bar_fill = 0.7;  // stop lines and stripes: mask over their fitted rectangle

@@ -254,6 +254,36 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
+// Far off, the next road's dashes at an angle to the drive blur over a row or so either way, as
+// wide as a diamond; without the smear allowed for they pass as diamonds and arrows (summer_noon
+// at 20-48 s, rendered once and judged both ways: measured 7 false detections against 13 with
+// none, the same 2 found; asserted: at least 3 fewer, none lost).
+TEST(ImageDetectorTest, AFarDashAtAnAngleIsNotAShape) {
+  std::vector<double> times;
+  for (double t = 20.0; t < 48.0; t += 0.4) times.push_back(t);
+  GroundSignDetectorOptions no_smear;
+  no_smear.shape_smear_rows = 0.0;
+  const std::vector<DetectFn> detectors = {DetectWith<GroundSignDetector>(),
+                                           DetectWith<GroundSignDetector>(no_smear)};
+  std::vector<PerceptionEvaluator> evaluators(detectors.size());
+  ForEachFrame("scenarios/seasons.yaml", "summer_noon", times,
+               [&](const Scenario& scenario, const RenderedFrame& frame) {
+                 for (size_t i = 0; i < detectors.size(); ++i) {
+                   FrameDetections detections;
+                   detectors[i](scenario, frame.image, &detections);
+                   evaluators[i].Add(frame.labels, detections);
+                 }
+               });
+  std::vector<GroupStats> ground;
+  for (const PerceptionEvaluator& e : evaluators) {
+    ground.push_back(e.overall()[static_cast<int>(PerceptionGroup::kGround)]);
+    std::printf("ground: %ld true, %ld false\n", static_cast<long>(ground.back().true_positives),
+                static_cast<long>(ground.back().false_positives));
+  }
+  EXPECT_EQ(ground[0].true_positives, ground[1].true_positives);
+  EXPECT_LE(ground[0].false_positives + 3, ground[1].false_positives);
+}
+
 // One group of the pole detector on `times` of a drive, printed.
 GroupStats JudgePoleDetector(const std::string& scenario_file,
                              const std::string& drive,
