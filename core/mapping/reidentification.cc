@@ -332,7 +332,13 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     group_keyframes[other].clear();
   }
 
-  // Each group's landmarks, merged by keypoint index into the first track's.
+  // Each group's landmarks, merged by keypoint index into the first track's; those not
+  // triangulated yet go with their track too (else one triangulated later would map the
+  // keypoint twice).
+  std::map<int, std::vector<size_t>> of_track;
+  for (size_t i = 0; i < landmarks->size(); ++i) {
+    if (!(*landmarks)[i].Classical()) of_track[(*landmarks)[i].track_id].push_back(i);
+  }
   std::vector<bool> drop(landmarks->size(), false);
   std::set<int> roots;
   for (size_t e = 0; e < entities.size(); ++e) {
@@ -340,16 +346,17 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     roots.insert(root);
     summary.merged_into[entities[e].track_id] = entities[root].track_id;
     if (root == static_cast<int>(e)) continue;
-    for (size_t i : entities[e].landmarks) {
+    std::vector<size_t>& into_track = of_track[entities[root].track_id];
+    for (size_t i : of_track[entities[e].track_id]) {
       SemanticLandmark& from = (*landmarks)[i];
       SemanticLandmark* into = nullptr;
-      for (size_t j : entities[root].landmarks) {
+      for (size_t j : into_track) {
         if ((*landmarks)[j].index == from.index) into = &(*landmarks)[j];
       }
       if (into == nullptr) {  // a keypoint only this track saw: it joins the root's entity
         from.track_id = entities[root].track_id;
         from.triangulated = false;
-        entities[root].landmarks.push_back(i);
+        into_track.push_back(i);
         continue;
       }
       JoinObservations(into, &from);

@@ -77,8 +77,8 @@ struct ReidentificationSummary {
 /// in one image are two things): pairs join groups nearest first, and a pair whose groups were
 /// seen together is left apart. Then the classical points of each entity are merged by
 /// descriptor votes, nearest corners first under the same rule. Merged landmarks keep the first
-/// track's id and need triangulating again (they are left untriangulated); the others are left
-/// as they were.
+/// track's id and need triangulating again (they are left untriangulated); a merged track's
+/// landmarks not yet triangulated go with it; the others are left as they were.
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
                                           const PinholeRadtanCamera& camera,
                                           const ReidentificationOptions& options,

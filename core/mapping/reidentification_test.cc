@@ -117,6 +117,24 @@ TEST(ReidentificationTest, DashEndsWithOneCornerInCommonAreOne) {
             2);
 }
 
+// Both tracks found the dash end; corner 1 of each was not triangulated yet (too few views
+// alone). The merged track's corner 1 joins the first's, to be triangulated from the views of
+// both: left behind under its own track, it would map the corner a second time.
+TEST(ReidentificationTest, AMergedTracksUntriangulatedKeypointsGoWithIt) {
+  const std::vector<KeyframeState> keyframes(3);
+  std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+  for (SemanticLandmark& l : DashEnd(2, 1, {0.0, 1.5, 20.05}, 0.05)) landmarks.push_back(l);
+  landmarks[1].triangulated = landmarks[3].triangulated = false;
+  const ReidentificationSummary s =
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks);
+  EXPECT_EQ(s.merged_into.at(2), 1);
+  ASSERT_EQ(landmarks.size(), 2u);
+  for (const SemanticLandmark& l : landmarks) {
+    EXPECT_EQ(l.track_id, 1);
+    EXPECT_EQ(l.observations.size(), 2u) << "corner " << l.index;
+  }
+}
+
 TEST(ReidentificationTest, ALooseTrackDoesNotChainTwoEndsSeenTogether) {
   // Track 1 holds a dash end well; track 2, loose, found it again 0.4 m off (within the 0.5 m
   // radius). Track 3, loose too, followed the next dash's end, yet was triangulated 1.2 m from
