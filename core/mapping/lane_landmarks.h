@@ -110,10 +110,9 @@ std::vector<LaneLandmark> BuildLanes(const std::vector<LaneTrack>& tracks,
 /// fewer than `min_samples_per_segment` associated samples that it explains (within
 /// `max_held_residual_px` of their pixels seen from their keyframes, from no farther than
 /// `max_held_range_m`: where it was carried across a junction, only its shape terms placed it),
-/// and each piece runs from its first such sample's t
-/// to its last, no farther (its ends were free to swing beyond them), resampled at the spline's
-/// spacing (SubSpline). Pieces keep their samples, re-associated; `segments_cut`, if given,
-/// counts the segments dropped.
+/// and each piece runs from its first such sample's t to its last, no farther (its ends were free
+/// to swing beyond them), resampled at the spline's spacing (SubSpline). Pieces keep their
+/// samples, re-associated; `segments_cut`, if given, counts the segments dropped.
 std::vector<LaneLandmark> CutToObserved(std::vector<LaneLandmark> lanes,
                                         const std::vector<KeyframeState>& keyframes,
                                         const PinholeRadtanCamera& camera,

@@ -72,13 +72,13 @@ struct ReidentificationSummary {
 /// Merges the triangulated landmarks of tracks that are one entity: same class (for dash ends
 /// also the same end), centroids within the radius (for objects also their keypoints; for dash
 /// ends also within the wider radius when their covariances agree, or one corner of each close)
-/// or the looser track's pixels
-/// on the other's points. No two tracks of one group were seen in the same keyframe (two things
-/// in one image are two things): pairs join groups nearest first, and a pair whose groups were
-/// seen together is left apart. Then the classical points of each entity are merged by
-/// descriptor votes, nearest corners first under the same rule. Merged landmarks keep the first
-/// track's id and need triangulating again (they are left untriangulated); a merged track's
-/// landmarks not yet triangulated go with it; the others are left as they were.
+/// or the looser track's pixels on the other's points. No two tracks of one group were seen in
+/// the same keyframe (two things in one image are two things): pairs join groups nearest first,
+/// and a pair whose groups were seen together is left apart. Then the classical points of each
+/// entity are merged by descriptor votes, nearest corners first under the same rule. Merged
+/// landmarks keep the first track's id and need triangulating again (they are left
+/// untriangulated); a merged track's landmarks not yet triangulated go with it; the others are
+/// left as they were.
 ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyframes,
                                           const PinholeRadtanCamera& camera,
                                           const ReidentificationOptions& options,
