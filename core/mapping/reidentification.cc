@@ -270,7 +270,10 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
       const Entity &ea = entities[a], &eb = entities[b];
       if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
       const Eigen::Vector3d apart = ea.centroid - eb.centroid;
-      if (apart.norm() >= options.seen_radius_m) continue;
+      // A pole's tracks may hold different keypoints (its base seen near, its head from afar),
+      // their centroids apart by the pole's height: poles are compared from above.
+      const double apart_m = IsPoleClass(ea.semantic_class) ? apart.head<2>().norm() : apart.norm();
+      if (apart_m >= options.seen_radius_m) continue;
       if (SeenTogether(ea.keyframes, eb.keyframes)) continue;  // before the costlier gates
       bool one = false;
       if (ea.dash_end >= 0) {
@@ -281,17 +284,17 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
               (apart.norm() < options.dash_wide_radius_m && agree) ||
               NearestKeypointDistance(ea, eb) < options.dash_corner_radius_m;
       } else {
-        one = apart.norm() < options.object_radius_m &&
+        one = apart_m < options.object_radius_m &&
               KeypointDistance(ea, eb) < options.object_keypoint_radius_m;
       }
       const double seen_radius_m =
           ea.dash_end >= 0 ? options.dash_seen_radius_m : options.seen_radius_m;
-      if (!one && options.seen_gate_chi2 > 0.0 && apart.norm() < seen_radius_m) {
+      if (!one && options.seen_gate_chi2 > 0.0 && apart_m < seen_radius_m) {
         const bool a_looser = ea.covariance.trace() > eb.covariance.trace();
         one = SeenWithinGate(keyframes, camera, *landmarks, a_looser ? ea : eb, a_looser ? eb : ea,
                              options.seen_gate_chi2);
       }
-      if (one) pairs.push_back({apart.norm(), {static_cast<int>(a), static_cast<int>(b)}});
+      if (one) pairs.push_back({apart_m, {static_cast<int>(a), static_cast<int>(b)}});
     }
   }
   if (options.loose_sigma_m > 0.0) {

@@ -15,8 +15,13 @@
 namespace semroad {
 
 struct ReidentificationOptions {
-  double object_radius_m = 5.0;  // pole objects and ground signs (Sec. II-G)
-  double dash_radius_m = 0.5;    // dash ends, as lanes (Sec. II-G)
+  // Pole objects and ground signs (Sec. II-G). Poles are compared from above: a track of a
+  // lamp's head seen from afar and one of its base seen near have centroids apart by the
+  // pole's height. Whole drives, recall over all pairs: hills image 88.64 -> 95.45 %, oracle
+  // 99.15 -> 100 %; town oracle 98.43 -> 99.21 % (precision 99.73 -> 99.74 %, elsewhere 100 %);
+  // town image unchanged.
+  double object_radius_m = 5.0;
+  double dash_radius_m = 0.5;  // dash ends, as lanes (Sec. II-G)
   // Dash ends farther apart are still one when their centroids agree within their uncertainty
   // (squared Mahalanobis distance, 3 dof: 11.34 is the 99 % quantile) and lie within the wider
   // radius. A track that lost its dash end and found it again a few frames on is often a short,

@@ -59,6 +59,32 @@ TEST(ReidentificationTest, MergesOneObjectFoundAgainButNotItsNeighbourInTheNextL
       1);
 }
 
+// A lamp passed twice: the first track saw its top and head from afar (keypoints 1 and 2, 11 m
+// up), the second only its base (keypoint 0). Their centroids lie 10.9 m apart (beyond even the
+// 10 m seen radius), nearly all of it the pole's height: from above 0.4 m, one lamp.
+TEST(ReidentificationTest, APolesTracksOfItsHeadAndOfItsBaseAreOne) {
+  // Both at the origin, looking along the world's x (the points below are in the camera's
+  // frame: x right, y down, z ahead; the world's z is up).
+  Eigen::Matrix3d R_world_cam;
+  R_world_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  std::vector<KeyframeState> keyframes(2);
+  for (KeyframeState& k : keyframes) k.q_world_cam = Eigen::Quaterniond(R_world_cam);
+  const auto two_tracks = [](SemanticClass c) {
+    return std::vector<SemanticLandmark>{Keypoint(1, 1, c, 0, {0.0, -9.5, 30.0}),
+                                         Keypoint(1, 2, c, 0, {0.8, -9.3, 30.0}),
+                                         Keypoint(2, 0, c, 1, {0.1, 1.5, 30.3})};
+  };
+  std::vector<SemanticLandmark> landmarks = two_tracks(SemanticClass::kStreetLamp);
+  const ReidentificationSummary s =
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks);
+  EXPECT_EQ(s.entities_after, 1);
+  EXPECT_EQ(s.merged_into.at(2), 1);
+  // Things on the ground are not compared from above: the same points as a diamond's are two.
+  landmarks = two_tracks(SemanticClass::kDiamond);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
+}
+
 // A dash end's two corners (0.15 m apart) around `centre`, each with an isotropic position
 // sigma.
 std::vector<SemanticLandmark> DashEnd(int track,
