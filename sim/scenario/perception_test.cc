@@ -39,19 +39,29 @@ void ForEachFrame(const std::string& scenario_file,
   for (double t : times) look(scenario, maker.Make(t, kDriveEpochNs, 0));
 }
 
-// Rendered frames of a scenario's drive at the given times, judged as `detect` finds them.
+// Rendered frames of a scenario's drive at the given times, rendered once and judged as each of
+// `detectors` finds them.
+std::vector<PerceptionEvaluator> JudgeEachOnDrive(const std::string& scenario_file,
+                                                  const std::string& drive_name,
+                                                  const std::vector<double>& times,
+                                                  const std::vector<DetectFn>& detectors) {
+  std::vector<PerceptionEvaluator> evaluators(detectors.size());
+  ForEachFrame(scenario_file, drive_name, times,
+               [&](const Scenario& scenario, const RenderedFrame& frame) {
+                 for (size_t i = 0; i < detectors.size(); ++i) {
+                   FrameDetections detections;
+                   detectors[i](scenario, frame.image, &detections);
+                   evaluators[i].Add(frame.labels, detections);
+                 }
+               });
+  return evaluators;
+}
+
 PerceptionEvaluator JudgeOnDrive(const std::string& scenario_file,
                                  const std::string& drive_name,
                                  const std::vector<double>& times,
                                  const DetectFn& detect) {
-  PerceptionEvaluator evaluator;
-  ForEachFrame(scenario_file, drive_name, times,
-               [&](const Scenario& scenario, const RenderedFrame& frame) {
-                 FrameDetections detections;
-                 detect(scenario, frame.image, &detections);
-                 evaluator.Add(frame.labels, detections);
-               });
-  return evaluator;
+  return JudgeEachOnDrive(scenario_file, drive_name, times, {detect}).front();
 }
 
 // town_loop's loc_summer drive.
@@ -101,18 +111,10 @@ TEST(ImageDetectorTest, DashCornersAreFoundInLinearLight) {
   std::vector<double> times;
   for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
   // One pass over the frames, each judged with the camera's response and with sRGB's gamma.
-  const DetectFn detect[2] = {
-      DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()),
-      DetectWith<LaneDetector>(LaneDetectorOptions{}, std::vector<double>{})};
-  PerceptionEvaluator evaluators[2];
-  ForEachFrame("scenarios/town_loop.yaml", "loc_summer", times,
-               [&](const Scenario& scenario, const RenderedFrame& frame) {
-                 for (int k = 0; k < 2; ++k) {
-                   FrameDetections detections;
-                   detect[k](scenario, frame.image, &detections);
-                   evaluators[k].Add(frame.labels, detections);
-                 }
-               });
+  const std::vector<PerceptionEvaluator> evaluators =
+      JudgeEachOnDrive("scenarios/town_loop.yaml", "loc_summer", times,
+                       {DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()),
+                        DetectWith<LaneDetector>(LaneDetectorOptions{}, std::vector<double>{})});
   const auto corner_median = [&](int k) {
     return evaluators[k]
         .overall()[static_cast<int>(PerceptionGroup::kLaneCorners)]
@@ -263,17 +265,9 @@ TEST(ImageDetectorTest, AFarDashAtAnAngleIsNotAShape) {
   for (double t = 20.0; t < 48.0; t += 0.4) times.push_back(t);
   GroundSignDetectorOptions no_smear;
   no_smear.shape_smear_rows = 0.0;
-  const std::vector<DetectFn> detectors = {DetectWith<GroundSignDetector>(),
-                                           DetectWith<GroundSignDetector>(no_smear)};
-  std::vector<PerceptionEvaluator> evaluators(detectors.size());
-  ForEachFrame("scenarios/seasons.yaml", "summer_noon", times,
-               [&](const Scenario& scenario, const RenderedFrame& frame) {
-                 for (size_t i = 0; i < detectors.size(); ++i) {
-                   FrameDetections detections;
-                   detectors[i](scenario, frame.image, &detections);
-                   evaluators[i].Add(frame.labels, detections);
-                 }
-               });
+  const std::vector<PerceptionEvaluator> evaluators = JudgeEachOnDrive(
+      "scenarios/seasons.yaml", "summer_noon", times,
+      {DetectWith<GroundSignDetector>(), DetectWith<GroundSignDetector>(no_smear)});
   std::vector<GroupStats> ground;
   for (const PerceptionEvaluator& e : evaluators) {
     ground.push_back(e.overall()[static_cast<int>(PerceptionGroup::kGround)]);
