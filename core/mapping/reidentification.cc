@@ -117,16 +117,20 @@ double ChiSquare99(int dof) {
 }
 
 // Whether the observations of `loose` together agree with `tight`'s points: their squared
-// distances sum within the 99 % quantile for their degrees of freedom (a track followed for long
-// may stray past the single gate once).
+// distances, but for the `ignored` largest while more than two remain, sum within the 99 %
+// quantile for their degrees of freedom (a track followed for long may stray past the single
+// gate once; one view of a short one may have been of something else).
 bool AgreesOverall(const std::vector<KeyframeState>& keyframes,
                    const PinholeRadtanCamera& camera,
                    const std::vector<SemanticLandmark>& landmarks,
                    const Entity& loose,
-                   const Entity& tight) {
-  const std::vector<double> d = GateDistances(keyframes, camera, landmarks, loose, tight);
-  return !d.empty() &&
-         std::accumulate(d.begin(), d.end(), 0.0) <= ChiSquare99(2 * static_cast<int>(d.size()));
+                   const Entity& tight,
+                   int ignored) {
+  std::vector<double> d = GateDistances(keyframes, camera, landmarks, loose, tight);
+  std::sort(d.begin(), d.end());
+  const int kept =
+      std::max(std::min(2, static_cast<int>(d.size())), static_cast<int>(d.size()) - ignored);
+  return kept > 0 && std::accumulate(d.begin(), d.begin() + kept, 0.0) <= ChiSquare99(2 * kept);
 }
 
 // How many pairs of the two points' descriptors are within max_hamming of each other.
@@ -221,6 +225,7 @@ std::string ReidentificationOptions::Check() const {
   if (!(dash_seen_radius_m >= dash_wide_radius_m && dash_seen_radius_m <= seen_radius_m))
     return "dash_seen_radius_m must lie between dash_wide_radius_m and seen_radius_m";
   if (!(loose_sigma_m >= 0.0)) return "loose_sigma_m must be >= 0";
+  if (loose_views_ignored < 0) return "loose_views_ignored must be >= 0";
   if (classical_max_hamming < 0 || classical_max_hamming > 512)
     return "classical_max_hamming must be in [0, 512]";
   if (classical_min_votes < 1) return "classical_min_votes must be >= 1";
@@ -313,7 +318,8 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
         if (is_loose[b] || eb.semantic_class != ea.semantic_class || eb.dash_end != ea.dash_end ||
             SeenTogether(ea.keyframes, eb.keyframes))
           continue;
-        if (AgreesOverall(keyframes, camera, *landmarks, ea, eb)) seen_on.push_back(b);
+        if (AgreesOverall(keyframes, camera, *landmarks, ea, eb, options.loose_views_ignored))
+          seen_on.push_back(b);
       }
       if (seen_on.size() != 1) continue;
       const int b = static_cast<int>(seen_on.front());

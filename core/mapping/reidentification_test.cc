@@ -267,6 +267,38 @@ TEST(ReidentificationTest, ALooseDashEndJoinsTheOneEndItsPixelsShowAndNoneOfTwo)
   EXPECT_EQ(MergeReidentified(keyframes, camera, no_rule, &landmarks).entities_after, 2);
 }
 
+TEST(ReidentificationTest, ALooseDashEndOneOfWhoseViewsWasOfSomethingElseStillJoins) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  std::vector<KeyframeState> keyframes(6);
+  for (int k = 0; k < 6; ++k) keyframes[k].p_world_cam = Eigen::Vector3d(0.0, 0.0, k);
+  // Track 2 saw track 1's dash end from keyframes 2-5 (0.3 px off, sigma 1 px), triangulated
+  // 15 m beyond it, 2 m sigma; `wrong` of its eight corner views were of something else, 10 px
+  // off (about 45 squared sigmas, the point's own added: past the 99 % bound of 32 for all 16
+  // dof alone).
+  const auto entities = [&](int wrong, const ReidentificationOptions& options = {}) {
+    std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+    const std::vector<SemanticLandmark> first = landmarks;
+    for (SemanticLandmark l : DashEnd(2, 2, {0.0, 1.5, 35.0}, 2.0)) {
+      const Eigen::Vector3d truth = first[l.index].PointInWorld(keyframes);
+      l.observations.clear();
+      for (int k = 2; k < 6; ++k) {
+        const Eigen::Vector3d p_cam = Inverse(keyframes[k].T_world_cam()) * truth;
+        const bool off = l.index == 0 && k < 2 + wrong;
+        l.observations.push_back(
+            {k, camera.Project(p_cam).value() + Eigen::Vector2d(off ? 10.0 : 0.3, 0.0), 1.0});
+      }
+      landmarks.push_back(l);
+    }
+    return MergeReidentified(keyframes, camera, options, &landmarks).entities_after;
+  };
+  EXPECT_EQ(entities(0), 1);
+  EXPECT_EQ(entities(1), 1);  // the one view farthest off is left out
+  EXPECT_EQ(entities(2), 2);  // a second is not: what it saw is not that end
+  ReidentificationOptions all_views;
+  all_views.loose_views_ignored = 0;
+  EXPECT_EQ(entities(1, all_views), 2);
+}
+
 // A classical point of `track` at `p`, seen in `keyframe`, with one descriptor.
 SemanticLandmark Corner(int track,
                         int corner,
