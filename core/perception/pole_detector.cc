@@ -226,17 +226,25 @@ std::vector<EdgeRun> UprightLines(const cv::Mat& image,
 }
 
 // How much darker a box (centre u, v; half sizes in pixels) is than a ring around it, from an
-// integral image of grey; nullopt where the ring leaves the image.
-std::optional<double> DarkBoxContrast(
-    const cv::Mat& integral, int u, int v, int half_w, int half_h, int ring) {
+// integral image of grey; nullopt where the ring leaves the view or holds pixels the camera
+// does not see (`unseen`: the integral of a mask of them, which are black).
+std::optional<double> DarkBoxContrast(const cv::Mat& integral,
+                                      const cv::Mat& unseen,
+                                      int u,
+                                      int v,
+                                      int half_w,
+                                      int half_h,
+                                      int ring) {
   const int u0 = u - half_w, u1 = u + half_w, v0 = v - half_h, v1 = v + half_h;
   if (u0 - ring < 0 || v0 - ring < 0 || u1 + ring >= integral.cols - 1 ||
       v1 + ring >= integral.rows - 1)
     return std::nullopt;
-  const auto sum = [&](int a0, int b0, int a1, int b1) {  // inclusive box
-    return static_cast<double>(integral.at<int>(b1 + 1, a1 + 1) - integral.at<int>(b0, a1 + 1) -
-                               integral.at<int>(b1 + 1, a0) + integral.at<int>(b0, a0));
+  const auto sum_of = [&](const cv::Mat& sums, int a0, int b0, int a1, int b1) {  // inclusive box
+    return static_cast<double>(sums.at<int>(b1 + 1, a1 + 1) - sums.at<int>(b0, a1 + 1) -
+                               sums.at<int>(b1 + 1, a0) + sums.at<int>(b0, a0));
   };
+  if (sum_of(unseen, u0 - ring, v0 - ring, u1 + ring, v1 + ring) > 0) return std::nullopt;
+  const auto sum = [&](int a0, int b0, int a1, int b1) { return sum_of(integral, a0, b0, a1, b1); };
   const double inside = sum(u0, v0, u1, v1);
   const double outer = sum(u0 - ring, v0 - ring, u1 + ring, v1 + ring);
   const double n_in = (u1 - u0 + 1.0) * (v1 - v0 + 1.0);
@@ -393,6 +401,12 @@ PoleDetector::PoleDetector(const PinholeRadtanCamera& camera,
     }
   }
   level_view_ = ImageResampler(map_x_, map_y_, cv::Size(camera.width, camera.height));
+  // The view is black beyond the image (and dimmed along its border, where it blends with
+  // that): a dark head is never looked for there.
+  const cv::Mat seen =
+      level_view_.Apply(cv::Mat(camera.height, camera.width, CV_8U, cv::Scalar(255)));
+  cv::Mat unseen = seen < 255;
+  cv::integral(unseen / 255, unseen_integral_, CV_32S);
 }
 
 std::optional<Eigen::Vector2d> PoleDetector::ImagePixel(const Eigen::Vector2d& level_px) const {
@@ -588,9 +602,9 @@ std::optional<Eigen::Vector3d> PoleDetector::FindSignalHead(const cv::Mat& integ
   std::optional<Eigen::Vector2i> best_offset;
   for (int dv = -reach_v; dv <= reach_v; ++dv) {
     for (int du = -reach_u; du <= reach_u; ++du) {
-      const std::optional<double> contrast =
-          DarkBoxContrast(integral, static_cast<int>(std::lround(centre->x())) + du,
-                          static_cast<int>(std::lround(centre->y())) + dv, half_w, half_h, ring);
+      const std::optional<double> contrast = DarkBoxContrast(
+          integral, unseen_integral_, static_cast<int>(std::lround(centre->x())) + du,
+          static_cast<int>(std::lround(centre->y())) + dv, half_w, half_h, ring);
       if (contrast && *contrast > best) {
         best = *contrast;
         best_offset = Eigen::Vector2i(du, dv);
@@ -623,7 +637,7 @@ std::optional<Eigen::Vector2d> PoleDetector::FindLampHead(const cv::Mat& integra
     for (int du = -far; du <= far; ++du) {
       if (std::abs(du) < near) continue;
       const std::optional<double> contrast =
-          DarkBoxContrast(integral, tu + du, tv + dv, half_w, half_h, ring);
+          DarkBoxContrast(integral, unseen_integral_, tu + du, tv + dv, half_w, half_h, ring);
       if (contrast && *contrast > best) {
         best = *contrast;
         best_centre = Eigen::Vector2d(tu + du, tv + dv);
@@ -638,7 +652,7 @@ std::optional<Eigen::Vector2d> PoleDetector::FindLampHead(const cv::Mat& integra
   const int row = static_cast<int>(best_centre->y());
   for (int du = side * far; du != static_cast<int>(best_centre->x()) - tu; du -= side) {
     const std::optional<double> contrast =
-        DarkBoxContrast(integral, tu + du, row, half_w, half_h, ring);
+        DarkBoxContrast(integral, unseen_integral_, tu + du, row, half_w, half_h, ring);
     if (contrast && *contrast >= 0.7 * best)
       return Eigen::Vector2d(tu + du - side * (0.4 * px_per_m - half_w), row);
   }

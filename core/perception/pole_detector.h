@@ -114,6 +114,7 @@ class PoleDetector {
   int width_ = 0, height_ = 0;
   cv::Mat map_x_, map_y_;  // image pixel of each level-view pixel
   ImageResampler level_view_;
+  cv::Mat unseen_integral_;  // of the level-view pixels not wholly within the image
 };
 
 }  // namespace semroad

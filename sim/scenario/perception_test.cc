@@ -380,6 +380,17 @@ TEST(ImageDetectorTest, LampsPassedCloseByAreReportedByTheirBase) {
   EXPECT_LE(poles.false_positives, 8);
 }
 
+// The level view is black beyond the image. A lamp whose top stands at the image's top edge
+// has its head above the image, where that black reads as the darkest head of all: the lamp
+// came out with a head beside it and a box as wide as its arm, matching nothing. Four such
+// frames of summer_noon: 4 false poles and none found before the black was kept out of the
+// search; after, 1 false and 1 found. One false pole is allowed.
+TEST(ImageDetectorTest, NoLampHeadIsFoundBeyondTheImage) {
+  const GroupStats poles = JudgePoleDetector("scenarios/seasons.yaml", "summer_noon",
+                                             {4.0, 68.8, 107.2, 131.2}, PerceptionGroup::kPoles);
+  EXPECT_LE(poles.false_positives, 1);
+}
+
 TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
   // Consecutive frames of a drive: corners of the first, their true positions in the second
   // from the ray-cast depth and the known poses; then KLT tracks and BRISK matches against it.
