@@ -46,12 +46,15 @@ bool SeenTogether(const std::set<int>& a, const std::set<int>& b) {
 }
 
 // The median distance between the keypoints of one index that both entities hold (0 when they
-// share none: the centroids decide alone).
+// share none: the centroids decide alone); pole objects' from above, as their centroids.
 double KeypointDistance(const Entity& a, const Entity& b) {
+  const bool from_above = IsPoleClass(a.semantic_class);
   std::vector<double> d;
   for (const auto& [index, p] : a.points) {
     const auto q = b.points.find(index);
-    if (q != b.points.end()) d.push_back((p - q->second).norm());
+    if (q == b.points.end()) continue;
+    const Eigen::Vector3d apart = p - q->second;
+    d.push_back(from_above ? apart.head<2>().norm() : apart.norm());
   }
   if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());

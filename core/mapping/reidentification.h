@@ -37,8 +37,10 @@ struct ReidentificationOptions {
   // the others unchanged. 0: no such test.
   double dash_corner_radius_m = 0.2;
   // Objects within the radius are one only if their keypoints of one index also lie this close
-  // (median): two diamonds side by side in adjacent lanes are 3.5 m apart, a track too short to
-  // be certain is within 2 m (the candidates' sigma bound).
+  // (median; poles' from above): two diamonds side by side in adjacent lanes are 3.5 m apart, a
+  // track too short to be certain is within 2 m (the candidates' sigma bound). A lamp's track
+  // whose view of the top was cut short held it 3.7 m too low, 0.08 m off from above (hills
+  // image: recall over all pairs 97.73 -> 100 %; town image and the oracle maps unchanged).
   double object_keypoint_radius_m = 2.0;
   // Not in the paper. Beyond those rules, within seen_radius_m: the looser of two tracks (the
   // larger covariance) is the other's entity when every one of its observations lies within the

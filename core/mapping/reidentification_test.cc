@@ -83,6 +83,20 @@ TEST(ReidentificationTest, APolesTracksOfItsHeadAndOfItsBaseAreOne) {
   landmarks = two_tracks(SemanticClass::kDiamond);
   EXPECT_EQ(
       MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
+  // Their keypoints of one index too: a second track that saw the pole's top 3.5 m too low (its
+  // view of the top cut short) holds it 0.1 m from the first's from above, one lamp (hills,
+  // image: the one pair of one entity the re-identification left apart).
+  const auto lower_top = [](SemanticClass c) {
+    return std::vector<SemanticLandmark>{Keypoint(1, 1, c, 0, {0.0, -9.5, 30.0}),
+                                         Keypoint(1, 2, c, 0, {0.8, -9.3, 30.0}),
+                                         Keypoint(2, 1, c, 1, {0.1, -6.0, 30.0})};
+  };
+  landmarks = lower_top(SemanticClass::kStreetLamp);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 1);
+  landmarks = lower_top(SemanticClass::kDiamond);
+  EXPECT_EQ(
+      MergeReidentified(keyframes, testing::TestCamera640x400(), {}, &landmarks).entities_after, 2);
 }
 
 // A dash end's two corners (0.15 m apart) around `centre`, each with an isotropic position
