@@ -382,6 +382,7 @@ Status WriteMappingReport(const Dataset& dataset,
   j["bundle"]["reprojection_factors"] = result.bundle.reprojection_factors;
   j["bundle"]["ground_factors"] = result.bundle.ground_factors;
   j["bundle"]["vertical_factors"] = result.bundle.vertical_factors;
+  j["bundle"]["panel_facing_factors"] = result.bundle.panel_facing_factors;
   j["bundle"]["upright_factors"] = result.bundle.upright_factors;
   j["bundle"]["road_contact_factors"] = result.bundle.road_contact_factors;
   j["bundle"]["level_across_factors"] = result.bundle.level_across_factors;

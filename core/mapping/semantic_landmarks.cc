@@ -9,6 +9,8 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
+#include <tuple>
 
 #include "core/common/check.h"
 #include "core/common/parallel_for.h"
@@ -292,6 +294,9 @@ std::string SemanticBundleOptions::Check() const {
   if (!(coplanar_sigma_m > 0.0)) return "coplanar_sigma_m must be > 0";
   if (!(coplanar_range_m > 0.0)) return "coplanar_range_m must be > 0";
   if (!(vertical_reject_m > 0.0)) return "vertical_reject_m must be > 0";
+  if (!(panel_facing_sigma_deg >= 0.0 && panel_facing_sigma_deg < 90.0))
+    return "panel_facing_sigma_deg must be in [0, 90)";
+  if (!(panel_facing_max_m > 0.0)) return "panel_facing_max_m must be > 0";
   if (!(upright_sigma_m >= 0.0)) return "upright_sigma_m must be >= 0";
   if (!(road_contact_sigma_m >= 0.0)) return "road_contact_sigma_m must be >= 0";
   if (!(level_across_sigma_deg >= 0.0)) return "level_across_sigma_deg must be >= 0";
@@ -302,21 +307,49 @@ std::string SemanticBundleOptions::Check() const {
   return "";
 }
 
-Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
-                                 const Eigen::Vector3d& camera_x_world) {
+namespace {
+
+Eigen::Vector2d HorizontalMean(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const Eigen::Vector3d& p : points) mean += p.head<2>();
-  mean /= static_cast<double>(points.size());
+  return mean / static_cast<double>(points.size());
+}
+
+// The vertical plane (phi, e) through `through` along the horizontal `direction`.
+Eigen::Vector2d VerticalPlaneAlong(const Eigen::Vector2d& through,
+                                   const Eigen::Vector2d& direction) {
+  const Eigen::Vector2d normal(-direction.y(), direction.x());
+  return {std::atan2(normal.y(), normal.x()), -normal.dot(through)};
+}
+
+// The camera's x axis (across the road it drives) in the keyframe nearest `p` from above, if one
+// lies within `max_m`.
+std::optional<Eigen::Vector2d> AcrossTheRoadNear(const std::vector<KeyframeState>& keyframes,
+                                                 const Eigen::Vector2d& p,
+                                                 double max_m) {
+  const KeyframeState* nearest = nullptr;
+  double nearest_m2 = max_m * max_m;
+  for (const KeyframeState& k : keyframes) {
+    const double m2 = (k.p_world_cam.head<2>() - p).squaredNorm();
+    if (m2 <= nearest_m2) std::tie(nearest, nearest_m2) = std::make_pair(&k, m2);
+  }
+  if (nearest == nullptr) return std::nullopt;
+  return (nearest->q_world_cam * Eigen::Vector3d::UnitX()).head<2>().normalized();
+}
+
+}  // namespace
+
+Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
+                                 const Eigen::Vector3d& camera_x_world) {
+  const Eigen::Vector2d mean = HorizontalMean(points);
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
   for (const Eigen::Vector3d& p : points)
     scatter += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
   constexpr double kMinSpreadM2 = 0.1 * 0.1;
-  Eigen::Vector2d direction = eig.eigenvalues()[1] > kMinSpreadM2
-                                  ? Eigen::Vector2d(eig.eigenvectors().col(1))
-                                  : Eigen::Vector2d(camera_x_world.head<2>().normalized());
-  const Eigen::Vector2d normal(-direction.y(), direction.x());
-  return {std::atan2(normal.y(), normal.x()), -normal.dot(mean)};
+  return VerticalPlaneAlong(mean, eig.eigenvalues()[1] > kMinSpreadM2
+                                      ? Eigen::Vector2d(eig.eigenvectors().col(1))
+                                      : Eigen::Vector2d(camera_x_world.head<2>().normalized()));
 }
 
 // The distance from `p` to a pole object as its deep points draw it (sim/world/keypoints.h):
@@ -479,9 +512,16 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
       if (!l->Classical()) deep.push_back(world.back());
     }
     if (deep.size() < 2) continue;  // one point fixes no plane: the plane would follow it
+    // A sign's plane starts across the road at the keyframe nearest it, and is held near that
+    // (PanelFacingFactor), where a keyframe is near enough to tell the road.
+    std::optional<Eigen::Vector2d> across;
+    if (options.panel_facing_sigma_deg > 0.0 &&
+        points.front()->semantic_class == SemanticClass::kSignPole)
+      across = AcrossTheRoadNear(*keyframes, HorizontalMean(deep), options.panel_facing_max_m);
     const Eigen::Vector3d camera_x =
         (*keyframes)[points.front()->anchor].q_world_cam * Eigen::Vector3d::UnitX();
-    vertical_planes->push_back({track, FitVerticalPlane(deep, camera_x)});
+    vertical_planes->push_back({track, across ? VerticalPlaneAlong(HorizontalMean(deep), *across)
+                                              : FitVerticalPlane(deep, camera_x)});
     VerticalPlane& V = vertical_planes->back();
     for (size_t i = 0; i < points.size(); ++i) {
       const double distance = V.Distance(world[i]);
@@ -490,6 +530,12 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
       problem.AddResidualBlock(VerticalCoplanarFactor::Create(options.coplanar_sigma_m), cauchy,
                                V.phi_e.data(), q_a, p_a, points[i]->point.data());
       ++summary.vertical_factors;
+    }
+    if (across && problem.HasParameterBlock(V.phi_e.data())) {
+      problem.AddResidualBlock(
+          PanelFacingFactor::Create(*across, options.panel_facing_sigma_deg * M_PI / 180.0), cauchy,
+          V.phi_e.data());
+      ++summary.panel_facing_factors;
     }
     if (options.upright_sigma_m > 0.0) add_upright_pole(points);
   }

@@ -147,6 +147,14 @@ struct SemanticBundleOptions {
   // A pole's top above its base (UprightPoleFactor), to within this; 0 leaves poles free. Street
   // furniture stands within about 0.5 deg of vertical: 5 cm over 6 m.
   double upright_sigma_m = 0.05;
+  // A sign's plane across the road at the keyframe nearest it (PanelFacingFactor), to within
+  // this, where that keyframe lies within panel_facing_max_m; 0 leaves the planes to their
+  // points. Signs stand a few metres beside the road they face. Whole drives, sign planes to
+  // the true plane, median: image town 0.066 -> 0.029 m, hills 0.108 -> 0.042 m; oracle town
+  // 0.055 -> 0.042 m, hills 0.058 -> 0.023 m (all pole planes: 0.096 -> 0.034, 0.116 -> 0.048,
+  // 0.073 -> 0.072, 0.087 -> 0.075 m); landmarks and re-identification unchanged.
+  double panel_facing_sigma_deg = 3.0;
+  double panel_facing_max_m = 12.0;
   // The road under the camera on each keyframe's ground plane (RoadContactFactor), to within
   // this; 0 leaves the planes to their points. A plane fitted 0-20 m ahead passes within about
   // 4 cm of the road at the car on a vertical curve of radius 830 m (hills).
@@ -172,8 +180,8 @@ struct SemanticBundleOptions {
 
 struct SemanticBundleSummary {
   int keyframes = 0, landmarks = 0, classical_points = 0, reprojection_factors = 0,
-      ground_factors = 0, vertical_factors = 0, upright_factors = 0, road_contact_factors = 0,
-      level_across_factors = 0, lanes = 0, lane_samples = 0;
+      ground_factors = 0, vertical_factors = 0, panel_facing_factors = 0, upright_factors = 0,
+      road_contact_factors = 0, level_across_factors = 0, lanes = 0, lane_samples = 0;
   BatchSolveStats solve;
 };
 
@@ -196,7 +204,8 @@ Eigen::Vector2d FitVerticalPlane(const std::vector<Eigen::Vector3d>& points,
 /// Full batch adjustment (Sec. II-F): GNSS-inertial factors, point reprojections (Eq. 5), the
 /// ground coplanar prior in every keyframe that sees a ground point within
 /// `coplanar_range_m`, the vertical plane of every pole with two points or more (fitted first as
-/// a line in XOY), each pole's top above its base, each used ground plane through the road under
+/// a line in XOY; a sign's across the road it faces, and held near that), each pole's top above
+/// its base, each used ground plane through the road under
 /// its camera and level across the drive, and the lanes' spline observations (Eq. 6) with their
 /// coplanar priors (AddLaneFactors). `ground_planes` (n, d per keyframe, in its camera) are started
 /// by the caller, typically from the extrinsics. `lanes` may be null.

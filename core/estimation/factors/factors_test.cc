@@ -339,6 +339,27 @@ TEST(PointFactorsTest, UprightPoleIsZeroForAnUprightPoleAndJacobiansMatch) {
       *same, UprightPoleSameAnchorFactor(kSigmaM), same_blocks);
 }
 
+TEST(PointFactorsTest, PanelFacingIsZeroAcrossTheRoadAndJacobiansMatch) {
+  // The road runs along (1, 1); across it is (-1, 1). A plane along that (its normal (1, 1),
+  // phi 45 deg, or the other normal at 225 deg) gives zero; turned 5 deg, sin 5 / sin sigma.
+  const Eigen::Vector2d across(-1.0, 1.0);
+  constexpr double kSigmaRad = 3.0 * M_PI / 180.0;
+  std::unique_ptr<ceres::CostFunction> facing(PanelFacingFactor::Create(across, kSigmaRad));
+  Eigen::Vector2d V(M_PI / 4, -2.0);
+  std::vector<double*> blocks = {V.data()};
+  double r = 1.0;
+  ASSERT_TRUE(facing->Evaluate(blocks.data(), &r, nullptr));
+  EXPECT_NEAR(r, 0.0, 1e-12);
+  V[0] = M_PI / 4 + M_PI;
+  ASSERT_TRUE(facing->Evaluate(blocks.data(), &r, nullptr));
+  EXPECT_NEAR(r, 0.0, 1e-12);
+  V[0] = M_PI / 4 + 5.0 * M_PI / 180.0;
+  ASSERT_TRUE(facing->Evaluate(blocks.data(), &r, nullptr));
+  EXPECT_NEAR(std::abs(r), std::sin(5.0 * M_PI / 180.0) / std::sin(kSigmaRad), 1e-12);
+  ExpectJacobiansMatch<PanelFacingFactor, 1, 2>(*facing, PanelFacingFactor(across, kSigmaRad),
+                                                blocks);
+}
+
 TEST(PointFactorsTest, RoadContactIsZeroOnTheRoadAndJacobiansMatch) {
   // The camera 1.5 m above the road (camera y down): the road under it is (0, 1.5, 0), on the
   // plane y = 1.5; a plane 0.1 m lower leaves it 0.1 m above, -0.1 / sigma.

@@ -47,6 +47,11 @@ ceres::CostFunction* VerticalCoplanarFactor::Create(double sigma_m) {
       new VerticalCoplanarFactor(sigma_m));
 }
 
+ceres::CostFunction* PanelFacingFactor::Create(const Eigen::Vector2d& across, double sigma_rad) {
+  return new ceres::AutoDiffCostFunction<PanelFacingFactor, 1, 2>(
+      new PanelFacingFactor(across, sigma_rad));
+}
+
 ceres::CostFunction* UprightPoleFactor::Create(double sigma_m) {
   return new ceres::AutoDiffCostFunction<UprightPoleFactor, 2, 4, 3, 3, 4, 3, 3>(
       new UprightPoleFactor(sigma_m));

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "core/geometry/pinhole_camera.h"
 
@@ -227,6 +228,32 @@ class VerticalCoplanarFactor {
 
  private:
   double sqrt_info_;
+};
+
+/// A sign's panel faces the traffic of the road it stands at: its vertical plane V_a (phi, e)
+/// runs across that road, along the horizontal direction `across` (world frame),
+///   r = sin(phi - phi_across) / sin(sigma)   (either normal of the plane will do).
+/// Not in the paper. Seen from the front, triangulation places a panel's points worst along the
+/// view, across the plane: a panel 0.6-0.9 m wide whose points are 0.1-0.2 m off that way gives
+/// the line fitted through them a direction 10-20 deg off (hills, image).
+/// Parameter block: V_a (2).
+class PanelFacingFactor {
+ public:
+  PanelFacingFactor(const Eigen::Vector2d& across, double sigma_rad)
+      : phi_across_(std::atan2(across.x(), -across.y())), scale_(1.0 / std::sin(sigma_rad)) {}
+
+  template <typename T>
+  bool operator()(const T* plane, T* residual) const {
+    using std::sin;
+    residual[0] = sin(plane[0] - T(phi_across_)) * scale_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& across, double sigma_rad);
+
+ private:
+  double phi_across_;  // the normal's angle of a plane along `across`
+  double scale_;
 };
 
 /// Poles stand upright: a pole object's top lies above its base (keypoints 0 and 1 of every pole
