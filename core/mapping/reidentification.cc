@@ -120,7 +120,7 @@ double ChiSquare99(int dof) {
 }
 
 // Whether the observations of `loose` together agree with `tight`'s points: their squared
-// distances, but for the `ignored` largest while more than two remain, sum within the 99 %
+// distances, but for the `ignored` largest (leaving two at least), sum within the 99 %
 // quantile for their degrees of freedom (a track followed for long may stray past the single
 // gate once; one view of a short one may have been of something else).
 bool AgreesOverall(const std::vector<KeyframeState>& keyframes,

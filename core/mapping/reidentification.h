@@ -60,7 +60,7 @@ struct ReidentificationOptions {
   // more qualify (far off, the next dash's end projects beside this one's) it joins none. 0: no
   // such test.
   double loose_sigma_m = 0.25;
-  // The loose track's observations farthest off that bound leaves out (while two remain): one
+  // The loose track's observations farthest off that bound leaves out (leaving two at least): one
   // view of a short track may have been of something else. Hills image, recall over all pairs
   // 95.45 -> 100 % (two dash ends, each a 3-4 keyframe track with one view 5.5 sigma off);
   // precision and the oracle maps unchanged.
