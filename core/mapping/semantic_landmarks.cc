@@ -514,14 +514,15 @@ Result<SemanticBundleSummary> AdjustSemanticBundle(const Dataset& dataset,
     if (deep.size() < 2) continue;  // one point fixes no plane: the plane would follow it
     // A sign's plane starts across the road at the keyframe nearest it, and is held near that
     // (PanelFacingFactor), where a keyframe is near enough to tell the road.
+    const Eigen::Vector2d centre = HorizontalMean(deep);
     std::optional<Eigen::Vector2d> across;
     if (options.panel_facing_sigma_deg > 0.0 &&
         points.front()->semantic_class == SemanticClass::kSignPole)
-      across = AcrossTheRoadNear(*keyframes, HorizontalMean(deep), options.panel_facing_max_m);
+      across = AcrossTheRoadNear(*keyframes, centre, options.panel_facing_max_m);
     const Eigen::Vector3d camera_x =
         (*keyframes)[points.front()->anchor].q_world_cam * Eigen::Vector3d::UnitX();
-    vertical_planes->push_back({track, across ? VerticalPlaneAlong(HorizontalMean(deep), *across)
-                                              : FitVerticalPlane(deep, camera_x)});
+    vertical_planes->push_back(
+        {track, across ? VerticalPlaneAlong(centre, *across) : FitVerticalPlane(deep, camera_x)});
     VerticalPlane& V = vertical_planes->back();
     for (size_t i = 0; i < points.size(); ++i) {
       const double distance = V.Distance(world[i]);
