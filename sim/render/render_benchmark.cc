@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "core/mapping/mapping_pipeline.h"
 #include "core/perception/ground_sign_detector.h"
 #include "core/perception/image_detector.h"
 #include "core/perception/lane_detector.h"
@@ -136,8 +137,11 @@ SEMROAD_STAGE_BENCHMARK("BM_PoleDetector", PoleDetector);
 
 // Detection and tracking of consecutive frames on one thread: what the front end of Sec.
 // II-C/D costs per frame (the paper: 42 ms on a GPU). The camera motion comes from the true
-// trajectory; its own cost (an IMU preintegration) is negligible beside these.
-void BM_DetectAndTrack(benchmark::State& state) {
+// trajectory; its own cost (an IMU preintegration) is negligible beside these. Two trackers:
+// the mapping pipeline's (GFTT corners inside pole objects only, the classical points its map
+// keeps) and one following about 500 GFTT corners over the whole frame, as a VIO front end
+// would (TrackerOptions' defaults).
+void BM_DetectAndTrack(benchmark::State& state, const TrackerOptions& options) {
   Setup s(static_cast<int>(state.range(0)));
   constexpr size_t kFrames = 30;
   std::vector<cv::Mat> frames;
@@ -146,14 +150,14 @@ void BM_DetectAndTrack(benchmark::State& state) {
   ImageDetector detector(
       CameraCalibration{s.scenario.rig.T_body_cam, 10.0, s.scenario.rig.camera, InverseResponse()});
   const GroundPlane ground = GroundPlaneFromExtrinsics(s.scenario.rig.T_body_cam);
-  auto tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground);
+  auto tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground, options);
   cv::setNumThreads(1);
   size_t k = 0;
   for (auto _ : state) {
     const size_t i = k % kFrames;
     if (i == 0 && k > 0) {
       state.PauseTiming();  // the drive starts over: a new tracker
-      tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground);
+      tracker = std::make_unique<FrameTracker>(s.scenario.rig.camera, ground, options);
       state.ResumeTiming();
     }
     const SE3 T_cam_prevcam = i == 0 ? SE3::Identity() : Inverse(s.Camera(i)) * s.Camera(i - 1);
@@ -165,7 +169,16 @@ void BM_DetectAndTrack(benchmark::State& state) {
   cv::setNumThreads(-1);
   Finish(state, s, k);
 }
-BENCHMARK(BM_DetectAndTrack)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_DetectAndTrack, mapping, MappingOptions().tracker)
+    ->Arg(50)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_DetectAndTrack, gftt500, TrackerOptions())
+    ->Arg(50)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
 
 #define SEMROAD_RENDER_BENCHMARK(name) \
   BENCHMARK(name)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)
