@@ -77,6 +77,14 @@ std::vector<ShapeTemplate> ArrowAndDiamondTemplates() {
 // view at `origin` (cell), and how much of it they fill. The rectangle is that of their ground
 // points' hull, whose corners are among each row's first and last cells: only those are
 // passed to OpenCV (a lane line's piece has thousands of cells, two per row of them).
+// The share of box a's area (u_min, v_min, u_max, v_max, inclusive pixels) inside box b.
+double BoxShareInside(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  const double w = std::min(a[2], b[2]) - std::max(a[0], b[0]) + 1.0;
+  const double h = std::min(a[3], b[3]) - std::max(a[1], b[1]) + 1.0;
+  if (w <= 0.0 || h <= 0.0) return 0.0;
+  return w * h / ((a[2] - a[0] + 1.0) * (a[3] - a[1] + 1.0));
+}
+
 GroundRect FitCells(const GroundView& view,
                     const cv::Mat& mask,
                     const cv::Point& origin,
@@ -242,6 +250,8 @@ std::string GroundSignDetectorOptions::Check() const {
   if (!(min_template_iou > 0.0 && min_template_iou < 1.0))
     return "min_template_iou: expected (0, 1)";
   if (!(shape_smear_rows >= 0.0)) return "shape_smear_rows: expected >= 0";
+  if (!(bar_smear_rows >= 0.0)) return "bar_smear_rows: expected >= 0";
+  if (!(bar_smear_far_m >= 0.0)) return "bar_smear_far_m: expected >= 0";
   return "";
 }
 
@@ -469,11 +479,19 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   // stop lines.
   // A stripe may be cut by the border of the view; a crosswalk needs one whole stripe, or
   // three cut ones.
-  const auto is_stripe = [](const GroundRect& r) {
-    return r.length < kCrosswalkDepthM + 0.8 && r.width > 0.3 && r.width < 0.6;
+  // Far off a stripe grows by the rows' smear (a row's ground, times the share of it along
+  // `along_x`): across it for the stripes of a crossing road's crosswalk, along it for ours.
+  const auto smear = [&](const GroundRect& r, double along_x) {
+    return r.centre.x() <= options_.bar_smear_far_m ? ground_.RowFootprintM(r.centre.x()) * along_x
+                                                    : 0.0;
+  };
+  const auto is_stripe = [&](const GroundRect& r) {
+    return r.length < kCrosswalkDepthM + 0.8 + smear(r, std::abs(r.axis.x())) && r.width > 0.3 &&
+           r.width < 0.6 + options_.bar_smear_rows * smear(r, std::abs(r.axis.y()));
   };
   const auto is_whole_stripe = [&](const GroundRect& r) {
-    return is_stripe(r) && std::abs(r.length - kCrosswalkDepthM) < 0.8;
+    return is_stripe(r) &&
+           std::abs(r.length - kCrosswalkDepthM) < 0.8 + smear(r, std::abs(r.axis.x()));
   };
   const double pitch = kStripeWidthM + kStripeGapM;
   std::vector<bool> used(bars.size(), false);
@@ -495,7 +513,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
           const Eigen::Vector2d d = bars[j].centre - s.centre;
           const double across = std::abs(d.dot(s.normal())), along = std::abs(d.dot(s.axis));
           if (std::abs(bars[j].axis.dot(s.axis)) > std::cos(0.2) && along < 1.0 &&
-              std::abs(across - pitch) < 0.25 * pitch) {
+              std::abs(across - pitch) < 0.25 * pitch + smear(s, std::abs(s.axis.y()))) {
             cw.stripes.push_back(bars[j]);
             used[j] = grown = true;
             break;
@@ -511,6 +529,30 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
       used[i] = false;
     }
   }
+  // A row broken in two, where a stripe between is hidden or too smeared to be one, is one
+  // crosswalk: parallel stripes side by side, at most two pitches and a half apart.
+  const auto one_row = [&](const Crosswalk& a, const Crosswalk& b) {
+    for (const GroundRect& s : a.stripes) {
+      for (const GroundRect& t : b.stripes) {
+        const Eigen::Vector2d d = t.centre - s.centre;
+        if (std::abs(t.axis.dot(s.axis)) > std::cos(0.2) && std::abs(d.dot(s.axis)) < 1.0 &&
+            std::abs(d.dot(s.normal())) < 2.5 * pitch)
+          return true;
+      }
+    }
+    return false;
+  };
+  for (size_t a = 0; a < crosswalks.size(); ++a) {
+    for (size_t b = a + 1; b < crosswalks.size();) {
+      if (!one_row(crosswalks[a], crosswalks[b])) {
+        ++b;
+        continue;
+      }
+      for (const GroundRect& t : crosswalks[b].stripes) crosswalks[a].stripes.push_back(t);
+      crosswalks.erase(crosswalks.begin() + static_cast<std::ptrdiff_t>(b));
+      b = a + 1;
+    }
+  }
   // A sign faces the driver approaching it; `away` is its travel direction on the ground.
   struct StopLine {
     Eigen::Vector2d centre, away;
@@ -521,8 +563,13 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   for (size_t i = 0; i < bars.size(); ++i) {
     // Stop lines of our road lie across it (those of crossing roads, seen from the junction,
     // are left alone: they are seen lengthwise and thin).
+    // Smeared, a stop line measures 0.64-1.14 m deep 12-23 m ahead (summer_noon), and a
+    // crossing road's dash as deep: a bar deeper than a stop line must span most of a lane.
     const GroundRect& bar = bars[i];
-    if (used[i] || bar.length < 2.0 || bar.width > 0.6 || std::abs(bar.axis.x()) > 0.5) continue;
+    if (used[i] || bar.length < 2.0 || std::abs(bar.axis.x()) > 0.5 ||
+        bar.width > 0.6 + options_.bar_smear_rows * smear(bar, std::abs(bar.axis.y())) ||
+        (bar.width > 0.6 && bar.length < 3.0))
+      continue;
     Eigen::Vector2d away = bar.normal();
     if (away.dot(bar.centre) < 0) away = -away;
     Eigen::Vector2d left(-away.y(), away.x());
@@ -571,7 +618,7 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
     }
     line.centre = bar.centre;
     line.away = away;
-    line.depth = bar.width;
+    line.depth = std::min(bar.width, kStopLineDepthM);  // the smear is no paint
     stop_lines.push_back(line);
   }
 
@@ -602,6 +649,18 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
               line.y_right, line.y_left, known);
   }
 
+  // A row broken into groups (a stripe between them too smeared, or hidden) gives one
+  // crosswalk per group, each walked out over the same stripes: the group with the most stripes
+  // speaks for the row.
+  std::stable_sort(
+      crosswalks.begin(), crosswalks.end(),
+      [](const Crosswalk& a, const Crosswalk& b) { return a.stripes.size() > b.stripes.size(); });
+  struct Row {
+    Eigen::Vector2d away;
+    double x, y_right, y_left;
+  };
+  std::vector<Row> rows;
+  const std::ptrdiff_t first_crosswalk = static_cast<std::ptrdiff_t>(out->objects.size());
   for (const Crosswalk& cw : crosswalks) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const GroundRect& s : cw.stripes) mean += s.centre;
@@ -672,9 +731,24 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
         walk(*std::min_element(ys.begin(), ys.end()), -1.0, &right_known) - 0.5 * kStripeWidthM;
     const double y_left =
         walk(*std::max_element(ys.begin(), ys.end()), 1.0, &left_known) + 0.5 * kStripeWidthM;
+    if (std::any_of(rows.begin(), rows.end(), [&](const Row& r) {
+          return r.away.dot(away) > std::cos(0.2) && std::abs(r.x - xm) < 1.0 &&
+                 std::max(r.y_right, y_right) < std::min(r.y_left, y_left);
+        }))
+      continue;
+    rows.push_back({away, xm, y_right, y_left});
     const std::array<bool, 4> known = {right_known && near_known, right_known && far_known,
                                        left_known && far_known, left_known && near_known};
+    const size_t before_count = out->objects.size();
     rect_sign(SemanticClass::kCrosswalk, away, x0, x1, y_right, y_left, known);
+    // Nor is a group that the image shows within another row (most of its box inside that
+    // row's): stripes of one crosswalk seen askew, or paint beside it.
+    if (out->objects.size() > before_count &&
+        std::any_of(out->objects.begin() + first_crosswalk, out->objects.begin() + before_count,
+                    [&](const ObjectDetection& o) {
+                      return BoxShareInside(out->objects.back().box, o.box) > 0.5;
+                    }))
+      out->objects.pop_back();
   }
 }
 

@@ -31,6 +31,14 @@ struct GroundSignDetectorOptions {
   // and autumn_dusk: ground-sign precision 68.8 % with none, 72.9 % with 1, 75.1 % with 2, the
   // same 393 found.
   double shape_smear_rows = 2.0;
+  // Stop lines and crosswalk stripes seen across likewise: deeper than the standard's by what
+  // this many rows' ground smears them by (beyond 10 m a row covers 0.2 m of road or more),
+  // up to bar_smear_far_m ahead; further off, bars so smeared are as often a crossing road's
+  // dashes and partial rows. Every fourth frame of summer_noon, stop lines and crosswalks:
+  // 129 of 382 found (23 false) without the allowance, 162 (31 false) with 1.5 rows to 22 m,
+  // 177 (56 false) with 1.5 rows everywhere.
+  double bar_smear_rows = 1.5;
+  double bar_smear_far_m = 22.0;
   // Arrows and diamonds: the mean contrast of the ground 25 cm around them over the paint's.
   double max_ring_contrast = 0.25;
   double min_bar_fill = 0.7;  // stop lines and stripes: mask over their fitted rectangle

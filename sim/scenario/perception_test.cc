@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <opencv2/features2d.hpp>
@@ -256,6 +257,25 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
+// Ground signs on `times` of summer_noon (seasons.yaml), rendered once and judged twice: with
+// the default ground sign detector and with `other` options; printed.
+std::array<GroupStats, 2> JudgeGroundSignsBothWays(const std::vector<double>& times,
+                                                   const GroundSignDetectorOptions& other) {
+  const std::vector<PerceptionEvaluator> evaluators =
+      JudgeEachOnDrive("scenarios/seasons.yaml", "summer_noon", times,
+                       {DetectWith<GroundSignDetector>(), DetectWith<GroundSignDetector>(other)});
+  std::array<GroupStats, 2> ground;
+  for (size_t i = 0; i < 2; ++i) {
+    const GroupStats& g = ground[i] =
+        evaluators[i].overall()[static_cast<int>(PerceptionGroup::kGround)];
+    std::printf("ground: %ld true, %ld false; beyond 10 m %ld found of %ld\n",
+                static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
+                static_cast<long>(g.labels_found - g.found_by_distance[0]),
+                static_cast<long>(g.true_positives + g.false_negatives - g.asked_by_distance[0]));
+  }
+  return ground;
+}
+
 // Far off, the next road's dashes at an angle to the drive blur over a row or so either way, as
 // wide as a diamond; without the smear allowed for they pass as diamonds and arrows (summer_noon
 // at 20-48 s, rendered once and judged both ways: measured 7 false detections against 13 with
@@ -265,17 +285,29 @@ TEST(ImageDetectorTest, AFarDashAtAnAngleIsNotAShape) {
   for (double t = 20.0; t < 48.0; t += 0.4) times.push_back(t);
   GroundSignDetectorOptions no_smear;
   no_smear.shape_smear_rows = 0.0;
-  const std::vector<PerceptionEvaluator> evaluators = JudgeEachOnDrive(
-      "scenarios/seasons.yaml", "summer_noon", times,
-      {DetectWith<GroundSignDetector>(), DetectWith<GroundSignDetector>(no_smear)});
-  std::vector<GroupStats> ground;
-  for (const PerceptionEvaluator& e : evaluators) {
-    ground.push_back(e.overall()[static_cast<int>(PerceptionGroup::kGround)]);
-    std::printf("ground: %ld true, %ld false\n", static_cast<long>(ground.back().true_positives),
-                static_cast<long>(ground.back().false_positives));
-  }
+  const std::array<GroupStats, 2> ground = JudgeGroundSignsBothWays(times, no_smear);
   EXPECT_EQ(ground[0].true_positives, ground[1].true_positives);
   EXPECT_LE(ground[0].false_positives + 3, ground[1].false_positives);
+}
+
+// Beyond 10 m an image row covers 0.2 m of road or more, and stop lines and the stripes of
+// crosswalks seen across come out a row or so deeper than the standard's 0.4 and 0.45 m:
+// without the smear allowed for they are no bars of either. Frames of summer_noon as stop
+// lines and crosswalks 10-25 m ahead pass, rendered once and judged both ways: measured 21 of
+// the 59 ground signs beyond 10 m found and 7 false detections, against 12 and 2 without; the
+// price is some partial rows and stop lines with an end too short. Asserted: at least 6 more
+// found beyond 10 m, at most 5 more false.
+TEST(ImageDetectorTest, FarStopLinesAndCrosswalksAreFoundThroughTheirSmear) {
+  const std::vector<double> times = {7.2,  7.6,  8.0,  8.4,  16.0, 16.8, 17.2, 17.6,
+                                     18.4, 79.2, 79.6, 80.0, 80.4, 82.0, 86.0, 87.2};
+  GroundSignDetectorOptions no_smear;
+  no_smear.bar_smear_rows = 0.0;
+  const std::array<GroupStats, 2> ground = JudgeGroundSignsBothWays(times, no_smear);
+  const auto beyond_10m = [](const GroupStats& g) {
+    return g.labels_found - g.found_by_distance[0];
+  };
+  EXPECT_GE(beyond_10m(ground[0]), beyond_10m(ground[1]) + 6);
+  EXPECT_LE(ground[0].false_positives, ground[1].false_positives + 5);
 }
 
 // One group of the pole detector on `times` of a drive, printed.
