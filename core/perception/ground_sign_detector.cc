@@ -73,10 +73,6 @@ std::vector<ShapeTemplate> ArrowAndDiamondTemplates() {
   return out;
 }
 
-// The smallest rectangle around the set cells (each a cell_m square) of a mask laid over the
-// view at `origin` (cell), and how much of it they fill. The rectangle is that of their ground
-// points' hull, whose corners are among each row's first and last cells: only those are
-// passed to OpenCV (a lane line's piece has thousands of cells, two per row of them).
 // The share of box a's area (u_min, v_min, u_max, v_max, inclusive pixels) inside box b.
 double BoxShareInside(const std::array<double, 4>& a, const std::array<double, 4>& b) {
   const double w = std::min(a[2], b[2]) - std::max(a[0], b[0]) + 1.0;
@@ -85,6 +81,10 @@ double BoxShareInside(const std::array<double, 4>& a, const std::array<double, 4
   return w * h / ((a[2] - a[0] + 1.0) * (a[3] - a[1] + 1.0));
 }
 
+// The smallest rectangle around the set cells (each a cell_m square) of a mask laid over the
+// view at `origin` (cell), and how much of it they fill. The rectangle is that of their ground
+// points' hull, whose corners are among each row's first and last cells: only those are
+// passed to OpenCV (a lane line's piece has thousands of cells, two per row of them).
 GroundRect FitCells(const GroundView& view,
                     const cv::Mat& mask,
                     const cv::Point& origin,
@@ -649,9 +649,8 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
               line.y_right, line.y_left, known);
   }
 
-  // A row broken into groups (a stripe between them too smeared, or hidden) gives one
-  // crosswalk per group, each walked out over the same stripes: the group with the most stripes
-  // speaks for the row.
+  // Groups the merge above left apart may still walk out over the same stripes: the row is
+  // reported once, by the group with the most stripes.
   std::stable_sort(
       crosswalks.begin(), crosswalks.end(),
       [](const Crosswalk& a, const Crosswalk& b) { return a.stripes.size() > b.stripes.size(); });
