@@ -252,6 +252,7 @@ std::string GroundSignDetectorOptions::Check() const {
   if (!(shape_smear_rows >= 0.0)) return "shape_smear_rows: expected >= 0";
   if (!(bar_smear_rows >= 0.0)) return "bar_smear_rows: expected >= 0";
   if (!(bar_smear_far_m >= 0.0)) return "bar_smear_far_m: expected >= 0";
+  if (!(smeared_stop_line_max_side_m > 0.0)) return "smeared_stop_line_max_side_m: expected > 0";
   return "";
 }
 
@@ -563,12 +564,14 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
   for (size_t i = 0; i < bars.size(); ++i) {
     // Stop lines of our road lie across it (those of crossing roads, seen from the junction,
     // are left alone: they are seen lengthwise and thin).
-    // Smeared, a stop line measures 0.64-1.14 m deep 12-23 m ahead (summer_noon), and a
-    // crossing road's dash as deep: a bar deeper than a stop line must span most of a lane.
+    // Smeared, a stop line measures 0.64-1.14 m deep 12-23 m ahead (summer_noon), and so do a
+    // crossing road's dash and a lone stripe of its crosswalk: a bar deeper than a stop line
+    // must span most of a lane, on our road.
     const GroundRect& bar = bars[i];
     if (used[i] || bar.length < 2.0 || std::abs(bar.axis.x()) > 0.5 ||
         bar.width > 0.6 + options_.bar_smear_rows * smear(bar, std::abs(bar.axis.y())) ||
-        (bar.width > 0.6 && bar.length < 3.0))
+        (bar.width > 0.6 &&
+         (bar.length < 3.0 || std::abs(bar.centre.y()) > options_.smeared_stop_line_max_side_m)))
       continue;
     Eigen::Vector2d away = bar.normal();
     if (away.dot(bar.centre) < 0) away = -away;

@@ -35,10 +35,14 @@ struct GroundSignDetectorOptions {
   // this many rows' ground smears them by (beyond 10 m a row covers 0.2 m of road or more),
   // up to bar_smear_far_m ahead; further off, bars so smeared are as often a crossing road's
   // dashes and partial rows. Every fourth frame of summer_noon, stop lines and crosswalks:
-  // 129 of 382 found (23 false) without the allowance, 162 (31 false) with 1.5 rows to 22 m,
-  // 177 (56 false) with 1.5 rows everywhere.
+  // 129 of 382 found (23 false) before these allowances, 162 (24 false) with them; with the
+  // smear allowed everywhere, and no side limit below, 177 (56 false).
   double bar_smear_rows = 1.5;
   double bar_smear_far_m = 22.0;
+  // A stop line so smeared lies across our road, whose far lanes reach this far to the side
+  // (two lanes each way); the crossing road's crosswalk, 10 m to our right at a junction, has
+  // stripes as long, seen alone (map_hills, every fourth frame: 25 such false stop lines).
+  double smeared_stop_line_max_side_m = 9.0;
   // Arrows and diamonds: the mean contrast of the ground 25 cm around them over the paint's.
   double max_ring_contrast = 0.25;
   double min_bar_fill = 0.7;  // stop lines and stripes: mask over their fitted rectangle

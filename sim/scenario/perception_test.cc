@@ -294,7 +294,7 @@ TEST(ImageDetectorTest, AFarDashAtAnAngleIsNotAShape) {
 // crosswalks seen across come out a row or so deeper than the standard's 0.4 and 0.45 m:
 // without the smear allowed for they are no bars of either. Frames of summer_noon as stop
 // lines and crosswalks 10-25 m ahead pass, rendered once and judged both ways: measured 21 of
-// the 59 ground signs beyond 10 m found and 7 false detections, against 12 and 2 without; the
+// the 59 ground signs beyond 10 m found and 6 false detections, against 12 and 2 without; the
 // price is some partial rows and stop lines with an end too short. Asserted: at least 6 more
 // found beyond 10 m, at most 5 more false.
 TEST(ImageDetectorTest, FarStopLinesAndCrosswalksAreFoundThroughTheirSmear) {
