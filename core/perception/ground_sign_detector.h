@@ -41,7 +41,8 @@ struct GroundSignDetectorOptions {
   double bar_smear_far_m = 22.0;
   // A stop line so smeared lies across our road, whose far lanes reach this far to the side
   // (two lanes each way); the crossing road's crosswalk, 10 m to our right at a junction, has
-  // stripes as long, seen alone (map_hills, every fourth frame: 25 such false stop lines).
+  // stripes as long, seen alone (map_hills, every fourth frame: 33 false stop lines without
+  // this limit, 6 with it).
   double smeared_stop_line_max_side_m = 9.0;
   // Arrows and diamonds: the mean contrast of the ground 25 cm around them over the paint's.
   double max_ring_contrast = 0.25;
