@@ -652,16 +652,10 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
               line.y_right, line.y_left, known);
   }
 
-  // Groups the merge above left apart may still walk out over the same stripes: the row is
-  // reported once, by the group with the most stripes.
+  // Largest rows first: a row seen within another's box (below) is dropped, not that one.
   std::stable_sort(
       crosswalks.begin(), crosswalks.end(),
       [](const Crosswalk& a, const Crosswalk& b) { return a.stripes.size() > b.stripes.size(); });
-  struct Row {
-    Eigen::Vector2d away;
-    double x, y_right, y_left;
-  };
-  std::vector<Row> rows;
   const std::ptrdiff_t first_crosswalk = static_cast<std::ptrdiff_t>(out->objects.size());
   for (const Crosswalk& cw : crosswalks) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -733,18 +727,12 @@ void GroundSignDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) 
         walk(*std::min_element(ys.begin(), ys.end()), -1.0, &right_known) - 0.5 * kStripeWidthM;
     const double y_left =
         walk(*std::max_element(ys.begin(), ys.end()), 1.0, &left_known) + 0.5 * kStripeWidthM;
-    if (std::any_of(rows.begin(), rows.end(), [&](const Row& r) {
-          return r.away.dot(away) > std::cos(0.2) && std::abs(r.x - xm) < 1.0 &&
-                 std::max(r.y_right, y_right) < std::min(r.y_left, y_left);
-        }))
-      continue;
-    rows.push_back({away, xm, y_right, y_left});
     const std::array<bool, 4> known = {right_known && near_known, right_known && far_known,
                                        left_known && far_known, left_known && near_known};
     const size_t before_count = out->objects.size();
     rect_sign(SemanticClass::kCrosswalk, away, x0, x1, y_right, y_left, known);
-    // Nor is a group that the image shows within another row (most of its box inside that
-    // row's): stripes of one crosswalk seen askew, or paint beside it.
+    // A row the image shows within a larger one (most of its box inside that one's) is part
+    // of it seen askew, or paint beside it.
     if (out->objects.size() > before_count &&
         std::any_of(out->objects.begin() + first_crosswalk, out->objects.begin() + before_count,
                     [&](const ObjectDetection& o) {

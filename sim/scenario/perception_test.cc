@@ -257,6 +257,12 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
+// Labels found, and asked for, beyond the first distance bin (10 m).
+int64_t FoundBeyond10m(const GroupStats& g) { return g.labels_found - g.found_by_distance[0]; }
+int64_t AskedBeyond10m(const GroupStats& g) {
+  return g.true_positives + g.false_negatives - g.asked_by_distance[0];
+}
+
 // Ground signs on `times` of summer_noon (seasons.yaml), rendered once and judged twice: with
 // the default ground sign detector and with `other` options; printed.
 std::array<GroupStats, 2> JudgeGroundSignsBothWays(const std::vector<double>& times,
@@ -270,8 +276,7 @@ std::array<GroupStats, 2> JudgeGroundSignsBothWays(const std::vector<double>& ti
         evaluators[i].overall()[static_cast<int>(PerceptionGroup::kGround)];
     std::printf("ground: %ld true, %ld false; beyond 10 m %ld found of %ld\n",
                 static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
-                static_cast<long>(g.labels_found - g.found_by_distance[0]),
-                static_cast<long>(g.true_positives + g.false_negatives - g.asked_by_distance[0]));
+                static_cast<long>(FoundBeyond10m(g)), static_cast<long>(AskedBeyond10m(g)));
   }
   return ground;
 }
@@ -303,10 +308,7 @@ TEST(ImageDetectorTest, FarStopLinesAndCrosswalksAreFoundThroughTheirSmear) {
   GroundSignDetectorOptions no_smear;
   no_smear.bar_smear_rows = 0.0;
   const std::array<GroupStats, 2> ground = JudgeGroundSignsBothWays(times, no_smear);
-  const auto beyond_10m = [](const GroupStats& g) {
-    return g.labels_found - g.found_by_distance[0];
-  };
-  EXPECT_GE(beyond_10m(ground[0]), beyond_10m(ground[1]) + 6);
+  EXPECT_GE(FoundBeyond10m(ground[0]), FoundBeyond10m(ground[1]) + 6);
   EXPECT_LE(ground[0].false_positives, ground[1].false_positives + 5);
 }
 
