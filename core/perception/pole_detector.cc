@@ -919,10 +919,17 @@ void PoleDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     }
     // A top cut by the frame's border is not the pole's: its head and arm are out of view, and
     // only a stout pole on the ground, by its width, tells what it is.
+    // A round pole's outline subtends its width over its range, not its depth: beside the
+    // view's axis it shows wider, by 1 / cos of its bearing (a 0.22 m lamp post 3.5 m ahead and
+    // 3 m aside read 0.26 m, and was lost). Only this narrow test of widths corrects for it:
+    // everywhere, tree trunks aside read thin enough for sign poles under a yellow crown (summer
+    // and autumn drives: sign precision 92.8 -> 90.6 %).
     const auto top_px = ImagePixel({centre_u(v_top), v_top});
     const bool top_cut = !top_px || top_px->y() < 2.0;
-    if (top_cut && (thin || !base_seen || width_m < options_.min_cut_lamp_width_m ||
-                    width_m > options_.max_cut_lamp_width_m))
+    const double tan_bearing = (centre_u(0.5 * (pair.v0 + pair.v1)) - cx_) / f_;
+    const double cut_width_m = width_m / std::sqrt(1.0 + tan_bearing * tan_bearing);
+    if (top_cut && (thin || !base_seen || cut_width_m < options_.min_cut_lamp_width_m ||
+                    cut_width_m > options_.max_cut_lamp_width_m))
       continue;
     if (!pair.above.empty() && !top_cut) continue;
     // A hidden base stands where the ground lies at the pole's distance.

@@ -30,8 +30,9 @@ struct PoleDetectorOptions {
   double max_sign_width_m = 0.16;  // sign poles are thin, lamps and traffic lights stout
   // A pole the image's top cuts (passed close by: its top, arm and head are above the view)
   // standing on the ground is reported as a lamp, by its base alone, when this wide: lamp posts
-  // are 0.22 m, traffic light posts 0.26 m.
-  double min_cut_lamp_width_m = 0.17, max_cut_lamp_width_m = 0.24;
+  // are 0.22 m, traffic light posts 0.26 m. A dark post before a dark background (winter,
+  // night) reads 0.15-0.18 m.
+  double min_cut_lamp_width_m = 0.15, max_cut_lamp_width_m = 0.24;
   double max_pole_saturation = 70;   // HSV (0-255): metal is grey, tree trunks brown
   double min_face_saturation = 110;  // sign faces are saturated red, yellow or blue
   double max_back_saturation = 40;   // the backs of sign panels are grey

@@ -414,6 +414,21 @@ TEST(ImageDetectorTest, LampsPassedCloseByAreReportedByTheirBase) {
   EXPECT_LE(poles.false_positives, 8);
 }
 
+// A round pole beside the view's axis shows wider than its width over its depth, by 1 / cos of
+// its bearing: lamps passed a few metres aside read 0.26-0.30 m wide, too wide for the lamp a
+// pole with its top above the image must be (0.15-0.24 m). Ten summer_noon frames as lamps
+// pass 4-10 m away and aside: without the bearing's correction the detector found 1 of the 8
+// labels within 10 m (8 poles in all), with it 8 of 8 (17), none false in both. Six within
+// 10 m are required (a lamp may be lost to an unrelated change of the edges), and one false
+// pole allowed.
+TEST(ImageDetectorTest, LampsPassedAsideAreAsWideAsLampPosts) {
+  const GroupStats poles = JudgePoleDetector(
+      "scenarios/seasons.yaml", "summer_noon",
+      {4.8, 20.4, 47.6, 72.8, 79.2, 108.0, 114.0, 121.2, 168.8, 174.8}, PerceptionGroup::kPoles);
+  EXPECT_GE(poles.found_by_distance[0], 6);
+  EXPECT_LE(poles.false_positives, 1);
+}
+
 // The level view is black beyond the image. A lamp whose top stands at the image's top edge
 // has its head above the image, where that black reads as the darkest head of all: the lamp
 // came out with a head beside it and a box as wide as its arm, matching nothing. Four such
