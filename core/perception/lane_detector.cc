@@ -85,6 +85,7 @@ std::string LaneDetectorOptions::Check() const {
     return "min_contrast_floor_dn, min_contrast_dn: expected 0 < floor <= min";
   if (!(paint_contrast_fraction > 0.0)) return "paint_contrast_fraction: expected > 0";
   if (!(min_dash_gap_m > 0.0)) return "min_dash_gap_m: expected > 0";
+  if (!(side_gap_m >= 0.0)) return "side_gap_m: expected >= 0";
   if (!(sample_step_m >= cell_m)) return "sample_step_m: expected at least one cell";
   if (!(ray_angle_rad >= 0.0 && ray_angle_rad < 0.5)) return "ray_angle_rad: expected 0 to 0.5";
   if (!(min_two_line_rows > 0.0 && min_two_line_rows <= 1.0))
@@ -397,10 +398,15 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       // (of a line the segmentation breaks far away).
       bool gap = true;
       const int reach = static_cast<int>(options_.min_dash_gap_m / options_.cell_m);
+      const int side = ground_.GroundOfCell(row.row, 0).x() > options_.side_gap_from_m
+                           ? static_cast<int>(std::lround(options_.side_gap_m / options_.cell_m))
+                           : 0;
+      const int first = std::max(0, row.first - side),
+                last = std::min(ground_.cols() - 1, row.last + side);
       for (int d = 2; d <= reach && gap; ++d) {
         const int r = near_end ? row.row + d : row.row - d;
         if (r < 0 || r >= ground_.rows()) break;
-        for (int c = row.first; c <= row.last && gap; ++c) gap = paint.at<uint8_t>(r, c) == 0;
+        for (int c = first; c <= last && gap; ++c) gap = paint.at<uint8_t>(r, c) == 0;
       }
       if (!gap) continue;
       const double end_row = near_end ? row.row + 1.0 : row.row;

@@ -29,7 +29,13 @@ struct LaneDetectorOptions {
   // gaps beyond both ends, give corners; other short pieces are fragments.
   std::vector<double> dash_lengths_m = {2.0, 6.0};
   double dash_length_tolerance_m = 0.35;
-  double min_dash_gap_m = 1.5;            // paint-free beyond a dash's end
+  double min_dash_gap_m = 1.5;  // paint-free beyond a dash's end
+  // Further ahead than this the gap must also be paint-free to either side of the end: there
+  // an image row covers a metre of road or more, and a line across the view (a curve's edge
+  // line, a crossing road's) falls apart into pieces a row long side by side, each with an end
+  // bare of paint straight beyond it.
+  double side_gap_from_m = 20.0;
+  double side_gap_m = 1.0;
   double min_contrast_dn = 14.0;          // paint over the asphalt beside it, 8-bit grey
   double min_contrast_floor_dn = 8.0;     // what dim frames (rain, dusk) lower it to at most
   double paint_contrast_fraction = 0.25;  // of the frame's brightest paint
@@ -39,7 +45,7 @@ struct LaneDetectorOptions {
   double ray_angle_rad = 0.05;
   double max_ray_offset_m = 2.5;
   double sample_step_m = 0.5;    // contour samples along x
-  double corner_far_m = 22.0;    // dash corners further ahead are too small to place
+  double corner_far_m = 40.0;    // dash corners further ahead are not asked for
   double corner_inset_m = 0.25;  // inside a dash's end, where its sides are found
   double sigma_px = 0.524;       // reported per sample (the paper's median, Table I)
   double corner_sigma_px = 0.717;

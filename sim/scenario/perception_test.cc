@@ -96,13 +96,46 @@ TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
       corners.recall(), corners.median_error_px());
   // Floors at the detector's measured level on this drive (the 95 % / 90 % are not
   // reached yet), so that a regression shows. Errors: well within the 0.7 px (samples)
-  // and 1.0 px (corners), measured 0.19 and 0.50 px.
+  // and 1.0 px (corners), measured 0.19 and 0.61 px (0.50 px with corners placed to 22 m only:
+  // the farther are less precise).
   EXPECT_GT(samples.precision(), 0.85);
   EXPECT_GT(samples.recall(), 0.55);
   EXPECT_LT(samples.median_error_px(), 0.3);
   EXPECT_GT(corners.precision(), 0.65);
   EXPECT_GT(corners.recall(), 0.25);
   EXPECT_LT(corners.median_error_px(), 0.65);
+}
+
+// Beyond 20 m an image row covers a metre of road or more, and a line across the view (a curve's
+// edge line ahead, a crossing road's) falls apart in the bird's-eye view into pieces a row long
+// side by side, each with its end bare of paint straight beyond it: dashes' ends to the test of
+// the same columns only. Frames of summer_noon as curves lie 20-40 m ahead, and others along
+// straight roads: judged with the gap bare also 1 m to either side of the end and with the same
+// columns only, 150 and 152 corners were found, 20 and 208 false (frames rendered with one
+// sample per pixel, where few far dash ends show: 9 and 11 of 224 beyond 20 m). At most 40
+// false are allowed, and nine tenths of the true ones must stay.
+TEST(ImageDetectorTest, FarDashEndsAreBareOfPaintToTheirSides) {
+  std::vector<double> times = {62.4, 64.0, 105.6, 106.4, 107.2};
+  for (double t = 2.0; t < 60.0; t += 8.0) times.push_back(t);
+  LaneDetectorOptions same_columns;
+  same_columns.side_gap_m = 0.0;
+  const std::vector<PerceptionEvaluator> evaluators =
+      JudgeEachOnDrive("scenarios/seasons.yaml", "summer_noon", times,
+                       {DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()),
+                        DetectWith<LaneDetector>(same_columns, InverseResponse())});
+  const auto corners = [&](int k) -> const GroupStats& {
+    return evaluators[k].overall()[static_cast<int>(PerceptionGroup::kLaneCorners)];
+  };
+  for (int k = 0; k < 2; ++k) {
+    std::printf(
+        "%s: %ld true, %ld false; beyond 20 m %ld of %ld found\n",
+        k == 0 ? "bare to the sides" : "same columns", static_cast<long>(corners(k).true_positives),
+        static_cast<long>(corners(k).false_positives),
+        static_cast<long>(corners(k).found_by_distance[2] + corners(k).found_by_distance[3]),
+        static_cast<long>(corners(k).asked_by_distance[2] + corners(k).asked_by_distance[3]));
+  }
+  EXPECT_LE(corners(0).false_positives, 40);
+  EXPECT_GE(corners(0).true_positives, 0.9 * corners(1).true_positives);
 }
 
 // The camera's response compresses bright light, so that paint's blurred edges lie outside the
@@ -123,7 +156,7 @@ TEST(ImageDetectorTest, DashCornersAreFoundInLinearLight) {
   };
   const double calibrated = corner_median(0), srgb = corner_median(1);
   std::printf("corner median: %.3f px calibrated, %.3f px with sRGB's gamma\n", calibrated, srgb);
-  EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.50 and 0.67 px
+  EXPECT_LT(calibrated, srgb - 0.05);  // measured 0.61 and 0.73 px
 }
 
 // An arrow's stem is a stripe of paint as narrow as a lane's and shorter than a dash, which the
