@@ -169,16 +169,14 @@ void BM_DetectAndTrack(benchmark::State& state, const TrackerOptions& options) {
   cv::setNumThreads(-1);
   Finish(state, s, k);
 }
-BENCHMARK_CAPTURE(BM_DetectAndTrack, mapping, MappingOptions().tracker)
-    ->Arg(50)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(3.0);
-BENCHMARK_CAPTURE(BM_DetectAndTrack, gftt500, TrackerOptions())
-    ->Arg(50)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(3.0);
+#define SEMROAD_DETECT_AND_TRACK_BENCHMARK(name, options) \
+  BENCHMARK_CAPTURE(BM_DetectAndTrack, name, options)     \
+      ->Arg(50)                                           \
+      ->Unit(benchmark::kMillisecond)                     \
+      ->UseRealTime()                                     \
+      ->MinTime(3.0)
+SEMROAD_DETECT_AND_TRACK_BENCHMARK(mapping, MappingOptions().tracker);
+SEMROAD_DETECT_AND_TRACK_BENCHMARK(gftt500, TrackerOptions());
 
 #define SEMROAD_RENDER_BENCHMARK(name) \
   BENCHMARK(name)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)

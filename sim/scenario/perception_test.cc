@@ -82,6 +82,34 @@ DetectFn DetectWith(const Options&... options) {
       };
 }
 
+// Labels found, and asked for, beyond the first distance bin (10 m).
+int64_t FoundBeyond10m(const GroupStats& g) { return g.labels_found - g.found_by_distance[0]; }
+int64_t AskedBeyond10m(const GroupStats& g) {
+  return g.true_positives + g.false_negatives - g.asked_by_distance[0];
+}
+
+// One group on `times` of summer_noon (seasons.yaml), rendered once and judged by two
+// detectors (a rule's and the same without it); printed.
+std::array<GroupStats, 2> JudgeBothWays(const std::vector<double>& times,
+                                        PerceptionGroup group,
+                                        const DetectFn& with,
+                                        const DetectFn& without) {
+  const std::vector<PerceptionEvaluator> evaluators =
+      JudgeEachOnDrive("scenarios/seasons.yaml", "summer_noon", times, {with, without});
+  std::array<GroupStats, 2> stats;
+  for (size_t i = 0; i < 2; ++i) {
+    const GroupStats& g = stats[i] = evaluators[i].overall()[static_cast<int>(group)];
+    std::printf(
+        "%s %s: %ld true, %ld false; beyond 10 m %ld found of %ld, beyond 20 m %ld of %ld\n",
+        PerceptionGroupName(group), i == 0 ? "with the rule" : "without",
+        static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
+        static_cast<long>(FoundBeyond10m(g)), static_cast<long>(AskedBeyond10m(g)),
+        static_cast<long>(FoundBeyond10m(g) - g.found_by_distance[1]),
+        static_cast<long>(AskedBeyond10m(g) - g.asked_by_distance[1]));
+  }
+  return stats;
+}
+
 TEST(ImageDetectorTest, LanesAndDashCornersOnASummerDrive) {
   std::vector<double> times;
   for (double t = 2.0; t < 60.0; t += 4.0) times.push_back(t);
@@ -119,23 +147,12 @@ TEST(ImageDetectorTest, FarDashEndsAreBareOfPaintToTheirSides) {
   for (double t = 2.0; t < 60.0; t += 8.0) times.push_back(t);
   LaneDetectorOptions same_columns;
   same_columns.side_gap_m = 0.0;
-  const std::vector<PerceptionEvaluator> evaluators =
-      JudgeEachOnDrive("scenarios/seasons.yaml", "summer_noon", times,
-                       {DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()),
-                        DetectWith<LaneDetector>(same_columns, InverseResponse())});
-  const auto corners = [&](int k) -> const GroupStats& {
-    return evaluators[k].overall()[static_cast<int>(PerceptionGroup::kLaneCorners)];
-  };
-  for (int k = 0; k < 2; ++k) {
-    std::printf(
-        "%s: %ld true, %ld false; beyond 20 m %ld of %ld found\n",
-        k == 0 ? "bare to the sides" : "same columns", static_cast<long>(corners(k).true_positives),
-        static_cast<long>(corners(k).false_positives),
-        static_cast<long>(corners(k).found_by_distance[2] + corners(k).found_by_distance[3]),
-        static_cast<long>(corners(k).asked_by_distance[2] + corners(k).asked_by_distance[3]));
-  }
-  EXPECT_LE(corners(0).false_positives, 40);
-  EXPECT_GE(corners(0).true_positives, 0.9 * corners(1).true_positives);
+  const std::array<GroupStats, 2> corners =
+      JudgeBothWays(times, PerceptionGroup::kLaneCorners,
+                    DetectWith<LaneDetector>(LaneDetectorOptions{}, InverseResponse()),
+                    DetectWith<LaneDetector>(same_columns, InverseResponse()));
+  EXPECT_LE(corners[0].false_positives, 40);
+  EXPECT_GE(corners[0].true_positives, 0.9 * corners[1].true_positives);
 }
 
 // The camera's response compresses bright light, so that paint's blurred edges lie outside the
@@ -290,30 +307,6 @@ TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {
   EXPECT_LT(ground.median_error_px(), 3.0);
 }
 
-// Labels found, and asked for, beyond the first distance bin (10 m).
-int64_t FoundBeyond10m(const GroupStats& g) { return g.labels_found - g.found_by_distance[0]; }
-int64_t AskedBeyond10m(const GroupStats& g) {
-  return g.true_positives + g.false_negatives - g.asked_by_distance[0];
-}
-
-// Ground signs on `times` of summer_noon (seasons.yaml), rendered once and judged twice: with
-// the default ground sign detector and with `other` options; printed.
-std::array<GroupStats, 2> JudgeGroundSignsBothWays(const std::vector<double>& times,
-                                                   const GroundSignDetectorOptions& other) {
-  const std::vector<PerceptionEvaluator> evaluators =
-      JudgeEachOnDrive("scenarios/seasons.yaml", "summer_noon", times,
-                       {DetectWith<GroundSignDetector>(), DetectWith<GroundSignDetector>(other)});
-  std::array<GroupStats, 2> ground;
-  for (size_t i = 0; i < 2; ++i) {
-    const GroupStats& g = ground[i] =
-        evaluators[i].overall()[static_cast<int>(PerceptionGroup::kGround)];
-    std::printf("ground: %ld true, %ld false; beyond 10 m %ld found of %ld\n",
-                static_cast<long>(g.true_positives), static_cast<long>(g.false_positives),
-                static_cast<long>(FoundBeyond10m(g)), static_cast<long>(AskedBeyond10m(g)));
-  }
-  return ground;
-}
-
 // Far off, the next road's dashes at an angle to the drive blur over a row or so either way, as
 // wide as a diamond; without the smear allowed for they pass as diamonds and arrows (summer_noon
 // at 20-48 s, rendered once and judged both ways: measured 7 false detections against 13 with
@@ -323,7 +316,9 @@ TEST(ImageDetectorTest, AFarDashAtAnAngleIsNotAShape) {
   for (double t = 20.0; t < 48.0; t += 0.4) times.push_back(t);
   GroundSignDetectorOptions no_smear;
   no_smear.shape_smear_rows = 0.0;
-  const std::array<GroupStats, 2> ground = JudgeGroundSignsBothWays(times, no_smear);
+  const std::array<GroupStats, 2> ground =
+      JudgeBothWays(times, PerceptionGroup::kGround, DetectWith<GroundSignDetector>(),
+                    DetectWith<GroundSignDetector>(no_smear));
   EXPECT_EQ(ground[0].true_positives, ground[1].true_positives);
   EXPECT_LE(ground[0].false_positives + 3, ground[1].false_positives);
 }
@@ -340,7 +335,9 @@ TEST(ImageDetectorTest, FarStopLinesAndCrosswalksAreFoundThroughTheirSmear) {
                                      18.4, 79.2, 79.6, 80.0, 80.4, 82.0, 86.0, 87.2};
   GroundSignDetectorOptions no_smear;
   no_smear.bar_smear_rows = 0.0;
-  const std::array<GroupStats, 2> ground = JudgeGroundSignsBothWays(times, no_smear);
+  const std::array<GroupStats, 2> ground =
+      JudgeBothWays(times, PerceptionGroup::kGround, DetectWith<GroundSignDetector>(),
+                    DetectWith<GroundSignDetector>(no_smear));
   EXPECT_GE(FoundBeyond10m(ground[0]), FoundBeyond10m(ground[1]) + 6);
   EXPECT_LE(ground[0].false_positives, ground[1].false_positives + 5);
 }
