@@ -41,6 +41,14 @@ drives:
     traffic_density: 0.2
     cruise_speed_kmh: 55
     seed: 5
+  - name: map_reverse      # the loop driven the other way: the map must not depend on it
+    role: mapping
+    route: loop_reverse
+    season: summer
+    time_of_day_h: 10.0
+    traffic_density: 0.2
+    cruise_speed_kmh: 50
+    seed: 9
   - name: loc_hills
     role: localization
     route: loop_inner

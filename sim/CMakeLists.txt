@@ -40,12 +40,8 @@ if(SEMROAD_BUILD_TESTS)
     assets/scene_assets_test.cc
     oracle/oracle_detector_test.cc
     render/render_test.cc
-    scenario/perception_test.cc
     scenario/scenario_test.cc
     scenario/simulate_job_test.cc
-    scenario/estimation_test.cc
-    scenario/mapping_test.cc
-    scenario/tracking_test.cc
     trajectory/trajectory_test.cc
     world/lane_spline_test.cc
     world/road_geometry_test.cc

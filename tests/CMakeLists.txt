@@ -12,3 +12,15 @@ add_test(NAME cli_world_outputs_validate
 # The longest test (two minutes under the sanitizers): started first, so that with ctest -j2 it
 # runs beside the others rather than alone at the end.
 set_tests_properties(cli_world_outputs_validate PROPERTIES COST 1000)
+
+# Tests that drive core through the simulator, one file per stage they test.
+add_executable(semroad_stage_test
+  perception_test.cc
+  tracking_test.cc
+  estimation_test.cc
+  mapping_test.cc
+  mapping_direction_test.cc
+)
+target_link_libraries(semroad_stage_test PRIVATE semroad_sim semroad_test_support GTest::gtest_main)
+semroad_precompile_headers(semroad_stage_test <gtest/gtest.h>)
+gtest_discover_tests(semroad_stage_test DISCOVERY_TIMEOUT 60)

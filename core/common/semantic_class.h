@@ -45,4 +45,11 @@ bool IsMapClass(SemanticClass c);
 /// files; no class has this many keypoints.
 inline constexpr int kClassicalPointIndex = 127;
 
+/// A dash corner's keypoint index, the same whichever way the dash is driven: 0 the left and 1
+/// the right corner of its end, as seen facing that end from outside the dash. `around` is the
+/// corner's place around the dash (0 start-left, 1 start-right, 2 end-right, 3 end-left, the order
+/// of the world's ground truth and of the frame labels): driven the other way, the start becomes
+/// the end and the corners move round by two.
+inline int DashCornerIndex(int around) { return around % 2; }
+
 }  // namespace semroad

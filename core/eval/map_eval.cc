@@ -131,9 +131,10 @@ Result<WorldTruth> ReadWorldTruth(const std::string& dir) {
       truth.contours.push_back(std::move(left));
       truth.contours.push_back(std::move(right));
       for (const json& d : l.at("dashes")) {
-        int index = 0;
+        int around = 0;
         for (const json& p : d.at("corners"))
-          truth.keypoints.push_back({SemanticClass::kLaneDashed, index++, -1, PointOf(p)});
+          truth.keypoints.push_back(
+              {SemanticClass::kLaneDashed, DashCornerIndex(around++), -1, PointOf(p)});
       }
     }
   } catch (const std::exception& e) {

@@ -21,7 +21,7 @@ namespace semroad {
 struct WorldTruth {
   struct Keypoint {
     SemanticClass semantic_class = SemanticClass::kRoad;
-    int index = 0;         // keypoint index, or dash corner 0-3 for kLaneDashed
+    int index = 0;         // keypoint index, or DashCornerIndex for kLaneDashed
     int instance_id = -1;  // the entity's; -1 for dash corners
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
   };

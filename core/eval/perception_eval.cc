@@ -443,18 +443,17 @@ DetectionTruthIds TruthIdsOf(const FrameLabels& labels,
     ids.lane_stripes.push_back(std::move(stripes_of_line));
   }
 
-  // Corner pairs: the dash end of the labelled corner near the pair's first corner, of the end
-  // the pair names (near: corners 0, 1; far: 2, 3), unless corners of two such ends lie that near
-  // (dashes far away). Far away a 2-6 m dash is a few pixels long, and its other end's corner
-  // must not name the pair.
+  // Corner pairs: the dash end of the labelled corner near the pair's first corner, of its
+  // index, unless corners of two such ends lie that near (dashes far away). Far away a 2-6 m dash
+  // is a few pixels long, and its other end's corner beside the first (of the other index) must
+  // not name the pair.
   for (const LaneCornerPair& pair : detections.corner_pairs) {
     int64_t id = -1;
     bool ambiguous = false;
-    const bool far_end = pair.corners[0].index >= 2;
     for (const CornerLabel& c : labels.corners) {
       const double e = (c.point.pixel - pair.corners[0].pixel).norm();
       if (!c.point.visible || c.point.depth_m > options.max_depth_m || e > options.match_px ||
-          (c.corner >= 2) != far_end)
+          DashCornerIndex(c.corner) != pair.corners[0].index)
         continue;
       const int64_t end = 2 * (static_cast<int64_t>(c.lane_id) * 100000 + c.dash) + (c.corner >= 2);
       ambiguous = ambiguous || (id >= 0 && id != end);

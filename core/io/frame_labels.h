@@ -60,7 +60,7 @@ struct LaneLabel {
 struct CornerLabel {
   int lane_id = 0;
   int dash = 0;    // index into LaneMarking::dash_corners
-  int corner = 0;  // 0 start-left, 1 start-right, 2 end-right, 3 end-left
+  int corner = 0;  // 0 start-left, 1 start-right, 2 end-right, 3 end-left; see DashCornerIndex
   KeypointLabel point;
 };
 

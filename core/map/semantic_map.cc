@@ -347,6 +347,15 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
       return fail("LMRK section: landmark " + std::to_string(i) + " has unknown class " +
                   std::to_string(c));
     l.semantic_class = static_cast<SemanticClass>(c);
+    if (l.semantic_class == SemanticClass::kLaneDashed) {
+      if (version < 4 && index <= 3) index = DashCornerIndex(static_cast<int>(index));
+      if (index > 1)
+        return fail("LMRK section: landmark " + std::to_string(i) + " is a dash corner of index " +
+                    std::to_string(index) + ", not 0 or 1");
+    } else if (index > kClassicalPointIndex) {
+      return fail("LMRK section: landmark " + std::to_string(i) + " has keypoint index " +
+                  std::to_string(index) + ", beyond " + std::to_string(kClassicalPointIndex));
+    }
     l.index = static_cast<int>(index);
     if (!covs.ObserverRuns(n_observers, &previous_first, &l.observers))
       return fail("COVS section malformed at landmark " + std::to_string(i));

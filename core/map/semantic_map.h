@@ -24,9 +24,11 @@
 
 namespace semroad {
 
-// 2: splines; 3: classical points (index kClassicalPointIndex). The layout is the same since 2,
-// so this reader reads both.
-inline constexpr uint16_t kSemanticMapVersion = 3;
+// 2: splines; 3: classical points (index kClassicalPointIndex); 4: dash corners indexed by
+// DashCornerIndex, 0 or 1 whichever way the dash was driven (before, 0-3 by the direction of
+// travel: 0, 1 the near end's left and right, 2, 3 the far end's right and left, which the
+// reader turns into DashCornerIndex). The layout is the same since 2, so this reader reads all.
+inline constexpr uint16_t kSemanticMapVersion = 4;
 inline constexpr uint16_t kOldestSemanticMapVersion = 2;
 
 struct MapObserver {
@@ -38,8 +40,9 @@ struct MapObserver {
 
 struct MapLandmark {
   SemanticClass semantic_class = SemanticClass::kRoad;
-  // Keypoint index (sim/world/keypoints.h), dash corner 0-3, or kClassicalPointIndex for a GFTT
-  // corner inside the object, kept without its descriptor (Sec. II-H).
+  // Keypoint index (sim/world/keypoints.h), DashCornerIndex (core/common/semantic_class.h: 0 or
+  // 1, whichever way the dash was driven), or kClassicalPointIndex for a GFTT corner inside the
+  // object, kept without its descriptor (Sec. II-H).
   int index = 0;
   Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  // ENU, m (stored to 1 cm)
   std::vector<int> observers;                         // sorted indices into the observers

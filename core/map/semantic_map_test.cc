@@ -29,8 +29,9 @@ SemanticMap RandomMap(uint64_t seed) {
   for (int i = 0; i < 500; ++i) {
     MapLandmark l;
     l.semantic_class = static_cast<SemanticClass>(random.UniformInt(1, 11));
-    // Some are classical points of their object.
+    // Some are classical points of their object; a dash corner is of index 0 or 1.
     l.index = random.Bernoulli(0.2) ? kClassicalPointIndex : random.UniformInt(0, 10);
+    if (l.semantic_class == SemanticClass::kLaneDashed) l.index = random.UniformInt(0, 1);
     l.p_world = map.observers[random.UniformInt(0, 199)].p_world_cam +
                 Eigen::Vector3d(random.Gaussian(10.0), random.Gaussian(10.0), random.Uniform(0, 8));
     const int first = random.UniformInt(0, 180);
@@ -144,6 +145,43 @@ TEST(SemanticMapTest, RefusesForeignCorruptTruncatedAndNewerFiles) {
             std::string::npos);
   // Version 2 maps (before classical points) have the same layout and are read.
   EXPECT_EQ(message(with_version(2)), "accepted");
+}
+
+// Before version 4 a dash corner's index said where it lay for the direction of travel (0, 1 the
+// near end's left and right, 2, 3 the far end's right and left); read, the far end's corners are
+// the left (0) and right (1) of that end as seen from beyond the dash, as version 4 has them.
+TEST(SemanticMapTest, ReadsVersion3DashCornersAsIndexedWhicheverWayDriven) {
+  SemanticMap map;
+  map.origin = {30.0, 120.0, 10.0};
+  map.observers.resize(1);
+  for (int index = 0; index < 4; ++index) {
+    MapLandmark l;
+    l.semantic_class = SemanticClass::kLaneDashed;
+    l.index = index;
+    l.p_world = Eigen::Vector3d(index, 0.0, 0.0);
+    l.observers = {0};
+    map.landmarks.push_back(l);
+  }
+  MapLandmark sign;
+  sign.semantic_class = SemanticClass::kSignPole;
+  sign.index = 3;  // not a dash corner: kept
+  sign.observers = {0};
+  map.landmarks.push_back(sign);
+  // Index 3 is no version-4 dash corner: refused, naming the landmark.
+  const Result<SemanticMap> v4 = DecodeSemanticMap(EncodeSemanticMap(map), "v4.smap");
+  ASSERT_FALSE(v4.ok());
+  EXPECT_NE(v4.error().message.find("landmark 2 is a dash corner of index 2, not 0 or 1"),
+            std::string::npos)
+      << v4.error().message;
+  std::string v3 = EncodeSemanticMap(map);
+  v3[4] = 3;
+  const uint32_t crc =
+      static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef *>(v3.data()), v3.size() - 4));
+  std::memcpy(v3.data() + v3.size() - 4, &crc, 4);
+  const Result<SemanticMap> back = DecodeSemanticMap(v3, "v3.smap");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  const std::vector<int> expected = {0, 1, 0, 1, 3};
+  for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(back->landmarks[i].index, expected[i]);
 }
 
 }  // namespace

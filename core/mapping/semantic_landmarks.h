@@ -34,7 +34,8 @@ struct KeypointObservation {
 /// One keypoint of one tracked entity over the keyframes that saw it.
 struct SemanticLandmark {
   int track_id = 0;  // the tracker's id of the object or dash end
-  // Keypoint index (sim/world/keypoints.h), dash corner 0-3, or kClassicalPointIndex.
+  // Keypoint index (sim/world/keypoints.h), DashCornerIndex (core/common/semantic_class.h),
+  // or kClassicalPointIndex.
   int index = 0;
   // Classical points: the tracker's corner id, and the corner's BRISK descriptor in each
   // keyframe that could describe it (for merging by descriptor votes, Sec. II-G).

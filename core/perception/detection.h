@@ -43,12 +43,15 @@ struct LaneDetection {
   int track_id = -1;      // set by the tracker
 };
 
-/// The two corners across one end of a dash: index 0 start-left and 1 start-right, or 2
-/// end-right and 3 end-left (the generator's dash corner order).
+/// The two corners across one end of a dash, ordered left to right in the image, with their
+/// DashCornerIndex (core/common/semantic_class.h): 0 then 1 for the end nearer the camera (seen
+/// from outside the dash), 1 then 0 for the far end (seen from inside it).
 struct LaneCornerPair {
   int lane_id = 0;  // the LaneDetection of the dashed line it lies on, -1 if none
   std::array<KeypointDetection, 2> corners;
   int track_id = -1;  // set by the tracker
+  /// The end of the dash nearer the camera.
+  bool NearEnd() const { return corners[0].index == 0; }
 };
 
 struct FrameDetections {

@@ -443,7 +443,9 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
       }
       LaneCornerPair pair;
       pair.lane_id = ids[0];
-      const int index_a = near_end ? 0 : 3, index_b = near_end ? 1 : 2;
+      // Seen from outside a dash its end's left corner is 0: from the camera for the near end,
+      // from beyond the dash for the far one, where it is the right corner in the image.
+      const int index_a = near_end ? 0 : 1, index_b = near_end ? 1 : 0;
       pair.corners = {KeypointDetection{index_a, corners[0], options_.corner_sigma_px},
                       KeypointDetection{index_b, corners[1], options_.corner_sigma_px}};
       out->corner_pairs.push_back(pair);

@@ -144,6 +144,13 @@ double KeypointDistance(const std::vector<KeypointDetection>& a,
   return n > 0 ? sum / n : kNoMatch;
 }
 
+// The near and the far end of a dash share their corners' indices: an end never matches the
+// other kind.
+double CornerPairDistance(const LaneCornerPair& a, const LaneCornerPair& b) {
+  if (a.NearEnd() != b.NearEnd()) return kNoMatch;
+  return KeypointDistance({a.corners[0], a.corners[1]}, {b.corners[0], b.corners[1]});
+}
+
 // Matches tracks (rows) with detections (columns) under `cost` (kNoMatch: impossible), gating
 // at `reject_cost`; returns each track's detection or -1.
 std::vector<int> Assign(Eigen::MatrixXd cost, double reject_cost) {
@@ -452,9 +459,7 @@ void FrameTracker::AssociateCorners(std::vector<LaneCornerPair>* detections) {
   for (size_t t = 0; t < nt; ++t) {
     const LaneCornerPair& track = corners_[t].last;
     for (size_t d = 0; d < nd; ++d) {
-      const LaneCornerPair& det = (*detections)[d];
-      cost(t, d) =
-          KeypointDistance({track.corners[0], track.corners[1]}, {det.corners[0], det.corners[1]});
+      cost(t, d) = CornerPairDistance(track, (*detections)[d]);
     }
   }
   std::vector<int> assignment = Assign(cost, options_.max_keypoint_px);
@@ -465,9 +470,7 @@ void FrameTracker::AssociateCorners(std::vector<LaneCornerPair>* detections) {
   std::vector<bool> crowded(nd, false);
   for (size_t a = 0; a < nd && options_.skip_crowded_corners; ++a) {
     for (size_t b = a + 1; b < nd; ++b) {
-      const LaneCornerPair &da = (*detections)[a], &db = (*detections)[b];
-      if (KeypointDistance({da.corners[0], da.corners[1]}, {db.corners[0], db.corners[1]}) <
-          options_.max_keypoint_px)
+      if (CornerPairDistance((*detections)[a], (*detections)[b]) < options_.max_keypoint_px)
         crowded[a] = crowded[b] = true;
     }
   }

@@ -176,11 +176,13 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
         }
       }
       const double median = lc.sigma_px * kMedianPerSigma;
-      const CornerLabel& first = a.corner == 0 ? a : b;  // 0 then 1, or 2 then 3
-      const CornerLabel& second = a.corner == 0 ? b : a;
-      pair.corners = {
-          KeypointDetection{first.corner, Noisy(first.point.pixel, lc.sigma_px, random), median},
-          KeypointDetection{second.corner, Noisy(second.point.pixel, lc.sigma_px, random), median}};
+      const bool a_first = a.point.pixel.x() <= b.point.pixel.x();  // left to right
+      const CornerLabel& first = a_first ? a : b;
+      const CornerLabel& second = a_first ? b : a;
+      pair.corners = {KeypointDetection{DashCornerIndex(first.corner),
+                                        Noisy(first.point.pixel, lc.sigma_px, random), median},
+                      KeypointDetection{DashCornerIndex(second.corner),
+                                        Noisy(second.point.pixel, lc.sigma_px, random), median}};
       out.corner_pairs.push_back(pair);
       if (FalsePositive(lc.precision, random)) {
         LaneCornerPair fp = pair;

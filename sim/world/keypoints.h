@@ -23,7 +23,9 @@
 //                       vertex)
 //   traffic_light (7):  0 pole base, 1 pole top (arm root), 2 signal head centre, 3-6 the head's
 //                       front face top-left, top-right, bottom-right, bottom-left
-// Lanes carry contours and dash corners instead (LaneMarking in sim/world/world.h).
+// Lanes carry contours and dash corners instead (LaneMarking in sim/world/world.h); a dash
+// corner's keypoint index is DashCornerIndex (core/common/semantic_class.h), whichever way the
+// dash is driven.
 
 #include "core/geometry/marking_shapes.h"
 

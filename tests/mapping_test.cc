@@ -178,7 +178,11 @@ LandmarkErrors MapWindow(const OracleOptions& oracle_options) {
           std::find_if(w.world.lanes.begin(), w.world.lanes.end(),
                        [&](const LaneMarking& m) { return m.instance_id == lane; });
       SEMROAD_CHECK(marking != w.world.lanes.end());
-      truth = marking->dash_corners.at(dash).at(l.index);
+      // The corner of that end (0, 1 the start; 2, 3 the end) of the landmark's index.
+      const int end = static_cast<int>(best.second % 2);
+      int around = 2 * end;
+      while (DashCornerIndex(around) != l.index) ++around;
+      truth = marking->dash_corners.at(dash).at(around);
     } else {
       truth = truth_points.at({static_cast<int>(best.second), l.index});
     }
