@@ -59,19 +59,31 @@ std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion,
   double float_left_s = 0.0, float_sigma = 0.0;
   Eigen::Vector3d float_error = Eigen::Vector3d::Zero();
   constexpr double kFloatTauS = 10.0;  // the float solution wanders slowly, as it converges
+  const auto start_float = [&](double duration_s, double sigma_m) {
+    float_left_s = duration_s;
+    float_sigma = sigma_m;
+    float_error = float_sigma * Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0),
+                                                random.Gaussian(2.0));
+  };
+  size_t next_scheduled = 0;
   ForEachEpoch(
       motion, p_body_antenna, o.rate_hz, t0_ns,
-      [&](double, int64_t t_ns, const Eigen::Vector3d& p) {
+      [&](double t, int64_t t_ns, const Eigen::Vector3d& p) {
         if (InOutage(o.outages, p)) {
           out.push_back(Fix(t_ns, enu, p, Eigen::Vector3d::Zero(), FixType::kNone));
           float_left_s = 0.0;
           return;
         }
-        if (float_left_s <= 0.0 && random.Bernoulli(o.float_episodes_per_hour / 3600.0 * dt)) {
-          float_left_s = random.Uniform(o.float_duration_min_s, o.float_duration_max_s);
-          float_sigma = random.Uniform(o.float_sigma_min_m, o.float_sigma_max_m);
-          float_error = float_sigma * Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0),
-                                                      random.Gaussian(2.0));
+        if (!o.float_schedule.empty()) {
+          while (next_scheduled < o.float_schedule.size() &&
+                 o.float_schedule[next_scheduled].at_s <= t + 1e-9) {
+            const FloatEpisode& e = o.float_schedule[next_scheduled++];
+            start_float(e.at_s + e.duration_s - t, e.sigma_m);
+          }
+        } else if (float_left_s <= 0.0 &&
+                   random.Bernoulli(o.float_episodes_per_hour / 3600.0 * dt)) {
+          const double duration_s = random.Uniform(o.float_duration_min_s, o.float_duration_max_s);
+          start_float(duration_s, random.Uniform(o.float_sigma_min_m, o.float_sigma_max_m));
         }
         if (float_left_s > 0.0) {
           float_left_s -= dt;

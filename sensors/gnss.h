@@ -17,6 +17,14 @@ struct OutageZone {
   std::string kind = "tunnel";
 };
 
+/// A stretch of a drive where the RTK solution is float: its error wanders with `sigma_m` (per
+/// horizontal axis, twice that vertically), and the receiver reports that sigma.
+struct FloatEpisode {
+  double at_s = 0.0;  // from the drive's start
+  double duration_s = 10.0;
+  double sigma_m = 0.5;
+};
+
 /// An RTK receiver like the u-blox ZED-F9P: fixed solutions of 0.01 m + 1 ppm CEP horizontally
 /// (of the baseline to the base station) and twice that vertically, float episodes of 0.2-1 m,
 /// no fix in outage zones.
@@ -29,6 +37,8 @@ struct RtkOptions {
   double float_episodes_per_hour = 12.0;
   double float_duration_min_s = 5.0, float_duration_max_s = 30.0;
   double float_sigma_min_m = 0.2, float_sigma_max_m = 1.0;
+  // When given, the drive's float episodes, in place of the random ones above.
+  std::vector<FloatEpisode> float_schedule;
   std::vector<OutageZone> outages;
 };
 

@@ -22,9 +22,8 @@ struct SimulatedDataset {
   Dataset dataset;
 };
 
-inline SimulatedDataset SimulateStreams(const std::string& scenario_file,
+inline SimulatedDataset SimulateStreams(const sim::Scenario& scenario,
                                         const std::string& drive_name) {
-  const sim::Scenario scenario = sim::LoadScenario(SourcePath(scenario_file)).value();
   const sim::World world = sim::GenerateWorld(scenario.world);
   const sim::DriveOptions& drive = *scenario.FindDrive(drive_name);
   SimulatedDataset s;
@@ -38,6 +37,11 @@ inline SimulatedDataset SimulateStreams(const std::string& scenario_file,
   s.dataset = ReadDataset(dir).value();
   std::filesystem::remove_all(dir);  // everything is in memory now (no frames were rendered)
   return s;
+}
+
+inline SimulatedDataset SimulateStreams(const std::string& scenario_file,
+                                        const std::string& drive_name) {
+  return SimulateStreams(sim::LoadScenario(SourcePath(scenario_file)).value(), drive_name);
 }
 
 }  // namespace semroad::testing

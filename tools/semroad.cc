@@ -55,6 +55,7 @@ usage:
   semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle]
               [--truth WORLD_DIR/ground_truth] [--threads N]
               [--ground-init extrinsics|observations]
+              [--float-fixes correlated|independent|ignore]
                                           offline semantic mapping of a dataset (tracking, the
                                           GNSS-inertial trajectory, landmarks and lane splines
                                           adjusted in one batch, re-identification) into a map
@@ -63,7 +64,9 @@ usage:
                                           landmark and lane errors against the world; N threads
                                           (default 2) give the same map; the ground planes start
                                           from the extrinsics (default) or, as in the paper, from
-                                          the ground signs and road corners each keyframe sees
+                                          the ground signs and road corners each keyframe sees;
+                                          RTK float fixes are weighed as one wandering error per
+                                          episode (default), each alone, or left out
   semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
                                           splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -265,11 +268,13 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
 
 int Map(int argc, char** argv) {
   const auto args =
-      ParseArgs(argc, argv, 2, {"detector", "report", "out", "truth", "threads", "ground-init"});
+      ParseArgs(argc, argv, 2,
+                {"detector", "report", "out", "truth", "threads", "ground-init", "float-fixes"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
                  "[--detector image|oracle] [--truth WORLD_DIR/ground_truth] [--threads N] "
-                 "[--ground-init extrinsics|observations]\n";
+                 "[--ground-init extrinsics|observations] "
+                 "[--float-fixes correlated|independent|ignore]\n";
     return 2;
   }
   semroad::MappingOptions options;
@@ -282,6 +287,16 @@ int Map(int argc, char** argv) {
     }
     options.ground_init.from_ground_signs = options.ground_init.from_road_corners =
         start == "observations";
+  }
+  if (args->options.count("float-fixes")) {
+    const std::string& weigh = args->options.at("float-fixes");
+    if (weigh != "correlated" && weigh != "independent" && weigh != "ignore") {
+      std::cerr << "semroad: --float-fixes: expected correlated, independent or ignore, got '"
+                << weigh << "'\n";
+      return 2;
+    }
+    if (weigh == "independent") options.gnss_inertial.float_correlation_s = 0.0;
+    options.gnss_inertial.use_float_fixes = weigh != "ignore";
   }
   const auto threads = NumberOption(args->options, "threads", options.threads);
   if (!threads || *threads < 1 || *threads != std::floor(*threads) || *threads > 64) {

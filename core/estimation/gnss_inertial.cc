@@ -38,6 +38,7 @@ std::string GnssInertialOptions::Check() const {
   if (!(fix_match_s >= 0.0)) return "fix_match_s must be >= 0";
   if (!(gyro_bias_prior_rad_s > 0.0)) return "gyro_bias_prior_rad_s must be > 0";
   if (!(accel_bias_prior_mps2 > 0.0)) return "accel_bias_prior_mps2 must be > 0";
+  if (!(float_correlation_s >= 0.0)) return "float_correlation_s must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   return "";
@@ -146,13 +147,34 @@ Result<GnssInertialSummary> AddGnssInertialFactors(const Dataset& dataset,
   const GnssTrack gnss(dataset, options.gnss);
   const int64_t match_ns = static_cast<int64_t>(std::llround(options.fix_match_s * 1e9));
   size_t k = 0;
+  // The float fix before, at a keyframe, while an episode goes on (a fixed fix ends it).
+  const EnuFix* float_before = nullptr;
+  KeyframeState* float_keyframe = nullptr;
   for (const EnuFix& fix : gnss.fixes()) {
+    const bool is_float = fix.fix == FixType::kFloat;
+    if (!is_float) float_before = nullptr;
+    if (is_float && !options.use_float_fixes) continue;
     while (k < states->size() && (*states)[k].t_ns < fix.t_ns - match_ns) ++k;
     if (k == states->size()) break;
     KeyframeState& s = (*states)[k];
     if (std::llabs(s.t_ns - fix.t_ns) > match_ns) continue;
-    problem->AddResidualBlock(GnssFactor::Create(fix.p_world, fix.covariance_m2, p_cam_antenna),
-                              nullptr, s.q_world_cam.coeffs().data(), s.p_world_cam.data());
+    if (is_float && options.float_correlation_s > 0.0 && float_before != nullptr) {
+      const double phi =
+          std::exp(-SecondsFromNs(fix.t_ns - float_before->t_ns) / options.float_correlation_s);
+      problem->AddResidualBlock(
+          FloatGnssFactor::Create(float_before->p_world, fix.p_world, fix.covariance_m2, phi,
+                                  p_cam_antenna),
+          nullptr, float_keyframe->q_world_cam.coeffs().data(), float_keyframe->p_world_cam.data(),
+          s.q_world_cam.coeffs().data(), s.p_world_cam.data());
+    } else {
+      problem->AddResidualBlock(GnssFactor::Create(fix.p_world, fix.covariance_m2, p_cam_antenna),
+                                nullptr, s.q_world_cam.coeffs().data(), s.p_world_cam.data());
+    }
+    if (is_float) {
+      float_before = &fix;
+      float_keyframe = &s;
+      ++summary.float_fixes;
+    }
     ++summary.gnss_factors;
   }
   if (summary.gnss_factors == 0)

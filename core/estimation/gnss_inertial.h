@@ -38,6 +38,11 @@ struct GnssInertialOptions {
   // datasheet's +-1 deg/s zero-rate and +-20 mg zero-g offsets).
   double gyro_bias_prior_rad_s = 0.0175;
   double accel_bias_prior_mps2 = 0.196;
+  // RTK float fixes (fix type float): their errors wander together over an episode, so they are
+  // weighed as one Gauss-Markov process with this time constant (FloatGnssFactor); 0 weighs each
+  // fix alone, as a fixed one. A float solution's ambiguities converge over tens of seconds.
+  double float_correlation_s = 10.0;
+  bool use_float_fixes = true;  // false: float fixes are left out (the IMU and camera alone)
   int max_iterations = 50;
   int threads = 1;
   std::string Check() const;
@@ -45,6 +50,7 @@ struct GnssInertialOptions {
 
 struct GnssInertialSummary {
   int keyframes = 0, imu_factors = 0, gnss_factors = 0;
+  int float_fixes = 0;  // of the GNSS factors, on float fixes (0 when they are left out)
   BatchSolveStats solve;  // of RefineGnssInertial
 };
 

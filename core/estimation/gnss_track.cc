@@ -21,7 +21,7 @@ GnssTrack::GnssTrack(const Dataset& dataset, const GnssTrackOptions& options) : 
   const LocalEnu enu(dataset.origin);
   for (const GnssMeasurement& g : dataset.gnss) {
     if (g.fix == FixType::kNone) continue;
-    fixes_.push_back({g.t_ns, enu.ToEnu(g.position), g.covariance_enu_m2});
+    fixes_.push_back({g.t_ns, enu.ToEnu(g.position), g.covariance_enu_m2, g.fix});
   }
 }
 

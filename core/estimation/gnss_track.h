@@ -32,6 +32,7 @@ struct EnuFix {
   int64_t t_ns = 0;
   Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Identity();
+  FixType fix = FixType::kFixed;
 };
 
 class GnssTrack {

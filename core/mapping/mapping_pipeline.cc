@@ -319,6 +319,60 @@ std::optional<Eigen::Vector3d> TrueImuPosition(const Dataset& d, int64_t t_ns) {
   return (1.0 - a) * before->p_world_imu + a * it->p_world_imu;
 }
 
+// Whether the receiver's solution at t was float: the last fix at or before t.
+bool InFloat(const Dataset& d, int64_t t_ns) {
+  const auto it = std::upper_bound(d.gnss.begin(), d.gnss.end(), t_ns,
+                                   [](int64_t t, const GnssMeasurement& g) { return t < g.t_ns; });
+  return it != d.gnss.begin() && std::prev(it)->fix == FixType::kFloat;
+}
+
+struct ErrorStats {
+  double sum2 = 0.0, max = 0.0;
+  int n = 0;
+  void Add(double e) {
+    sum2 += e * e;
+    max = std::max(max, e);
+    ++n;
+  }
+  nlohmann::json Json() const {
+    return {{"rmse_m", n > 0 ? std::sqrt(sum2 / n) : 0.0}, {"max_m", max}, {"keyframes", n}};
+  }
+};
+
+// The keyframe trajectory (of the IMU) against the truth: over the drive, where RTK was float
+// and where it was not, and the worst mean over `window_s` (of ten keyframes at least: a car
+// waiting at a light takes none).
+nlohmann::json TrajectoryErrors(const Dataset& dataset,
+                                const std::vector<KeyframeState>& keyframes,
+                                double window_s) {
+  const SE3 T_cam_imu =
+      Inverse(dataset.camera_calibration.T_body_cam) * dataset.imu_calibration.T_body_imu;
+  ErrorStats all, in_float, outside;
+  std::vector<std::pair<int64_t, double>> errors;
+  for (const KeyframeState& k : keyframes) {
+    const std::optional<Eigen::Vector3d> truth = TrueImuPosition(dataset, k.t_ns);
+    if (!truth) continue;
+    const double e = ((k.T_world_cam() * T_cam_imu).translation() - *truth).norm();
+    all.Add(e);
+    (InFloat(dataset, k.t_ns) ? in_float : outside).Add(e);
+    errors.emplace_back(k.t_ns, e);
+  }
+  if (all.n == 0) return nullptr;
+  double worst = 0.0, sum = 0.0;
+  const int64_t window_ns = static_cast<int64_t>(window_s * 1e9);
+  for (size_t first = 0, last = 0; last < errors.size(); ++last) {
+    sum += errors[last].second;
+    while (errors[last].first - errors[first].first > window_ns) sum -= errors[first++].second;
+    if (last - first + 1 >= 10) worst = std::max(worst, sum / static_cast<double>(last - first + 1));
+  }
+  nlohmann::json j = all.Json();
+  j["in_float"] = in_float.Json();
+  j["outside_float"] = outside.Json();
+  j["worst_window_mean_m"] = worst;
+  j["window_s"] = window_s;
+  return j;
+}
+
 }  // namespace
 
 Status WriteMappingReport(const Dataset& dataset,
@@ -412,24 +466,25 @@ Status WriteMappingReport(const Dataset& dataset,
   }
   summary += "\n";
   if (!dataset.ground_truth.empty()) {
-    const SE3 T_cam_imu =
-        Inverse(dataset.camera_calibration.T_body_cam) * dataset.imu_calibration.T_body_imu;
-    double sum2 = 0.0, max = 0.0;
-    int n = 0;
-    for (const KeyframeState& k : result.keyframes) {
-      const std::optional<Eigen::Vector3d> truth = TrueImuPosition(dataset, k.t_ns);
-      if (!truth) continue;
-      const double e = ((k.T_world_cam() * T_cam_imu).translation() - *truth).norm();
-      sum2 += e * e;
-      max = std::max(max, e);
-      ++n;
-    }
-    if (n > 0) {
-      j["trajectory_error"] = {{"rmse_m", std::sqrt(sum2 / n)}, {"max_m", max}, {"keyframes", n}};
-      std::snprintf(
-          line, sizeof(line),
-          "| trajectory against ground truth | RMSE %.4f m | max %.4f m |\n|---|---|---|\n\n",
-          std::sqrt(sum2 / n), max);
+    const nlohmann::json e = TrajectoryErrors(dataset, result.keyframes, 10.0);
+    if (!e.is_null()) {
+      j["trajectory_error"] = e;
+      std::snprintf(line, sizeof(line),
+                    "| trajectory against ground truth | RMSE | max | keyframes |\n|---|---|---|---|"
+                    "\n| whole drive | %.4f m | %.4f m | %d |\n",
+                    e["rmse_m"].get<double>(), e["max_m"].get<double>(), e["keyframes"].get<int>());
+      summary += line;
+      for (const auto& [key, name] :
+           {std::pair<const char*, const char*>{"outside_float", "RTK fixed"},
+            {"in_float", "RTK float"}}) {
+        if (e[key]["keyframes"].get<int>() == 0) continue;
+        std::snprintf(line, sizeof(line), "| %s | %.4f m | %.4f m | %d |\n", name,
+                      e[key]["rmse_m"].get<double>(), e[key]["max_m"].get<double>(),
+                      e[key]["keyframes"].get<int>());
+        summary += line;
+      }
+      std::snprintf(line, sizeof(line), "\nWorst mean error over 10 s: %.4f m\n\n",
+                    e["worst_window_mean_m"].get<double>());
       summary += line;
     }
   }

@@ -365,6 +365,20 @@ DriveOptions ReadDrive(MapReader m) {
   d.speed.cruise_speed_mps = m.Number("cruise_speed_kmh", 40.0, 10, 120) / 3.6;
   d.speed.stop_duration_s = m.Number("stop_duration_s", d.speed.stop_duration_s, 0, 120);
   d.rtk = m.Choice("gnss", d.role == DriveRole::kMapping ? 0 : 1, {"rtk", "consumer"}) == 0;
+  const bool has_float = m.Has("rtk_float");
+  for (MapReader e : m.List("rtk_float", false)) {
+    sensors::FloatEpisode episode;
+    episode.at_s = e.Number("at_s", 0.0, 0, 1e5);
+    episode.duration_s = e.Number("duration_s", episode.duration_s, 0.1, 600);
+    episode.sigma_m = e.Number("sigma_m", episode.sigma_m, 0.01, 10);
+    if (!d.rtk_float.empty() &&
+        episode.at_s < d.rtk_float.back().at_s + d.rtk_float.back().duration_s)
+      e.Fail(e.node(), e.path() + ".at_s", "expected after the end of the episode before it");
+    e.Finish();
+    d.rtk_float.push_back(episode);
+  }
+  if (has_float && !d.rtk)
+    m.Fail(m.node(), m.path() + ".rtk_float", "float episodes need the rtk receiver");
   d.seed = m.Seed("seed", d.seed);
   m.Finish();
   return d;

@@ -31,6 +31,9 @@ struct DriveOptions {
   SpeedOptions speed;
   /// The GNSS receiver it carries: RTK for mapping, consumer GPS for localization by default.
   bool rtk = true;
+  /// RTK float episodes placed for sure (YAML `rtk_float`), in place of the receiver's random
+  /// ones; empty: random.
+  std::vector<sensors::FloatEpisode> rtk_float;
   uint64_t seed = 1;
 };
 

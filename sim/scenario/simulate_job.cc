@@ -63,7 +63,9 @@ sensors::DatasetContent SimulateDrive(const Scenario& scenario,
   if (drive.rtk) {
     c.gnss_receiver = "rtk";
     c.gnss_rate_hz = scenario.rtk.rate_hz;
-    c.gnss = sensors::SimulateRtk(trajectory, scenario.rig.p_body_antenna, enu, scenario.rtk,
+    sensors::RtkOptions rtk = scenario.rtk;
+    rtk.float_schedule = drive.rtk_float;
+    c.gnss = sensors::SimulateRtk(trajectory, scenario.rig.p_body_antenna, enu, rtk,
                                   kDriveEpochNs, gnss_random);
   } else {
     c.gnss_receiver = "consumer";

@@ -173,6 +173,51 @@ TEST(GnssFactorTest, ZeroAtTheTruthAndJacobiansMatch) {
   ExpectJacobiansMatch<GnssFactor, 3, 4, 3>(*f, GnssFactor(fix, cov, s.p_cam_antenna), blocks);
 }
 
+// A float episode's fixes, a GnssFactor for the first and a FloatGnssFactor for each after it,
+// weigh the antenna's errors as their joint Gauss-Markov Gaussian: the residuals' squared sum is
+// e^T S^-1 e with S_ij = C exp(-|t_i - t_j| / tau), over uneven steps.
+TEST(FloatGnssFactorTest, ChainIsTheEpisodesJointGaussian) {
+  const ImuScene s;
+  Eigen::Matrix3d C;
+  C << 0.5, 0.05, 0.0, 0.05, 0.4, 0.02, 0.0, 0.02, 1.6;
+  constexpr double kTauS = 10.0;
+  const std::vector<double> times = {1.0, 1.1, 1.3, 1.4, 2.0, 2.05};
+  Random random(3);
+  std::vector<PoseBlocks> poses;
+  std::vector<Eigen::Vector3d> fixes;
+  Eigen::VectorXd e(3 * times.size());
+  for (size_t i = 0; i < times.size(); ++i) {
+    poses.emplace_back(s.T_world_cam(times[i]));
+    fixes.push_back(s.T_world_cam(times[i]) * s.p_cam_antenna +
+                    Eigen::Vector3d(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(1.0)));
+    e.segment<3>(3 * i) = poses[i].ToSE3() * s.p_cam_antenna - fixes[i];
+  }
+  double chain = 0.0;
+  std::unique_ptr<ceres::CostFunction> first(GnssFactor::Create(fixes[0], C, s.p_cam_antenna));
+  std::vector<double*> blocks = {poses[0].q.coeffs().data(), poses[0].p.data()};
+  Eigen::Vector3d r;
+  ASSERT_TRUE(first->Evaluate(blocks.data(), r.data(), nullptr));
+  chain += r.squaredNorm();
+  for (size_t i = 1; i < times.size(); ++i) {
+    const double phi = std::exp(-(times[i] - times[i - 1]) / kTauS);
+    std::unique_ptr<ceres::CostFunction> f(
+        FloatGnssFactor::Create(fixes[i - 1], fixes[i], C, phi, s.p_cam_antenna));
+    std::vector<double*> pair = {poses[i - 1].q.coeffs().data(), poses[i - 1].p.data(),
+                                 poses[i].q.coeffs().data(), poses[i].p.data()};
+    ASSERT_TRUE(f->Evaluate(pair.data(), r.data(), nullptr));
+    chain += r.squaredNorm();
+    ExpectJacobiansMatch<FloatGnssFactor, 3, 4, 3, 4, 3>(
+        *f, FloatGnssFactor(fixes[i - 1], fixes[i], C, phi, s.p_cam_antenna), pair);
+  }
+  Eigen::MatrixXd S(3 * times.size(), 3 * times.size());
+  for (size_t i = 0; i < times.size(); ++i)
+    for (size_t j = 0; j < times.size(); ++j)
+      S.block<3, 3>(3 * i, 3 * j) = C * std::exp(-std::abs(times[i] - times[j]) / kTauS);
+  const double joint = e.dot(S.ldlt().solve(e));
+  // Both are the same quadratic form: they agree to rounding (S's condition number is ~1e4).
+  EXPECT_NEAR(chain, joint, 1e-8 * joint);
+}
+
 TEST(ImuGnssProblemTest, ConvergesToTheTruthFromAPerturbedStart) {
   // Eleven keyframes over 2.5 s, IMU factors between them, a GNSS fix (2 cm) at each, the first
   // pose held. Positions, orientations, velocities and biases start perturbed.
