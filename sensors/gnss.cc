@@ -78,7 +78,12 @@ std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion,
           while (next_scheduled < o.float_schedule.size() &&
                  o.float_schedule[next_scheduled].at_s <= t + 1e-9) {
             const FloatEpisode& e = o.float_schedule[next_scheduled++];
-            start_float(e.at_s + e.duration_s - t, e.sigma_m);
+            start_float(e.duration_s, e.sigma_m);
+          }
+          // By the clock, not by counting epochs down: an episode ends at its end to the epoch.
+          if (next_scheduled > 0) {
+            const FloatEpisode& e = o.float_schedule[next_scheduled - 1];
+            float_left_s = e.at_s + e.duration_s - t > 1e-9 ? float_left_s : 0.0;
           }
         } else if (float_left_s <= 0.0 &&
                    random.Bernoulli(o.float_episodes_per_hour / 3600.0 * dt)) {

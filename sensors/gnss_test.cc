@@ -75,6 +75,25 @@ TEST(Rtk, FloatEpisodesAndOutagesShowInTheFixType) {
   EXPECT_LT(max_h, 5.0);
 }
 
+TEST(Rtk, ScheduledFloatEpisodesReplaceTheRandomOnes) {
+  RtkOptions o;
+  o.float_episodes_per_hour = 3600.0;  // would start one at once: the schedule replaces them
+  o.float_schedule = {{20.0, 10.0, 0.5}, {40.0, 5.0, 2.0}};
+  const StaticMotion still(SE3::Identity(), 60.0);
+  Random random(4);
+  const auto fixes = SimulateRtk(still, Eigen::Vector3d::Zero(), kEnu, o, 0, random);
+  for (const GnssMeasurement& f : fixes) {
+    const double t = 1e-9 * static_cast<double>(f.t_ns);
+    // Epochs are 0.1 s apart: each episode holds the epochs from its start to its end.
+    const bool first = t >= 20.0 - 1e-9 && t < 30.0 - 1e-9,
+               second = t >= 40.0 - 1e-9 && t < 45.0 - 1e-9;
+    EXPECT_EQ(f.fix, first || second ? FixType::kFloat : FixType::kFixed) << t << " s";
+    // The receiver reports the episode's sigma.
+    if (first) EXPECT_NEAR(f.covariance_enu_m2(0, 0), 0.25, 1e-12);
+    if (second) EXPECT_NEAR(f.covariance_enu_m2(0, 0), 4.0, 1e-12);
+  }
+}
+
 TEST(ConsumerGps, BiasAutocorrelationTimeIsTau) {
   ConsumerGpsOptions o;
   o.multipath_per_hour = 0.0;

@@ -83,6 +83,14 @@ TEST(Scenario, ErrorsNameFileLineKeyAndExpectation) {
                 .find("test.yaml:"),
             std::string::npos);
   EXPECT_EQ(ErrorOf(""), "test.yaml: empty file, expected a scenario");
+  EXPECT_EQ(ErrorOf(Replace(kValid, "    role: mapping\n",
+                            "    role: mapping\n    rtk_float: [{at_s: 10, duration_s: 20}, "
+                            "{at_s: 25}]\n")),
+            "test.yaml:14: drives[0].rtk_float[1].at_s: expected after the end of the episode "
+            "before it");
+  EXPECT_EQ(ErrorOf(Replace(kValid, "    role: mapping\n",
+                            "    role: localization\n    rtk_float: [{at_s: 10}]\n")),
+            "test.yaml:11: drives[0].rtk_float: float episodes need the rtk receiver");
   EXPECT_EQ(
       ErrorOf(Replace(kValid, "  - name: d\n", "  - name: r2\n") + "  - name: r2\n    route: r\n"),
       "test.yaml:14: drives[1].name: duplicate drive name 'r2'");
