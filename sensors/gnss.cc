@@ -62,8 +62,8 @@ std::vector<GnssMeasurement> SimulateRtk(const BodyMotion& motion,
   const auto start_float = [&](double duration_s, double sigma_m) {
     float_left_s = duration_s;
     float_sigma = sigma_m;
-    float_error = float_sigma * Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0),
-                                                random.Gaussian(2.0));
+    float_error = float_sigma *
+                  Eigen::Vector3d(random.Gaussian(1.0), random.Gaussian(1.0), random.Gaussian(2.0));
   };
   size_t next_scheduled = 0;
   ForEachEpoch(

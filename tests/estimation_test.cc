@@ -49,10 +49,12 @@ TEST(GnssInertialTest, RtkAndImuGiveTheMappingTrajectory) {
   ASSERT_TRUE(summary.ok()) << summary.error().message;
   const TrajectoryErrors refined = Compare(s, states.value());
   printf(
-      "%zu keyframes, %d GNSS factors (%d float): initial RMSE %.3f m, max rotation %.2f deg; refined "
+      "%zu keyframes, %d GNSS factors (%d float): initial RMSE %.3f m, max rotation %.2f deg; "
+      "refined "
       "RMSE %.4f m, max rotation %.3f deg (%s)\n",
-      refined.keyframes, summary->gnss_factors, summary->float_fixes, initial.rmse_m, initial.max_rotation_deg,
-      refined.rmse_m, refined.max_rotation_deg, summary->solve.report.c_str());
+      refined.keyframes, summary->gnss_factors, summary->float_fixes, initial.rmse_m,
+      initial.max_rotation_deg, refined.rmse_m, refined.max_rotation_deg,
+      summary->solve.report.c_str());
   // The mapping bound with RTK is 5 cm RMSE (measured 1.3 cm, through a 12 s float
   // episode; 2.3 cm with its fixes weighed each alone). An accelerometer bias reads as a tilt
   // (0.1 m/s^2 as 0.6 deg) until turns separate the two, so the orientation is held to 0.35 deg
@@ -111,9 +113,8 @@ TEST(GnssInertialTest, FloatEpisodeIsCrossedAsTheImuCarriesIt) {
     if (f.fix != FixType::kFloat) continue;
     const auto T = truth.find(f.t_ns);
     if (T == truth.end()) continue;
-    const Eigen::Vector3d antenna =
-        T->second * (Inverse(s.dataset.camera_calibration.T_body_cam) *
-                     s.dataset.gnss_calibration.p_body_antenna);
+    const Eigen::Vector3d antenna = T->second * (Inverse(s.dataset.camera_calibration.T_body_cam) *
+                                                 s.dataset.gnss_calibration.p_body_antenna);
     fix2 += (f.p_world - antenna).squaredNorm();
     ++fixes;
   }

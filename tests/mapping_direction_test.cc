@@ -32,53 +32,51 @@ struct DirectionMaps {
   WorldTruth truth;
 };
 
-// Both drives over s = 30-130 m of the loop: forward in lane 0, backward in lane 1 of the other
-// direction (the first seconds of each drive, from rest).
-const DirectionMaps& Maps() {
-  static const DirectionMaps* maps = [] {
-    sim::Scenario scenario = sim::LoadScenario(testing::SourcePath("scenarios/hills.yaml")).value();
-    for (sim::RouteOptions& r : scenario.routes) {
-      if (r.name == "loop_inner") r.start_s_m = 30.0;
-      if (r.name == "loop_reverse") {
-        r.start_s_m = 130.0;
-        r.lane = 0;
-      }
+// Both drives over s = 30-130 m of the loop, each in the lane beside the centre line, so each
+// sees the other's dashed line across it (the first seconds of each drive, from rest).
+DirectionMaps MapBothWays() {
+  sim::Scenario scenario = sim::LoadScenario(testing::SourcePath("scenarios/hills.yaml")).value();
+  for (sim::RouteOptions& r : scenario.routes) {
+    if (r.name == "loop_inner") r.start_s_m = 30.0;
+    if (r.name == "loop_reverse") {
+      r.start_s_m = 130.0;
+      r.lane = 0;
     }
-    const sim::World world = sim::GenerateWorld(scenario.world);
-    const std::string dir =
-        ::testing::TempDir() + "/semroad_direction_" + std::to_string(getpid());
-    std::filesystem::remove_all(dir);
-    sim::SimulateOptions simulate;
-    simulate.max_duration_s = kWindowS;
-    simulate.drives = {"map_hills", "map_reverse"};
-    std::ostringstream quiet;
-    SEMROAD_CHECK(sim::RunSimulateJob(scenario, world, dir + "/datasets", simulate, quiet).ok());
-    SEMROAD_CHECK(sim::WriteWorldGroundTruth(world, dir + "/ground_truth").ok());
-    const WorldTruth truth = ReadWorldTruth(dir + "/ground_truth").value();
-    auto* out = new DirectionMaps;
-    out->truth = truth;
-    for (const bool forward : {true, false}) {
-      const Dataset dataset =
-          ReadDataset(dir + "/datasets/" + (forward ? "map_hills" : "map_reverse")).value();
-      ImageDetector detector(dataset.camera_calibration);
-      const MappingResult result = RunMapping(dataset, &detector, MappingOptions{}, quiet).value();
-      const SemanticMap map = DecodeSemanticMap(
-          EncodeSemanticMap(BuildSemanticMap(dataset, result, 5.0)), "direction.smap").value();
-      (forward ? out->forward : out->backward) = map;
-      (forward ? out->forward_errors : out->backward_errors) = EvaluateMap(map, truth);
-      if (forward) continue;
-      const sim::OracleDetector oracle(dataset.dir, sim::OracleOptions{});
-      for (const CameraFrame& f : dataset.frames) {
-        const std::string path =
-            dataset.dir + "/mav0/cam0/labels/" + std::to_string(f.t_ns) + ".json";
-        out->labels_backward.push_back(ParseLabels(ReadFile(path).value(), path).value());
-        out->oracle_backward.push_back(oracle.FromLabels(out->labels_backward.back()));
-      }
+  }
+  const sim::World world = sim::GenerateWorld(scenario.world);
+  const std::string dir = ::testing::TempDir() + "/semroad_direction_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  sim::SimulateOptions simulate;
+  simulate.max_duration_s = kWindowS;
+  simulate.drives = {"map_hills", "map_reverse"};
+  std::ostringstream quiet;
+  SEMROAD_CHECK(sim::RunSimulateJob(scenario, world, dir + "/datasets", simulate, quiet).ok());
+  SEMROAD_CHECK(sim::WriteWorldGroundTruth(world, dir + "/ground_truth").ok());
+  const WorldTruth truth = ReadWorldTruth(dir + "/ground_truth").value();
+  DirectionMaps out;
+  out.truth = truth;
+  for (const bool forward : {true, false}) {
+    const Dataset dataset =
+        ReadDataset(dir + "/datasets/" + (forward ? "map_hills" : "map_reverse")).value();
+    ImageDetector detector(dataset.camera_calibration);
+    const MappingResult result = RunMapping(dataset, &detector, MappingOptions{}, quiet).value();
+    const SemanticMap map =
+        DecodeSemanticMap(EncodeSemanticMap(BuildSemanticMap(dataset, result, 5.0)),
+                          "direction.smap")
+            .value();
+    (forward ? out.forward : out.backward) = map;
+    (forward ? out.forward_errors : out.backward_errors) = EvaluateMap(map, truth);
+    if (forward) continue;
+    const sim::OracleDetector oracle(dataset.dir, sim::OracleOptions{});
+    for (const CameraFrame& f : dataset.frames) {
+      const std::string path =
+          dataset.dir + "/mav0/cam0/labels/" + std::to_string(f.t_ns) + ".json";
+      out.labels_backward.push_back(ParseLabels(ReadFile(path).value(), path).value());
+      out.oracle_backward.push_back(oracle.FromLabels(out.labels_backward.back()));
     }
-    std::filesystem::remove_all(dir);
-    return out;
-  }();
-  return *maps;
+  }
+  std::filesystem::remove_all(dir);
+  return out;
 }
 
 std::vector<const MapLandmark*> DashCorners(const SemanticMap& map) {
@@ -88,8 +86,7 @@ std::vector<const MapLandmark*> DashCorners(const SemanticMap& map) {
   return out;
 }
 
-TEST(MappingDirectionTest, DashCornersLandOnTheirTrueCornersEitherWay) {
-  const DirectionMaps& m = Maps();
+void ExpectDashCornersOnTheirTrueCorners(const DirectionMaps& m) {
   for (const MapErrors* e : {&m.forward_errors, &m.backward_errors}) {
     const MapErrors::Stats& dash = e->landmarks_by_class.at("lane_dashed");
     printf("dash corners: %d, median %.3f m, RMS %.3f m\n", dash.count, dash.median_m, dash.rms_m);
@@ -157,11 +154,11 @@ int SameOrder(const DashEnd& a, const DashEnd& b) {
 // Judged by ends, not corners: the far line is placed up to a dash's width (0.15 m) across, so
 // a corner may lie on the true corner of the other index beside its own; its end's corners
 // still lie in their order across the dash.
-TEST(MappingDirectionTest, EachWayTheEndsNameTheirCornersAsTheTruthAndTheMapsAgree) {
-  const DirectionMaps& m = Maps();
+void ExpectEndsNamedAsTheTruthAndAlike(const DirectionMaps& m) {
   std::vector<std::pair<int, Eigen::Vector3d>> true_corners;
   for (const WorldTruth::Keypoint& k : m.truth.keypoints)
-    if (k.semantic_class == SemanticClass::kLaneDashed) true_corners.emplace_back(k.index, k.p_world);
+    if (k.semantic_class == SemanticClass::kLaneDashed)
+      true_corners.emplace_back(k.index, k.p_world);
   const std::vector<DashEnd> truth = Ends(true_corners);
   const std::vector<DashEnd> forward = Ends(m.forward), backward = Ends(m.backward);
   // An end mapped 0.5 m off at most (along the line, the far one's).
@@ -195,8 +192,7 @@ TEST(MappingDirectionTest, EachWayTheEndsNameTheirCornersAsTheTruthAndTheMapsAgr
 
 // The oracle indexes as the image detector does: of a pair, the end nearer the camera than its
 // dash's other end has its index 0 on the image's left, the far end its index 1.
-TEST(MappingDirectionTest, TheOracleIndexesAsTheImageDetector) {
-  const DirectionMaps& m = Maps();
+void ExpectOracleIndexingAsTheImageDetector(const DirectionMaps& m) {
   // Within 30 m a dash's ends lie apart by more than the oracle's noise (1.5 px sigma).
   constexpr double kNearM = 30.0, kMatchPx = 6.0;
   int judged = 0, right = 0;
@@ -234,6 +230,14 @@ TEST(MappingDirectionTest, TheOracleIndexesAsTheImageDetector) {
   printf("oracle pairs judged against their dash's other end: %d, %d right\n", judged, right);
   ASSERT_GT(judged, 50);
   EXPECT_EQ(right, judged);
+}
+
+// One test: each ctest process renders and maps both drives anew.
+TEST(MappingDirectionTest, MappedEachWayADashCornersIndexNamesOneCorner) {
+  const DirectionMaps m = MapBothWays();
+  ExpectDashCornersOnTheirTrueCorners(m);
+  ExpectEndsNamedAsTheTruthAndAlike(m);
+  ExpectOracleIndexingAsTheImageDetector(m);
 }
 
 }  // namespace

@@ -161,11 +161,11 @@ Result<GnssInertialSummary> AddGnssInertialFactors(const Dataset& dataset,
     if (is_float && options.float_correlation_s > 0.0 && float_before != nullptr) {
       const double phi =
           std::exp(-SecondsFromNs(fix.t_ns - float_before->t_ns) / options.float_correlation_s);
-      problem->AddResidualBlock(
-          FloatGnssFactor::Create(float_before->p_world, fix.p_world, fix.covariance_m2, phi,
-                                  p_cam_antenna),
-          nullptr, float_keyframe->q_world_cam.coeffs().data(), float_keyframe->p_world_cam.data(),
-          s.q_world_cam.coeffs().data(), s.p_world_cam.data());
+      problem->AddResidualBlock(FloatGnssFactor::Create(float_before->p_world, fix.p_world,
+                                                        fix.covariance_m2, phi, p_cam_antenna),
+                                nullptr, float_keyframe->q_world_cam.coeffs().data(),
+                                float_keyframe->p_world_cam.data(), s.q_world_cam.coeffs().data(),
+                                s.p_world_cam.data());
     } else {
       problem->AddResidualBlock(GnssFactor::Create(fix.p_world, fix.covariance_m2, p_cam_antenna),
                                 nullptr, s.q_world_cam.coeffs().data(), s.p_world_cam.data());

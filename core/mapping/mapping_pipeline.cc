@@ -363,7 +363,8 @@ nlohmann::json TrajectoryErrors(const Dataset& dataset,
   for (size_t first = 0, last = 0; last < errors.size(); ++last) {
     sum += errors[last].second;
     while (errors[last].first - errors[first].first > window_ns) sum -= errors[first++].second;
-    if (last - first + 1 >= 10) worst = std::max(worst, sum / static_cast<double>(last - first + 1));
+    if (last - first + 1 >= 10)
+      worst = std::max(worst, sum / static_cast<double>(last - first + 1));
   }
   nlohmann::json j = all.Json();
   j["in_float"] = in_float.Json();
@@ -469,10 +470,11 @@ Status WriteMappingReport(const Dataset& dataset,
     const nlohmann::json e = TrajectoryErrors(dataset, result.keyframes, 10.0);
     if (!e.is_null()) {
       j["trajectory_error"] = e;
-      std::snprintf(line, sizeof(line),
-                    "| trajectory against ground truth | RMSE | max | keyframes |\n|---|---|---|---|"
-                    "\n| whole drive | %.4f m | %.4f m | %d |\n",
-                    e["rmse_m"].get<double>(), e["max_m"].get<double>(), e["keyframes"].get<int>());
+      std::snprintf(
+          line, sizeof(line),
+          "| trajectory against ground truth | RMSE | max | keyframes |\n|---|---|---|---|"
+          "\n| whole drive | %.4f m | %.4f m | %d |\n",
+          e["rmse_m"].get<double>(), e["max_m"].get<double>(), e["keyframes"].get<int>());
       summary += line;
       for (const auto& [key, name] :
            {std::pair<const char*, const char*>{"outside_float", "RTK fixed"},
@@ -513,6 +515,17 @@ Status WriteMappingReport(const Dataset& dataset,
     if (Status s = WriteFileAtomic(dir + "/errors.png", std::string(png.begin(), png.end()));
         !s.ok())
       return s;
+    // The same points as a table, for a spreadsheet or a plot of one's own.
+    std::string points = "kind,x_m,y_m,error_m\n";
+    for (const auto& [kind, list] : {std::pair{"landmark", &map_errors->landmark_points},
+                                     std::pair{"lane", &map_errors->lane_points}}) {
+      for (const MapErrors::PointError& p : *list) {
+        char row[96];
+        std::snprintf(row, sizeof(row), "%s,%.3f,%.3f,%.4f\n", kind, p.xy.x(), p.xy.y(), p.error_m);
+        points += row;
+      }
+    }
+    if (Status s = WriteFileAtomic(dir + "/errors.csv", points); !s.ok()) return s;
     const auto stats = [](const MapErrors::Stats& s) {
       return nlohmann::json{
           {"count", s.count}, {"median_m", s.median_m}, {"rms_m", s.rms_m}, {"max_m", s.max_m}};

@@ -294,8 +294,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
         one = apart_m < options.object_radius_m &&
               KeypointDistance(ea, eb) < options.object_keypoint_radius_m;
       }
-      const double seen_radius_m =
-          dash ? options.dash_seen_radius_m : options.seen_radius_m;
+      const double seen_radius_m = dash ? options.dash_seen_radius_m : options.seen_radius_m;
       if (!one && options.seen_gate_chi2 > 0.0 && apart_m < seen_radius_m) {
         const bool a_looser = ea.covariance.trace() > eb.covariance.trace();
         one = SeenWithinGate(keyframes, camera, *landmarks, a_looser ? ea : eb, a_looser ? eb : ea,

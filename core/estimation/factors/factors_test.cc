@@ -188,8 +188,9 @@ TEST(FloatGnssFactorTest, ChainIsTheEpisodesJointGaussian) {
   Eigen::VectorXd e(3 * times.size());
   for (size_t i = 0; i < times.size(); ++i) {
     poses.emplace_back(s.T_world_cam(times[i]));
-    fixes.push_back(s.T_world_cam(times[i]) * s.p_cam_antenna +
-                    Eigen::Vector3d(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(1.0)));
+    fixes.push_back(
+        s.T_world_cam(times[i]) * s.p_cam_antenna +
+        Eigen::Vector3d(random.Gaussian(0.5), random.Gaussian(0.5), random.Gaussian(1.0)));
     e.segment<3>(3 * i) = poses[i].ToSE3() * s.p_cam_antenna - fixes[i];
   }
   double chain = 0.0;
