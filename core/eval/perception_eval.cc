@@ -444,9 +444,16 @@ DetectionTruthIds TruthIdsOf(const FrameLabels& labels,
   }
 
   // Corner pairs: the dash end of the labelled corner near the pair's first corner, of its
-  // index, unless corners of two such ends lie that near (dashes far away). Far away a 2-6 m dash
-  // is a few pixels long, and its other end's corner beside the first (of the other index) must
-  // not name the pair.
+  // index and of the end the pair is (near or far: the end whose labelled corners lie in the
+  // pair's order across the image), unless corners of two such ends lie that near (dashes far
+  // away). Far away a 2-6 m dash is a few pixels long, and its other end's corner of the same
+  // index, diagonally across it, must not name the pair.
+  const auto partner_of = [&](const CornerLabel& c) -> const CornerLabel* {
+    const int around = c.corner ^ 1;  // 0-1 and 2-3 share an end
+    for (const CornerLabel& p : labels.corners)
+      if (p.lane_id == c.lane_id && p.dash == c.dash && p.corner == around) return &p;
+    return nullptr;
+  };
   for (const LaneCornerPair& pair : detections.corner_pairs) {
     int64_t id = -1;
     bool ambiguous = false;
@@ -455,6 +462,12 @@ DetectionTruthIds TruthIdsOf(const FrameLabels& labels,
       if (!c.point.visible || c.point.depth_m > options.max_depth_m || e > options.match_px ||
           DashCornerIndex(c.corner) != pair.corners[0].index)
         continue;
+      if (const CornerLabel* p = partner_of(c)) {
+        // As LaneCornerPair::NearEnd: the near end shows its index 0 on the image's left.
+        const CornerLabel& zero = DashCornerIndex(c.corner) == 0 ? c : *p;
+        const CornerLabel& one = &zero == &c ? *p : c;
+        if ((zero.point.pixel.x() < one.point.pixel.x()) != pair.NearEnd()) continue;
+      }
       const int64_t end = 2 * (static_cast<int64_t>(c.lane_id) * 100000 + c.dash) + (c.corner >= 2);
       ambiguous = ambiguous || (id >= 0 && id != end);
       id = end;

@@ -194,5 +194,33 @@ TEST(PerceptionEvalTest, ALaneIsNamedOnlyWhereItsLineCanBeToldFromTheNext) {
   EXPECT_EQ(ids.lanes[3], -1);
 }
 
+// A dash far ahead, 2 px long: each end's corner of index 0 lies within the match radius of the
+// other end's, diagonally across the dash. The end a pair is (near: index 0 on the image's left)
+// picks the labelled end whose corners lie in that order.
+TEST(TruthIdsOf, AFarDashsPairIsOfItsOwnEnd) {
+  FrameLabels l;
+  const auto corner = [&](int around, double u, double v) {
+    l.corners.push_back({9, 4, around, {around, Eigen::Vector2d(u, v), 30.0, true}});
+  };
+  corner(0, 300.0, 200.0);  // start-left: the near end's left
+  corner(1, 302.0, 200.0);
+  corner(2, 301.6, 198.0);  // end-right: the far end's right in the image
+  corner(3, 300.4, 198.0);
+  FrameDetections d;
+  LaneCornerPair near, far;
+  near.corners = {KeypointDetection{0, {300.0, 200.0}, 1.0},
+                  KeypointDetection{1, {302.0, 200.0}, 1.0}};
+  far.corners = {KeypointDetection{1, {300.4, 198.0}, 1.0},
+                 KeypointDetection{0, {301.6, 198.0}, 1.0}};
+  d.corner_pairs = {near, far};
+  ASSERT_TRUE(near.NearEnd());
+  ASSERT_FALSE(far.NearEnd());
+  const DetectionTruthIds ids = TruthIdsOf(l, d, PerceptionEvalOptions{});
+  ASSERT_EQ(ids.corner_pairs.size(), 2u);
+  const int64_t dash_end = 2 * (9 * 100000 + 4);  // + 0 the start, + 1 the end
+  EXPECT_EQ(ids.corner_pairs[0], dash_end);
+  EXPECT_EQ(ids.corner_pairs[1], dash_end + 1);
+}
+
 }  // namespace
 }  // namespace semroad

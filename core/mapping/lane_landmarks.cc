@@ -47,6 +47,8 @@ std::string LaneOptions::Check() const {
     s << "max_range_m and max_lateral_m must be > 0";
   else if (max_samples_per_view < 1)
     s << "max_samples_per_view must be >= 1";
+  else if (near_plane_passes < 0)
+    s << "near_plane_passes must be >= 0";
   else if (!(merge_distance_m > 0.0 && merge_reach_m > 0.0))
     s << "merge_distance_m and merge_reach_m must be > 0";
   else if (!(max_contour_offset_m > 0.0))
@@ -72,6 +74,21 @@ struct LiftedTrack {
   Eigen::Vector2d lo, hi;  // bounding box of the points in XOY
 };
 
+// The last keyframe from `from` on (the drive's order) that still has `p_world` at least
+// `ahead_m` ahead of its camera: the one that passes nearest while it sees the road there.
+int NearestKeyframeAhead(const std::vector<KeyframeState>& keyframes,
+                         int from,
+                         const Eigen::Vector3d& p_world,
+                         double ahead_m) {
+  constexpr int kMaxKeyframes = 50;  // 60 m at the keyframe spacing, beyond any lifted sample
+  int nearest = from;
+  for (int k = from + 1; k < static_cast<int>(keyframes.size()) && k <= from + kMaxKeyframes; ++k) {
+    if ((Inverse(keyframes[k].T_world_cam()) * p_world).z() < ahead_m) break;
+    nearest = k;
+  }
+  return nearest;
+}
+
 LiftedTrack Lift(const LaneTrack& track,
                  const std::vector<KeyframeState>& keyframes,
                  const std::vector<Eigen::Vector4d>& planes,
@@ -92,7 +109,21 @@ LiftedTrack Lift(const LaneTrack& track,
       const std::optional<double> lambda = G.IntersectRay(Eigen::Vector3d::Zero(), ray);
       if (!lambda || *lambda * ray.norm() > o.max_range_m) continue;
       if (std::abs(*lambda * ray.x()) > o.max_lateral_m) continue;
-      in_range.emplace_back(track.samples[i], T_world_cam * Eigen::Vector3d(*lambda * ray));
+      Eigen::Vector3d p_world = T_world_cam * Eigen::Vector3d(*lambda * ray);
+      // The road bends away from the plane of a camera 20 m behind (a vertical curve), so the
+      // ray ends on the plane of the keyframe beside the point, which holds there: the car
+      // stood on it.
+      for (int pass = 0; pass < o.near_plane_passes; ++pass) {
+        const int n = NearestKeyframeAhead(keyframes, k, p_world, 0.0);
+        if (n == k) break;
+        const SE3 T_near_cam = Inverse(keyframes[n].T_world_cam()) * T_world_cam;
+        const GroundPlane near = GroundPlane::FromNormalOffset(planes[n].head<3>(), planes[n][3]);
+        const std::optional<double> mu =
+            near.IntersectRay(T_near_cam.translation(), T_near_cam.rotation() * ray);
+        if (!mu || *mu * ray.norm() > o.max_range_m) break;
+        p_world = T_world_cam * Eigen::Vector3d(*mu * ray);
+      }
+      in_range.emplace_back(track.samples[i], p_world);
     }
     // At most max_samples_per_view, evenly spread along the contour.
     const size_t n = in_range.size(), keep = std::min<size_t>(n, o.max_samples_per_view);
@@ -316,21 +347,6 @@ std::optional<LaneLandmark> FitContour(const std::vector<const LiftedTrack*>& me
                        lane.track_ids.end());
   lane.paint_left = paint_left > 0.0;
   return lane;
-}
-
-// The last keyframe from `from` on (the drive's order) that still has `p_world` at least
-// `ahead_m` ahead of its camera: the one that passes nearest while it sees the road there.
-int NearestKeyframeAhead(const std::vector<KeyframeState>& keyframes,
-                         int from,
-                         const Eigen::Vector3d& p_world,
-                         double ahead_m) {
-  constexpr int kMaxKeyframes = 50;  // 60 m at the keyframe spacing, beyond any lifted sample
-  int nearest = from;
-  for (int k = from + 1; k < static_cast<int>(keyframes.size()) && k <= from + kMaxKeyframes; ++k) {
-    if ((Inverse(keyframes[k].T_world_cam()) * p_world).z() < ahead_m) break;
-    nearest = k;
-  }
-  return nearest;
 }
 
 }  // namespace

@@ -60,6 +60,10 @@ struct LaneOptions {
   // whole of town_loop the lane RMS was 7.9 cm with it, 14.5 cm without (for 32 % more spline
   // length), 9.1 cm with a 12 m range in its place (and the hills' ground normals worse).
   double max_lateral_m = 6.0;
+  // A sample is lifted through its keyframe's plane, then (this many times) through the plane of
+  // the keyframe beside where it landed: on a vertical curve the road 15 m ahead lies decimetres
+  // off the plane at the camera. 0: its keyframe's plane alone.
+  int near_plane_passes = 2;
   // Per track and keyframe, evenly along the contour. On the whole of town_loop 3 against 4 gave
   // lanes RMS 6.3 against 6.2 cm in 84 against 97 s (the double line's four contours mapped).
   int max_samples_per_view = 3;

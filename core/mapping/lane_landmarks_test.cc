@@ -195,6 +195,37 @@ TEST_F(BuildLanesOnAStraightRoad, ATrackBetweenTwoContoursDoesNotJoinThem) {
   EXPECT_EQ(lanes[1].track_ids, (std::vector<int>{3}));
 }
 
+// Every keyframe's plane pitched up 0.5 deg about the road under its camera, as on a vertical
+// curve: a sample seen 5-15 m ahead and lifted through its own keyframe's plane lands 4-13 cm
+// high, moving a line 4 m to the side by 4 / 1.5 of that across (0.1-0.35 m; the fitted spline
+// 0.56 m at worst); lifted on through the plane of the keyframe beside where it landed (0-1 m
+// ahead of it: under 0.9 cm high), 2.3 cm across at most (measured 2.3 cm).
+TEST_F(BuildLanesOnAStraightRoad, SamplesAreLiftedThroughThePlaneBesideThem) {
+  const std::vector<LaneTrack> tracks = {ContourTrack(1, 4.0, 0, 40, keyframes, camera)};
+  const double pitch = 0.5 * M_PI / 180.0;
+  const Eigen::Vector3d n(0.0, std::cos(pitch), std::sin(pitch));  // rises ahead (camera z)
+  const std::vector<Eigen::Vector4d> tilted(
+      keyframes.size(),
+      Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(Eigen::Vector3d(0.0, 1.5, 0.0))));
+  const auto worst_across = [&](int passes) {
+    LaneOptions options;
+    options.near_plane_passes = passes;
+    const std::vector<LaneLandmark> lanes = BuildLanes(tracks, keyframes, tilted, camera, options);
+    EXPECT_EQ(lanes.size(), 1u);
+    double worst = 0.0;
+    for (const LaneLandmark& lane : lanes)
+      for (double t = lane.spline.t_min(); t <= lane.spline.t_max(); t += 0.1)
+        worst = std::max(worst, std::abs(lane.spline.Position(t).y() - 4.0));
+    return worst;
+  };
+  const double own_plane = worst_across(0), beside = worst_across(2);
+  printf("worst across: lifted through its own keyframe's plane %.3f m, the plane beside %.3f m\n",
+         own_plane, beside);
+  EXPECT_GT(own_plane, 0.1);
+  constexpr double kBesideTolM = 0.03;  // 2.3 cm from the plane beside, and the fit's own error
+  EXPECT_LT(beside, kBesideTolM) << own_plane;
+}
+
 // A line along the drive, 4 m to the side, is seen from one plane of rays: only its coplanar
 // priors place it, and a height error dh moves it dh * 4 / 1.5 across. Every keyframe's plane is
 // pitched up 0.5 deg about the road under its camera (right there, wrong ahead, as on a

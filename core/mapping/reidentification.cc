@@ -32,6 +32,7 @@ struct UnionFind {
 struct Entity {
   int track_id = 0;
   SemanticClass semantic_class = SemanticClass::kRoad;
+  int dash_end = -1;  // dash corners: 0 seen as the near end of its dash, 1 as the far end
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // the keypoints' mean: they move together
   std::set<int> keyframes;
@@ -252,6 +253,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     Entity& e = by_track[l.track_id];
     e.track_id = l.track_id;
     e.semantic_class = l.semantic_class;
+    if (l.semantic_class == SemanticClass::kLaneDashed) e.dash_end = l.far_end ? 1 : 0;
     e.points[l.index] = l.PointInWorld(keyframes);
     e.centroid += e.points[l.index];
     e.covariance += l.covariance;
@@ -274,7 +276,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
   for (size_t a = 0; a < entities.size(); ++a) {
     for (size_t b = a + 1; b < entities.size(); ++b) {
       const Entity &ea = entities[a], &eb = entities[b];
-      if (ea.semantic_class != eb.semantic_class) continue;
+      if (ea.semantic_class != eb.semantic_class || ea.dash_end != eb.dash_end) continue;
       const Eigen::Vector3d apart = ea.centroid - eb.centroid;
       // A pole's tracks may hold different keypoints (its base seen near, its head from afar),
       // their centroids apart by the pole's height: poles are compared from above.
@@ -282,7 +284,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
       if (apart_m >= options.seen_radius_m) continue;
       if (SeenTogether(ea.keyframes, eb.keyframes)) continue;  // before the costlier gates
       bool one = false;
-      const bool dash = ea.semantic_class == SemanticClass::kLaneDashed;
+      const bool dash = ea.dash_end >= 0;
       if (dash) {
         const Eigen::Matrix3d covariance = ea.covariance + eb.covariance;
         const bool agree = covariance.determinant() > 0.0 &&
@@ -316,7 +318,7 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
       std::vector<size_t> seen_on;
       for (size_t b = 0; b < entities.size() && seen_on.size() < 2; ++b) {
         const Entity& eb = entities[b];
-        if (is_loose[b] || eb.semantic_class != ea.semantic_class ||
+        if (is_loose[b] || eb.semantic_class != ea.semantic_class || eb.dash_end != ea.dash_end ||
             SeenTogether(ea.keyframes, eb.keyframes))
           continue;
         if (AgreesOverall(keyframes, camera, *landmarks, ea, eb, options.loose_views_ignored))

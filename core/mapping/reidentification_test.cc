@@ -248,6 +248,16 @@ TEST(ReidentificationTest, ALooseDashEndJoinsTheOneEndItsPixelsShowAndNoneOfTwo)
   ReidentificationSummary s = MergeReidentified(keyframes, camera, {}, &landmarks);
   EXPECT_EQ(s.entities_after, 1);
   EXPECT_EQ(s.merged_into.at(2), 1);
+  // Seen as the other end of a dash (the far one), the same pixels are not this end: a dash's
+  // two ends name their corners alike, and only how they were seen tells them apart.
+  {
+    std::vector<SemanticLandmark> other = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+    for (SemanticLandmark l : loose_track(other)) {
+      l.far_end = true;
+      other.push_back(l);
+    }
+    EXPECT_EQ(MergeReidentified(keyframes, camera, {}, &other).entities_after, 2);
+  }
   // Another certain end, 6 m on and 0.5 m higher, lies nearly on the same rays (0.5 px off in
   // keyframe 3): either could be what track 2 saw, and it joins neither.
   landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);

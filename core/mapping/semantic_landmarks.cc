@@ -117,8 +117,10 @@ std::vector<SemanticLandmark> CollectLandmarks(const std::vector<FrameDetections
     }
     for (const LaneCornerPair& pair : keyframes[f].corner_pairs) {
       if (pair.track_id < 0) continue;  // untracked
-      for (const KeypointDetection& k : pair.corners)
+      for (const KeypointDetection& k : pair.corners) {
         add(pair.track_id, k.index, SemanticClass::kLaneDashed, keyframe, k);
+        by_key[{pair.track_id, k.index}].far_end = !pair.NearEnd();
+      }
     }
   }
   std::vector<SemanticLandmark> out;

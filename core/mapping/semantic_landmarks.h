@@ -42,6 +42,10 @@ struct SemanticLandmark {
   int corner_id = -1;
   std::vector<BriskDescriptor> descriptors;
   SemanticClass semantic_class = SemanticClass::kRoad;  // kLaneDashed for dash corners
+  // Dash corners: seen as the end of its dash farther from the camera (LaneCornerPair::NearEnd
+  // false). A drive that keeps its direction sees each end as one or the other throughout, which
+  // tells the two ends of one dash apart (their corners share the indices).
+  bool far_end = false;
   std::vector<KeypointObservation> observations;
   // Inverse-depth state (core/estimation/factors/point_factors.h): (x, y, rho) in the anchor
   // keyframe's camera, the bearing (x, y, 1) at depth 1 / rho.
