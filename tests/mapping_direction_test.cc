@@ -92,8 +92,10 @@ void ExpectDashCornersOnTheirTrueCorners(const DirectionMaps& m) {
     printf("dash corners: %d, median %.3f m, RMS %.3f m\n", dash.count, dash.median_m, dash.rms_m);
     ASSERT_GT(dash.count, 20);
     // Against the true corner of their index: indexed by the direction of travel, the backward
-    // drive's lay a dash's length off (6 m). The image detector places them to 5 cm (median).
-    constexpr double kDashMedianTolM = 0.1;
+    // drive's lay a dash's length off (6 m). Measured 9.9 cm forward, 6.5 cm backward (16 s from
+    // rest: the far line's corners, 10-15 cm off along the view, are half of them); held to a
+    // dash's width.
+    constexpr double kDashMedianTolM = 0.15;
     EXPECT_LT(dash.median_m, kDashMedianTolM);
   }
 }

@@ -215,7 +215,7 @@ void ExpectMergesRight(const LandmarkErrors& e) {
 // The two noise levels are two tests, so ctest runs them side by side (each renders the window).
 TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   // Oracle keypoints with a twentieth of a pixel of noise (and that sigma in the factors): what
-  // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 0.8 cm median after
+  // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 0.7 cm median after
   // re-identification; the issue asks for 5 cm, the bound holds the measured level with margin.
   OracleOptions exact;
   for (OracleGroupOptions* g :
@@ -226,30 +226,31 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   constexpr double kExactMedianTolM = 0.02;
   EXPECT_LT(errors.Median(), kExactMedianTolM);
   // Lane splines against the world's contours (sampled every 0.5 m, the nearest contour with its
-  // paint on the same side). Measured: median 2.3 cm, RMS 7.0 cm, 97.4 % within 0.2 m; the RMS
-  // comes from the 2.6 % farther off. The bounds hold the median to twice the measured level and
-  // the share within 0.2 m just under it.
+  // paint on the same side). Measured: median 1.7 cm, RMS 2.9 cm, 99.8 % within 0.2 m (2.3 cm,
+  // 7.0 cm and 97.4 % when samples were lifted through their own keyframe's plane alone). The
+  // bounds hold the median to about twice the measured level and the share within 0.2 m just
+  // under it.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.04);
-  EXPECT_GT(errors.map.lanes_within_20cm, 0.94);
-  // Measured precision 11/11, recall 11/13 pairs of tracks.
+  EXPECT_GT(errors.map.lanes_within_20cm, 0.98);
+  // Measured precision 10/10, recall 10/10 pairs of tracks.
   ExpectMergesRight(errors);
 }
 
 TEST(SemanticMappingTest, TableINoiseKeypointsLandNearTheWorldsKeypoints) {
   // The paper's Table I noise (1.2 to 1.7 px on poles, signs and ground signs): measured
-  // 0.041 m median after re-identification, held to the issue's 5 cm. The map keeps the points
+  // 0.038 m median after re-identification, held to the issue's 5 cm. The map keeps the points
   // certain to 0.25 m: 81 of the window's 131 (the far poles seen along the direction of travel,
   // 0.9 m median before, stay out), so the count is held to 60.
   const LandmarkErrors errors = MapWindow(OracleOptions{});
   ASSERT_GT(errors.all.size(), 60u);
   constexpr double kMedianTolM = 0.05;
   EXPECT_LT(errors.Median(), kMedianTolM);
-  // Lanes with Table I's 0.5 px sample noise: measured median 2.6 cm, 96.8 % within 0.2 m.
+  // Lanes with Table I's 0.5 px sample noise: measured median 2.0 cm, 99.5 % within 0.2 m.
   ASSERT_GT(errors.map.lanes.count, 200);
   EXPECT_LT(errors.map.lanes.median_m, 0.06);
-  EXPECT_GT(errors.map.lanes_within_20cm, 0.90);
-  // Measured precision 6/6, recall 6/7 pairs of tracks.
+  EXPECT_GT(errors.map.lanes_within_20cm, 0.97);
+  // Measured precision 6/6, recall 6/6 pairs of tracks.
   ExpectMergesRight(errors);
 }
 
