@@ -50,7 +50,7 @@ struct GnssInertialOptions {
 
 struct GnssInertialSummary {
   int keyframes = 0, imu_factors = 0, gnss_factors = 0;
-  int float_fixes = 0;  // of the GNSS factors, on float fixes (0 when they are left out)
+  int float_fixes = 0;    // of the GNSS factors, on float fixes (0 when they are left out)
   BatchSolveStats solve;  // of RefineGnssInertial
 };
 

@@ -65,8 +65,8 @@ sensors::DatasetContent SimulateDrive(const Scenario& scenario,
     c.gnss_rate_hz = scenario.rtk.rate_hz;
     sensors::RtkOptions rtk = scenario.rtk;
     rtk.float_schedule = drive.rtk_float;
-    c.gnss = sensors::SimulateRtk(trajectory, scenario.rig.p_body_antenna, enu, rtk,
-                                  kDriveEpochNs, gnss_random);
+    c.gnss = sensors::SimulateRtk(trajectory, scenario.rig.p_body_antenna, enu, rtk, kDriveEpochNs,
+                                  gnss_random);
   } else {
     c.gnss_receiver = "consumer";
     c.gnss_rate_hz = scenario.gps.rate_hz;

@@ -18,8 +18,8 @@ ceres::CostFunction* FloatGnssFactor::Create(const Eigen::Vector3d& p_world_fix_
                                              const Eigen::Matrix3d& covariance_b_m2,
                                              double phi,
                                              const Eigen::Vector3d& p_cam_antenna) {
-  return new ceres::AutoDiffCostFunction<FloatGnssFactor, 3, 4, 3, 4, 3>(new FloatGnssFactor(
-      p_world_fix_a, p_world_fix_b, covariance_b_m2, phi, p_cam_antenna));
+  return new ceres::AutoDiffCostFunction<FloatGnssFactor, 3, 4, 3, 4, 3>(
+      new FloatGnssFactor(p_world_fix_a, p_world_fix_b, covariance_b_m2, phi, p_cam_antenna));
 }
 
 }  // namespace semroad
