@@ -9,6 +9,8 @@ add_library(semroad_core
   estimation/gnss_inertial.cc
   estimation/gnss_track.cc
   estimation/imu_preintegration.cc
+  estimation/marginalization.cc
+  eval/localization_eval.cc
   eval/map_error_view.cc
   eval/map_eval.cc
   eval/perception_eval.cc
@@ -31,6 +33,10 @@ add_library(semroad_core
   io/frame_labels.cc
   io/messages.cc
   io/tum.cc
+  localization/localization_run.cc
+  localization/localizer.cc
+  localization/map_matcher.cc
+  localization/sliding_window.cc
   map/map_gltf.cc
   map/map_view.cc
   map/observer_index.cc
@@ -58,7 +64,7 @@ add_library(semroad_core
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video opencv_calib3d PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 semroad_precompile_headers(semroad_core)
 
 if(SEMROAD_BUILD_TESTS)
@@ -68,6 +74,7 @@ if(SEMROAD_BUILD_TESTS)
     estimation/factors/factors_test.cc
     estimation/factors/spline_observation_factor_test.cc
     estimation/imu_preintegration_test.cc
+    estimation/marginalization_test.cc
     eval/map_error_view_test.cc
     eval/perception_eval_test.cc
     eval/world_surfaces_test.cc

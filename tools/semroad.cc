@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/common/file_io.h"
+#include "core/eval/localization_eval.h"
 #include "core/eval/perception_eval.h"
 #include "core/io/dataset.h"
 #include "core/map/map_gltf.h"
@@ -67,6 +68,13 @@ usage:
                                           the ground signs and road corners each keyframe sees;
                                           RTK float fixes are weighed as one wandering error per
                                           episode (default), each alone, or left out
+  semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle]
+                   [--restart-at S]
+                                          online localization of a drive on a map (Sec. II-I):
+                                          DIR/trajectory.tum (the IMU pose per frame, world ENU),
+                                          states.csv, stats.json, summary.md; with ground truth in
+                                          the dataset, the absolute error per state, timeline.png
+                                          and errors.png; --restart-at forgets every state S s in
   semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
                                           splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -376,6 +384,67 @@ int Map(int argc, char** argv) {
   return 0;
 }
 
+int Localize(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2, {"map", "out", "detector", "restart-at"});
+  if (!args || args->positional.size() != 1 || !args->options.count("map") ||
+      !args->options.count("out")) {
+    std::cerr << "usage: semroad localize DATASET_DIR --map MAP.smap --out DIR "
+                 "[--detector image|oracle] [--restart-at S]\n";
+    return 2;
+  }
+  semroad::LocalizationRunOptions options;
+  if (args->options.count("restart-at")) {
+    const auto at = NumberOption(args->options, "restart-at", 0.0);
+    if (!at || !(*at >= 0.0)) {
+      if (at) std::cerr << "semroad: --restart-at: expected seconds >= 0\n";
+      return 2;
+    }
+    options.restart_at_s = *at;
+  }
+  const std::optional<std::string> detector = DetectorName(*args);
+  if (!detector) return 2;
+  const auto map = semroad::ReadSemanticMap(args->options.at("map"));
+  if (!map.ok()) {
+    std::cerr << "semroad: " << map.error().message << "\n";
+    return 1;
+  }
+  const auto dataset = semroad::ReadDataset(args->positional[0]);
+  if (!dataset.ok()) {
+    std::cerr << "semroad: " << dataset.error().message << "\n";
+    return 1;
+  }
+  std::unique_ptr<semroad::Detector> d = MakeDetector(*detector, dataset.value());
+  std::cerr << "localizing " << dataset->dir << " on " << args->options.at("map") << " with the "
+            << *detector << " detector\n";
+  const auto run =
+      semroad::RunLocalization(dataset.value(), map.value(), d.get(), options, std::cerr);
+  if (!run.ok()) {
+    std::cerr << "semroad: " << run.error().message << "\n";
+    return 1;
+  }
+  std::optional<semroad::LocalizationErrors> errors;
+  if (!dataset->ground_truth.empty()) {
+    auto e = semroad::EvaluateLocalization(dataset.value(), run.value());
+    if (!e.ok()) {
+      std::cerr << "semroad: " << e.error().message << "\n";
+      return 1;
+    }
+    errors = std::move(e.value());
+  }
+  const std::string out = args->options.at("out");
+  if (const auto s = semroad::WriteLocalizationReport(dataset.value(), run.value(),
+                                                      errors ? &*errors : nullptr, out);
+      !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  const auto summary = semroad::ReadFile(out + "/summary.md");
+  if (summary.ok()) std::cout << summary.value();
+  std::printf("wrote %s/trajectory.tum, states.csv, stats.json, summary.md%s\n", out.c_str(),
+              errors ? ", timeline.png, errors.png" : "");
+  return 0;
+}
+
 int View(int argc, char** argv) {
   const auto args = ParseArgs(argc, argv, 2, {"out"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
@@ -517,6 +586,7 @@ int main(int argc, char** argv) {
     if (command == "dataset-info") return DatasetInfo(argc, argv);
     if (command == "eval-perception") return EvalPerception(argc, argv);
     if (command == "map") return Map(argc, argv);
+    if (command == "localize") return Localize(argc, argv);
     if (command == "view") return View(argc, argv);
   } catch (const std::exception& e) {
     // A broken invariant: report it rather than abort without a word.

@@ -16,16 +16,6 @@
 namespace semroad {
 namespace {
 
-// The body's orientation with x along `direction` and no roll (z as near to up as it can be).
-Eigen::Matrix3d BodyAlong(const Eigen::Vector3d& direction) {
-  const Eigen::Vector3d x = direction.normalized();
-  Eigen::Vector3d z = Eigen::Vector3d::UnitZ() - x.z() * x;
-  z.normalize();
-  Eigen::Matrix3d R;
-  R << x, z.cross(x), z;
-  return R;
-}
-
 bool ImuCovers(const Dataset& d, int64_t t_ns) {
   return !d.imu.empty() && d.imu.front().t_ns <= t_ns && d.imu.back().t_ns >= t_ns;
 }

@@ -71,4 +71,13 @@ double RotationAngle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
   return Eigen::AngleAxisd(R_a.transpose() * R_b).angle();
 }
 
+Eigen::Matrix3d BodyAlong(const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d x = direction.normalized();
+  Eigen::Vector3d z = Eigen::Vector3d::UnitZ() - x.z() * x;
+  z.normalize();
+  Eigen::Matrix3d R;
+  R << x, z.cross(x), z;
+  return R;
+}
+
 }  // namespace semroad

@@ -37,6 +37,10 @@ Alignment AlignUmeyama(const std::vector<Eigen::Vector3d>& src,
                        const std::vector<Eigen::Vector3d>& dst,
                        bool with_scale);
 
+/// A vehicle body's orientation with its x axis along `direction` and no roll (z as near to up,
+/// +z of the world, as it can be).
+Eigen::Matrix3d BodyAlong(const Eigen::Vector3d& direction);
+
 /// Angle of the rotation between two orientations, rad.
 double RotationAngle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
 

@@ -2,6 +2,8 @@
 
 #include <zlib.h>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -178,7 +180,7 @@ bool LittleEndian() {
 
 std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   SEMROAD_CHECK(LittleEndian()) << "the map format is little-endian";
-  std::string header, observers, landmarks, splines, covisibility;
+  std::string header, observers, landmarks, splines, covisibility, entities;
   PutFixed(map.origin.latitude_deg, &header);
   PutFixed(map.origin.longitude_deg, &header);
   PutFixed(map.origin.altitude_m, &header);
@@ -199,7 +201,12 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   }
   p.setZero();
   int previous_first = 0;
+  int64_t previous_entity = 0;
   for (const MapLandmark& l : map.landmarks) {
+    // Landmarks are stored in the order they were first seen, so an object's points are near one
+    // another and their entity's delta is short.
+    PutSigned(l.entity - previous_entity, &entities);
+    previous_entity = l.entity;
     PutVarint(static_cast<uint64_t>(l.semantic_class), &landmarks);
     PutVarint(static_cast<uint64_t>(l.index), &landmarks);
     PutDelta(l.p_world, kPositionUnitM, &p, &landmarks);
@@ -222,7 +229,7 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
 
   std::string out(kMagic, 4);
   PutFixed(kSemanticMapVersion, &out);
-  PutFixed(static_cast<uint16_t>(5), &out);
+  PutFixed(static_cast<uint16_t>(6), &out);
   const auto section = [&](const char* tag, const std::string& payload, bool deflated) {
     const std::string stored = deflated ? Deflate(payload) : payload;
     out.append(tag, 4);
@@ -236,6 +243,7 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   s.landmarks = section("LMRK", landmarks, true);
   s.splines = section("SPLN", splines, true);
   s.covisibility = section("COVS", covisibility, true);
+  s.entities = section("ENTY", entities, true);
   const uint32_t crc =
       static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(out.data()), out.size()));
   PutFixed(crc, &out);
@@ -292,8 +300,10 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   for (const char* tag : {"HEAD", "OBSV", "LMRK", "SPLN", "COVS"}) {
     if (find(tag) == nullptr) return fail(std::string("no ") + tag + " section");
   }
+  if (version >= 5 && find("ENTY") == nullptr) return fail("no ENTY section");
   std::map<std::string, std::string> payload;  // the deflated sections, inflated
-  for (const char* tag : {"OBSV", "LMRK", "SPLN", "COVS"}) {
+  for (const char* tag : {"OBSV", "LMRK", "SPLN", "COVS", "ENTY"}) {
+    if (find(tag) == nullptr) continue;
     std::optional<std::string> raw = Inflate(bytes, find(tag)->begin, find(tag)->end);
     if (!raw) return fail(std::string(tag) + " section: malformed deflate stream");
     payload[tag] = std::move(*raw);
@@ -336,10 +346,22 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
 
   Reader lmrk = reader("LMRK");
   Reader covs = reader("COVS");
+  std::optional<Reader> enty;
+  if (version >= 5) enty.emplace(reader("ENTY"));
   p.setZero();
   int previous_first = 0;
+  int64_t entity = 0;
   for (uint64_t i = 0; i < n_landmarks; ++i) {
     MapLandmark l;
+    if (enty) {
+      int64_t delta = 0;
+      if (!enty->Signed(&delta) || std::abs(entity + delta) > static_cast<int64_t>(n_landmarks))
+        return fail("ENTY section malformed at landmark " + std::to_string(i));
+      entity += delta;
+      l.entity = static_cast<int>(entity);
+    } else {
+      l.entity = static_cast<int>(i);
+    }
     uint64_t c = 0, index = 0;
     if (!lmrk.Varint(&c) || !lmrk.Varint(&index) || !lmrk.Delta(kPositionUnitM, &p, &l.p_world))
       return fail("LMRK section malformed at landmark " + std::to_string(i));
@@ -362,6 +384,7 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
     map.landmarks.push_back(std::move(l));
   }
   if (!lmrk.Done()) return fail("LMRK section: bytes beyond its landmarks");
+  if (enty && !enty->Done()) return fail("ENTY section: bytes beyond its landmarks");
 
   Reader spln = reader("SPLN");
   p.setZero();
@@ -403,6 +426,34 @@ Result<SemanticMap> ReadSemanticMap(const std::string& path) {
   Result<std::string> bytes = ReadFile(path);
   if (!bytes.ok()) return bytes.error();
   return DecodeSemanticMap(bytes.value(), path);
+}
+
+SemanticMap MapInFrameOf(const SemanticMap& map, const GeodeticPosition& origin) {
+  const LocalEnu from(map.origin), to(origin);
+  const auto convert = [&](const Eigen::Vector3d& p) { return to.ToEnu(from.ToGeodetic(p)); };
+  SemanticMap out = map;
+  out.origin = origin;
+  for (MapObserver& o : out.observers) {
+    // The rotation between the frames at the observer, from the images of the unit axes (1 m
+    // differences: exact to 1e-7 rad at town scale), made orthonormal.
+    const Eigen::Vector3d p = convert(o.p_world_cam);
+    Eigen::Matrix3d R;
+    for (int i = 0; i < 3; ++i) R.col(i) = convert(o.p_world_cam + Eigen::Vector3d::Unit(i)) - p;
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix3d R_to_from = svd.matrixU() * svd.matrixV().transpose();
+    const double angle = o.rotvec_world_cam.norm();
+    const Eigen::Matrix3d R_from_cam =
+        angle > 0.0 ? Eigen::AngleAxisd(angle, o.rotvec_world_cam / angle).toRotationMatrix()
+                    : Eigen::Matrix3d::Identity();
+    const Eigen::AngleAxisd aa(R_to_from * R_from_cam);
+    o.rotvec_world_cam = aa.angle() * aa.axis();
+    o.p_world_cam = p;
+    o.p_world_fix = convert(o.p_world_fix);
+  }
+  for (MapLandmark& l : out.landmarks) l.p_world = convert(l.p_world);
+  for (MapSpline& c : out.splines)
+    for (Eigen::Vector3d& q : c.control_points) q = convert(q);
+  return out;
 }
 
 }  // namespace semroad

@@ -8,7 +8,7 @@
 //   uint32 CRC-32 (zlib) of everything before it.
 // Every section but HEAD holds its payload deflated (zlib): uint32 raw size, then the stream.
 // Sections: HEAD (origin, counts), OBSV (observers), LMRK (landmarks), SPLN (splines), COVS
-// (covisibility). Numbers are stored at the precision the map needs and no more: positions in
+// (covisibility), ENTY (each landmark's entity, from version 5). Numbers are stored at the precision the map needs and no more: positions in
 // centimetres, orientations in 1e-4 rad, as zigzag varints of the difference to the previous
 // entry, so a map costs bytes per metre of road, not per number.
 
@@ -27,8 +27,9 @@ namespace semroad {
 // 2: splines; 3: classical points (index kClassicalPointIndex); 4: dash corners indexed by
 // DashCornerIndex, 0 or 1 whichever way the dash was driven (before, 0-3 by the direction of
 // travel: 0, 1 the near end's left and right, 2, 3 the far end's right and left, which the
-// reader turns into DashCornerIndex). The layout is the same since 2, so this reader reads all.
-inline constexpr uint16_t kSemanticMapVersion = 4;
+// reader turns into DashCornerIndex); 5: an ENTY section, the object each landmark belongs to.
+// The layout of the other sections is the same since 2, so this reader reads all.
+inline constexpr uint16_t kSemanticMapVersion = 5;
 inline constexpr uint16_t kOldestSemanticMapVersion = 2;
 
 struct MapObserver {
@@ -46,6 +47,9 @@ struct MapLandmark {
   int index = 0;
   Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  // ENU, m (stored to 1 cm)
   std::vector<int> observers;                         // sorted indices into the observers
+  // The object (pole, sign, ground sign, dash end) the landmark is a point of: landmarks of one
+  // object share it. Maps before version 5 do not hold it: read, each landmark is its own.
+  int entity = 0;
 };
 
 /// One edge of a painted line: a Catmull-Rom spline (Sec. II-E) over its control points.
@@ -66,7 +70,8 @@ struct SemanticMap {
 
 /// Bytes per section of an encoded map.
 struct MapSizes {
-  size_t header = 0, observers = 0, landmarks = 0, splines = 0, covisibility = 0, total = 0;
+  size_t header = 0, observers = 0, landmarks = 0, splines = 0, covisibility = 0, entities = 0,
+         total = 0;
 };
 
 /// The file's bytes; `sizes`, if given, receives the size of each section.
@@ -74,6 +79,12 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes = nullptr)
 /// Reads a map back; refuses foreign, truncated, corrupt or newer files, naming `source` and what
 /// is wrong.
 Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::string& source);
+
+/// The map expressed in the ENU frame of another origin, every position through its geodetic
+/// coordinates (GeographicLib), the observers' orientations by the rotation between the two
+/// frames at the observer: a map and a dataset georeferenced at different origins then share
+/// one frame.
+SemanticMap MapInFrameOf(const SemanticMap& map, const GeodeticPosition& origin);
 
 Status WriteSemanticMap(const SemanticMap& map, const std::string& path, MapSizes* sizes = nullptr);
 Result<SemanticMap> ReadSemanticMap(const std::string& path);

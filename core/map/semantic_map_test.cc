@@ -37,6 +37,7 @@ SemanticMap RandomMap(uint64_t seed) {
     const int first = random.UniformInt(0, 180);
     for (int k = first; k < first + random.UniformInt(1, 15); ++k) l.observers.push_back(k);
     if (random.Bernoulli(0.3)) l.observers.push_back(199);  // a second run: seen again later
+    l.entity = i / 4 + (random.Bernoulli(0.05) ? 300 : 0);  // objects of four points, a few apart
     map.landmarks.push_back(l);
   }
   for (int i = 0; i < 30; ++i) {
@@ -61,7 +62,8 @@ TEST(SemanticMapTest, RoundTripKeepsEveryNumberToItsStoredPrecision) {
   MapSizes sizes;
   const std::string bytes = EncodeSemanticMap(map, &sizes);
   EXPECT_EQ(sizes.total, bytes.size());
-  EXPECT_EQ(sizes.header + sizes.observers + sizes.landmarks + sizes.splines + sizes.covisibility,
+  EXPECT_EQ(sizes.header + sizes.observers + sizes.landmarks + sizes.splines + sizes.covisibility +
+                sizes.entities,
             sizes.total);
   const Result<SemanticMap> back = DecodeSemanticMap(bytes, "test.smap");
   ASSERT_TRUE(back.ok()) << back.error().message;
@@ -83,6 +85,7 @@ TEST(SemanticMapTest, RoundTripKeepsEveryNumberToItsStoredPrecision) {
     const MapLandmark &a = map.landmarks[i], &b = back->landmarks[i];
     EXPECT_EQ(a.semantic_class, b.semantic_class);
     EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.entity, b.entity);
     EXPECT_LE((a.p_world - b.p_world).cwiseAbs().maxCoeff(), kPositionTolM);
     EXPECT_EQ(a.observers, b.observers);
   }
@@ -182,6 +185,66 @@ TEST(SemanticMapTest, ReadsVersion3DashCornersAsIndexedWhicheverWayDriven) {
   ASSERT_TRUE(back.ok()) << back.error().message;
   const std::vector<int> expected = {0, 1, 0, 1, 3};
   for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(back->landmarks[i].index, expected[i]);
+}
+
+// Version 4 has no ENTY section: read, each landmark is its own entity (an older map's objects
+// cannot be counted, only its points).
+TEST(SemanticMapTest, ReadsVersion4WithEveryLandmarkItsOwnEntity) {
+  SemanticMap map = RandomMap(3);
+  std::string v4 = EncodeSemanticMap(map);
+  v4[4] = 4;
+  // The ENTY section is the last: cut it out and lower the section count.
+  const size_t at = v4.rfind("ENTY");
+  ASSERT_NE(at, std::string::npos);
+  v4.erase(at, v4.size() - 4 - at);
+  v4[6] = 5;
+  const uint32_t crc =
+      static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef *>(v4.data()), v4.size() - 4));
+  std::memcpy(v4.data() + v4.size() - 4, &crc, 4);
+  const Result<SemanticMap> back = DecodeSemanticMap(v4, "v4.smap");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->landmarks.size(), map.landmarks.size());
+  for (size_t i = 0; i < map.landmarks.size(); ++i) {
+    EXPECT_EQ(back->landmarks[i].entity, static_cast<int>(i));
+    EXPECT_EQ(back->landmarks[i].index, map.landmarks[i].index);
+  }
+  // A version-5 file without its ENTY section is refused.
+  v4[4] = 5;
+  const uint32_t crc5 =
+      static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef *>(v4.data()), v4.size() - 4));
+  std::memcpy(v4.data() + v4.size() - 4, &crc5, 4);
+  const Result<SemanticMap> v5 = DecodeSemanticMap(v4, "v5.smap");
+  ASSERT_FALSE(v5.ok());
+  EXPECT_NE(v5.error().message.find("no ENTY section"), std::string::npos) << v5.error().message;
+}
+
+// A map moved to another origin (1.2 km away) keeps every point's geodetic position and every
+// observer's orientation with respect to the local vertical and north.
+TEST(SemanticMapTest, InAnotherFrameKeepsGeodeticPositionsAndOrientations) {
+  const SemanticMap map = RandomMap(4);
+  const GeodeticPosition other = {map.origin.latitude_deg + 0.008, map.origin.longitude_deg - 0.01,
+                                  map.origin.altitude_m + 20.0};
+  const SemanticMap moved = MapInFrameOf(map, other);
+  const LocalEnu a(map.origin), b(other);
+  const auto same_place = [&](const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
+    // Within 1 mm: GeographicLib's round trip is exact to nanometres.
+    return (b.ToEnu(a.ToGeodetic(pa)) - pb).norm() < 1e-3;
+  };
+  EXPECT_TRUE(same_place(map.landmarks[7].p_world, moved.landmarks[7].p_world));
+  EXPECT_TRUE(same_place(map.splines[3].control_points[2], moved.splines[3].control_points[2]));
+  EXPECT_TRUE(same_place(map.observers[50].p_world_fix, moved.observers[50].p_world_fix));
+  // The frames are 1.2 km apart: the positions differ by that much, not by nothing.
+  EXPECT_GT((map.landmarks[7].p_world - moved.landmarks[7].p_world).norm(), 1000.0);
+  // An observer's optical axis, carried as a point 10 m ahead of it, lands where the rotated
+  // orientation points (1e-6 rad: the frames' rotation is about 1e-4 rad here).
+  const MapObserver &o = map.observers[50], &m = moved.observers[50];
+  const auto R = [](const Eigen::Vector3d& v) {
+    return Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  };
+  const Eigen::Vector3d ahead = o.p_world_cam + 10.0 * R(o.rotvec_world_cam).col(2);
+  const Eigen::Vector3d ahead_moved = b.ToEnu(a.ToGeodetic(ahead));
+  const Eigen::Vector3d axis = (ahead_moved - m.p_world_cam).normalized();
+  EXPECT_LT(std::acos(std::min(1.0, axis.dot(R(m.rotvec_world_cam).col(2)))), 1e-6);
 }
 
 }  // namespace

@@ -276,6 +276,7 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
     MapLandmark m;
     m.semantic_class = l.semantic_class;
     m.index = l.index;
+    m.entity = l.track_id;  // numbered below
     m.p_world = l.PointInWorld(result.keyframes);
     for (const KeypointObservation& o : l.observations)
       m.observers.push_back(observer_of[o.keyframe]);
@@ -302,6 +303,12 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
   };
   std::stable_sort(map.landmarks.begin(), map.landmarks.end(), first_seen);
   std::stable_sort(map.splines.begin(), map.splines.end(), first_seen);
+  // Entities numbered in the same order (merged tracks carry their group's track id).
+  std::map<std::pair<int, int>, int> entity_of;
+  for (MapLandmark& m : map.landmarks) {
+    const auto key = std::make_pair(static_cast<int>(m.semantic_class), m.entity);
+    m.entity = entity_of.emplace(key, static_cast<int>(entity_of.size())).first->second;
+  }
   return map;
 }
 

@@ -1,0 +1,81 @@
+#include "core/localization/localization_run.h"
+
+#include <chrono>
+#include <future>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/estimation/gnss_track.h"
+
+namespace semroad {
+
+Result<LocalizationRun> RunLocalization(const Dataset& dataset,
+                                        const SemanticMap& map,
+                                        Detector* detector,
+                                        const LocalizationRunOptions& options,
+                                        std::ostream& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
+  const bool same_origin = map.origin.latitude_deg == dataset.origin.latitude_deg &&
+                           map.origin.longitude_deg == dataset.origin.longitude_deg &&
+                           map.origin.altitude_m == dataset.origin.altitude_m;
+  LocalizationRun run;
+  run.map_landmarks = static_cast<int>(map.landmarks.size());
+  run.map_splines = static_cast<int>(map.splines.size());
+  run.map_observers = static_cast<int>(map.observers.size());
+  Localizer localizer(same_origin ? map : MapInFrameOf(map, dataset.origin), dataset,
+                      options.localizer);
+  const GnssTrack gnss(dataset);
+  const std::vector<EnuFix>& fixes = gnss.fixes();
+  if (!fixes.empty()) run.first_fix_ns = fixes.front().t_ns;
+  const int64_t t0 = dataset.frames.front().t_ns;
+  run.drive_seconds = SecondsFromNs(dataset.frames.back().t_ns - t0);
+
+  struct Detected {
+    Result<FrameDetections> detections;
+    double seconds = 0.0;
+  };
+  const auto detect = [&](size_t i) -> Detected {
+    const auto begin = std::chrono::steady_clock::now();
+    const std::string path = dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
+    cv::Mat image;
+    if (detector->NeedsImage()) {
+      image = cv::imread(path, cv::IMREAD_COLOR);
+      if (image.empty()) return {Error{path + ": cannot read the frame"}, 0.0};
+    }
+    Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, image);
+    return {std::move(d),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()};
+  };
+  // The next frame is detected while this one is localized: the detector still sees the frames
+  // one at a time and in order.
+  std::future<Detected> next = std::async(std::launch::async, detect, 0);
+  size_t imu = 0, fix = 0;
+  bool restarted = false;
+  for (size_t i = 0; i < dataset.frames.size(); ++i) {
+    const int64_t t = dataset.frames[i].t_ns;
+    Detected d = next.get();
+    if (i + 1 < dataset.frames.size()) next = std::async(std::launch::async, detect, i + 1);
+    if (!d.detections.ok()) return d.detections.error();
+    for (; imu < dataset.imu.size() && dataset.imu[imu].t_ns <= t; ++imu)
+      localizer.AddImu(dataset.imu[imu]);
+    for (; fix < fixes.size() && fixes[fix].t_ns <= t; ++fix) localizer.AddFix(fixes[fix]);
+    if (options.restart_at_s && !restarted && SecondsFromNs(t - t0) >= *options.restart_at_s) {
+      localizer.Restart();
+      restarted = true;
+      run.restart_ns = t;
+    }
+    Result<LocalizedFrame> frame = localizer.ProcessFrame(t, d.detections.value());
+    if (!frame.ok()) return Error{dataset.dir + ": " + frame.error().message};
+    run.frames.push_back(std::move(frame).value());
+    run.perception_s.push_back(d.seconds);
+    if ((i + 1) % 100 == 0 || i + 1 == dataset.frames.size()) {
+      progress << "\r  localizing " << i + 1 << "/" << dataset.frames.size() << " frames ("
+               << LocalizerStateName(run.frames.back().state) << ")   " << std::flush;
+    }
+  }
+  progress << "\n";
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+}  // namespace semroad

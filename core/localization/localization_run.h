@@ -1,0 +1,43 @@
+#pragma once
+
+// The `semroad localize` job: a dataset's streams replayed in time order through a detector and
+// the localizer, as a car would feed them. It returns what the localizer reported; judging it
+// against ground truth is core/eval/localization_eval.h's.
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/io/dataset.h"
+#include "core/localization/localizer.h"
+#include "core/map/semantic_map.h"
+#include "core/perception/detector.h"
+
+namespace semroad {
+
+struct LocalizationRunOptions {
+  LocalizerOptions localizer;
+  std::optional<double> restart_at_s;  // a restart fault, seconds after the first frame
+};
+
+struct LocalizationRun {
+  std::vector<LocalizedFrame> frames;  // one per camera frame, in time order
+  std::vector<double> perception_s;    // per frame, the detector's wall time
+  int64_t first_fix_ns = -1;           // the first GPS fix with a position (-1: none)
+  int64_t restart_ns = -1;             // when the restart fault struck (-1: none)
+  double seconds = 0.0;                // wall time of the whole run
+  double drive_seconds = 0.0;          // from the first to the last frame
+  int map_landmarks = 0, map_splines = 0, map_observers = 0;
+};
+
+/// Runs the localizer over the dataset on `map` (converted to the dataset's ENU frame when
+/// their origins differ). Fails on a dataset without frames, or when the IMU does not cover one.
+Result<LocalizationRun> RunLocalization(const Dataset& dataset,
+                                        const SemanticMap& map,
+                                        Detector* detector,
+                                        const LocalizationRunOptions& options,
+                                        std::ostream& progress);
+
+}  // namespace semroad

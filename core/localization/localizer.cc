@@ -1,0 +1,261 @@
+#include "core/localization/localizer.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/common/check.h"
+
+namespace semroad {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// IMU samples older than this behind the newest are dropped (the window needs the last frame
+// interval; a camera dropout of a few seconds still finds its samples).
+constexpr double kImuKeepS = 10.0;
+
+}  // namespace
+
+const char* LocalizerStateName(LocalizerState s) {
+  switch (s) {
+    case LocalizerState::kUninitialized:
+      return "uninitialized";
+    case LocalizerState::kLocalSearch:
+      return "local_search";
+    case LocalizerState::kLooseTracking:
+      return "loose_tracking";
+    case LocalizerState::kTightTracking:
+      return "tight_tracking";
+  }
+  return "?";
+}
+
+bool IsTracking(LocalizerState s) {
+  return s == LocalizerState::kLooseTracking || s == LocalizerState::kTightTracking;
+}
+
+std::string LocalizerOptions::Check() const {
+  if (const std::string m = matcher.Check(); !m.empty()) return "matcher: " + m;
+  if (const std::string w = window.Check(); !w.empty()) return "window: " + w;
+  if (!(tight_gate_px > 0.0 && loose_gate_px >= tight_gate_px))
+    return "expected 0 < tight_gate_px <= loose_gate_px";
+  if (min_stable_associations < 1 || frames_to_tighten < 1 || max_unstable_frames < 1)
+    return "stability counts must be >= 1";
+  if (!(gps_start_min_distance_m > 0.0 && gps_start_max_s > 0.0)) return "GPS start settings";
+  if (!(max_fix_age_s > 0.0 && max_fix_lag_s > 0.0 && gps_restart_after_gated_s > 0.0))
+    return "GPS ages must be > 0";
+  return "";
+}
+
+Localizer::Localizer(SemanticMap map, const Dataset& calibration, const LocalizerOptions& options)
+    : options_(options),
+      matcher_(std::move(map), calibration.camera_calibration.camera, options.matcher),
+      window_(calibration, options.window),
+      T_cam_body_(Inverse(calibration.camera_calibration.T_body_cam)),
+      T_cam_imu_(T_cam_body_ * calibration.imu_calibration.T_body_imu) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  T_body_antenna_.translation() = calibration.gnss_calibration.p_body_antenna;
+}
+
+void Localizer::AddImu(const ImuMeasurement& m) {
+  imu_.push_back(m);
+  // Trimmed in bulk, so the copy is paid once per few thousand samples.
+  if (imu_.size() > 8192) {
+    const int64_t keep_from = m.t_ns - static_cast<int64_t>(kImuKeepS * 1e9);
+    imu_.erase(imu_.begin(),
+               std::lower_bound(imu_.begin(), imu_.end(), keep_from,
+                                [](const ImuMeasurement& a, int64_t t) { return a.t_ns < t; }));
+  }
+}
+
+void Localizer::AddFix(const EnuFix& fix) { fixes_.push_back(fix); }
+
+void Localizer::Restart() {
+  window_.Clear();
+  state_ = LocalizerState::kUninitialized;
+  stable_run_ = unstable_run_ = 0;
+  next_fix_ = fixes_.size();
+}
+
+bool Localizer::StartFromGps(int64_t t_ns) {
+  if (fixes_.empty() || SecondsFromNs(t_ns - fixes_.back().t_ns) > options_.max_fix_age_s)
+    return false;
+  const EnuFix& last = fixes_.back();
+  for (size_t i = fixes_.size() - 1; i-- > 0;) {
+    const EnuFix& before = fixes_[i];
+    const double dt = SecondsFromNs(last.t_ns - before.t_ns);
+    if (dt > options_.gps_start_max_s) break;
+    const Eigen::Vector3d d = last.p_world - before.p_world;
+    if (d.head<2>().norm() < options_.gps_start_min_distance_m) continue;
+    const Eigen::Vector3d v = d / dt;
+    SE3 T_world_body = SE3::Identity();
+    T_world_body.linear() = BodyAlong(v);
+    const SE3 T_world_antenna0 = T_world_body * T_body_antenna_;
+    T_world_body.translation() =
+        last.p_world + v * SecondsFromNs(t_ns - last.t_ns) - (T_world_antenna0.translation());
+    Eigen::Matrix<double, 9, 1> motion = Eigen::Matrix<double, 9, 1>::Zero();
+    motion.head<3>() = v;
+    Eigen::Matrix<double, 9, 1> motion_sigma;
+    motion_sigma << Eigen::Vector3d::Constant(options_.gps_start_velocity_sigma_mps),
+        Eigen::Vector3d::Constant(options_.gyro_bias_sigma_rad_s),
+        Eigen::Vector3d::Constant(options_.accel_bias_sigma_mps2);
+    const Eigen::Vector3d position_sigma = last.covariance_m2.diagonal().cwiseSqrt();
+    window_.Reset(t_ns, T_world_body * Inverse(T_cam_body_), motion,
+                  Eigen::Vector3d(options_.gps_start_tilt_sigma_rad,
+                                  options_.gps_start_tilt_sigma_rad,
+                                  options_.gps_start_yaw_sigma_rad),
+                  position_sigma, motion_sigma);
+    next_fix_ = fixes_.size();  // these fixes are in the start's prior
+    return true;
+  }
+  return false;
+}
+
+void Localizer::SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out) {
+  if (s != state_) {
+    out->transition = true;
+    stable_run_ = unstable_run_ = 0;
+  }
+  state_ = s;
+  out->state = s;
+  out->reason = reason;
+}
+
+Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetections& detections) {
+  LocalizedFrame out;
+  out.t_ns = t_ns;
+  out.state = state_;
+  if (!window_.initialized()) {
+    if (!StartFromGps(t_ns)) {
+      SetState(LocalizerState::kUninitialized, "waiting for GPS fixes that give a heading", &out);
+      return out;
+    }
+    SetState(LocalizerState::kUninitialized, "started from the GPS", &out);
+    out.transition = true;
+  } else if (!IsTracking(state_) &&
+             window_.GatedSeconds(t_ns) > options_.gps_restart_after_gated_s) {
+    if (StartFromGps(t_ns)) {
+      SetState(LocalizerState::kUninitialized, "GPS refused for long off the map: restarted from it",
+               &out);
+      out.transition = true;
+    }
+  }
+  // The fixes since the last frame, without those a dropout left too old.
+  std::vector<EnuFix> fixes;
+  for (; next_fix_ < fixes_.size() && fixes_[next_fix_].t_ns <= t_ns; ++next_fix_)
+    if (SecondsFromNs(t_ns - fixes_[next_fix_].t_ns) <= options_.max_fix_lag_s)
+      fixes.push_back(fixes_[next_fix_]);
+  const Result<WindowEstimate> predicted = window_.Predict(imu_, t_ns);
+  if (!predicted.ok()) return Error{"frame at " + std::to_string(t_ns) + " ns: " +
+                                    predicted.error().message};
+
+  FrameObservations observations;
+  MapMatches matches;
+  const auto query_start = std::chrono::steady_clock::now();
+  if (!IsTracking(state_)) {
+    // The GPS fix selects the observers (Sec. II-I): the newest, if recent.
+    const bool fresh =
+        !fixes_.empty() && SecondsFromNs(t_ns - fixes_.back().t_ns) <= options_.max_fix_age_s;
+    const Eigen::Vector3d fix_in_map =
+        fresh ? predicted->T_world_map.inverse() * fixes_.back().p_world
+              : predicted->T_map_cam.translation();
+    const std::vector<int> observers = matcher_.ObserversNear(fix_in_map);
+    out.map_query_s = SecondsSince(query_start);
+    if (observers.empty()) {
+      SetState(LocalizerState::kUninitialized,
+               "no map observers within " +
+                   std::to_string(static_cast<int>(options_.matcher.observer_radius_m)) +
+                   " m of the " + (fresh ? "GPS fix" : "GPS-inertial pose"),
+               &out);
+    } else {
+      if (state_ != LocalizerState::kLocalSearch)
+        SetState(LocalizerState::kLocalSearch,
+                 std::to_string(observers.size()) + " map observers near the GPS fix", &out);
+      const auto search_start = std::chrono::steady_clock::now();
+      const LocalSearchResult search =
+          matcher_.LocalSearch(detections, observers, predicted->T_map_cam);
+      out.local_search_s = SecondsSince(search_start);
+      if (search.found) {
+        Eigen::Matrix<double, 9, 1> motion = predicted->motion, motion_sigma;
+        motion_sigma << Eigen::Vector3d::Constant(options_.velocity_sigma_mps),
+            Eigen::Vector3d::Constant(options_.gyro_bias_sigma_rad_s),
+            Eigen::Vector3d::Constant(options_.accel_bias_sigma_mps2);
+        // The velocity turns with the pose the search found.
+        motion.head<3>() = search.T_map_cam.linear() * predicted->T_map_cam.linear().transpose() *
+                           predicted->motion.head<3>();
+        window_.Reset(t_ns, search.T_map_cam, motion,
+                      Eigen::Vector3d::Constant(options_.search_rotation_sigma_rad),
+                      Eigen::Vector3d::Constant(options_.search_position_sigma_m), motion_sigma);
+        matches = search.matches;
+        SetState(LocalizerState::kLooseTracking,
+                 "local search: " + std::to_string(search.inliers) + " inliers from " +
+                     std::to_string(search.entities) + " entities",
+                 &out);
+      } else if (!out.transition) {
+        out.reason = "local search: " + search.reason;
+      }
+    }
+  } else {
+    const std::vector<int> observers =
+        matcher_.ObserversNear(predicted->T_map_cam.translation());
+    if (observers.empty()) {
+      out.map_query_s = SecondsSince(query_start);
+      SetState(LocalizerState::kUninitialized, "left the map: no observers near the pose", &out);
+    } else {
+      const bool tight = state_ == LocalizerState::kTightTracking;
+      matches = matcher_.Track(detections, predicted->T_map_cam,
+                               tight ? options_.tight_gate_px : options_.loose_gate_px);
+      out.map_query_s = SecondsSince(query_start);
+      const int n = matches.Count();
+      const std::string count = std::to_string(n) + " associations";
+      if (n >= options_.min_stable_associations) {
+        unstable_run_ = 0;
+        ++stable_run_;
+        if (!tight && stable_run_ >= options_.frames_to_tighten) {
+          SetState(LocalizerState::kTightTracking,
+                   "stable for " + std::to_string(options_.frames_to_tighten) + " frames (" +
+                       count + ")",
+                   &out);
+        } else {
+          out.reason = count;
+        }
+      } else {
+        stable_run_ = 0;
+        ++unstable_run_;
+        if (unstable_run_ > options_.max_unstable_frames) {
+          SetState(LocalizerState::kLocalSearch,
+                   "lost: fewer than " + std::to_string(options_.min_stable_associations) +
+                       " associations for " + std::to_string(unstable_run_) + " frames",
+                   &out);
+          matches = MapMatches{};  // a lost track's few matches are not trusted
+        } else if (tight) {
+          const int run = unstable_run_;
+          SetState(LocalizerState::kLooseTracking, "unstable: " + count, &out);
+          unstable_run_ = run;
+        } else {
+          out.reason = "unstable: " + count;
+        }
+      }
+    }
+  }
+  const Result<WindowUpdate> update =
+      window_.AddFrame(t_ns, imu_, fixes, matches.observations);
+  if (!update.ok())
+    return Error{"frame at " + std::to_string(t_ns) + " ns: " + update.error().message};
+  out.optimization_s = update->seconds;
+  out.gps_used = update->gps_used;
+  out.gps_gated = update->gps_gated;
+  for (int c = 0; c < kNumSemanticClasses; ++c) out.points_by_class[c] = matches.points_by_class[c];
+  out.lane_detections = matches.lane_detections;
+  out.spline_samples = static_cast<int>(matches.observations.spline_samples.size());
+  out.associations = matches.Count();
+  out.ambiguous = matches.ambiguous;
+  const WindowEstimate now = window_.Newest();
+  out.has_pose = true;
+  out.T_world_imu = now.T_world_map * now.T_map_cam * T_cam_imu_;
+  return out;
+}
+
+}  // namespace semroad

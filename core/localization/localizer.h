@@ -1,0 +1,111 @@
+#pragma once
+
+// Online localization on a semantic map (Sec. II-I): the paper's state machine over a sliding
+// window estimator. Causal: each frame is processed with the IMU samples and GPS fixes up to
+// its time, and the pose it reports is the one the window has then.
+//
+//   uninitialized --(map observers within 30 m of the GPS fix)--> local search
+//   local search --(PnP-RANSAC: >= 12 inliers from >= 5 entities)--> loose tracking
+//   loose tracking --(stable, > 4 associations, for a few frames)--> tight tracking
+//   tight tracking --(not stable)--> loose tracking --(unstable for a second)--> local search
+//   any --(no map observers near the pose)--> uninitialized
+//
+// Off the map (uninitialized, local search) the window carries a GPS-inertial pose.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/estimation/gnss_track.h"
+#include "core/io/dataset.h"
+#include "core/localization/map_matcher.h"
+#include "core/localization/sliding_window.h"
+#include "core/map/semantic_map.h"
+#include "core/perception/detection.h"
+
+namespace semroad {
+
+enum class LocalizerState : int {
+  kUninitialized = 0,
+  kLocalSearch = 1,
+  kLooseTracking = 2,
+  kTightTracking = 3,
+};
+inline constexpr int kNumLocalizerStates = 4;
+const char* LocalizerStateName(LocalizerState s);  // "uninitialized", "local_search", ...
+bool IsTracking(LocalizerState s);
+
+struct LocalizerOptions {
+  MatcherOptions matcher;
+  SlidingWindowOptions window;
+  double tight_gate_px = 20.0;  // the paper's sigma2 for deep keypoints
+  double loose_gate_px = 30.0;
+  int min_stable_associations = 5;  // "stable with > 4 associations"
+  int frames_to_tighten = 3;        // stable frames in loose tracking before tight
+  int max_unstable_frames = 10;     // unstable frames before tracking counts as lost
+  // Starting from GPS: two fixes this far apart within this long give the heading.
+  double gps_start_min_distance_m = 3.0;
+  double gps_start_max_s = 3.0;
+  double max_fix_age_s = 2.0;  // a fix older than this selects no observers
+  double max_fix_lag_s = 0.5;  // fixes older than this at a frame (a camera dropout) are dropped
+  // Off the map, the GPS is all there is: refused this long, it is believed again.
+  double gps_restart_after_gated_s = 5.0;
+  // The start's uncertainty: from GPS (tilt, yaw; velocity) and from a local search.
+  double gps_start_tilt_sigma_rad = 0.03, gps_start_yaw_sigma_rad = 0.1;
+  double gps_start_velocity_sigma_mps = 1.0;
+  double search_rotation_sigma_rad = 0.02, search_position_sigma_m = 0.5;
+  double velocity_sigma_mps = 0.5;
+  double gyro_bias_sigma_rad_s = 0.0175, accel_bias_sigma_mps2 = 0.196;  // BMI088 turn-on
+  std::string Check() const;
+};
+
+/// What the localizer reports for one camera frame.
+struct LocalizedFrame {
+  int64_t t_ns = 0;
+  LocalizerState state = LocalizerState::kUninitialized;
+  std::string reason;       // why the state is what it is (set on every frame)
+  bool transition = false;  // the state changed at this frame
+  bool has_pose = false;    // false before the GPS gave a start
+  SE3 T_world_imu = SE3::Identity();  // the IMU's pose, world ENU (as the ground truth's)
+  int points_by_class[kNumSemanticClasses] = {0};  // associated map points
+  int lane_detections = 0;                          // associated with a spline
+  int spline_samples = 0;
+  int associations = 0;
+  int ambiguous = 0;
+  int gps_used = 0, gps_gated = 0;
+  double map_query_s = 0.0, local_search_s = 0.0, optimization_s = 0.0;
+};
+
+class Localizer {
+ public:
+  /// `map` in the frame of the dataset's origin (MapInFrameOf).
+  Localizer(SemanticMap map, const Dataset& calibration, const LocalizerOptions& options = {});
+
+  void AddImu(const ImuMeasurement& m);
+  void AddFix(const EnuFix& fix);
+  /// The frame at t_ns (after every IMU sample and fix up to t_ns was added).
+  Result<LocalizedFrame> ProcessFrame(int64_t t_ns, const FrameDetections& detections);
+  /// Forgets every state (a restart fault): the next frames start from the GPS again.
+  void Restart();
+
+  const MapMatcher& matcher() const { return matcher_; }
+
+ private:
+  bool StartFromGps(int64_t t_ns);
+  void SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out);
+
+  LocalizerOptions options_;
+  MapMatcher matcher_;
+  SlidingWindow window_;
+  SE3 T_cam_body_, T_cam_imu_;
+  SE3 T_body_antenna_ = SE3::Identity();
+  std::vector<ImuMeasurement> imu_;
+  std::vector<EnuFix> fixes_;  // every fix so far
+  size_t next_fix_ = 0;        // the first not yet given to the window
+  LocalizerState state_ = LocalizerState::kUninitialized;
+  int stable_run_ = 0, unstable_run_ = 0;
+};
+
+}  // namespace semroad

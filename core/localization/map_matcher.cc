@@ -1,0 +1,422 @@
+#include "core/localization/map_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <opencv2/calib3d.hpp>
+#include <set>
+
+#include "core/common/check.h"
+#include "core/geometry/hungarian.h"
+
+namespace semroad {
+namespace {
+
+std::vector<Eigen::Vector2d> LandmarkPoints(const SemanticMap& map) {
+  std::vector<Eigen::Vector2d> out;
+  for (const MapLandmark& l : map.landmarks) out.push_back(l.p_world.head<2>());
+  return out;
+}
+
+// Spline samples every 2 m, for "which splines pass near" queries.
+constexpr double kSplineIndexStepM = 2.0;
+
+// A spline's visible points from a camera, in order of t.
+struct ProjectedCurve {
+  std::vector<double> t;
+  std::vector<Eigen::Vector2d> pixel;
+  std::vector<bool> breaks_before;  // a gap (behind, outside) before this point
+};
+
+ProjectedCurve Project(const CatmullRomSpline& spline,
+                       const SE3& T_cam_map,
+                       const PinholeRadtanCamera& camera,
+                       double step_m,
+                       double min_depth_m,
+                       double max_range_m) {
+  ProjectedCurve out;
+  bool gap = true;
+  for (int k = spline.first_segment(); k <= spline.last_segment(); ++k) {
+    const double length = (spline.Position(k + 1.0) - spline.Position(k)).norm();
+    const int n = std::max(2, static_cast<int>(std::ceil(length / step_m)));
+    for (int i = 0; i < n || (k == spline.last_segment() && i == n); ++i) {
+      const double t = k + static_cast<double>(i) / n;
+      const Eigen::Vector3d p_cam = T_cam_map * spline.Position(t);
+      const std::optional<Eigen::Vector2d> px =
+          p_cam.z() < max_range_m ? camera.Project(p_cam, nullptr, min_depth_m) : std::nullopt;
+      if (!px || !camera.InImage(*px)) {
+        gap = true;
+        continue;
+      }
+      out.t.push_back(t);
+      out.pixel.push_back(*px);
+      out.breaks_before.push_back(gap);
+      gap = false;
+    }
+  }
+  return out;
+}
+
+// Distance from a pixel to the projected curve, and the curve parameter there.
+std::pair<double, double> NearestOnCurve(const Eigen::Vector2d& pixel, const ProjectedCurve& c) {
+  double best = std::numeric_limits<double>::infinity(), best_t = 0.0;
+  for (size_t i = 0; i < c.pixel.size(); ++i) {
+    if ((c.pixel[i] - pixel).norm() < best) {
+      best = (c.pixel[i] - pixel).norm();
+      best_t = c.t[i];
+    }
+    if (i == 0 || c.breaks_before[i]) continue;
+    const Eigen::Vector2d d = c.pixel[i] - c.pixel[i - 1];
+    const double u =
+        std::clamp((pixel - c.pixel[i - 1]).dot(d) / std::max(d.squaredNorm(), 1e-18), 0.0, 1.0);
+    const double dist = (c.pixel[i - 1] + u * d - pixel).norm();
+    if (dist < best) {
+      best = dist;
+      best_t = c.t[i - 1] + u * (c.t[i] - c.t[i - 1]);
+    }
+  }
+  return {best, best_t};
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The assignment's matches that no other candidate comes near: for each matched (row, col),
+// every other entry of its row and of its column must cost at least ratio times as much.
+std::vector<int> UnambiguousAssignment(const Eigen::MatrixXd& cost,
+                                       double gate,
+                                       double ratio,
+                                       int* ambiguous) {
+  std::vector<int> col_of = SolveAssignment(cost, gate);
+  for (int r = 0; r < cost.rows(); ++r) {
+    const int c = col_of[r];
+    if (c < 0) continue;
+    const double limit = ratio * std::max(cost(r, c), 1e-9);
+    bool clear = true;
+    for (int k = 0; k < cost.cols() && clear; ++k) clear = k == c || cost(r, k) >= limit;
+    for (int k = 0; k < cost.rows() && clear; ++k) clear = k == r || cost(k, c) >= limit;
+    if (!clear) {
+      col_of[r] = -1;
+      ++*ambiguous;
+    }
+  }
+  return col_of;
+}
+
+}  // namespace
+
+std::string MatcherOptions::Check() const {
+  if (!(observer_radius_m > 0.0)) return "observer_radius_m must be > 0";
+  if (!(max_range_m > min_depth_m && min_depth_m > 0.0))
+    return "expected 0 < min_depth_m < max_range_m";
+  if (!(search_gate_px > 0.0) || search_candidates_per_keypoint < 1)
+    return "search gate and candidates must be > 0";
+  if (!(ransac_reprojection_px > 0.0) || ransac_iterations < 1) return "RANSAC settings";
+  if (min_inliers < 4 || min_entities < 1) return "min_inliers >= 4, min_entities >= 1";
+  if (!(ambiguity_ratio >= 1.0)) return "ambiguity_ratio must be >= 1";
+  if (max_samples_per_lane < 1 || !(lane_step_m > 0.0)) return "lane sampling";
+  return "";
+}
+
+MapMatcher::MapMatcher(SemanticMap map,
+                       const PinholeRadtanCamera& camera,
+                       const MatcherOptions& options)
+    : map_(std::move(map)),
+      camera_(camera),
+      options_(options),
+      observers_(map_.observers, options.observer_radius_m),
+      landmark_grid_(LandmarkPoints(map_), options.max_range_m),
+      spline_grid_({}, options.max_range_m) {
+  SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  std::vector<Eigen::Vector2d> samples;
+  for (size_t i = 0; i < map_.splines.size(); ++i) {
+    splines_.emplace_back(map_.splines[i].control_points, map_.splines[i].tension);
+    for (const Eigen::Vector3d& p : splines_.back().Sample(kSplineIndexStepM)) {
+      samples.push_back(p.head<2>());
+      spline_of_sample_.push_back(static_cast<int>(i));
+    }
+  }
+  spline_grid_ = PointGrid2d(std::move(samples), options.max_range_m);
+  landmarks_of_observer_.resize(map_.observers.size());
+  for (size_t l = 0; l < map_.landmarks.size(); ++l)
+    for (int o : map_.landmarks[l].observers)
+      if (o >= 0 && o < static_cast<int>(landmarks_of_observer_.size()))
+        landmarks_of_observer_[o].push_back(static_cast<int>(l));
+}
+
+std::vector<int> MapMatcher::ObserversNear(const Eigen::Vector3d& p_map) const {
+  return observers_.Within(p_map, options_.observer_radius_m);
+}
+
+std::vector<MapMatcher::Keypoint> MapMatcher::KeypointsOf(const FrameDetections& detections) {
+  std::vector<Keypoint> out;
+  for (const ObjectDetection& o : detections.objects)
+    for (const KeypointDetection& k : o.keypoints)
+      out.push_back({o.semantic_class, k.index, k.pixel, k.sigma_px});
+  for (const LaneCornerPair& pair : detections.corner_pairs)
+    for (const KeypointDetection& k : pair.corners)
+      out.push_back({SemanticClass::kLaneDashed, k.index, k.pixel, k.sigma_px});
+  return out;
+}
+
+void MapMatcher::AddPoint(int landmark, const Keypoint& k, MapMatches* out) const {
+  const MapLandmark& l = map_.landmarks[landmark];
+  out->observations.points.push_back({l.p_world, k.pixel, k.sigma_px});
+  out->landmarks.push_back(landmark);
+  ++out->points_by_class[static_cast<int>(l.semantic_class)];
+}
+
+LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
+                                          const std::vector<int>& observers,
+                                          const SE3& T_map_cam_prior) const {
+  LocalSearchResult result;
+  std::map<std::pair<int, int>, std::vector<int>> by_kind;  // (class, index) -> landmarks
+  std::set<int> seen;
+  for (int o : observers)
+    for (int l : landmarks_of_observer_[o]) {
+      const MapLandmark& m = map_.landmarks[l];
+      if (m.index == kClassicalPointIndex || !seen.insert(l).second) continue;
+      by_kind[{static_cast<int>(m.semantic_class), m.index}].push_back(l);
+    }
+  const std::vector<Keypoint> keypoints = KeypointsOf(detections);
+  const SE3 T_cam_map = Inverse(T_map_cam_prior);
+  const Eigen::Vector3d center = T_map_cam_prior.translation();
+  std::vector<cv::Point3d> object;  // relative to the prior's camera centre (conditioning)
+  std::vector<cv::Point2d> image;   // normalized
+  std::vector<std::pair<int, int>> pair_of;  // (keypoint, landmark)
+  for (size_t k = 0; k < keypoints.size(); ++k) {
+    const auto it = by_kind.find({static_cast<int>(keypoints[k].semantic_class), keypoints[k].index});
+    if (it == by_kind.end()) continue;
+    std::vector<std::pair<double, int>> near;
+    for (int l : it->second) {
+      const std::optional<Eigen::Vector2d> px =
+          camera_.Project(T_cam_map * map_.landmarks[l].p_world, nullptr, options_.min_depth_m);
+      if (!px) continue;
+      const double d = (*px - keypoints[k].pixel).norm();
+      if (d < options_.search_gate_px) near.emplace_back(d, l);
+    }
+    std::sort(near.begin(), near.end());
+    if (static_cast<int>(near.size()) > options_.search_candidates_per_keypoint)
+      near.resize(options_.search_candidates_per_keypoint);
+    const Eigen::Vector3d ray = camera_.Unproject(keypoints[k].pixel);
+    for (const auto& [d, l] : near) {
+      const Eigen::Vector3d p = map_.landmarks[l].p_world - center;
+      object.emplace_back(p.x(), p.y(), p.z());
+      image.emplace_back(ray.x() / ray.z(), ray.y() / ray.z());
+      pair_of.emplace_back(static_cast<int>(k), l);
+    }
+  }
+  result.candidates = static_cast<int>(pair_of.size());
+  if (result.candidates < options_.min_inliers) {
+    result.reason = "too few class-and-index candidates (" + std::to_string(result.candidates) +
+                    " of " + std::to_string(options_.min_inliers) + ")";
+    return result;
+  }
+  const cv::Matx33d K = cv::Matx33d::eye();
+  cv::Mat rvec, tvec;
+  std::vector<int> ransac_inliers;
+  const double threshold = options_.ransac_reprojection_px / camera_.fx;
+  // OpenCV's RNG is seeded per call from a fixed state: the same frame gives the same pose.
+  cv::theRNG().state = 0x5eed;
+  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false,
+                          options_.ransac_iterations, static_cast<float>(threshold), 0.999,
+                          ransac_inliers, cv::SOLVEPNP_EPNP)) {
+    result.reason = "PnP-RANSAC found no pose";
+    return result;
+  }
+  // Each keypoint keeps its best candidate under the pose, refined on those and counted again.
+  const auto best_per_keypoint = [&](const cv::Mat& r, const cv::Mat& t) {
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(object, r, t, K, cv::noArray(), projected);
+    std::map<int, std::pair<double, int>> best;  // keypoint -> (error, pair)
+    for (size_t i = 0; i < pair_of.size(); ++i) {
+      const double e = cv::norm(projected[i] - image[i]);
+      if (e > threshold) continue;
+      auto [it, inserted] = best.try_emplace(pair_of[i].first, e, static_cast<int>(i));
+      if (!inserted && e < it->second.first) it->second = {e, static_cast<int>(i)};
+    }
+    std::vector<int> pairs;
+    for (const auto& [k, v] : best) pairs.push_back(v.second);
+    return pairs;
+  };
+  std::vector<int> inliers = best_per_keypoint(rvec, tvec);
+  if (static_cast<int>(inliers.size()) >= 4) {
+    std::vector<cv::Point3d> o;
+    std::vector<cv::Point2d> i2;
+    for (int i : inliers) {
+      o.push_back(object[i]);
+      i2.push_back(image[i]);
+    }
+    cv::solvePnPRefineLM(o, i2, K, cv::noArray(), rvec, tvec);
+    inliers = best_per_keypoint(rvec, tvec);
+  }
+  std::set<int> entities, others;
+  for (int i : inliers) {
+    const MapLandmark& m = map_.landmarks[pair_of[i].second];
+    entities.insert(m.entity);
+    if (m.semantic_class != SemanticClass::kLaneDashed) others.insert(m.entity);
+  }
+  result.inliers = static_cast<int>(inliers.size());
+  result.entities = static_cast<int>(entities.size());
+  cv::Matx33d R_cv;
+  cv::Rodrigues(rvec, R_cv);
+  Eigen::Matrix3d R_cam_map;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R_cam_map(r, c) = R_cv(r, c);
+  SE3 T_cam_shifted = SE3::Identity();
+  T_cam_shifted.linear() = R_cam_map;
+  T_cam_shifted.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1),
+                                                tvec.at<double>(2));
+  SE3 T_shifted_map = SE3::Identity();
+  T_shifted_map.translation() = -center;
+  result.T_map_cam = Inverse(T_cam_shifted * T_shifted_map);
+  if (result.inliers < options_.min_inliers || result.entities < options_.min_entities) {
+    result.reason = "too few inliers (" + std::to_string(result.inliers) + " from " +
+                    std::to_string(result.entities) + " entities; " +
+                    std::to_string(options_.min_inliers) + " from " +
+                    std::to_string(options_.min_entities) + " needed)";
+    return result;
+  }
+  if (static_cast<int>(others.size()) < options_.min_other_entities) {
+    result.reason = "inliers from " + std::to_string(others.size()) +
+                    " entities besides dash ends (" + std::to_string(options_.min_other_entities) +
+                    " needed: dashes repeat along the road)";
+    return result;
+  }
+  const double offset = (result.T_map_cam.translation() - center).norm();
+  if (offset > options_.max_search_offset_m) {
+    result.reason = "PnP pose " + std::to_string(static_cast<int>(offset)) +
+                    " m from the prior";
+    return result;
+  }
+  result.found = true;
+  for (int i : inliers) AddPoint(pair_of[i].second, keypoints[pair_of[i].first], &result.matches);
+  return result;
+}
+
+MapMatches MapMatcher::Track(const FrameDetections& detections,
+                             const SE3& T_map_cam,
+                             double gate_px) const {
+  MapMatches out;
+  const SE3 T_cam_map = Inverse(T_map_cam);
+  std::map<std::pair<int, int>, std::vector<std::pair<int, Eigen::Vector2d>>> projected;
+  for (int l : landmark_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m)) {
+    const MapLandmark& m = map_.landmarks[l];
+    if (m.index == kClassicalPointIndex) continue;
+    const Eigen::Vector3d p_cam = T_cam_map * m.p_world;
+    if (p_cam.z() > options_.max_range_m) continue;
+    const std::optional<Eigen::Vector2d> px = camera_.Project(p_cam, nullptr, options_.min_depth_m);
+    if (!px || !camera_.InImage(*px, -gate_px)) continue;
+    projected[{static_cast<int>(m.semantic_class), m.index}].emplace_back(l, *px);
+  }
+  const std::vector<Keypoint> keypoints = KeypointsOf(detections);
+  std::map<std::pair<int, int>, std::vector<int>> keypoints_of_kind;
+  for (size_t k = 0; k < keypoints.size(); ++k)
+    keypoints_of_kind[{static_cast<int>(keypoints[k].semantic_class), keypoints[k].index}]
+        .push_back(static_cast<int>(k));
+  for (const auto& [kind, ks] : keypoints_of_kind) {
+    const auto it = projected.find(kind);
+    if (it == projected.end()) continue;
+    const auto& candidates = it->second;
+    Eigen::MatrixXd cost(ks.size(), candidates.size());
+    for (size_t r = 0; r < ks.size(); ++r)
+      for (size_t c = 0; c < candidates.size(); ++c)
+        cost(r, c) = (keypoints[ks[r]].pixel - candidates[c].second).norm();
+    const std::vector<int> col_of =
+        UnambiguousAssignment(cost, gate_px, options_.ambiguity_ratio, &out.ambiguous);
+    for (size_t r = 0; r < ks.size(); ++r)
+      if (col_of[r] >= 0) AddPoint(candidates[col_of[r]].first, keypoints[ks[r]], &out);
+  }
+  TrackLanes(detections, T_map_cam, gate_px, &out);
+  return out;
+}
+
+void MapMatcher::TrackLanes(const FrameDetections& detections,
+                            const SE3& T_map_cam,
+                            double gate_px,
+                            MapMatches* out) const {
+  if (detections.lanes.empty()) return;
+  const SE3 T_cam_map = Inverse(T_map_cam);
+  std::set<int> near;
+  for (int i : spline_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m))
+    near.insert(spline_of_sample_[i]);
+  struct Candidate {
+    int spline;
+    ProjectedCurve curve;
+    bool paint_right_in_image;
+  };
+  std::vector<Candidate> candidates;
+  for (int b : near) {
+    ProjectedCurve curve = Project(splines_[b], T_cam_map, camera_, options_.lane_step_m,
+                                   options_.min_depth_m, options_.max_range_m);
+    if (curve.t.size() < 2) continue;
+    // Which side of the curve its paint lies on in the image: a point beside the curve's middle
+    // visible point, on the paint's side, projected.
+    const double t_mid = curve.t[curve.t.size() / 2];
+    const Eigen::Vector3d p = splines_[b].Position(t_mid);
+    Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(splines_[b].Derivative(t_mid));
+    if (side.norm() < 1e-9) continue;
+    side = side.normalized() * (map_.splines[b].paint_left ? 0.1 : -0.1);
+    const auto a = camera_.Project(T_cam_map * p, nullptr, options_.min_depth_m);
+    const auto c = camera_.Project(T_cam_map * (p + side), nullptr, options_.min_depth_m);
+    if (!a || !c) continue;
+    candidates.push_back({b, std::move(curve), (*c - *a).x() > 0.0});
+  }
+  if (candidates.empty()) return;
+  const std::vector<LaneDetection>& lanes = detections.lanes;
+  const double kUnmatched = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(lanes.size(), candidates.size(), kUnmatched);
+  for (size_t r = 0; r < lanes.size(); ++r) {
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      const MapSpline& s = map_.splines[candidates[c].spline];
+      // The left edge has its paint on its right in the image.
+      if (s.semantic_class != lanes[r].semantic_class ||
+          candidates[c].paint_right_in_image != lanes[r].left_edge)
+        continue;
+      std::vector<double> d;
+      for (const Eigen::Vector2d& px : lanes[r].samples)
+        d.push_back(NearestOnCurve(px, candidates[c].curve).first);
+      cost(r, c) = Median(d);
+    }
+  }
+  // Hungarian needs finite costs: the gate rejects what is beyond it.
+  const Eigen::MatrixXd finite = cost.unaryExpr([&](double v) { return std::min(v, 1e6); });
+  const std::vector<int> col_of =
+      UnambiguousAssignment(finite, gate_px, options_.ambiguity_ratio, &out->ambiguous);
+  for (size_t r = 0; r < lanes.size(); ++r) {
+    if (col_of[r] < 0) continue;
+    const Candidate& cand = candidates[col_of[r]];
+    const CatmullRomSpline& spline = splines_[cand.spline];
+    const MapSpline& s = map_.splines[cand.spline];
+    const std::vector<Eigen::Vector2d>& samples = lanes[r].samples;
+    const int n = static_cast<int>(samples.size());
+    const int step = std::max(1, (n + options_.max_samples_per_lane - 1) /
+                                     options_.max_samples_per_lane);
+    int added = 0;
+    for (int i = step / 2; i < n; i += step) {
+      const auto [d, t] = NearestOnCurve(samples[i], cand.curve);
+      if (!(d < gate_px)) continue;
+      const int segment = std::clamp(static_cast<int>(std::floor(t)), spline.first_segment(),
+                                     spline.last_segment());
+      MapSplineObservation o;
+      for (int k = 0; k < 4; ++k) o.control[k] = s.control_points[segment - 2 + k];
+      o.segment = segment;
+      o.tension = s.tension;
+      o.t = std::clamp(t, static_cast<double>(segment), segment + 1.0);
+      o.pixel = samples[i];
+      o.sigma_px = lanes[r].sigma_px;
+      out->observations.spline_samples.push_back(o);
+      ++added;
+    }
+    if (added > 0) {
+      out->splines.push_back(cand.spline);
+      ++out->lane_detections;
+    }
+  }
+}
+
+}  // namespace semroad

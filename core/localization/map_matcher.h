@@ -1,0 +1,106 @@
+#pragma once
+
+// The localizer's map queries (Sec. II-I): which observers lie near a GPS fix, a local search
+// (class-and-index 2D-3D candidates from the landmarks those observers see, PnP-RANSAC), and,
+// while tracking, the association of a frame's detections with the map entities projected
+// from the predicted pose (Hungarian method, a pixel gate, a ratio test).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/geometry/catmull_rom.h"
+#include "core/geometry/pinhole_camera.h"
+#include "core/geometry/point_grid.h"
+#include "core/geometry/se3.h"
+#include "core/localization/sliding_window.h"
+#include "core/map/observer_index.h"
+#include "core/map/semantic_map.h"
+#include "core/perception/detection.h"
+
+namespace semroad {
+
+struct MatcherOptions {
+  double observer_radius_m = 30.0;  // the observers a GPS fix selects
+  double max_range_m = 60.0;        // map entities further from the camera are not projected
+  double min_depth_m = 1.0;
+  // Local search: a candidate's projection from the prior pose (GPS and IMU, metres off) must
+  // lie within this of the detection; each detection keeps its nearest few.
+  double search_gate_px = 160.0;
+  int search_candidates_per_keypoint = 4;
+  double ransac_reprojection_px = 3.0;
+  int ransac_iterations = 1000;
+  int min_inliers = 12;   // the paper's acceptance
+  int min_entities = 5;
+  // Dash ends repeat along a line: a pose from them alone can be a dash period off along the
+  // road, further than the GPS can tell. So many entities must be something else.
+  int min_other_entities = 2;
+  double max_search_offset_m = 25.0;  // a PnP pose this far from the prior is a wrong solution
+  // Tracking: a match is rejected when another candidate lies within this ratio of its
+  // distance (the paper's 4.0).
+  double ambiguity_ratio = 4.0;
+  int max_samples_per_lane = 8;  // spline observations a lane detection contributes
+  double lane_step_m = 0.5;      // the projected curve's sampling
+  std::string Check() const;
+};
+
+/// A frame's associations, counted per kind for the output.
+struct MapMatches {
+  FrameObservations observations;
+  std::vector<int> landmarks;  // per point observation, its map landmark
+  std::vector<int> splines;    // per associated lane detection, its map spline
+  int points_by_class[kNumSemanticClasses] = {0};
+  int lane_detections = 0;
+  int ambiguous = 0;  // rejected by the ratio test
+  int Count() const { return static_cast<int>(landmarks.size()) + lane_detections; }
+};
+
+struct LocalSearchResult {
+  bool found = false;
+  std::string reason;  // why not, when not
+  SE3 T_map_cam = SE3::Identity();
+  int candidates = 0, inliers = 0, entities = 0;
+  MapMatches matches;  // the inliers
+};
+
+class MapMatcher {
+ public:
+  /// `map` in the frame the localizer estimates in (MapInFrameOf the dataset's origin).
+  MapMatcher(SemanticMap map, const PinholeRadtanCamera& camera, const MatcherOptions& options);
+
+  const SemanticMap& map() const { return map_; }
+  std::vector<int> ObserversNear(const Eigen::Vector3d& p_map) const;
+
+  LocalSearchResult LocalSearch(const FrameDetections& detections,
+                                const std::vector<int>& observers,
+                                const SE3& T_map_cam_prior) const;
+
+  /// Associations within `gate_px` of the projections from T_map_cam.
+  MapMatches Track(const FrameDetections& detections, const SE3& T_map_cam, double gate_px) const;
+
+ private:
+  struct Keypoint {
+    SemanticClass semantic_class;
+    int index;
+    Eigen::Vector2d pixel;
+    double sigma_px;
+  };
+  static std::vector<Keypoint> KeypointsOf(const FrameDetections& detections);
+  void AddPoint(int landmark, const Keypoint& k, MapMatches* out) const;
+  void TrackLanes(const FrameDetections& detections,
+                  const SE3& T_map_cam,
+                  double gate_px,
+                  MapMatches* out) const;
+
+  SemanticMap map_;
+  PinholeRadtanCamera camera_;
+  MatcherOptions options_;
+  ObserverIndex observers_;
+  PointGrid2d landmark_grid_;
+  std::vector<CatmullRomSpline> splines_;
+  std::vector<int> spline_of_sample_;  // the spline of each point of spline_grid_
+  PointGrid2d spline_grid_;
+  std::vector<std::vector<int>> landmarks_of_observer_;
+};
+
+}  // namespace semroad
