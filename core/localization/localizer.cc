@@ -75,6 +75,7 @@ void Localizer::AddFix(const EnuFix& fix) { fixes_.push_back(fix); }
 void Localizer::Restart() {
   window_.Clear();
   state_ = LocalizerState::kUninitialized;
+  last_tracked_ns_ = -1;
   stable_run_ = unstable_run_ = 0;
   next_fix_ = fixes_.size();
 }
@@ -137,6 +138,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   } else if (!IsTracking(state_) &&
              window_.GatedSeconds(t_ns) > options_.gps_restart_after_gated_s) {
     if (StartFromGps(t_ns)) {
+      last_tracked_ns_ = -1;
       SetState(LocalizerState::kUninitialized, "GPS refused for long off the map: restarted from it",
                &out);
       out.transition = true;
@@ -174,10 +176,22 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
         SetState(LocalizerState::kLocalSearch,
                  std::to_string(observers.size()) + " map observers near the GPS fix", &out);
       const auto search_start = std::chrono::steady_clock::now();
+      const bool recent = last_tracked_ns_ >= 0 &&
+                          SecondsFromNs(t_ns - last_tracked_ns_) <= options_.reacquire_s;
+      MapMatches reacquired;
+      if (recent)
+        reacquired = matcher_.Track(detections, predicted->T_map_cam, options_.loose_gate_px);
       const LocalSearchResult search =
-          matcher_.LocalSearch(detections, observers, predicted->T_map_cam);
+          recent && reacquired.Count() >= options_.min_stable_associations
+              ? LocalSearchResult{}
+              : matcher_.LocalSearch(detections, observers, predicted->T_map_cam);
       out.local_search_s = SecondsSince(search_start);
-      if (search.found) {
+      if (recent && reacquired.Count() >= options_.min_stable_associations) {
+        matches = std::move(reacquired);
+        SetState(LocalizerState::kLooseTracking,
+                 "reacquired by projection: " + std::to_string(matches.Count()) + " associations",
+                 &out);
+      } else if (search.found) {
         Eigen::Matrix<double, 9, 1> motion = predicted->motion, motion_sigma;
         motion_sigma << Eigen::Vector3d::Constant(options_.velocity_sigma_mps),
             Eigen::Vector3d::Constant(options_.gyro_bias_sigma_rad_s),
@@ -252,9 +266,10 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   out.spline_samples = static_cast<int>(matches.observations.spline_samples.size());
   out.associations = matches.Count();
   out.ambiguous = matches.ambiguous;
+  if (IsTracking(state_)) last_tracked_ns_ = t_ns;
   const WindowEstimate now = window_.Newest();
   out.has_pose = true;
-  out.T_world_imu = now.T_world_map * now.T_map_cam * T_cam_imu_;
+  out.T_world_imu = now.T_map_cam * T_cam_imu_;
   return out;
 }
 

@@ -44,7 +44,12 @@ struct LocalizerOptions {
   double loose_gate_px = 30.0;
   int min_stable_associations = 5;  // "stable with > 4 associations"
   int frames_to_tighten = 3;        // stable frames in loose tracking before tight
-  int max_unstable_frames = 10;     // unstable frames before tracking counts as lost
+  // Unstable frames before tracking counts as lost: the IMU carries the pose within the loose
+  // gate for seconds, and the image detector's recall leaves stretches of few associations.
+  int max_unstable_frames = 30;
+  // Lost this recently, the pose is still good enough to associate by projection: the local
+  // search first tries the loose gate around it.
+  double reacquire_s = 10.0;
   // Starting from GPS: two fixes this far apart within this long give the heading.
   double gps_start_min_distance_m = 3.0;
   double gps_start_max_s = 3.0;
@@ -106,6 +111,7 @@ class Localizer {
   size_t next_fix_ = 0;        // the first not yet given to the window
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
+  int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
 };
 
 }  // namespace semroad

@@ -304,6 +304,8 @@ MapMatches MapMatcher::Track(const FrameDetections& detections,
   MapMatches out;
   const SE3 T_cam_map = Inverse(T_map_cam);
   std::map<std::pair<int, int>, std::vector<std::pair<int, Eigen::Vector2d>>> projected;
+  // Dash ends by entity: the pixels of corners 0 and 1.
+  DashEnds dash_ends;
   for (int l : landmark_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m)) {
     const MapLandmark& m = map_.landmarks[l];
     if (m.index == kClassicalPointIndex) continue;
@@ -311,13 +313,17 @@ MapMatches MapMatcher::Track(const FrameDetections& detections,
     if (p_cam.z() > options_.max_range_m) continue;
     const std::optional<Eigen::Vector2d> px = camera_.Project(p_cam, nullptr, options_.min_depth_m);
     if (!px || !camera_.InImage(*px, -gate_px)) continue;
-    projected[{static_cast<int>(m.semantic_class), m.index}].emplace_back(l, *px);
+    if (m.semantic_class == SemanticClass::kLaneDashed)
+      dash_ends[m.entity][m.index] = std::make_pair(l, *px);
+    else
+      projected[{static_cast<int>(m.semantic_class), m.index}].emplace_back(l, *px);
   }
   const std::vector<Keypoint> keypoints = KeypointsOf(detections);
   std::map<std::pair<int, int>, std::vector<int>> keypoints_of_kind;
   for (size_t k = 0; k < keypoints.size(); ++k)
-    keypoints_of_kind[{static_cast<int>(keypoints[k].semantic_class), keypoints[k].index}]
-        .push_back(static_cast<int>(k));
+    if (keypoints[k].semantic_class != SemanticClass::kLaneDashed)
+      keypoints_of_kind[{static_cast<int>(keypoints[k].semantic_class), keypoints[k].index}]
+          .push_back(static_cast<int>(k));
   for (const auto& [kind, ks] : keypoints_of_kind) {
     const auto it = projected.find(kind);
     if (it == projected.end()) continue;
@@ -331,8 +337,47 @@ MapMatches MapMatcher::Track(const FrameDetections& detections,
     for (size_t r = 0; r < ks.size(); ++r)
       if (col_of[r] >= 0) AddPoint(candidates[col_of[r]].first, keypoints[ks[r]], &out);
   }
+  TrackDashEnds(detections, dash_ends, gate_px, &out);
   TrackLanes(detections, T_map_cam, gate_px, &out);
   return out;
+}
+
+void MapMatcher::TrackDashEnds(const FrameDetections& detections,
+                               const DashEnds& ends,
+                               double gate_px,
+                               MapMatches* out) const {
+  // The two ends of a dash share their corners' indices: an end is told from the other by how
+  // it faces the camera. Corner 0 lies left of corner 1 in the image for the end nearer the
+  // camera (seen from outside the dash), right of it for the far end.
+  std::vector<int> entities;
+  std::vector<bool> near;
+  for (const auto& [entity, corners] : ends) {
+    if (!corners[0] || !corners[1]) continue;
+    entities.push_back(entity);
+    near.push_back(corners[0]->second.x() < corners[1]->second.x());
+  }
+  const std::vector<LaneCornerPair>& pairs = detections.corner_pairs;
+  if (entities.empty() || pairs.empty()) return;
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(pairs.size(), entities.size(), 1e6);
+  for (size_t r = 0; r < pairs.size(); ++r) {
+    for (size_t c = 0; c < entities.size(); ++c) {
+      if (pairs[r].NearEnd() != near[c]) continue;
+      const auto& corners = ends.at(entities[c]);
+      double sum = 0.0;
+      for (const KeypointDetection& k : pairs[r].corners)
+        sum += (k.pixel - corners[k.index]->second).norm();
+      cost(r, c) = 0.5 * sum;
+    }
+  }
+  const std::vector<int> col_of =
+      UnambiguousAssignment(cost, gate_px, options_.ambiguity_ratio, &out->ambiguous);
+  for (size_t r = 0; r < pairs.size(); ++r) {
+    if (col_of[r] < 0) continue;
+    const auto& corners = ends.at(entities[col_of[r]]);
+    for (const KeypointDetection& k : pairs[r].corners)
+      AddPoint(corners[k.index]->first,
+               {SemanticClass::kLaneDashed, k.index, k.pixel, k.sigma_px}, out);
+  }
 }
 
 void MapMatcher::TrackLanes(const FrameDetections& detections,

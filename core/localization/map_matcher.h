@@ -6,6 +6,9 @@
 // from the predicted pose (Hungarian method, a pixel gate, a ratio test).
 
 #include <Eigen/Core>
+#include <array>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +90,12 @@ class MapMatcher {
   };
   static std::vector<Keypoint> KeypointsOf(const FrameDetections& detections);
   void AddPoint(int landmark, const Keypoint& k, MapMatches* out) const;
+  // Per dash-end entity, its corners 0 and 1 (landmark, projected pixel) where in view.
+  using DashEnds = std::map<int, std::array<std::optional<std::pair<int, Eigen::Vector2d>>, 2>>;
+  void TrackDashEnds(const FrameDetections& detections,
+                     const DashEnds& ends,
+                     double gate_px,
+                     MapMatches* out) const;
   void TrackLanes(const FrameDetections& detections,
                   const SE3& T_map_cam,
                   double gate_px,
