@@ -225,7 +225,6 @@ Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
                         {s->q, s->p}});
   }
   for (const MapSplineObservation& o : observations.spline_samples) {
-    if (getenv("NOSPLINE")) break;
     Factor f{std::shared_ptr<ceres::CostFunction>(MapSplineFactor::Create(
                  o.control, o.segment, o.tension, o.pixel, o.sigma_px, camera_)),
              true,
@@ -333,7 +332,7 @@ void SlidingWindow::MarginalizeOldest() {
   // The factors linearized into the prior are released only now: their costs were in use.
   factors_ = std::move(kept);
   priors_ = std::move(kept_priors);
-  if (!prior->empty() && !getenv("NOPRIOR")) priors_.push_back(prior);
+  if (!prior->empty()) priors_.push_back(prior);
   if (chain_ && chain_->state == oldest) chain_.reset();
   states_.pop_front();
 }

@@ -32,7 +32,7 @@ namespace semroad {
 struct SlidingWindowOptions {
   // States, one per camera frame: 1.4 s at 10 Hz, so a 1 Hz receiver's last fix is still in
   // the window when the next comes and the two chain (MapGnssChainFactor).
-  int size = getenv("WSIZE") ? atoi(getenv("WSIZE")) : 15;
+  int size = 15;
   // The consumer receiver's error: first-order Gauss-Markov with this time constant (a
   // single-frequency receiver's multipath and atmosphere decorrelate over a minute) under white
   // scatter of this sigma per axis, from fix to fix.
