@@ -1,7 +1,9 @@
 #include "core/localization/localizer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/common/check.h"
 
@@ -41,7 +43,8 @@ std::string LocalizerOptions::Check() const {
   if (const std::string w = window.Check(); !w.empty()) return "window: " + w;
   if (!(tight_gate_px > 0.0 && loose_gate_px >= tight_gate_px))
     return "expected 0 < tight_gate_px <= loose_gate_px";
-  if (min_stable_associations < 1 || frames_to_tighten < 1 || max_unstable_frames < 1)
+  if (min_stable_associations < 1 || frames_to_tighten < 1 || frames_to_loosen < 1 ||
+      max_unstable_frames < frames_to_loosen)
     return "stability counts must be >= 1";
   if (!(gps_start_min_distance_m > 0.0 && gps_start_max_s > 0.0)) return "GPS start settings";
   if (!(max_fix_age_s > 0.0 && max_fix_lag_s > 0.0 && gps_restart_after_gated_s > 0.0))
@@ -80,6 +83,30 @@ void Localizer::Restart() {
   next_fix_ = fixes_.size();
 }
 
+std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_world,
+                                                      const Eigen::Vector3d& track) const {
+  std::optional<Eigen::Vector3d> best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d along = track.head<2>().normalized();
+  for (int o : matcher_.ObserversNear(p_world)) {
+    const MapObserver& observer = matcher_.map().observers[o];
+    const double angle = observer.rotvec_world_cam.norm();
+    const Eigen::Matrix3d R =
+        angle > 0.0 ? Eigen::AngleAxisd(angle, observer.rotvec_world_cam / angle).toRotationMatrix()
+                    : Eigen::Matrix3d::Identity();
+    const Eigen::Vector2d forward = R.col(2).head<2>();  // the optical axis, horizontal
+    if (forward.norm() < 0.5) continue;
+    const double distance = (observer.p_world_cam - p_world).head<2>().norm();
+    if (std::acos(std::clamp(forward.normalized().dot(along), -1.0, 1.0)) <=
+            options_.map_heading_max_rad &&
+        distance < best_distance) {
+      best_distance = distance;
+      best = Eigen::Vector3d(forward.x(), forward.y(), 0.0).normalized();
+    }
+  }
+  return best;
+}
+
 bool Localizer::StartFromGps(int64_t t_ns) {
   if (fixes_.empty() || SecondsFromNs(t_ns - fixes_.back().t_ns) > options_.max_fix_age_s)
     return false;
@@ -89,10 +116,12 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     const double dt = SecondsFromNs(last.t_ns - before.t_ns);
     if (dt > options_.gps_start_max_s) break;
     const Eigen::Vector3d d = last.p_world - before.p_world;
-    if (d.head<2>().norm() < options_.gps_start_min_distance_m) continue;
+    if (d.head<2>().norm() < options_.gps_start_map_distance_m) continue;
+    const std::optional<Eigen::Vector3d> road = RoadHeading(last.p_world, d);
+    if (!road && d.head<2>().norm() < options_.gps_start_min_distance_m) continue;
     const Eigen::Vector3d v = d / dt;
     SE3 T_world_body = SE3::Identity();
-    T_world_body.linear() = BodyAlong(v);
+    T_world_body.linear() = BodyAlong(road ? *road : v);
     const SE3 T_world_antenna0 = T_world_body * T_body_antenna_;
     T_world_body.translation() =
         last.p_world + v * SecondsFromNs(t_ns - last.t_ns) - (T_world_antenna0.translation());
@@ -106,7 +135,8 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     window_.Reset(t_ns, T_world_body * Inverse(T_cam_body_), motion,
                   Eigen::Vector3d(options_.gps_start_tilt_sigma_rad,
                                   options_.gps_start_tilt_sigma_rad,
-                                  options_.gps_start_yaw_sigma_rad),
+                                  road ? options_.map_heading_sigma_rad
+                                       : options_.gps_start_yaw_sigma_rad),
                   position_sigma, motion_sigma);
     next_fix_ = fixes_.size();  // these fixes are in the start's prior
     return true;
@@ -244,7 +274,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
                        " associations for " + std::to_string(unstable_run_) + " frames",
                    &out);
           matches = MapMatches{};  // a lost track's few matches are not trusted
-        } else if (tight) {
+        } else if (tight && unstable_run_ >= options_.frames_to_loosen) {
           const int run = unstable_run_;
           SetState(LocalizerState::kLooseTracking, "unstable: " + count, &out);
           unstable_run_ = run;

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,14 +45,19 @@ struct LocalizerOptions {
   double loose_gate_px = 30.0;
   int min_stable_associations = 5;  // "stable with > 4 associations"
   int frames_to_tighten = 3;        // stable frames in loose tracking before tight
+  int frames_to_loosen = 2;         // unstable frames in tight tracking before loose
   // Unstable frames before tracking counts as lost: the IMU carries the pose within the loose
   // gate for seconds, and the image detector's recall leaves stretches of few associations.
   int max_unstable_frames = 30;
   // Lost this recently, the pose is still good enough to associate by projection: the local
   // search first tries the loose gate around it.
   double reacquire_s = 10.0;
-  // Starting from GPS: two fixes this far apart within this long give the heading.
+  // Starting from GPS: two fixes this far apart within this long give the heading; or, where
+  // the map has an observer near the fix heading within 45 deg of theirs, the road's heading
+  // from it, as soon as the fixes are this far apart (a consumer fix scatters by 0.3 m).
   double gps_start_min_distance_m = 3.0;
+  double gps_start_map_distance_m = 1.2;
+  double map_heading_max_rad = 0.785;
   double gps_start_max_s = 3.0;
   double max_fix_age_s = 2.0;  // a fix older than this selects no observers
   double max_fix_lag_s = 0.5;  // fixes older than this at a frame (a camera dropout) are dropped
@@ -59,6 +65,7 @@ struct LocalizerOptions {
   double gps_restart_after_gated_s = 5.0;
   // The start's uncertainty: from GPS (tilt, yaw; velocity) and from a local search.
   double gps_start_tilt_sigma_rad = 0.03, gps_start_yaw_sigma_rad = 0.1;
+  double map_heading_sigma_rad = 0.05;  // a lane change or a curve between observers
   double gps_start_velocity_sigma_mps = 1.0;
   double search_rotation_sigma_rad = 0.02, search_position_sigma_m = 0.5;
   double velocity_sigma_mps = 0.5;
@@ -99,6 +106,9 @@ class Localizer {
 
  private:
   bool StartFromGps(int64_t t_ns);
+  /// The road's heading at a GPS fix from the map's observers, for a track going along `track`.
+  std::optional<Eigen::Vector3d> RoadHeading(const Eigen::Vector3d& p_world,
+                                             const Eigen::Vector3d& track) const;
   void SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out);
 
   LocalizerOptions options_;

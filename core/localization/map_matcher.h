@@ -37,7 +37,7 @@ struct MatcherOptions {
   int min_entities = 5;
   // Dash ends repeat along a line: a pose from them alone can be a dash period off along the
   // road, further than the GPS can tell. So many entities must be something else.
-  int min_other_entities = 2;
+  int min_other_entities = 1;
   double max_search_offset_m = 25.0;  // a PnP pose this far from the prior is a wrong solution
   // Tracking: a match is rejected when another candidate lies within this ratio of its
   // distance (the paper's 4.0).
