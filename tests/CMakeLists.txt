@@ -20,6 +20,7 @@ add_executable(semroad_stage_test
   estimation_test.cc
   mapping_test.cc
   mapping_direction_test.cc
+  localization_test.cc
 )
 target_link_libraries(semroad_stage_test PRIVATE semroad_sim semroad_test_support GTest::gtest_main)
 semroad_precompile_headers(semroad_stage_test <gtest/gtest.h>)

@@ -144,14 +144,23 @@ bool Localizer::StartFromGps(int64_t t_ns) {
   return false;
 }
 
+namespace {
+
+// A frame can pass through several states (started, searched, found): it keeps every reason.
+void Note(const std::string& text, LocalizedFrame* out) {
+  out->reason = out->reason.empty() ? text : out->reason + "; " + text;
+}
+
+}  // namespace
+
 void Localizer::SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out) {
+  Note(reason, out);
   if (s != state_) {
     out->transition = true;
     stable_run_ = unstable_run_ = 0;
   }
   state_ = s;
   out->state = s;
-  out->reason = reason;
 }
 
 Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetections& detections) {
@@ -163,15 +172,15 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       SetState(LocalizerState::kUninitialized, "waiting for GPS fixes that give a heading", &out);
       return out;
     }
-    SetState(LocalizerState::kUninitialized, "started from the GPS", &out);
     out.transition = true;
+    SetState(LocalizerState::kUninitialized, "started from the GPS", &out);
   } else if (!IsTracking(state_) &&
              window_.GatedSeconds(t_ns) > options_.gps_restart_after_gated_s) {
     if (StartFromGps(t_ns)) {
       last_tracked_ns_ = -1;
+      out.transition = true;
       SetState(LocalizerState::kUninitialized, "GPS refused for long off the map: restarted from it",
                &out);
-      out.transition = true;
     }
   }
   // The fixes since the last frame, without those a dropout left too old.
@@ -237,8 +246,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
                  "local search: " + std::to_string(search.inliers) + " inliers from " +
                      std::to_string(search.entities) + " entities",
                  &out);
-      } else if (!out.transition) {
-        out.reason = "local search: " + search.reason;
+      } else {
+        Note("local search: " + search.reason, &out);
       }
     }
   } else {
@@ -263,7 +272,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
                        count + ")",
                    &out);
         } else {
-          out.reason = count;
+          Note(count, &out);
         }
       } else {
         stable_run_ = 0;
@@ -279,7 +288,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
           SetState(LocalizerState::kLooseTracking, "unstable: " + count, &out);
           unstable_run_ = run;
         } else {
-          out.reason = "unstable: " + count;
+          Note("unstable: " + count, &out);
         }
       }
     }

@@ -1,0 +1,339 @@
+// Online localization (core/localization) on a map made from the world's ground truth, driven
+// by a rendered window of a localization drive with oracle detections: the localizer alone,
+// apart from the mapping's errors.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/common/file_io.h"
+#include "core/eval/localization_eval.h"
+#include "core/eval/perception_eval.h"
+#include "core/localization/localizer.h"
+#include "sim/oracle/oracle_detector.h"
+#include "sim/scenario/frame_maker.h"
+#include "tests/simulated_dataset.h"
+
+namespace semroad::sim {
+namespace {
+
+// What a map landmark truly is: (instance, keypoint index) for objects, (dash end code, index)
+// for dash corners in TruthIdsOf's code (2 (lane * 100000 + dash) + end).
+using TruthKey = std::pair<int64_t, int>;
+
+struct TruthMap {
+  SemanticMap map;
+  std::vector<TruthKey> truth;  // per landmark
+};
+
+// The map a perfect mapping drive would make: every keypoint and dash corner of the world, the
+// lane contours as splines through points 4 m apart, observers every 5 m of map_summer's true
+// trajectory, each landmark seen by the observers that have it in view within 60 m.
+TruthMap MapOfTheWorld(const World& world, const Dataset& mapping_drive) {
+  TruthMap out;
+  out.map.origin = mapping_drive.origin;
+  const SE3 T_imu_cam =
+      Inverse(mapping_drive.imu_calibration.T_body_imu) * mapping_drive.camera_calibration.T_body_cam;
+  std::vector<SE3> cameras;
+  for (const GroundTruthState& s : mapping_drive.ground_truth) {
+    const SE3 T_world_cam = MakeSE3(s.q_world_imu, s.p_world_imu) * T_imu_cam;
+    if (!cameras.empty() &&
+        (T_world_cam.translation() - cameras.back().translation()).norm() < 5.0)
+      continue;
+    cameras.push_back(T_world_cam);
+    MapObserver o;
+    o.t_ns = s.t_ns;
+    o.p_world_cam = T_world_cam.translation();
+    const Eigen::AngleAxisd aa(T_world_cam.linear());
+    o.rotvec_world_cam = aa.angle() * aa.axis();
+    o.p_world_fix = o.p_world_cam;
+    out.map.observers.push_back(o);
+  }
+  const PinholeRadtanCamera& camera = mapping_drive.camera_calibration.camera;
+  const auto seen_by = [&](const Eigen::Vector3d& p) {
+    std::vector<int> observers;
+    for (size_t o = 0; o < cameras.size(); ++o) {
+      const Eigen::Vector3d p_cam = Inverse(cameras[o]) * p;
+      const auto px = camera.Project(p_cam, nullptr, 1.0);
+      if (px && p_cam.z() < 60.0 && camera.InImage(*px)) observers.push_back(static_cast<int>(o));
+    }
+    return observers;
+  };
+  int entity = 0;
+  const auto add = [&](SemanticClass c, int index, const Eigen::Vector3d& p, TruthKey truth) {
+    MapLandmark l;
+    l.semantic_class = c;
+    l.index = index;
+    l.p_world = p;
+    l.entity = entity;
+    l.observers = seen_by(p);
+    if (l.observers.empty()) return;
+    out.map.landmarks.push_back(l);
+    out.truth.push_back(truth);
+  };
+  for (const Entity& e : world.entities) {
+    if (!IsMapClass(e.semantic_class) || e.keypoints.empty()) continue;
+    for (const Keypoint& k : e.keypoints) add(e.semantic_class, k.index, k.p_world, {e.instance_id, k.index});
+    ++entity;
+  }
+  for (const LaneMarking& m : world.lanes) {
+    for (size_t d = 0; d < m.dash_corners.size(); ++d) {
+      for (int end = 0; end < 2; ++end) {
+        const int64_t code = 2 * (static_cast<int64_t>(m.instance_id) * 100000 + d) + end;
+        for (int around = 2 * end; around < 2 * end + 2; ++around)
+          add(SemanticClass::kLaneDashed, DashCornerIndex(around), m.dash_corners[d][around],
+              {code, DashCornerIndex(around)});
+        ++entity;
+      }
+    }
+    for (const auto* contour : {&m.left_contour, &m.right_contour}) {
+      if (contour->size() < 9) continue;
+      MapSpline s;
+      s.semantic_class = m.semantic_class;
+      s.paint_left = contour == &m.right_contour;  // contours run along +s; left is +l
+      // C_1 and C_M+2 continue the first and last steps (the curve's end directions).
+      std::vector<Eigen::Vector3d> points;
+      for (size_t i = 0; i < contour->size(); i += 8) points.push_back((*contour)[i]);
+      s.control_points.push_back(2.0 * points[0] - points[1]);
+      s.control_points.insert(s.control_points.end(), points.begin(), points.end());
+      s.control_points.push_back(2.0 * points.back() - points[points.size() - 2]);
+      s.observers = {0};
+      out.map.splines.push_back(s);
+    }
+  }
+  return out;
+}
+
+// Twelve seconds of loc_summer (consumer GPS, another lane and speed than the mapping drive)
+// rendered once, from its third second, when it has the speed to give a heading.
+struct Window {
+  Scenario scenario;
+  World world;
+  testing::SimulatedDataset streams;
+  TruthMap map;
+  std::vector<int64_t> times_ns;
+  std::vector<RenderedFrame> frames;
+};
+
+const Window& TheWindow() {
+  static const Window* window = [] {
+    auto* w = new Window;
+    w->scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
+    w->world = GenerateWorld(w->scenario.world);
+    w->streams = testing::SimulateStreams(w->scenario, "loc_summer");
+    w->map = MapOfTheWorld(w->world, testing::SimulateStreams(w->scenario, "map_summer").dataset);
+    const DriveOptions& drive = *w->scenario.FindDrive("loc_summer");
+    constexpr size_t kFirst = 30, kFrames = 120;
+    std::vector<double> times_s;
+    for (size_t k = kFirst; k < kFirst + kFrames; ++k) {
+      w->times_ns.push_back(w->streams.dataset.frames[k].t_ns);
+      times_s.push_back(SecondsFromNs(w->times_ns.back() - kDriveEpochNs));
+    }
+    const Trajectory trajectory = DriveTrajectory(w->scenario, w->world, drive).value();
+    FrameMaker maker(w->scenario, w->world);
+    maker.StartDrive(drive, trajectory, times_s);
+    for (size_t k = 0; k < kFrames; ++k)
+      w->frames.push_back(maker.Make(times_s[k], w->times_ns[k], kFirst + k));
+    return w;
+  }();
+  return *window;
+}
+
+// Feeds the localizer the streams up to each frame, as RunLocalization does; `detect` gives a
+// frame's detections (index into the window).
+template <typename Detect>
+std::vector<LocalizedFrame> Replay(Localizer* localizer, const Dataset& d, Detect detect,
+                                   size_t first = 0, size_t count = 0) {
+  const Window& w = TheWindow();
+  std::vector<LocalizedFrame> out;
+  const GnssTrack gnss(d);
+  size_t imu = 0, fix = 0;
+  if (count == 0) count = w.frames.size() - first;
+  // A replay goes on where the last stopped; the first starts with 4 s of streams before it.
+  const int64_t after = first == 0 ? w.times_ns[0] - 4000000000LL : w.times_ns[first - 1];
+  for (size_t k = first; k < first + count; ++k) {
+    const int64_t t = w.times_ns[k];
+    for (; imu < d.imu.size() && d.imu[imu].t_ns <= t; ++imu)
+      if (d.imu[imu].t_ns > after) localizer->AddImu(d.imu[imu]);
+    for (; fix < gnss.fixes().size() && gnss.fixes()[fix].t_ns <= t; ++fix)
+      if (gnss.fixes()[fix].t_ns > after) localizer->AddFix(gnss.fixes()[fix]);
+    Result<LocalizedFrame> f = localizer->ProcessFrame(t, detect(k));
+    SEMROAD_CHECK(f.ok()) << f.error().message;
+    out.push_back(f.value());
+  }
+  return out;
+}
+
+FrameDetections Oracle(size_t k) {
+  static const OracleDetector oracle("", OracleOptions{});
+  return oracle.FromLabels(TheWindow().frames[k].labels);
+}
+
+LocalizationRun AsRun(const std::vector<LocalizedFrame>& frames) {
+  LocalizationRun run;
+  run.frames = frames;
+  run.perception_s.assign(frames.size(), 0.0);
+  run.first_fix_ns = frames.front().t_ns;
+  run.drive_seconds = SecondsFromNs(frames.back().t_ns - frames.front().t_ns);
+  return run;
+}
+
+// The report's RMSE recomputed from the TUM file it writes and the dataset's ground truth, with
+// this test's own code.
+void ExpectReportedRmseIsTheTumFile(const Dataset& d, const LocalizationRun& r,
+                                    const LocalizationErrors& e, const std::string& dir) {
+  ASSERT_TRUE(WriteLocalizationReport(d, r, &e, dir).ok());
+  std::map<int64_t, Eigen::Vector3d> truth;
+  for (const GroundTruthState& s : d.ground_truth) truth[s.t_ns] = s.p_world_imu;
+  std::istringstream lines(ReadFile(dir + "/trajectory.tum").value());
+  std::string line;
+  double sum = 0.0;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    double t, x, y, z;
+    std::istringstream(line) >> t >> x >> y >> z;
+    // Seconds in a double: the stamp comes back to within a microsecond of the frame's.
+    const auto it = truth.lower_bound(std::llround(t * 1e9) - 1000);
+    ASSERT_NE(it, truth.end());
+    sum += (Eigen::Vector3d(x, y, z) - it->second).squaredNorm();
+    ++n;
+  }
+  const nlohmann::json stats = nlohmann::json::parse(ReadFile(dir + "/stats.json").value());
+  ASSERT_EQ(stats["error"]["all"]["frames"].get<int>(), n);
+  // The file's positions are rounded to the nanometre: the RMSE agrees to a micrometre.
+  EXPECT_NEAR(stats["error"]["all"]["rmse_m"].get<double>(), std::sqrt(sum / n), 1e-6);
+}
+
+// The localizer on an exact map with the paper's pixel noise: tight within 3 s of its first
+// frame (the issue asks 5 s from the first fix), then within 5 cm RMSE (the issue's oracle
+// target) and never a metre off, most frames tight. The report says so, and a second run
+// gives the same poses to the bit.
+TEST(LocalizationTest, LocksAndTracksWithinCentimetresOfTheTruth) {
+  const Window& w = TheWindow();
+  Localizer localizer(w.map.map, w.streams.dataset);
+  const std::vector<LocalizedFrame> frames = Replay(&localizer, w.streams.dataset, Oracle);
+  const LocalizationErrors e = EvaluateLocalization(w.streams.dataset, AsRun(frames)).value();
+  const std::string dir =
+      ::testing::TempDir() + "/semroad_localization_" + std::to_string(getpid());
+  ExpectReportedRmseIsTheTumFile(w.streams.dataset, AsRun(frames), e, dir);
+  std::filesystem::remove_all(dir);
+  Localizer again(w.map.map, w.streams.dataset);
+  const std::vector<LocalizedFrame> repeated = Replay(&again, w.streams.dataset, Oracle);
+  ASSERT_EQ(repeated.size(), frames.size());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    EXPECT_EQ(repeated[k].state, frames[k].state);
+    EXPECT_TRUE(repeated[k].T_world_imu.matrix() == frames[k].T_world_imu.matrix()) << k;
+  }
+  const int tight = e.by_state[static_cast<int>(LocalizerState::kTightTracking)].frames;
+  printf("first tight lock %.1f s into the window; %d of %zu frames tight; RMSE after it %.3f m "
+         "(max %.3f m), in tight tracking %.3f m; %d false locks\n",
+         e.first_tight_s, tight, frames.size(), e.after_lock.rmse_m, e.after_lock.max_m,
+         e.by_state[3].rmse_m, e.false_locks);
+  EXPECT_LE(e.first_tight_s, 3.0);
+  EXPECT_GE(tight, 0.8 * frames.size());
+  EXPECT_LE(e.after_lock.rmse_m, 0.05);
+  EXPECT_LE(e.after_lock.max_m, 0.25);
+  EXPECT_EQ(e.false_locks, 0);
+}
+
+// In tight tracking every association must be the true entity: the issue asks 99 % against
+// the ground-truth ids. A point association is judged by the detection its pixel came from.
+TEST(LocalizationTest, TightTrackingAssociatesTheTrueEntities) {
+  const Window& w = TheWindow();
+  Localizer localizer(w.map.map, w.streams.dataset);
+  const std::vector<LocalizedFrame> frames = Replay(&localizer, w.streams.dataset, Oracle);
+  int judged = 0, right = 0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (frames[k].state != LocalizerState::kTightTracking) continue;
+    const FrameDetections detections = Oracle(k);
+    const DetectionTruthIds ids = TruthIdsOf(w.frames[k].labels, detections, {});
+    // Where the frame was associated from: the pose the localizer reported, as the camera.
+    const SE3 T_map_cam = frames[k].T_world_imu * Inverse(w.streams.dataset.imu_calibration.T_body_imu) *
+                          w.streams.dataset.camera_calibration.T_body_cam;
+    const MapMatches m = localizer.matcher().Track(detections, T_map_cam, 20.0);
+    for (size_t i = 0; i < m.landmarks.size(); ++i) {
+      const Eigen::Vector2d& px = m.observations.points[i].pixel;
+      int64_t truth = -1;
+      for (size_t o = 0; o < detections.objects.size(); ++o)
+        for (const KeypointDetection& kp : detections.objects[o].keypoints)
+          if (kp.pixel == px) truth = ids.objects[o];
+      for (size_t p = 0; p < detections.corner_pairs.size(); ++p)
+        for (const KeypointDetection& kp : detections.corner_pairs[p].corners)
+          if (kp.pixel == px) truth = ids.corner_pairs[p];
+      if (truth < 0) continue;  // too crowded to judge
+      ++judged;
+      right += w.map.truth[m.landmarks[i]].first == truth;
+    }
+  }
+  printf("%d of %d associations in tight tracking of the true entity\n", right, judged);
+  EXPECT_GT(judged, 500);
+  EXPECT_GE(right, 0.99 * judged);
+}
+
+// Each transition, forced: no fix, no map near the fix, detections gone, a restart.
+TEST(LocalizationTest, StatesChangeForTheirReasons) {
+  const Window& w = TheWindow();
+  const Dataset& d = w.streams.dataset;
+  const auto none = [](size_t) { return FrameDetections{}; };
+  {
+    // Without fixes nothing starts.
+    Dataset no_gnss = d;
+    no_gnss.gnss.clear();
+    Localizer localizer(w.map.map, no_gnss);
+    const auto frames = Replay(&localizer, no_gnss, Oracle, 0, 5);
+    EXPECT_EQ(frames.back().state, LocalizerState::kUninitialized);
+    EXPECT_FALSE(frames.back().has_pose);
+    EXPECT_NE(frames.back().reason.find("waiting for GPS"), std::string::npos);
+  }
+  {
+    // A map of another place, 10 km away: uninitialized, saying why, on a GPS-inertial pose.
+    SemanticMap elsewhere = w.map.map;
+    for (MapObserver& o : elsewhere.observers) o.p_world_cam.x() += 10000.0;
+    for (MapLandmark& l : elsewhere.landmarks) l.p_world.x() += 10000.0;
+    Localizer localizer(elsewhere, d);
+    const auto frames = Replay(&localizer, d, Oracle, 0, 20);
+    EXPECT_EQ(frames.back().state, LocalizerState::kUninitialized);
+    EXPECT_TRUE(frames.back().has_pose);
+    EXPECT_NE(frames.back().reason.find("no map observers within 30 m"), std::string::npos)
+        << frames.back().reason;
+  }
+  Localizer localizer(w.map.map, d);
+  std::vector<LocalizedFrame> frames = Replay(&localizer, d, Oracle, 0, 60);
+  const auto first_of = [&](LocalizerState s) {
+    return std::find_if(frames.begin(), frames.end(),
+                        [&](const LocalizedFrame& f) { return f.state == s; });
+  };
+  // The local search that found the pose names its inliers (entered and left in one frame).
+  ASSERT_NE(first_of(LocalizerState::kLooseTracking), frames.end());
+  EXPECT_NE(first_of(LocalizerState::kLooseTracking)->reason.find("local search: "),
+            std::string::npos);
+  ASSERT_NE(first_of(LocalizerState::kTightTracking), frames.end());
+  EXPECT_NE(first_of(LocalizerState::kTightTracking)->reason.find("stable for"), std::string::npos);
+  EXPECT_EQ(frames.back().state, LocalizerState::kTightTracking);
+  // The camera goes dark: loose after two frames, lost after thirty.
+  frames = Replay(&localizer, d, none, 60, 35);
+  EXPECT_EQ(frames[1].state, LocalizerState::kLooseTracking);
+  EXPECT_NE(frames[1].reason.find("unstable"), std::string::npos);
+  EXPECT_EQ(frames.back().state, LocalizerState::kLocalSearch);
+  EXPECT_TRUE(std::any_of(frames.begin(), frames.end(), [](const LocalizedFrame& f) {
+    return f.reason.find("lost") != std::string::npos;
+  }));
+  // A restart forgets everything; the next frames start from the GPS and lock again.
+  localizer.Restart();
+  frames = Replay(&localizer, d, Oracle, 95, 25);
+  EXPECT_TRUE(frames.front().transition);
+  EXPECT_NE(frames.front().reason.find("started from the GPS"), std::string::npos)
+      << frames.front().reason;
+  EXPECT_EQ(frames.back().state, LocalizerState::kTightTracking);
+}
+
+}  // namespace
+}  // namespace semroad::sim
