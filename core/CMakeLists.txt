@@ -14,6 +14,7 @@ add_library(semroad_core
   eval/map_error_view.cc
   eval/map_eval.cc
   eval/perception_eval.cc
+  eval/run_report.cc
   eval/tracking_eval.cc
   eval/world_surfaces.cc
   geometry/catmull_rom.cc

@@ -2,6 +2,7 @@ add_library(semroad_sim
   assets/scene_assets.cc
   assets/textures.cc
   oracle/oracle_detector.cc
+  oracle/oracle_map.cc
   raycast/labeler.cc
   raycast/label_overlay.cc
   raycast/ray_scene.cc
@@ -54,7 +55,8 @@ endif()
 
 if(SEMROAD_BUILD_BENCHMARKS)
   add_executable(semroad_sim_benchmark
-    render/render_benchmark.cc world/lane_spline_benchmark.cc world/world_benchmark.cc)
+    render/render_benchmark.cc scenario/localization_benchmark.cc world/lane_spline_benchmark.cc
+    world/world_benchmark.cc)
   target_link_libraries(semroad_sim_benchmark PRIVATE semroad_sim benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(semroad_sim_benchmark PRIVATE SEMROAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -16,6 +16,7 @@
 #include "core/common/file_io.h"
 #include "core/eval/localization_eval.h"
 #include "core/eval/perception_eval.h"
+#include "core/eval/run_report.h"
 #include "core/io/dataset.h"
 #include "core/map/map_gltf.h"
 #include "core/map/map_view.h"
@@ -46,8 +47,11 @@ usage:
                                           render one frame at T s into a drive, with its labels
                                           (FRAME_labels.png, FRAME.json); the contact sheet shows
                                           the place under every appearance preset
-  semroad run SCENARIO.yaml --out DIR     the main job (so far: world into DIR/world, datasets
-                                          into DIR/datasets)
+  semroad run SCENARIO.yaml --out DIR     the main job: the world (DIR/world), every drive's
+                                          dataset (DIR/datasets), the map of the mapping drive
+                                          (DIR/map.smap, DIR/mapping/), every localization drive
+                                          localized on it (DIR/localization/<drive>/), and
+                                          DIR/report.md, DIR/results.json
   semroad eval-perception DATASET_DIR [--detector image|oracle] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
@@ -274,6 +278,98 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
   return std::make_unique<semroad::ImageDetector>(dataset.camera_calibration);
 }
 
+// What the main job reports of a map.
+struct MapFigures {
+  size_t bytes = 0, landmarks = 0, splines = 0;
+  double distance_m = 0.0;
+  std::optional<semroad::MapErrors> errors;
+};
+
+// `semroad map` after its options: the map file, and with `report` its report (judged against
+// the world's ground truth in `truth`, if given).
+int MapJob(const std::string& dataset_dir,
+           const std::string& detector,
+           const semroad::MappingOptions& options,
+           const std::string& out,
+           const std::string& report,
+           const std::string& truth_dir,
+           MapFigures* figures) {
+  std::optional<semroad::WorldTruth> truth;
+  if (!truth_dir.empty()) {
+    auto t = semroad::ReadWorldTruth(truth_dir);
+    if (!t.ok()) {
+      std::cerr << "semroad: " << t.error().message << "\n";
+      return 1;
+    }
+    truth = std::move(t.value());
+  }
+  const auto dataset = semroad::ReadDataset(dataset_dir);
+  if (!dataset.ok()) {
+    std::cerr << "semroad: " << dataset.error().message << "\n";
+    return 1;
+  }
+  std::unique_ptr<semroad::Detector> d = MakeDetector(detector, dataset.value());
+  std::cerr << "mapping " << dataset->dir << " with the " << detector << " detector\n";
+  const auto result = semroad::RunMapping(dataset.value(), d.get(), options, std::cerr);
+  if (!result.ok()) {
+    std::cerr << "semroad: " << result.error().message << "\n";
+    return 1;
+  }
+  const semroad::SemanticMap map =
+      semroad::BuildSemanticMap(dataset.value(), result.value(), options.observer_spacing_m);
+  semroad::MapSizes sizes;
+  if (const auto s = semroad::WriteSemanticMap(map, out, &sizes); !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  std::printf(
+      "wrote %s: %zu observers, %zu landmarks, %zu lane splines, %zu bytes (%.1f KB per km of %.0f "
+      "m)\n",
+      out.c_str(), map.observers.size(), map.landmarks.size(), map.splines.size(), sizes.total,
+      sizes.total / 1024.0 / (std::max(result->distance_m, 1.0) / 1000.0), result->distance_m);
+  if (figures != nullptr) {
+    figures->bytes = sizes.total;
+    figures->landmarks = map.landmarks.size();
+    figures->splines = map.splines.size();
+    figures->distance_m = result->distance_m;
+  }
+  if (report.empty()) return 0;
+  std::optional<semroad::MapErrors> errors;
+  std::optional<semroad::PlaneErrors> plane_errors;
+  std::optional<semroad::ReidentificationErrors> reidentification_errors;
+  if (truth) {
+    // What the file holds is judged, at its stored precision.
+    const auto stored = semroad::ReadSemanticMap(out);
+    if (!stored.ok()) {
+      std::cerr << "semroad: " << stored.error().message << "\n";
+      return 1;
+    }
+    errors = semroad::EvaluateMap(stored.value(), *truth);
+    plane_errors = semroad::EvaluatePlanes(dataset.value(), result.value(), *truth);
+    auto merges = semroad::EvaluateReidentification(dataset.value(), result.value());
+    if (!merges.ok()) {
+      std::cerr << "semroad: " << merges.error().message << "\n";
+      return 1;
+    }
+    reidentification_errors = merges.value();
+  }
+  if (figures != nullptr) figures->errors = errors;
+  if (const auto s = semroad::WriteMappingReport(
+          dataset.value(), result.value(), report, &sizes, errors ? &*errors : nullptr,
+          plane_errors ? &*plane_errors : nullptr,
+          reidentification_errors ? &*reidentification_errors : nullptr);
+      !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  const auto summary = semroad::ReadFile(report + "/summary.md");
+  if (summary.ok()) std::cout << summary.value();
+  std::printf("wrote %s/trajectory.tum, landmarks.csv, report.json, summary.md%s\n", report.c_str(),
+              errors ? ", errors.png" : "");
+  return 0;
+}
+
+
 int Map(int argc, char** argv) {
   const auto args =
       ParseArgs(argc, argv, 2,
@@ -312,75 +408,67 @@ int Map(int argc, char** argv) {
     return 2;
   }
   options.threads = static_cast<int>(*threads);
-  std::optional<semroad::WorldTruth> truth;
-  if (args->options.count("truth")) {
-    auto t = semroad::ReadWorldTruth(args->options.at("truth"));
-    if (!t.ok()) {
-      std::cerr << "semroad: " << t.error().message << "\n";
-      return 1;
-    }
-    truth = std::move(t.value());
-  }
   const std::optional<std::string> detector = DetectorName(*args);
   if (!detector) return 2;
-  const auto dataset = semroad::ReadDataset(args->positional[0]);
+  return MapJob(args->positional[0], *detector, options, args->options.at("out"),
+                args->options.count("report") ? args->options.at("report") : "",
+                args->options.count("truth") ? args->options.at("truth") : "", nullptr);
+}
+
+// What the main job reports of a localization drive.
+struct LocalizeFigures {
+  semroad::LocalizationRun run;
+  std::optional<semroad::LocalizationErrors> errors;
+};
+
+// `semroad localize` after its options.
+int LocalizeJob(const std::string& dataset_dir,
+                const std::string& map_path,
+                const std::string& detector,
+                const semroad::LocalizationRunOptions& options,
+                const std::string& out,
+                LocalizeFigures* figures) {
+  const auto map = semroad::ReadSemanticMap(map_path);
+  if (!map.ok()) {
+    std::cerr << "semroad: " << map.error().message << "\n";
+    return 1;
+  }
+  const auto dataset = semroad::ReadDataset(dataset_dir);
   if (!dataset.ok()) {
     std::cerr << "semroad: " << dataset.error().message << "\n";
     return 1;
   }
-  std::unique_ptr<semroad::Detector> d = MakeDetector(*detector, dataset.value());
-  std::cerr << "mapping " << dataset->dir << " with the " << *detector << " detector\n";
-  const auto result = semroad::RunMapping(dataset.value(), d.get(), options, std::cerr);
-  if (!result.ok()) {
-    std::cerr << "semroad: " << result.error().message << "\n";
+  std::unique_ptr<semroad::Detector> d = MakeDetector(detector, dataset.value());
+  std::cerr << "localizing " << dataset->dir << " on " << map_path << " with the " << detector
+            << " detector\n";
+  auto run = semroad::RunLocalization(dataset.value(), map.value(), d.get(), options, std::cerr);
+  if (!run.ok()) {
+    std::cerr << "semroad: " << run.error().message << "\n";
     return 1;
   }
-  const semroad::SemanticMap map =
-      semroad::BuildSemanticMap(dataset.value(), result.value(), options.observer_spacing_m);
-  semroad::MapSizes sizes;
-  const std::string out = args->options.at("out");
-  if (const auto s = semroad::WriteSemanticMap(map, out, &sizes); !s.ok()) {
-    std::cerr << "semroad: " << s.error().message << "\n";
-    return 1;
-  }
-  std::printf(
-      "wrote %s: %zu observers, %zu landmarks, %zu lane splines, %zu bytes (%.1f KB per km of %.0f "
-      "m)\n",
-      out.c_str(), map.observers.size(), map.landmarks.size(), map.splines.size(), sizes.total,
-      sizes.total / 1024.0 / (std::max(result->distance_m, 1.0) / 1000.0), result->distance_m);
-  if (!args->options.count("report")) return 0;
-  const std::string report = args->options.at("report");
-  std::optional<semroad::MapErrors> errors;
-  std::optional<semroad::PlaneErrors> plane_errors;
-  std::optional<semroad::ReidentificationErrors> reidentification_errors;
-  if (truth) {
-    // What the file holds is judged, at its stored precision.
-    const auto stored = semroad::ReadSemanticMap(out);
-    if (!stored.ok()) {
-      std::cerr << "semroad: " << stored.error().message << "\n";
+  std::optional<semroad::LocalizationErrors> errors;
+  if (!dataset->ground_truth.empty()) {
+    auto e = semroad::EvaluateLocalization(dataset.value(), run.value());
+    if (!e.ok()) {
+      std::cerr << "semroad: " << e.error().message << "\n";
       return 1;
     }
-    errors = semroad::EvaluateMap(stored.value(), *truth);
-    plane_errors = semroad::EvaluatePlanes(dataset.value(), result.value(), *truth);
-    auto merges = semroad::EvaluateReidentification(dataset.value(), result.value());
-    if (!merges.ok()) {
-      std::cerr << "semroad: " << merges.error().message << "\n";
-      return 1;
-    }
-    reidentification_errors = merges.value();
+    errors = std::move(e.value());
   }
-  if (const auto s = semroad::WriteMappingReport(
-          dataset.value(), result.value(), report, &sizes, errors ? &*errors : nullptr,
-          plane_errors ? &*plane_errors : nullptr,
-          reidentification_errors ? &*reidentification_errors : nullptr);
+  if (const auto s = semroad::WriteLocalizationReport(dataset.value(), run.value(),
+                                                      errors ? &*errors : nullptr, out);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;
   }
-  const auto summary = semroad::ReadFile(report + "/summary.md");
+  const auto summary = semroad::ReadFile(out + "/summary.md");
   if (summary.ok()) std::cout << summary.value();
-  std::printf("wrote %s/trajectory.tum, landmarks.csv, report.json, summary.md%s\n", report.c_str(),
-              errors ? ", errors.png" : "");
+  std::printf("wrote %s/trajectory.tum, states.csv, stats.json, summary.md%s\n", out.c_str(),
+              errors ? ", timeline.png, errors.png" : "");
+  if (figures != nullptr) {
+    figures->run = std::move(run.value());
+    figures->errors = std::move(errors);
+  }
   return 0;
 }
 
@@ -403,46 +491,8 @@ int Localize(int argc, char** argv) {
   }
   const std::optional<std::string> detector = DetectorName(*args);
   if (!detector) return 2;
-  const auto map = semroad::ReadSemanticMap(args->options.at("map"));
-  if (!map.ok()) {
-    std::cerr << "semroad: " << map.error().message << "\n";
-    return 1;
-  }
-  const auto dataset = semroad::ReadDataset(args->positional[0]);
-  if (!dataset.ok()) {
-    std::cerr << "semroad: " << dataset.error().message << "\n";
-    return 1;
-  }
-  std::unique_ptr<semroad::Detector> d = MakeDetector(*detector, dataset.value());
-  std::cerr << "localizing " << dataset->dir << " on " << args->options.at("map") << " with the "
-            << *detector << " detector\n";
-  const auto run =
-      semroad::RunLocalization(dataset.value(), map.value(), d.get(), options, std::cerr);
-  if (!run.ok()) {
-    std::cerr << "semroad: " << run.error().message << "\n";
-    return 1;
-  }
-  std::optional<semroad::LocalizationErrors> errors;
-  if (!dataset->ground_truth.empty()) {
-    auto e = semroad::EvaluateLocalization(dataset.value(), run.value());
-    if (!e.ok()) {
-      std::cerr << "semroad: " << e.error().message << "\n";
-      return 1;
-    }
-    errors = std::move(e.value());
-  }
-  const std::string out = args->options.at("out");
-  if (const auto s = semroad::WriteLocalizationReport(dataset.value(), run.value(),
-                                                      errors ? &*errors : nullptr, out);
-      !s.ok()) {
-    std::cerr << "semroad: " << s.error().message << "\n";
-    return 1;
-  }
-  const auto summary = semroad::ReadFile(out + "/summary.md");
-  if (summary.ok()) std::cout << summary.value();
-  std::printf("wrote %s/trajectory.tum, states.csv, stats.json, summary.md%s\n", out.c_str(),
-              errors ? ", timeline.png, errors.png" : "");
-  return 0;
+  return LocalizeJob(args->positional[0], args->options.at("map"), *detector, options,
+                     args->options.at("out"), nullptr);
 }
 
 int View(int argc, char** argv) {
@@ -521,6 +571,51 @@ int Scenes(int argc, char** argv) {
   return 0;
 }
 
+// The rest of `semroad run` once the world and the datasets are written: the scenario's first
+// mapping drive mapped (OUT/map.smap, OUT/mapping/), every localization drive localized on that
+// map (OUT/localization/<drive>/), and the report of them all (OUT/report.md, results.json).
+int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& out) {
+  const auto mapping =
+      std::find_if(scenario.drives.begin(), scenario.drives.end(), [](const auto& d) {
+        return d.role == semroad::sim::DriveRole::kMapping;
+      });
+  if (mapping == scenario.drives.end()) {
+    std::cerr << "semroad: scenario " << scenario.name << " has no mapping drive to map\n";
+    return 1;
+  }
+  const std::string map_path = out + "/map.smap";
+  std::cerr << "[map] " << mapping->name << "\n";
+  MapFigures map;
+  if (int c = MapJob(out + "/datasets/" + mapping->name, "image", semroad::MappingOptions{},
+                     map_path, out + "/mapping", out + "/world/ground_truth", &map);
+      c != 0)
+    return c;
+  std::vector<semroad::RunDriveEntry> drives;
+  int k = 0, n = 0;
+  for (const auto& d : scenario.drives) n += d.role == semroad::sim::DriveRole::kLocalization;
+  for (const auto& d : scenario.drives) {
+    if (d.role != semroad::sim::DriveRole::kLocalization) continue;
+    std::cerr << "[localize " << ++k << "/" << n << "] " << d.name << "\n";
+    LocalizeFigures figures;
+    if (int c = LocalizeJob(out + "/datasets/" + d.name, map_path, "image",
+                            semroad::LocalizationRunOptions{}, out + "/localization/" + d.name,
+                            &figures);
+        c != 0)
+      return c;
+    drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
+  }
+  const semroad::RunMapEntry entry{mapping->name, map.bytes, map.landmarks, map.splines,
+                                   map.distance_m, map.errors};
+  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, out); !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  const auto report = semroad::ReadFile(out + "/report.md");
+  if (report.ok()) std::cout << report.value();
+  std::printf("wrote %s/report.md and results.json\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -580,7 +675,8 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (int c = WorldJob(a->scenario, world, a->out + "/world"); c != 0) return c;
-      return SimulateJob(a->scenario, world, a->out + "/datasets", *simulate);
+      if (int c = SimulateJob(a->scenario, world, a->out + "/datasets", *simulate); c != 0) return c;
+      return MapAndLocalize(a->scenario, a->out);
     }
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);

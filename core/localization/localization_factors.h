@@ -10,7 +10,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <limits>
+#include <vector>
 
 #include "core/geometry/catmull_rom.h"
 #include "core/geometry/pinhole_camera.h"
@@ -50,49 +53,111 @@ class MapPointFactor {
   PinholeRadtanCamera camera_;
 };
 
-/// Eq. 6 against a map spline: r = (p - pi(T_map_cam^-1 C_b(t))) / sigma, with the association
-/// t a block of its own (bounded to the segment by the caller) and the segment's four control
-/// points constants. Parameter blocks: q_map_cam (4), p_map_cam (3), t (1).
+/// Eq. 6 against a map spline with the association t eliminated (variable projection: the map
+/// is fixed, so t is the minimizer of the pixel distance at each evaluation), as the distance
+/// from the pixel to the projected curve across it,
+///   r = n^T (p - pi(T_map_cam^-1 C_b(t*))) / sigma,
+/// n the image normal of the curve at t*, t* found over a few segments around the association
+/// (coarse samples, then Gauss-Newton on the scalar). The along-curve part of the offset, which
+/// t absorbs, is no information about the pose; at t* the residual's pose derivative is the
+/// joint problem's. A window then holds no association blocks.
+/// Parameter blocks: q_map_cam (4), p_map_cam (3).
 class MapSplineFactor {
  public:
-  MapSplineFactor(const std::array<Eigen::Vector3d, 4>& control,
-                  int segment,
+  /// `control`: the control points C_k-1 .. C_k+n+1 of n consecutive segments.
+  MapSplineFactor(std::vector<Eigen::Vector3d> control,
                   double tension,
                   const Eigen::Vector2d& pixel,
                   double sigma_px,
                   const PinholeRadtanCamera& camera)
-      : control_(control),
-        segment_(segment),
+      : control_(std::move(control)),
         tension_(tension),
         pixel_(pixel),
         sqrt_info_(1.0 / sigma_px),
         camera_(camera) {}
 
   template <typename T>
-  bool operator()(const T* q_map_cam, const T* p_map_cam, const T* t, T* residual) const {
+  bool operator()(const T* q_map_cam, const T* p_map_cam, T* residual) const {
+    double q[4], p[3];
+    for (int i = 0; i < 4; ++i) q[i] = Scalar(q_map_cam[i]);
+    for (int i = 0; i < 3; ++i) p[i] = Scalar(p_map_cam[i]);
+    double t = 0.0;
+    Eigen::Vector2d normal;
+    if (!Closest(q, p, &t, &normal)) return false;
+    const int k = std::min(static_cast<int>(t), Segments() - 1);
     std::array<Eigen::Matrix<T, 3, 1>, 4> c;
-    for (int i = 0; i < 4; ++i) c[i] = control_[i].cast<T>();
-    const Eigen::Matrix<T, 3, 1> on_curve = CatmullRomPoint(
-        c[0].data(), c[1].data(), c[2].data(), c[3].data(), T(t[0] - double(segment_)), tension_);
-    const Eigen::Map<const Eigen::Quaternion<T>> q(q_map_cam);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_map_cam);
-    return ReprojectionResidual(camera_, Eigen::Matrix<T, 3, 1>(q.conjugate() * (on_curve - p)),
-                                pixel_, sqrt_info_, residual);
+    for (int i = 0; i < 4; ++i) c[i] = control_[k + i].template cast<T>();
+    const Eigen::Matrix<T, 3, 1> on_curve =
+        CatmullRomPoint(c[0].data(), c[1].data(), c[2].data(), c[3].data(), T(t - k), tension_);
+    const Eigen::Map<const Eigen::Quaternion<T>> qq(q_map_cam);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> pp(p_map_cam);
+    T r[2];
+    if (!ReprojectionResidual(camera_, Eigen::Matrix<T, 3, 1>(qq.conjugate() * (on_curve - pp)),
+                              pixel_, sqrt_info_, r))
+      return false;
+    residual[0] = normal.x() * r[0] + normal.y() * r[1];
+    return true;
   }
 
-  static ceres::CostFunction* Create(const std::array<Eigen::Vector3d, 4>& control,
-                                     int segment,
+  static ceres::CostFunction* Create(std::vector<Eigen::Vector3d> control,
                                      double tension,
                                      const Eigen::Vector2d& pixel,
                                      double sigma_px,
                                      const PinholeRadtanCamera& camera) {
-    return new ceres::AutoDiffCostFunction<MapSplineFactor, 2, 4, 3, 1>(
-        new MapSplineFactor(control, segment, tension, pixel, sigma_px, camera));
+    return new ceres::AutoDiffCostFunction<MapSplineFactor, 1, 4, 3>(
+        new MapSplineFactor(std::move(control), tension, pixel, sigma_px, camera));
   }
 
  private:
-  std::array<Eigen::Vector3d, 4> control_;
-  int segment_;
+  static double Scalar(double v) { return v; }
+  template <typename J>
+  static double Scalar(const J& j) {
+    return j.a;
+  }
+  int Segments() const { return static_cast<int>(control_.size()) - 3; }
+
+  // The pixel of the curve at t in [0, Segments()] (segment floor(t)); false behind the camera.
+  bool PixelAt(const Eigen::Quaterniond& R, const Eigen::Vector3d& p, double t,
+               Eigen::Vector2d* px) const {
+    const int k = std::clamp(static_cast<int>(t), 0, Segments() - 1);
+    const Eigen::Vector3d c = CatmullRomPoint(control_[k].data(), control_[k + 1].data(),
+                                              control_[k + 2].data(), control_[k + 3].data(),
+                                              t - k, tension_);
+    return ProjectRadtan(camera_, Eigen::Vector3d(R.conjugate() * (c - p)), px);
+  }
+
+  // t* nearest the pixel in the image: the best of 8 samples per segment, then Gauss-Newton on
+  // the squared distance within the segments; and the curve's unit normal in the image there.
+  bool Closest(const double* q, const double* p_cam, double* t, Eigen::Vector2d* normal) const {
+    const Eigen::Quaterniond R = Eigen::Map<const Eigen::Quaterniond>(q);
+    const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(p_cam);
+    const double t_max = Segments();
+    double best_t = -1.0, best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 8 * Segments(); ++i) {
+      Eigen::Vector2d px;
+      if (PixelAt(R, p, i / 8.0, &px) && (px - pixel_).squaredNorm() < best) {
+        best = (px - pixel_).squaredNorm();
+        best_t = i / 8.0;
+      }
+    }
+    if (best_t < 0.0) return false;
+    constexpr double kH = 1e-4;
+    Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();
+    for (int iteration = 0; iteration < 5; ++iteration) {
+      Eigen::Vector2d a, b, m;
+      const double t0 = std::max(best_t - kH, 0.0), t1 = std::min(best_t + kH, t_max);
+      if (!PixelAt(R, p, t0, &a) || !PixelAt(R, p, t1, &b) || !PixelAt(R, p, best_t, &m)) break;
+      const Eigen::Vector2d d = (b - a) / (t1 - t0);
+      if (d.squaredNorm() < 1e-12) break;
+      tangent = d;
+      best_t = std::clamp(best_t + d.dot(pixel_ - m) / d.squaredNorm(), 0.0, t_max);
+    }
+    *t = best_t;
+    *normal = Eigen::Vector2d(-tangent.y(), tangent.x()).normalized();
+    return true;
+  }
+
+  std::vector<Eigen::Vector3d> control_;
   double tension_;
   Eigen::Vector2d pixel_;
   double sqrt_info_;

@@ -266,7 +266,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       if (n >= options_.min_stable_associations) {
         unstable_run_ = 0;
         ++stable_run_;
-        if (!tight && stable_run_ >= options_.frames_to_tighten) {
+        if (!tight && stable_run_ >= options_.frames_to_tighten &&
+            last_correction_m_ < options_.settled_m) {
           SetState(LocalizerState::kTightTracking,
                    "stable for " + std::to_string(options_.frames_to_tighten) + " frames (" +
                        count + ")",
@@ -294,7 +295,9 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     }
   }
   const Result<WindowUpdate> update =
-      window_.AddFrame(t_ns, imu_, fixes, matches.observations);
+      window_.AddFrame(t_ns, imu_, fixes,
+                       IsTracking(state_) ? options_.tracking_sigma_m : options_.off_map_sigma_m,
+                       matches.observations);
   if (!update.ok())
     return Error{"frame at " + std::to_string(t_ns) + " ns: " + update.error().message};
   out.optimization_s = update->seconds;
@@ -307,6 +310,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   out.ambiguous = matches.ambiguous;
   if (IsTracking(state_)) last_tracked_ns_ = t_ns;
   const WindowEstimate now = window_.Newest();
+  last_correction_m_ = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
   out.has_pose = true;
   out.T_world_imu = now.T_map_cam * T_cam_imu_;
   return out;

@@ -44,7 +44,10 @@ struct LocalizerOptions {
   double tight_gate_px = 20.0;  // the paper's sigma2 for deep keypoints
   double loose_gate_px = 30.0;
   int min_stable_associations = 5;  // "stable with > 4 associations"
-  int frames_to_tighten = 3;        // stable frames in loose tracking before tight
+  int frames_to_tighten = 3;        // stable frames in loose tracking before tight...
+  // ...the last of which the window moved by less than this from its IMU prediction: a pose
+  // still converging onto the map (a local search's from far points) is not tight yet.
+  double settled_m = 0.2;
   int frames_to_loosen = 2;         // unstable frames in tight tracking before loose
   // Unstable frames before tracking counts as lost: the IMU carries the pose within the loose
   // gate for seconds, and the image detector's recall leaves stretches of few associations.
@@ -60,6 +63,9 @@ struct LocalizerOptions {
   double map_heading_max_rad = 0.785;
   double gps_start_max_s = 3.0;
   double max_fix_age_s = 2.0;  // a fix older than this selects no observers
+  // The pose's spread per axis, for the GPS gate: on the map, centimetres to decimetres; off
+  // it, the GPS-inertial pose is as good as the consumer fixes that made it.
+  double tracking_sigma_m = 0.3, off_map_sigma_m = 3.0;
   double max_fix_lag_s = 0.5;  // fixes older than this at a frame (a camera dropout) are dropped
   // Off the map, the GPS is all there is: refused this long, it is believed again.
   double gps_restart_after_gated_s = 5.0;
@@ -122,6 +128,7 @@ class Localizer {
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
   int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
+  double last_correction_m_ = 0.0;  // how far the last update moved the pose from its prediction
 };
 
 }  // namespace semroad

@@ -30,6 +30,8 @@ struct ProjectedCurve {
 };
 
 ProjectedCurve Project(const CatmullRomSpline& spline,
+                       int first_segment,
+                       int last_segment,
                        const SE3& T_cam_map,
                        const PinholeRadtanCamera& camera,
                        double step_m,
@@ -37,11 +39,12 @@ ProjectedCurve Project(const CatmullRomSpline& spline,
                        double max_range_m) {
   ProjectedCurve out;
   bool gap = true;
-  for (int k = spline.first_segment(); k <= spline.last_segment(); ++k) {
+  for (int k = first_segment; k <= last_segment; ++k) {
     const double length = (spline.Position(k + 1.0) - spline.Position(k)).norm();
     const int n = std::max(2, static_cast<int>(std::ceil(length / step_m)));
     for (int i = 0; i < n || (k == spline.last_segment() && i == n); ++i) {
       const double t = k + static_cast<double>(i) / n;
+      if (t > spline.t_max()) break;
       const Eigen::Vector3d p_cam = T_cam_map * spline.Position(t);
       const std::optional<Eigen::Vector2d> px =
           p_cam.z() < max_range_m ? camera.Project(p_cam, nullptr, min_depth_m) : std::nullopt;
@@ -135,9 +138,15 @@ MapMatcher::MapMatcher(SemanticMap map,
   std::vector<Eigen::Vector2d> samples;
   for (size_t i = 0; i < map_.splines.size(); ++i) {
     splines_.emplace_back(map_.splines[i].control_points, map_.splines[i].tension);
-    for (const Eigen::Vector3d& p : splines_.back().Sample(kSplineIndexStepM)) {
-      samples.push_back(p.head<2>());
-      spline_of_sample_.push_back(static_cast<int>(i));
+    const CatmullRomSpline& spline = splines_.back();
+    for (int k = spline.first_segment(); k <= spline.last_segment(); ++k) {
+      const double length = (spline.Position(k + 1.0) - spline.Position(k)).norm();
+      const int n = std::max(1, static_cast<int>(std::ceil(length / kSplineIndexStepM)));
+      for (int j = 0; j < n; ++j) {
+        samples.push_back(spline.Position(k + static_cast<double>(j) / n).head<2>());
+        spline_of_sample_.push_back(static_cast<int>(i));
+        segment_of_sample_.push_back(k);
+      }
     }
   }
   spline_grid_ = PointGrid2d(std::move(samples), options.max_range_m);
@@ -386,18 +395,24 @@ void MapMatcher::TrackLanes(const FrameDetections& detections,
                             MapMatches* out) const {
   if (detections.lanes.empty()) return;
   const SE3 T_cam_map = Inverse(T_map_cam);
-  std::set<int> near;
-  for (int i : spline_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m))
-    near.insert(spline_of_sample_[i]);
+  // The near part of each spline: the segments with an indexed point in range.
+  std::map<int, std::pair<int, int>> near;
+  for (int i : spline_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m)) {
+    const auto [it, inserted] = near.try_emplace(spline_of_sample_[i], segment_of_sample_[i],
+                                                 segment_of_sample_[i]);
+    it->second.first = std::min(it->second.first, segment_of_sample_[i]);
+    it->second.second = std::max(it->second.second, segment_of_sample_[i]);
+  }
   struct Candidate {
     int spline;
     ProjectedCurve curve;
     bool paint_right_in_image;
   };
   std::vector<Candidate> candidates;
-  for (int b : near) {
-    ProjectedCurve curve = Project(splines_[b], T_cam_map, camera_, options_.lane_step_m,
-                                   options_.min_depth_m, options_.max_range_m);
+  for (const auto& [b, segments] : near) {
+    ProjectedCurve curve = Project(splines_[b], segments.first, segments.second, T_cam_map,
+                                   camera_, options_.lane_step_m, options_.min_depth_m,
+                                   options_.max_range_m);
     if (curve.t.size() < 2) continue;
     // Which side of the curve its paint lies on in the image: a point beside the curve's middle
     // visible point, on the paint's side, projected.
@@ -448,10 +463,12 @@ void MapMatcher::TrackLanes(const FrameDetections& detections,
       const int segment = std::clamp(static_cast<int>(std::floor(t)), spline.first_segment(),
                                      spline.last_segment());
       MapSplineObservation o;
-      for (int k = 0; k < 4; ++k) o.control[k] = s.control_points[segment - 2 + k];
-      o.segment = segment;
+      // The association's segment and one each side: t* may move across a boundary.
+      const int first = std::max(spline.first_segment(), segment - 1);
+      const int last = std::min(spline.last_segment(), segment + 1);
+      o.control.assign(s.control_points.begin() + (first - 2),
+                       s.control_points.begin() + (last + 2));
       o.tension = s.tension;
-      o.t = std::clamp(t, static_cast<double>(segment), segment + 1.0);
       o.pixel = samples[i];
       o.sigma_px = lanes[r].sigma_px;
       out->observations.spline_samples.push_back(o);

@@ -107,7 +107,7 @@ class MapMatcher {
   ObserverIndex observers_;
   PointGrid2d landmark_grid_;
   std::vector<CatmullRomSpline> splines_;
-  std::vector<int> spline_of_sample_;  // the spline of each point of spline_grid_
+  std::vector<int> spline_of_sample_, segment_of_sample_;  // of each point of spline_grid_
   PointGrid2d spline_grid_;
   std::vector<std::vector<int>> landmarks_of_observer_;
 };

@@ -27,10 +27,10 @@ std::string SlidingWindowOptions::Check() const {
   if (!(gps_white_sigma_m >= 0.0)) return "gps_white_sigma_m must be >= 0";
   if (!(max_chain_gap_s > 0.0)) return "max_chain_gap_s must be > 0";
   if (!(gps_gate_chi2 > 0.0)) return "gps_gate_chi2 must be > 0";
-  if (!(prediction_sigma_m >= 0.0)) return "prediction_sigma_m must be >= 0";
   if (!(georeference_sigma_m > 0.0 && georeference_sigma_rad > 0.0))
     return "georeference sigmas must be > 0";
   if (!(visual_loss_scale > 0.0)) return "visual_loss_scale must be > 0";
+  if (!(outlier_sigma > 0.0)) return "outlier_sigma must be > 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   return "";
 }
@@ -140,12 +140,15 @@ Eigen::Vector3d SlidingWindow::AntennaInWorld(const State& s) const {
   return semroad::AntennaInWorld(q_world_map_, p_world_map_, s.q, s.p, p_cam_antenna_);
 }
 
-void SlidingWindow::AddGps(const EnuFix& fix, State* state, WindowUpdate* update) {
+void SlidingWindow::AddGps(const EnuFix& fix,
+                           State* state,
+                           double prediction_sigma_m,
+                           WindowUpdate* update) {
   const Eigen::Vector3d e_b = AntennaInWorld(*state) - fix.p_world;
   const Eigen::Matrix3d white =
       Eigen::Matrix3d::Identity() * options_.gps_white_sigma_m * options_.gps_white_sigma_m;
   const Eigen::Matrix3d spread =
-      Eigen::Matrix3d::Identity() * options_.prediction_sigma_m * options_.prediction_sigma_m;
+      Eigen::Matrix3d::Identity() * prediction_sigma_m * prediction_sigma_m;
   const bool in_window =
       chain_ && std::any_of(states_.begin(), states_.end(),
                             [&](const auto& s) { return s.get() == chain_->state; });
@@ -186,6 +189,7 @@ void SlidingWindow::AddGps(const EnuFix& fix, State* state, WindowUpdate* update
 Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
                                              const std::vector<ImuMeasurement>& imu,
                                              const std::vector<EnuFix>& fixes,
+                                             double prediction_sigma_m,
                                              const FrameObservations& observations) {
   SEMROAD_CHECK(initialized()) << "AddFrame before Reset";
   const auto start = std::chrono::steady_clock::now();
@@ -216,8 +220,9 @@ Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
   for (EnuFix fix : fixes) {
     // Carried to the state's time along the predicted velocity (the antenna's, to a few mm).
     fix.p_world += v_world * SecondsFromNs(t_ns - fix.t_ns);
-    AddGps(fix, s, &update);
+    AddGps(fix, s, prediction_sigma_m, &update);
   }
+  const size_t first_new = factors_.size();
   for (const MapPointObservation& o : observations.points) {
     factors_.push_back({std::shared_ptr<ceres::CostFunction>(
                             MapPointFactor::Create(o.p_map, o.pixel, o.sigma_px, camera_)),
@@ -225,17 +230,29 @@ Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
                         {s->q, s->p}});
   }
   for (const MapSplineObservation& o : observations.spline_samples) {
-    Factor f{std::shared_ptr<ceres::CostFunction>(MapSplineFactor::Create(
-                 o.control, o.segment, o.tension, o.pixel, o.sigma_px, camera_)),
-             true,
-             {s->q, s->p}};
-    f.t = std::make_shared<double>(o.t);
-    f.blocks.push_back(f.t.get());
-    f.t_lower = o.segment;
-    f.t_upper = o.segment + 1.0;
-    factors_.push_back(std::move(f));
+    factors_.push_back({std::shared_ptr<ceres::CostFunction>(MapSplineFactor::Create(
+                            o.control, o.tension, o.pixel, o.sigma_px, camera_)),
+                        true,
+                        {s->q, s->p}});
   }
   if (const Status solved = Solve(&update); !solved.ok()) return solved.error();
+  // The frame's own map observations judged at the solution.
+  const size_t before = factors_.size();
+  factors_.erase(std::remove_if(factors_.begin() + first_new, factors_.end(),
+                                [&](const Factor& f) {
+                                  if (!f.robust) return false;
+                                  std::vector<double> r(f.cost->num_residuals());
+                                  std::vector<const double*> values(f.blocks.begin(),
+                                                                    f.blocks.end());
+                                  return !f.cost->Evaluate(values.data(), r.data(), nullptr) ||
+                                         Eigen::Map<Eigen::VectorXd>(r.data(), r.size()).norm() >
+                                             options_.outlier_sigma;
+                                }),
+                 factors_.end());
+  update.outliers = static_cast<int>(before - factors_.size());
+  if (update.outliers > 0) {
+    if (const Status solved = Solve(&update); !solved.ok()) return solved.error();
+  }
   if (static_cast<int>(states_.size()) > options_.size) MarginalizeOldest();
   update.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -264,11 +281,6 @@ Status SlidingWindow::Solve(WindowUpdate* update) {
   for (const auto& s : states_)
     if (problem.HasParameterBlock(s->q)) problem.SetManifold(s->q, quaternion_.get());
   problem.SetManifold(q_world_map_, quaternion_.get());
-  for (const Factor& f : factors_) {
-    if (!f.t) continue;
-    problem.SetParameterLowerBound(f.t.get(), 0, f.t_lower);
-    problem.SetParameterUpperBound(f.t.get(), 0, f.t_upper);
-  }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
   options.max_num_iterations = options_.max_iterations;
@@ -299,7 +311,6 @@ void SlidingWindow::MarginalizeOldest() {
       kept.push_back(std::move(f));
       continue;
     }
-    if (f.t) leaving.insert(f.t.get());
     inputs.push_back({f.cost.get(), f.robust ? loss_.get() : nullptr, f.blocks});
   }
   std::vector<std::shared_ptr<MarginalizationPrior>> kept_priors;
@@ -325,9 +336,6 @@ void SlidingWindow::MarginalizeOldest() {
   manifolds[q_world_map_] = quaternion_.get();
   sizes[q_world_map_] = 4;
   sizes[p_world_map_] = 3;
-  for (const LinearizedFactorInput& in : inputs)
-    for (double* b : in.blocks)
-      if (sizes.count(b) == 0) sizes[b] = 1;  // spline associations
   std::shared_ptr<MarginalizationPrior> prior = Marginalize(inputs, leaving, manifolds, sizes);
   // The factors linearized into the prior are released only now: their costs were in use.
   factors_ = std::move(kept);

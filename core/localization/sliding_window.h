@@ -42,7 +42,6 @@ struct SlidingWindowOptions {
   // The gate: a fix whose innovation's squared Mahalanobis distance exceeds this is left out
   // (16.27: 99.9 % of a 3-dof chi-square), with the prediction's own spread added.
   double gps_gate_chi2 = 16.27;
-  double prediction_sigma_m = 0.3;
   // T_M's prior: the map is georeferenced by its mapping drive's RTK (centimetres); this
   // leaves room for a map made with a poorer receiver.
   double georeference_sigma_m = 0.1;
@@ -52,6 +51,9 @@ struct SlidingWindowOptions {
   // the pose trail the map by 0.46 m along the road for seconds, 10 kept it to 0.07 m RMSE, 30
   // let wrong associations in (9 m).
   double visual_loss_scale = 10.0;
+  // After the solve, a new map observation this many sigma off is a wrong association (a lane
+  // contour taken for its neighbour): it leaves the window, which is solved again.
+  double outlier_sigma = 5.0;
   int max_iterations = 6;
   std::string Check() const;
 };
@@ -63,10 +65,9 @@ struct MapPointObservation {
   double sigma_px = 1.0;
 };
 struct MapSplineObservation {
-  std::array<Eigen::Vector3d, 4> control;  // the segment's C_k-1 .. C_k+2
-  int segment = 2;
+  // The control points of the few segments around the association (MapSplineFactor).
+  std::vector<Eigen::Vector3d> control;
   double tension = 0.5;
-  double t = 2.0;  // initial association, within [segment, segment + 1]
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   double sigma_px = 0.5;
 };
@@ -85,6 +86,7 @@ struct WindowEstimate {
 
 struct WindowUpdate {
   int gps_used = 0, gps_gated = 0;
+  int outliers = 0;  // map observations of the frame dropped after the first solve
   int iterations = 0;
   double seconds = 0.0;  // wall time of the solve and marginalization
 };
@@ -111,11 +113,13 @@ class SlidingWindow {
   Result<WindowEstimate> Predict(const std::vector<ImuMeasurement>& imu, int64_t t_ns) const;
 
   /// Appends the state at t_ns (the frame's), with its IMU factor, the GPS fixes taken since the
-  /// newest state (each carried to t_ns by the predicted velocity), and the frame's map
-  /// observations; solves; marginalizes the oldest state if the window is full.
+  /// newest state (each carried to t_ns by the predicted velocity, gated with the prediction's
+  /// spread `prediction_sigma_m` per axis), and the frame's map observations; solves;
+  /// marginalizes the oldest state if the window is full.
   Result<WindowUpdate> AddFrame(int64_t t_ns,
                                 const std::vector<ImuMeasurement>& imu,
                                 const std::vector<EnuFix>& fixes,
+                                double prediction_sigma_m,
                                 const FrameObservations& observations);
 
   WindowEstimate Newest() const;
@@ -134,8 +138,6 @@ class SlidingWindow {
     std::shared_ptr<ceres::CostFunction> cost;
     bool robust = false;
     std::vector<double*> blocks;
-    std::shared_ptr<double> t;  // the association block of a spline observation
-    double t_lower = 0.0, t_upper = 0.0;
   };
   struct ChainLink {  // the last accepted fix
     int64_t t_ns = 0;
@@ -144,7 +146,7 @@ class SlidingWindow {
   };
 
   Eigen::Vector3d AntennaInWorld(const State& s) const;
-  void AddGps(const EnuFix& fix, State* state, WindowUpdate* update);
+  void AddGps(const EnuFix& fix, State* state, double prediction_sigma_m, WindowUpdate* update);
   Status Solve(WindowUpdate* update);
   void MarginalizeOldest();
 

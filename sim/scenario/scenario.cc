@@ -294,9 +294,12 @@ void ReadRig(MapReader m, Scenario* s) {
       zone.radius_m = z.Number("radius_m", zone.radius_m, 1, 1000);
       const std::vector<std::string> kinds = {"tunnel", "bridge", "urban_canyon"};
       zone.kind = kinds[z.Choice("kind", 0, kinds)];
+      // Which receivers lose the sky there: a zone only the localization drives' consumer
+      // receiver meets keeps the map's RTK whole (a mapping van mapping the road by night).
+      const int receivers = z.Choice("receivers", 0, {"all", "consumer", "rtk"});
       z.Finish();
-      s->rtk.outages.push_back(zone);
-      s->gps.outages.push_back(zone);
+      if (receivers != 1) s->rtk.outages.push_back(zone);
+      if (receivers != 2) s->gps.outages.push_back(zone);
     }
     gnss.Finish();
   }
@@ -379,6 +382,22 @@ DriveOptions ReadDrive(MapReader m) {
   }
   if (has_float && !d.rtk)
     m.Fail(m.node(), m.path() + ".rtk_float", "float episodes need the rtk receiver");
+  for (MapReader e : m.List("gps_jumps", false)) {
+    DriveOptions::GpsJump jump;
+    jump.at_s = e.Number("at_s", 0.0, 0, 1e5);
+    jump.duration_s = e.Number("duration_s", jump.duration_s, 0.1, 600);
+    jump.offset_m = e.Number("offset_m", jump.offset_m, 0, 1e4);
+    jump.direction_deg = e.Number("direction_deg", jump.direction_deg, -360, 360);
+    e.Finish();
+    d.gps_jumps.push_back(jump);
+  }
+  for (MapReader e : m.List("camera_dropouts", false)) {
+    DriveOptions::CameraDropout dropout;
+    dropout.at_s = e.Number("at_s", 0.0, 0, 1e5);
+    dropout.duration_s = e.Number("duration_s", dropout.duration_s, 0.1, 600);
+    e.Finish();
+    d.camera_dropouts.push_back(dropout);
+  }
   d.seed = m.Seed("seed", d.seed);
   m.Finish();
   return d;

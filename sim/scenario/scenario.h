@@ -34,6 +34,17 @@ struct DriveOptions {
   /// RTK float episodes placed for sure (YAML `rtk_float`), in place of the receiver's random
   /// ones; empty: random.
   std::vector<sensors::FloatEpisode> rtk_float;
+  /// Faults to test a localizer with (YAML `gps_jumps`, `camera_dropouts`), seconds from the
+  /// drive's start: every fix of a jump moved by offset_m toward direction_deg (0 east, 90
+  /// north), as a receiver locked on a reflection; no frames during a dropout.
+  struct GpsJump {
+    double at_s = 0.0, duration_s = 5.0, offset_m = 50.0, direction_deg = 0.0;
+  };
+  std::vector<GpsJump> gps_jumps;
+  struct CameraDropout {
+    double at_s = 0.0, duration_s = 2.0;
+  };
+  std::vector<CameraDropout> camera_dropouts;
   uint64_t seed = 1;
 };
 

@@ -1,5 +1,6 @@
 #include "sim/scenario/simulate_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -73,10 +74,28 @@ sensors::DatasetContent SimulateDrive(const Scenario& scenario,
     c.gnss = sensors::SimulateConsumerGps(trajectory, scenario.rig.p_body_antenna, enu,
                                           scenario.gps, kDriveEpochNs, gnss_random);
   }
+  for (const DriveOptions::GpsJump& jump : drive.gps_jumps) {
+    const double angle = jump.direction_deg * M_PI / 180.0;
+    const Eigen::Vector3d offset(jump.offset_m * std::cos(angle), jump.offset_m * std::sin(angle),
+                                 0.0);
+    for (GnssMeasurement& g : c.gnss) {
+      const double t = SecondsFromNs(g.t_ns - kDriveEpochNs);
+      if (g.fix == FixType::kNone || t < jump.at_s || t >= jump.at_s + jump.duration_s) continue;
+      g.position = enu.ToGeodetic(enu.ToEnu(g.position) + offset);
+    }
+  }
+  const auto dropped = [&](int64_t t_ns) {
+    const double t = SecondsFromNs(t_ns - kDriveEpochNs);
+    return std::any_of(drive.camera_dropouts.begin(), drive.camera_dropouts.end(),
+                       [&](const DriveOptions::CameraDropout& d) {
+                         return t >= d.at_s && t < d.at_s + d.duration_s;
+                       });
+  };
 
   const int64_t frame_ns = static_cast<int64_t>(std::llround(1e9 / scenario.rig.camera_rate_hz));
   for (int64_t k = 0; k * frame_ns <= static_cast<int64_t>(trajectory.duration_s() * 1e9); ++k) {
     const int64_t t_ns = kDriveEpochNs + k * frame_ns;
+    if (dropped(t_ns)) continue;
     c.frames.push_back({t_ns, std::to_string(t_ns) + ".png"});
     c.camera_poses.push_back(
         {t_ns, trajectory.Pose(SecondsFromNs(t_ns - kDriveEpochNs)) * scenario.rig.T_body_cam});
