@@ -83,6 +83,18 @@ void Localizer::Restart() {
   next_fix_ = fixes_.size();
 }
 
+bool Localizer::FarFromNewFix(int64_t t_ns) const {
+  if (next_fix_ >= fixes_.size() || fixes_.back().t_ns > t_ns) return false;
+  const EnuFix& fix = fixes_.back();
+  const Result<WindowEstimate> predicted = window_.Predict(imu_, t_ns);
+  if (!predicted.ok()) return false;
+  const Eigen::Vector3d antenna =
+      predicted->T_world_map * predicted->T_map_cam * T_cam_body_ * T_body_antenna_.translation();
+  const Eigen::Vector3d e = antenna - fix.p_world;
+  return e.dot(fix.covariance_m2.inverse() * e) >
+         options_.gps_restart_sigma * options_.gps_restart_sigma;
+}
+
 std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_world,
                                                       const Eigen::Vector3d& track) const {
   std::optional<Eigen::Vector3d> best;
@@ -132,12 +144,11 @@ bool Localizer::StartFromGps(int64_t t_ns) {
         Eigen::Vector3d::Constant(options_.gyro_bias_sigma_rad_s),
         Eigen::Vector3d::Constant(options_.accel_bias_sigma_mps2);
     const Eigen::Vector3d position_sigma = last.covariance_m2.diagonal().cwiseSqrt();
-    window_.Reset(t_ns, T_world_body * Inverse(T_cam_body_), motion,
-                  Eigen::Vector3d(options_.gps_start_tilt_sigma_rad,
-                                  options_.gps_start_tilt_sigma_rad,
-                                  road ? options_.map_heading_sigma_rad
-                                       : options_.gps_start_yaw_sigma_rad),
-                  position_sigma, motion_sigma);
+    window_.Reset(
+        t_ns, T_world_body * Inverse(T_cam_body_), motion,
+        Eigen::Vector3d(options_.gps_start_tilt_sigma_rad, options_.gps_start_tilt_sigma_rad,
+                        road ? options_.map_heading_sigma_rad : options_.gps_start_yaw_sigma_rad),
+        position_sigma, motion_sigma);
     next_fix_ = fixes_.size();  // these fixes are in the start's prior
     return true;
   }
@@ -175,12 +186,13 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     out.transition = true;
     SetState(LocalizerState::kUninitialized, "started from the GPS", &out);
   } else if (!IsTracking(state_) &&
-             window_.GatedSeconds(t_ns) > options_.gps_restart_after_gated_s) {
+             (window_.GatedSeconds(t_ns) > options_.gps_restart_after_gated_s ||
+              FarFromNewFix(t_ns))) {
     if (StartFromGps(t_ns)) {
       last_tracked_ns_ = -1;
       out.transition = true;
-      SetState(LocalizerState::kUninitialized, "GPS refused for long off the map: restarted from it",
-               &out);
+      SetState(LocalizerState::kUninitialized,
+               "off the map the GPS disagrees with the pose: restarted from it", &out);
     }
   }
   // The fixes since the last frame, without those a dropout left too old.
@@ -189,8 +201,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     if (SecondsFromNs(t_ns - fixes_[next_fix_].t_ns) <= options_.max_fix_lag_s)
       fixes.push_back(fixes_[next_fix_]);
   const Result<WindowEstimate> predicted = window_.Predict(imu_, t_ns);
-  if (!predicted.ok()) return Error{"frame at " + std::to_string(t_ns) + " ns: " +
-                                    predicted.error().message};
+  if (!predicted.ok())
+    return Error{"frame at " + std::to_string(t_ns) + " ns: " + predicted.error().message};
 
   FrameObservations observations;
   MapMatches matches;
@@ -215,8 +227,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
         SetState(LocalizerState::kLocalSearch,
                  std::to_string(observers.size()) + " map observers near the GPS fix", &out);
       const auto search_start = std::chrono::steady_clock::now();
-      const bool recent = last_tracked_ns_ >= 0 &&
-                          SecondsFromNs(t_ns - last_tracked_ns_) <= options_.reacquire_s;
+      const bool recent =
+          last_tracked_ns_ >= 0 && SecondsFromNs(t_ns - last_tracked_ns_) <= options_.reacquire_s;
       MapMatches reacquired;
       if (recent)
         reacquired = matcher_.Track(detections, predicted->T_map_cam, options_.loose_gate_px);
@@ -251,8 +263,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       }
     }
   } else {
-    const std::vector<int> observers =
-        matcher_.ObserversNear(predicted->T_map_cam.translation());
+    const std::vector<int> observers = matcher_.ObserversNear(predicted->T_map_cam.translation());
     if (observers.empty()) {
       out.map_query_s = SecondsSince(query_start);
       SetState(LocalizerState::kUninitialized, "left the map: no observers near the pose", &out);
@@ -294,10 +305,9 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       }
     }
   }
-  const Result<WindowUpdate> update =
-      window_.AddFrame(t_ns, imu_, fixes,
-                       IsTracking(state_) ? options_.tracking_sigma_m : options_.off_map_sigma_m,
-                       matches.observations);
+  const Result<WindowUpdate> update = window_.AddFrame(
+      t_ns, imu_, fixes, IsTracking(state_) ? options_.tracking_sigma_m : options_.off_map_sigma_m,
+      matches.observations);
   if (!update.ok())
     return Error{"frame at " + std::to_string(t_ns) + " ns: " + update.error().message};
   out.optimization_s = update->seconds;

@@ -48,7 +48,7 @@ struct LocalizerOptions {
   // ...the last of which the window moved by less than this from its IMU prediction: a pose
   // still converging onto the map (a local search's from far points) is not tight yet.
   double settled_m = 0.2;
-  int frames_to_loosen = 2;         // unstable frames in tight tracking before loose
+  int frames_to_loosen = 2;  // unstable frames in tight tracking before loose
   // Unstable frames before tracking counts as lost: the IMU carries the pose within the loose
   // gate for seconds, and the image detector's recall leaves stretches of few associations.
   int max_unstable_frames = 30;
@@ -67,8 +67,11 @@ struct LocalizerOptions {
   // it, the GPS-inertial pose is as good as the consumer fixes that made it.
   double tracking_sigma_m = 0.3, off_map_sigma_m = 3.0;
   double max_fix_lag_s = 0.5;  // fixes older than this at a frame (a camera dropout) are dropped
-  // Off the map, the GPS is all there is: refused this long, it is believed again.
+  // Off the map, the GPS is all there is: refused this long, or this many sigma of the
+  // receiver's own spread from the pose (the chained fixes only weigh the error's changes, so a
+  // pose a lost track left metres off would stay there), it is believed again.
   double gps_restart_after_gated_s = 5.0;
+  double gps_restart_sigma = 4.0;
   // The start's uncertainty: from GPS (tilt, yaw; velocity) and from a local search.
   double gps_start_tilt_sigma_rad = 0.03, gps_start_yaw_sigma_rad = 0.1;
   double map_heading_sigma_rad = 0.05;  // a lane change or a curve between observers
@@ -83,12 +86,12 @@ struct LocalizerOptions {
 struct LocalizedFrame {
   int64_t t_ns = 0;
   LocalizerState state = LocalizerState::kUninitialized;
-  std::string reason;       // why the state is what it is (set on every frame)
-  bool transition = false;  // the state changed at this frame
-  bool has_pose = false;    // false before the GPS gave a start
+  std::string reason;                 // why the state is what it is (set on every frame)
+  bool transition = false;            // the state changed at this frame
+  bool has_pose = false;              // false before the GPS gave a start
   SE3 T_world_imu = SE3::Identity();  // the IMU's pose, world ENU (as the ground truth's)
   int points_by_class[kNumSemanticClasses] = {0};  // associated map points
-  int lane_detections = 0;                          // associated with a spline
+  int lane_detections = 0;                         // associated with a spline
   int spline_samples = 0;
   int associations = 0;
   int ambiguous = 0;
@@ -112,6 +115,8 @@ class Localizer {
 
  private:
   bool StartFromGps(int64_t t_ns);
+  /// The newest fix, not yet weighed, lies gps_restart_sigma from the predicted antenna.
+  bool FarFromNewFix(int64_t t_ns) const;
   /// The road's heading at a GPS fix from the map's observers, for a track going along `track`.
   std::optional<Eigen::Vector3d> RoadHeading(const Eigen::Vector3d& p_world,
                                              const Eigen::Vector3d& track) const;
@@ -127,7 +132,7 @@ class Localizer {
   size_t next_fix_ = 0;        // the first not yet given to the window
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
-  int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
+  int64_t last_tracked_ns_ = -1;    // the last frame in tracking (-1: none since the start)
   double last_correction_m_ = 0.0;  // how far the last update moved the pose from its prediction
 };
 

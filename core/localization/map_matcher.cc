@@ -194,11 +194,12 @@ LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
   const std::vector<Keypoint> keypoints = KeypointsOf(detections);
   const SE3 T_cam_map = Inverse(T_map_cam_prior);
   const Eigen::Vector3d center = T_map_cam_prior.translation();
-  std::vector<cv::Point3d> object;  // relative to the prior's camera centre (conditioning)
-  std::vector<cv::Point2d> image;   // normalized
+  std::vector<cv::Point3d> object;           // relative to the prior's camera centre (conditioning)
+  std::vector<cv::Point2d> image;            // normalized
   std::vector<std::pair<int, int>> pair_of;  // (keypoint, landmark)
   for (size_t k = 0; k < keypoints.size(); ++k) {
-    const auto it = by_kind.find({static_cast<int>(keypoints[k].semantic_class), keypoints[k].index});
+    const auto it =
+        by_kind.find({static_cast<int>(keypoints[k].semantic_class), keypoints[k].index});
     if (it == by_kind.end()) continue;
     std::vector<std::pair<double, int>> near;
     for (int l : it->second) {
@@ -278,8 +279,8 @@ LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
     for (int c = 0; c < 3; ++c) R_cam_map(r, c) = R_cv(r, c);
   SE3 T_cam_shifted = SE3::Identity();
   T_cam_shifted.linear() = R_cam_map;
-  T_cam_shifted.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1),
-                                                tvec.at<double>(2));
+  T_cam_shifted.translation() =
+      Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
   SE3 T_shifted_map = SE3::Identity();
   T_shifted_map.translation() = -center;
   result.T_map_cam = Inverse(T_cam_shifted * T_shifted_map);
@@ -298,8 +299,7 @@ LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
   }
   const double offset = (result.T_map_cam.translation() - center).norm();
   if (offset > options_.max_search_offset_m) {
-    result.reason = "PnP pose " + std::to_string(static_cast<int>(offset)) +
-                    " m from the prior";
+    result.reason = "PnP pose " + std::to_string(static_cast<int>(offset)) + " m from the prior";
     return result;
   }
   result.found = true;
@@ -384,8 +384,8 @@ void MapMatcher::TrackDashEnds(const FrameDetections& detections,
     if (col_of[r] < 0) continue;
     const auto& corners = ends.at(entities[col_of[r]]);
     for (const KeypointDetection& k : pairs[r].corners)
-      AddPoint(corners[k.index]->first,
-               {SemanticClass::kLaneDashed, k.index, k.pixel, k.sigma_px}, out);
+      AddPoint(corners[k.index]->first, {SemanticClass::kLaneDashed, k.index, k.pixel, k.sigma_px},
+               out);
   }
 }
 
@@ -398,8 +398,8 @@ void MapMatcher::TrackLanes(const FrameDetections& detections,
   // The near part of each spline: the segments with an indexed point in range.
   std::map<int, std::pair<int, int>> near;
   for (int i : spline_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m)) {
-    const auto [it, inserted] = near.try_emplace(spline_of_sample_[i], segment_of_sample_[i],
-                                                 segment_of_sample_[i]);
+    const auto [it, inserted] =
+        near.try_emplace(spline_of_sample_[i], segment_of_sample_[i], segment_of_sample_[i]);
     it->second.first = std::min(it->second.first, segment_of_sample_[i]);
     it->second.second = std::max(it->second.second, segment_of_sample_[i]);
   }
@@ -410,9 +410,9 @@ void MapMatcher::TrackLanes(const FrameDetections& detections,
   };
   std::vector<Candidate> candidates;
   for (const auto& [b, segments] : near) {
-    ProjectedCurve curve = Project(splines_[b], segments.first, segments.second, T_cam_map,
-                                   camera_, options_.lane_step_m, options_.min_depth_m,
-                                   options_.max_range_m);
+    ProjectedCurve curve =
+        Project(splines_[b], segments.first, segments.second, T_cam_map, camera_,
+                options_.lane_step_m, options_.min_depth_m, options_.max_range_m);
     if (curve.t.size() < 2) continue;
     // Which side of the curve its paint lies on in the image: a point beside the curve's middle
     // visible point, on the paint's side, projected.
@@ -437,9 +437,12 @@ void MapMatcher::TrackLanes(const FrameDetections& detections,
       if (s.semantic_class != lanes[r].semantic_class ||
           candidates[c].paint_right_in_image != lanes[r].left_edge)
         continue;
+      // The median over at most 8 samples spread along the detection judges it as well as all.
+      const std::vector<Eigen::Vector2d>& samples = lanes[r].samples;
+      const size_t step = std::max<size_t>(1, samples.size() / 8);
       std::vector<double> d;
-      for (const Eigen::Vector2d& px : lanes[r].samples)
-        d.push_back(NearestOnCurve(px, candidates[c].curve).first);
+      for (size_t i = step / 2; i < samples.size(); i += step)
+        d.push_back(NearestOnCurve(samples[i], candidates[c].curve).first);
       cost(r, c) = Median(d);
     }
   }
@@ -454,8 +457,8 @@ void MapMatcher::TrackLanes(const FrameDetections& detections,
     const MapSpline& s = map_.splines[cand.spline];
     const std::vector<Eigen::Vector2d>& samples = lanes[r].samples;
     const int n = static_cast<int>(samples.size());
-    const int step = std::max(1, (n + options_.max_samples_per_lane - 1) /
-                                     options_.max_samples_per_lane);
+    const int step =
+        std::max(1, (n + options_.max_samples_per_lane - 1) / options_.max_samples_per_lane);
     int added = 0;
     for (int i = step / 2; i < n; i += step) {
       const auto [d, t] = NearestOnCurve(samples[i], cand.curve);

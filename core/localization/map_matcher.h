@@ -33,12 +33,14 @@ struct MatcherOptions {
   int search_candidates_per_keypoint = 4;
   double ransac_reprojection_px = 3.0;
   int ransac_iterations = 1000;
-  int min_inliers = 12;   // the paper's acceptance
+  int min_inliers = 12;  // the paper's acceptance
   int min_entities = 5;
   // Dash ends repeat along a line: a pose from them alone can be a dash period off along the
   // road, further than the GPS can tell. So many entities must be something else.
-  int min_other_entities = 1;
-  double max_search_offset_m = 25.0;  // a PnP pose this far from the prior is a wrong solution
+  int min_other_entities = 2;
+  // A PnP pose this far from the prior is a wrong solution: a consumer fix is within 3 sigma
+  // (6 m) of the truth, and lamps and dashes repeat every 6 to 40 m along the road.
+  double max_search_offset_m = 8.0;
   // Tracking: a match is rejected when another candidate lies within this ratio of its
   // distance (the paper's 4.0).
   double ambiguity_ratio = 4.0;
