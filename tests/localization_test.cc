@@ -63,8 +63,8 @@ const Window& TheWindow() {
 // Feeds the localizer the streams up to each frame, as RunLocalization does; `detect` gives a
 // frame's detections (index into the window).
 template <typename Detect>
-std::vector<LocalizedFrame> Replay(Localizer* localizer, const Dataset& d, Detect detect,
-                                   size_t first = 0, size_t count = 0) {
+std::vector<LocalizedFrame> Replay(
+    Localizer* localizer, const Dataset& d, Detect detect, size_t first = 0, size_t count = 0) {
   const Window& w = TheWindow();
   std::vector<LocalizedFrame> out;
   const GnssTrack gnss(d);
@@ -101,8 +101,10 @@ LocalizationRun AsRun(const std::vector<LocalizedFrame>& frames) {
 
 // The report's RMSE recomputed from the TUM file it writes and the dataset's ground truth, with
 // this test's own code.
-void ExpectReportedRmseIsTheTumFile(const Dataset& d, const LocalizationRun& r,
-                                    const LocalizationErrors& e, const std::string& dir) {
+void ExpectReportedRmseIsTheTumFile(const Dataset& d,
+                                    const LocalizationRun& r,
+                                    const LocalizationErrors& e,
+                                    const std::string& dir) {
   ASSERT_TRUE(WriteLocalizationReport(d, r, &e, dir).ok());
   std::map<int64_t, Eigen::Vector3d> truth;
   for (const GroundTruthState& s : d.ground_truth) truth[s.t_ns] = s.p_world_imu;
@@ -147,10 +149,11 @@ TEST(LocalizationTest, LocksAndTracksWithinCentimetresOfTheTruth) {
     EXPECT_TRUE(repeated[k].T_world_imu.matrix() == frames[k].T_world_imu.matrix()) << k;
   }
   const int tight = e.by_state[static_cast<int>(LocalizerState::kTightTracking)].frames;
-  printf("first tight lock %.1f s into the window; %d of %zu frames tight; RMSE after it %.3f m "
-         "(max %.3f m), in tight tracking %.3f m; %d false locks\n",
-         e.first_tight_s, tight, frames.size(), e.after_lock.rmse_m, e.after_lock.max_m,
-         e.by_state[3].rmse_m, e.false_locks);
+  printf(
+      "first tight lock %.1f s into the window; %d of %zu frames tight; RMSE after it %.3f m "
+      "(max %.3f m), in tight tracking %.3f m; %d false locks\n",
+      e.first_tight_s, tight, frames.size(), e.after_lock.rmse_m, e.after_lock.max_m,
+      e.by_state[3].rmse_m, e.false_locks);
   EXPECT_LE(e.first_tight_s, 3.0);
   EXPECT_GE(tight, 0.8 * frames.size());
   EXPECT_LE(e.after_lock.rmse_m, 0.05);
@@ -170,7 +173,8 @@ TEST(LocalizationTest, TightTrackingAssociatesTheTrueEntities) {
     const FrameDetections detections = Oracle(k);
     const DetectionTruthIds ids = TruthIdsOf(w.frames[k].labels, detections, {});
     // Where the frame was associated from: the pose the localizer reported, as the camera.
-    const SE3 T_map_cam = frames[k].T_world_imu * Inverse(w.streams.dataset.imu_calibration.T_body_imu) *
+    const SE3 T_map_cam = frames[k].T_world_imu *
+                          Inverse(w.streams.dataset.imu_calibration.T_body_imu) *
                           w.streams.dataset.camera_calibration.T_body_cam;
     const MapMatches m = localizer.matcher().Track(detections, T_map_cam, 20.0);
     for (size_t i = 0; i < m.landmarks.size(); ++i) {

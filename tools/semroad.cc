@@ -369,7 +369,6 @@ int MapJob(const std::string& dataset_dir,
   return 0;
 }
 
-
 int Map(int argc, char** argv) {
   const auto args =
       ParseArgs(argc, argv, 2,
@@ -576,9 +575,8 @@ int Scenes(int argc, char** argv) {
 // map (OUT/localization/<drive>/), and the report of them all (OUT/report.md, results.json).
 int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& out) {
   const auto mapping =
-      std::find_if(scenario.drives.begin(), scenario.drives.end(), [](const auto& d) {
-        return d.role == semroad::sim::DriveRole::kMapping;
-      });
+      std::find_if(scenario.drives.begin(), scenario.drives.end(),
+                   [](const auto& d) { return d.role == semroad::sim::DriveRole::kMapping; });
   if (mapping == scenario.drives.end()) {
     std::cerr << "semroad: scenario " << scenario.name << " has no mapping drive to map\n";
     return 1;
@@ -604,8 +602,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
       return c;
     drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
   }
-  const semroad::RunMapEntry entry{mapping->name, map.bytes, map.landmarks, map.splines,
-                                   map.distance_m, map.errors};
+  const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,
+                                   map.splines,   map.distance_m, map.errors};
   if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, out); !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;
@@ -675,7 +673,8 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (int c = WorldJob(a->scenario, world, a->out + "/world"); c != 0) return c;
-      if (int c = SimulateJob(a->scenario, world, a->out + "/datasets", *simulate); c != 0) return c;
+      if (int c = SimulateJob(a->scenario, world, a->out + "/datasets", *simulate); c != 0)
+        return c;
       return MapAndLocalize(a->scenario, a->out);
     }
     if (command == "scenes") return Scenes(argc, argv);

@@ -135,7 +135,8 @@ std::unique_ptr<MarginalizationPrior> Marginalize(
   // H* = J^T J and b* = J^T r0 with J = sqrt(S) V^T, r0 = sqrt(S)^-1 V^T b*.
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H_rr + H_rr.transpose()));
   const double floor = kRelativeEigenvalueFloor * std::max(es.eigenvalues().maxCoeff(), 1e-300);
-  const Eigen::VectorXd s = es.eigenvalues().unaryExpr([&](double v) { return v > floor ? v : 0.0; });
+  const Eigen::VectorXd s =
+      es.eigenvalues().unaryExpr([&](double v) { return v > floor ? v : 0.0; });
   const Eigen::VectorXd sqrt_s = s.cwiseSqrt();
   const Eigen::VectorXd inv_sqrt_s = sqrt_s.unaryExpr([](double v) { return v > 0 ? 1 / v : 0.0; });
   prior->J_ = sqrt_s.asDiagonal() * es.eigenvectors().transpose();

@@ -59,12 +59,10 @@ TEST(MarginalizationTest, LinearChainKeepsTheFullSolution) {
   for (auto& xi : x)
     for (double& v : xi) v += 0.3;
   const auto absolute0 = ceres::AutoDiffCostFunction<Absolute, 3, 3>(new Absolute{fixes[0], 0.5});
-  const auto between0 =
-      ceres::AutoDiffCostFunction<Between, 3, 3, 3>(new Between{steps[0], 0.05});
+  const auto between0 = ceres::AutoDiffCostFunction<Between, 3, 3, 3>(new Between{steps[0], 0.05});
   const std::map<const double*, int> sizes = {{x[0], 3}, {x[1], 3}};
-  std::unique_ptr<MarginalizationPrior> prior =
-      Marginalize({{&absolute0, nullptr, {x[0]}}, {&between0, nullptr, {x[0], x[1]}}}, {x[0]}, {},
-                  sizes);
+  std::unique_ptr<MarginalizationPrior> prior = Marginalize(
+      {{&absolute0, nullptr, {x[0]}}, {&between0, nullptr, {x[0], x[1]}}}, {x[0]}, {}, sizes);
   ASSERT_EQ(prior->blocks().size(), 1u);
   ceres::Problem::Options keep;
   keep.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -72,7 +70,8 @@ TEST(MarginalizationTest, LinearChainKeepsTheFullSolution) {
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
   reduced.AddResidualBlock(prior.get(), nullptr, prior->blocks());
   for (int i = 1; i < 4; ++i) {
-    owned.emplace_back(new ceres::AutoDiffCostFunction<Absolute, 3, 3>(new Absolute{fixes[i], 0.5}));
+    owned.emplace_back(
+        new ceres::AutoDiffCostFunction<Absolute, 3, 3>(new Absolute{fixes[i], 0.5}));
     reduced.AddResidualBlock(owned.back().get(), nullptr, x[i]);
   }
   for (int i = 1; i < 3; ++i) {
@@ -139,10 +138,12 @@ TEST(MarginalizationTest, QuaternionBlocksKeepTheOptimum) {
   const Eigen::Vector3d b_opt(pb[0], pb[1], pb[2]), c_opt(pc[0], pc[1], pc[2]);
   const Eigen::Vector4d q_opt(qa[0], qa[1], qa[2], qa[3]);
   // Marginalize the anchor's position and the rotation: b and c keep a prior.
-  std::unique_ptr<MarginalizationPrior> prior = Marginalize(
-      {{&seen_ab, nullptr, {qa, pa, pb}}, {&seen_ac, nullptr, {qa, pa, pc}},
-       {&yaw, nullptr, {qa}}, {&anchor, nullptr, {pa}}},
-      {qa, pa}, {{qa, &quaternion}}, {{qa, 4}, {pa, 3}, {pb, 3}, {pc, 3}});
+  std::unique_ptr<MarginalizationPrior> prior =
+      Marginalize({{&seen_ab, nullptr, {qa, pa, pb}},
+                   {&seen_ac, nullptr, {qa, pa, pc}},
+                   {&yaw, nullptr, {qa}},
+                   {&anchor, nullptr, {pa}}},
+                  {qa, pa}, {{qa, &quaternion}}, {{qa, 4}, {pa, 3}, {pb, 3}, {pc, 3}});
   ASSERT_EQ(prior->blocks().size(), 2u);
   for (double* p : {pb, pc})
     for (int k = 0; k < 3; ++k) p[k] += 0.2;

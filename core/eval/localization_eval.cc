@@ -83,7 +83,9 @@ cv::Mat DrawTimeline(const LocalizationRun& run, const LocalizationErrors& error
   const int width = 1200, band = 40, plot = 300, margin = 50;
   cv::Mat image(band + plot + 2 * margin, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const double span = std::max(Seconds(run, run.frames.back().t_ns), 1e-3);
-  const auto x_of = [&](double s) { return margin + static_cast<int>((width - 2 * margin) * s / span); };
+  const auto x_of = [&](double s) {
+    return margin + static_cast<int>((width - 2 * margin) * s / span);
+  };
   for (size_t i = 0; i < run.frames.size(); ++i) {
     const int x0 = x_of(Seconds(run, run.frames[i].t_ns));
     const int x1 = i + 1 < run.frames.size() ? x_of(Seconds(run, run.frames[i + 1].t_ns)) : x0 + 1;
@@ -99,7 +101,11 @@ cv::Mat DrawTimeline(const LocalizationRun& run, const LocalizationErrors& error
   for (double e : {0.01, 0.1, 1.0, 10.0, 100.0}) {
     cv::line(image, cv::Point(margin, y_of(e)), cv::Point(width - margin, y_of(e)),
              cv::Scalar(220, 220, 220), 1);
-    cv::putText(image, Format(e < 0.1 ? "%.2f m" : e < 1 ? "%.1f m" : "%.0f m", e),
+    cv::putText(image,
+                Format(e < 0.1 ? "%.2f m"
+                       : e < 1 ? "%.1f m"
+                               : "%.0f m",
+                       e),
                 cv::Point(2, y_of(e) + 4), cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1);
   }
   cv::Point previous(-1, -1);
@@ -168,7 +174,8 @@ ErrorStats StatsOf(const std::vector<double>& errors) {
   return s;
 }
 
-Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset, const LocalizationRun& run) {
+Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
+                                                const LocalizationRun& run) {
   if (dataset.ground_truth.empty())
     return Error{dataset.dir + ": no ground truth (mav0/state_groundtruth_estimate0) to judge by"};
   LocalizationErrors out;
@@ -235,7 +242,8 @@ Status WriteLocalizationReport(const Dataset& dataset,
       kinds[PointKindOf(static_cast<SemanticClass>(c))] += f.points_by_class[c];
     kinds[4] = f.spline_samples;
     for (int k = 0; k < kPointKinds; ++k) points[s][k] += kinds[k];
-    const double latency = run.perception_s[i] + f.map_query_s + f.local_search_s + f.optimization_s;
+    const double latency =
+        run.perception_s[i] + f.map_query_s + f.local_search_s + f.optimization_s;
     max_latency = std::max(max_latency, latency);
     sum_perception += run.perception_s[i];
     sum_query[s] += f.map_query_s;
@@ -250,11 +258,11 @@ Status WriteLocalizationReport(const Dataset& dataset,
     std::snprintf(line, sizeof(line),
                   "%.3f,%lld,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.2f,%.3f,%.2f,%.2f,%.2f,%s,%s\n",
                   Seconds(run, f.t_ns), static_cast<long long>(f.t_ns), LocalizerStateName(f.state),
-                  kinds[0], kinds[1], kinds[2], kinds[3], f.lane_detections,
-                  f.spline_samples, f.ambiguous, f.gps_used, f.gps_gated,
-                  1e3 * run.perception_s[i], 1e3 * f.map_query_s, 1e3 * f.local_search_s,
-                  1e3 * f.optimization_s, 1e3 * latency,
-                  errors ? Format("%.4f", errors->error_m[i]).c_str() : "", reason.c_str());
+                  kinds[0], kinds[1], kinds[2], kinds[3], f.lane_detections, f.spline_samples,
+                  f.ambiguous, f.gps_used, f.gps_gated, 1e3 * run.perception_s[i],
+                  1e3 * f.map_query_s, 1e3 * f.local_search_s, 1e3 * f.optimization_s,
+                  1e3 * latency, errors ? Format("%.4f", errors->error_m[i]).c_str() : "",
+                  reason.c_str());
     csv += line;
   }
   if (Status s = WriteFileAtomic(dir + "/states.csv", csv); !s.ok()) return s;
@@ -302,8 +310,9 @@ Status WriteLocalizationReport(const Dataset& dataset,
   md += Format("%.0f", run.drive_seconds) + " s of driving, " + std::to_string(n) +
         " frames, localized in " + Format("%.1f", run.seconds) + " s (" +
         Format("%.1f", run.drive_seconds / std::max(run.seconds, 1e-9)) + "x real time).\n\n";
-  md += "| state | frames | share | RMSE | max | poles | signs | ground signs | dash corners | "
-        "lane samples |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "| state | frames | share | RMSE | max | poles | signs | ground signs | dash corners | "
+      "lane samples |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (int s = 0; s < kNumLocalizerStates; ++s) {
     const auto& p = points[s];
     md += std::string("| ") + LocalizerStateName(static_cast<LocalizerState>(s)) + " | " +
@@ -316,9 +325,10 @@ Status WriteLocalizationReport(const Dataset& dataset,
   }
   if (errors) {
     md += "\nAbsolute error (no alignment): all frames with a pose " +
-          Format("%.3f m", errors->all.rmse_m) + " RMSE (max " + Format("%.3f m", errors->all.max_m) +
-          "); from the first tight lock (" + Format("%.1f s", errors->first_tight_s) +
-          " after the first GPS fix) " + Format("%.3f m", errors->after_lock.rmse_m) + " (max " +
+          Format("%.3f m", errors->all.rmse_m) + " RMSE (max " +
+          Format("%.3f m", errors->all.max_m) + "); from the first tight lock (" +
+          Format("%.1f s", errors->first_tight_s) + " after the first GPS fix) " +
+          Format("%.3f m", errors->after_lock.rmse_m) + " (max " +
           Format("%.3f m", errors->after_lock.max_m) + "); " + std::to_string(errors->false_locks) +
           " false locks (" + std::to_string(errors->false_lock_frames) +
           " tight frames more than " + Format("%.1f m", errors->false_lock_m) + " off).\n";

@@ -25,10 +25,10 @@ struct ErrorStats {
 struct LocalizationErrors {
   std::vector<double> error_m;  // per frame; NaN without a pose
   std::array<ErrorStats, kNumLocalizerStates> by_state;
-  ErrorStats all;            // every frame with a pose
-  ErrorStats after_lock;     // from the first tight lock to the end
-  double first_tight_s = std::nan("");     // after the first GPS fix
-  double false_lock_m = 1.0;               // tight tracking this far off is a false lock
+  ErrorStats all;                              // every frame with a pose
+  ErrorStats after_lock;                       // from the first tight lock to the end
+  double first_tight_s = std::nan("");         // after the first GPS fix
+  double false_lock_m = 1.0;                   // tight tracking this far off is a false lock
   int false_lock_frames = 0, false_locks = 0;  // frames, and runs of them
 };
 

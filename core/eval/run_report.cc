@@ -55,10 +55,11 @@ Status WriteRunReport(const std::string& scenario,
           " median error, lanes " + Cell("%.3f m", map.errors->lanes.rms_m) + " RMS, " +
           Cell("%.1f %%", 100.0 * map.errors->lanes_within_20cm) + " within 0.2 m";
   }
-  md += ".\n\n## Localization on it\n\n"
-        "| drive | frames | tight | loose | search | uninit. | first tight lock | RMSE from it | "
-        "max | RMSE tight | false locks | mean latency | real time |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      ".\n\n## Localization on it\n\n"
+      "| drive | frames | tight | loose | search | uninit. | first tight lock | RMSE from it | "
+      "max | RMSE tight | false locks | mean latency | real time |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunDriveEntry& d : drives) {
     const LocalizationRun& r = d.run;
     double latency = 0.0;
@@ -95,10 +96,11 @@ Status WriteRunReport(const std::string& scenario,
           (e ? std::to_string(e->false_locks) : "-") + " | " + Cell("%.1f ms", 1e3 * latency) +
           " | " + Cell("%.1fx", real_time) + " |\n";
   }
-  md += "\nFirst tight lock: after the drive's first GPS fix. RMSE and max from it: every frame "
-        "from the first tight lock to the end, whatever the state (no alignment: the map is "
-        "georeferenced). A false lock: tight tracking more than 1 m off. Per drive: "
-        "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
+  md +=
+      "\nFirst tight lock: after the drive's first GPS fix. RMSE and max from it: every frame "
+      "from the first tight lock to the end, whatever the state (no alignment: the map is "
+      "georeferenced). A false lock: tight tracking more than 1 m off. Per drive: "
+      "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
   if (Status s = WriteFileAtomic(dir + "/results.json", results.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/report.md", md);
 }

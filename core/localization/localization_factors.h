@@ -34,7 +34,8 @@ class MapPointFactor {
   bool operator()(const T* q_map_cam, const T* p_map_cam, T* residual) const {
     const Eigen::Map<const Eigen::Quaternion<T>> q(q_map_cam);
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(p_map_cam);
-    return ReprojectionResidual(camera_, Eigen::Matrix<T, 3, 1>(q.conjugate() * (p_map_.cast<T>() - p)),
+    return ReprojectionResidual(camera_,
+                                Eigen::Matrix<T, 3, 1>(q.conjugate() * (p_map_.cast<T>() - p)),
                                 pixel_, sqrt_info_, residual);
   }
 
@@ -117,12 +118,14 @@ class MapSplineFactor {
   int Segments() const { return static_cast<int>(control_.size()) - 3; }
 
   // The pixel of the curve at t in [0, Segments()] (segment floor(t)); false behind the camera.
-  bool PixelAt(const Eigen::Quaterniond& R, const Eigen::Vector3d& p, double t,
+  bool PixelAt(const Eigen::Quaterniond& R,
+               const Eigen::Vector3d& p,
+               double t,
                Eigen::Vector2d* px) const {
     const int k = std::clamp(static_cast<int>(t), 0, Segments() - 1);
-    const Eigen::Vector3d c = CatmullRomPoint(control_[k].data(), control_[k + 1].data(),
-                                              control_[k + 2].data(), control_[k + 3].data(),
-                                              t - k, tension_);
+    const Eigen::Vector3d c =
+        CatmullRomPoint(control_[k].data(), control_[k + 1].data(), control_[k + 2].data(),
+                        control_[k + 3].data(), t - k, tension_);
     return ProjectRadtan(camera_, Eigen::Vector3d(R.conjugate() * (c - p)), px);
   }
 

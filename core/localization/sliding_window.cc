@@ -75,23 +75,22 @@ void SlidingWindow::Reset(int64_t t_ns,
   Quat(s->q) = q.normalized();
   Eigen::Map<Eigen::Vector3d>(s->p) = T_map_cam.translation();
   Eigen::Map<Eigen::Matrix<double, 9, 1>>(s->motion) = motion;
-  factors_.push_back(
-      {std::make_shared<ceres::AutoDiffCostFunction<StatePriorFactor, 15, 4, 3, 9>>(
-           new StatePriorFactor(Quat(s->q), T_map_cam.translation(), motion, rotation_sigma_rad,
-                                position_sigma_m, motion_sigma)),
-       false,
-       {s->q, s->p, s->motion}});
+  factors_.push_back({std::make_shared<ceres::AutoDiffCostFunction<StatePriorFactor, 15, 4, 3, 9>>(
+                          new StatePriorFactor(Quat(s->q), T_map_cam.translation(), motion,
+                                               rotation_sigma_rad, position_sigma_m, motion_sigma)),
+                      false,
+                      {s->q, s->p, s->motion}});
   Quat(q_world_map_) = Eigen::Quaterniond::Identity();
   Eigen::Map<Eigen::Vector3d>(p_world_map_).setZero();
-  factors_.push_back({std::make_shared<ceres::AutoDiffCostFunction<StatePriorFactor, 6, 4, 3>>(
-                          new StatePriorFactor(
-                              Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
-                              Eigen::Matrix<double, 9, 1>::Zero(),
-                              Eigen::Vector3d::Constant(options_.georeference_sigma_rad),
-                              Eigen::Vector3d::Constant(options_.georeference_sigma_m),
-                              Eigen::Matrix<double, 9, 1>::Ones())),
-                      false,
-                      {q_world_map_, p_world_map_}});
+  factors_.push_back(
+      {std::make_shared<ceres::AutoDiffCostFunction<StatePriorFactor, 6, 4, 3>>(
+           new StatePriorFactor(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
+                                Eigen::Matrix<double, 9, 1>::Zero(),
+                                Eigen::Vector3d::Constant(options_.georeference_sigma_rad),
+                                Eigen::Vector3d::Constant(options_.georeference_sigma_m),
+                                Eigen::Matrix<double, 9, 1>::Ones())),
+       false,
+       {q_world_map_, p_world_map_}});
   states_.push_back(std::move(s));
 }
 
@@ -102,8 +101,8 @@ Result<WindowEstimate> SlidingWindow::Predict(const std::vector<ImuMeasurement>&
   WindowEstimate e = Newest();
   if (t_ns == s.t_ns) return e;
   const Eigen::Map<const Eigen::Matrix<double, 9, 1>> motion(s.motion);
-  const Result<ImuPreintegration> pre = PreintegrateImu(
-      imu, s.t_ns, t_ns, motion.segment<3>(3), motion.segment<3>(6), imu_noise_);
+  const Result<ImuPreintegration> pre =
+      PreintegrateImu(imu, s.t_ns, t_ns, motion.segment<3>(3), motion.segment<3>(6), imu_noise_);
   if (!pre.ok()) return pre.error();
   // Forster Eq. 33 on the IMU frame, then back to the camera.
   const SE3 T_map_imu = e.T_map_cam * T_cam_imu_;
@@ -149,9 +148,9 @@ void SlidingWindow::AddGps(const EnuFix& fix,
       Eigen::Matrix3d::Identity() * options_.gps_white_sigma_m * options_.gps_white_sigma_m;
   const Eigen::Matrix3d spread =
       Eigen::Matrix3d::Identity() * prediction_sigma_m * prediction_sigma_m;
-  const bool in_window =
-      chain_ && std::any_of(states_.begin(), states_.end(),
-                            [&](const auto& s) { return s.get() == chain_->state; });
+  const bool in_window = chain_ && std::any_of(states_.begin(), states_.end(), [&](const auto& s) {
+                           return s.get() == chain_->state;
+                         });
   const bool chained = in_window && chain_->state != state &&
                        SecondsFromNs(fix.t_ns - chain_->t_ns) <= options_.max_chain_gap_s;
   Eigen::Vector3d innovation = e_b;
@@ -254,8 +253,7 @@ Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
     if (const Status solved = Solve(&update); !solved.ok()) return solved.error();
   }
   if (static_cast<int>(states_.size()) > options_.size) MarginalizeOldest();
-  update.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  update.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return update;
 }
 

@@ -3,7 +3,6 @@
 #include <zlib.h>
 
 #include <Eigen/SVD>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>

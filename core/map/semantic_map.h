@@ -8,9 +8,10 @@
 //   uint32 CRC-32 (zlib) of everything before it.
 // Every section but HEAD holds its payload deflated (zlib): uint32 raw size, then the stream.
 // Sections: HEAD (origin, counts), OBSV (observers), LMRK (landmarks), SPLN (splines), COVS
-// (covisibility), ENTY (each landmark's entity, from version 5). Numbers are stored at the precision the map needs and no more: positions in
-// centimetres, orientations in 1e-4 rad, as zigzag varints of the difference to the previous
-// entry, so a map costs bytes per metre of road, not per number.
+// (covisibility), ENTY (each landmark's entity, from version 5). Numbers are stored at the
+// precision the map needs and no more: positions in centimetres, orientations in 1e-4 rad, as
+// zigzag varints of the difference to the previous entry, so a map costs bytes per metre of road,
+// not per number.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -226,7 +226,7 @@ TEST(SemanticMapTest, InAnotherFrameKeepsGeodeticPositionsAndOrientations) {
                                   map.origin.altitude_m + 20.0};
   const SemanticMap moved = MapInFrameOf(map, other);
   const LocalEnu a(map.origin), b(other);
-  const auto same_place = [&](const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
+  const auto same_place = [&](const Eigen::Vector3d &pa, const Eigen::Vector3d &pb) {
     // Within 1 mm: GeographicLib's round trip is exact to nanometres.
     return (b.ToEnu(a.ToGeodetic(pa)) - pb).norm() < 1e-3;
   };
@@ -238,7 +238,7 @@ TEST(SemanticMapTest, InAnotherFrameKeepsGeodeticPositionsAndOrientations) {
   // An observer's optical axis, carried as a point 10 m ahead of it, lands where the rotated
   // orientation points (1e-6 rad: the frames' rotation is about 1e-4 rad here).
   const MapObserver &o = map.observers[50], &m = moved.observers[50];
-  const auto R = [](const Eigen::Vector3d& v) {
+  const auto R = [](const Eigen::Vector3d &v) {
     return Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
   };
   const Eigen::Vector3d ahead = o.p_world_cam + 10.0 * R(o.rotvec_world_cam).col(2);

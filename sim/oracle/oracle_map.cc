@@ -8,13 +8,12 @@ namespace semroad::sim {
 OracleMap MakeOracleMap(const World& world, const Dataset& mapping_drive) {
   OracleMap out;
   out.map.origin = mapping_drive.origin;
-  const SE3 T_imu_cam =
-      Inverse(mapping_drive.imu_calibration.T_body_imu) * mapping_drive.camera_calibration.T_body_cam;
+  const SE3 T_imu_cam = Inverse(mapping_drive.imu_calibration.T_body_imu) *
+                        mapping_drive.camera_calibration.T_body_cam;
   std::vector<SE3> cameras;
   for (const GroundTruthState& s : mapping_drive.ground_truth) {
     const SE3 T_world_cam = MakeSE3(s.q_world_imu, s.p_world_imu) * T_imu_cam;
-    if (!cameras.empty() &&
-        (T_world_cam.translation() - cameras.back().translation()).norm() < 5.0)
+    if (!cameras.empty() && (T_world_cam.translation() - cameras.back().translation()).norm() < 5.0)
       continue;
     cameras.push_back(T_world_cam);
     MapObserver o;
@@ -49,7 +48,8 @@ OracleMap MakeOracleMap(const World& world, const Dataset& mapping_drive) {
   };
   for (const Entity& e : world.entities) {
     if (!IsMapClass(e.semantic_class) || e.keypoints.empty()) continue;
-    for (const Keypoint& k : e.keypoints) add(e.semantic_class, k.index, k.p_world, {e.instance_id, k.index});
+    for (const Keypoint& k : e.keypoints)
+      add(e.semantic_class, k.index, k.p_world, {e.instance_id, k.index});
     ++entity;
   }
   for (const LaneMarking& m : world.lanes) {

@@ -5,7 +5,6 @@
 //   taskset -c 0 build/bin/semroad_sim_benchmark --benchmark_filter=Localiz
 
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -14,19 +13,21 @@
 #include "core/common/check.h"
 #include "core/estimation/gnss_track.h"
 #include "core/localization/localizer.h"
+#include "sensors/dataset_writer.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/oracle/oracle_map.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
 #include "sim/scenario/world_job.h"
-#include "sensors/dataset_writer.h"
 #include "sim/trajectory/trajectory.h"
 
 namespace semroad::sim {
 namespace {
 
 struct Setup {
-  Setup() : scenario(LoadScenario(std::string(SEMROAD_SOURCE_DIR) + "/scenarios/town_loop.yaml").value()) {
+  Setup()
+      : scenario(
+            LoadScenario(std::string(SEMROAD_SOURCE_DIR) + "/scenarios/town_loop.yaml").value()) {
     world = GenerateWorld(scenario.world);
     const DriveOptions& mapping = *scenario.FindDrive("map_summer");
     const DriveOptions& drive = *scenario.FindDrive("loc_summer");
@@ -79,7 +80,8 @@ void BM_LocalizationTrackingQuery(benchmark::State& state) {
   const MapMatcher matcher(s.map, s.dataset.camera_calibration.camera, MatcherOptions{});
   size_t k = 0, associations = 0;
   for (auto _ : state) {
-    const MapMatches m = matcher.Track(s.detections[k % Setup::kFrames], s.Camera(k % Setup::kFrames), 20.0);
+    const MapMatches m =
+        matcher.Track(s.detections[k % Setup::kFrames], s.Camera(k % Setup::kFrames), 20.0);
     associations += m.Count();
     ++k;
   }
@@ -131,8 +133,10 @@ void BM_LocalizationFrame(benchmark::State& state) {
       ++frames;
     }
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
-  state.counters["ms_per_frame"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["ms_per_frame"] = benchmark::Counter(
+      static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 BENCHMARK(BM_LocalizationTrackingQuery)->Unit(benchmark::kMicrosecond);
