@@ -88,6 +88,32 @@ if "$semroad" map "$work/map_data/map_summer" --detector oracle --out "$work/non
   fail "map with a missing ground truth accepted"
 fi
 grep -q "nowhere/entities.json" "$work/map_truth.err" || { cat "$work/map_truth.err"; fail "map --truth error message"; }
+# Localization on that map (the mapping drive itself, oracle detections): every output; a
+# truncated map and a dataset without frames are refused, and leave no output folder behind.
+"$semroad" localize "$work/map_data/map_summer" --map "$work/map_a.smap" --detector oracle \
+  --out "$work/loc" > "$work/loc.log" 2>&1 || { cat "$work/loc.log"; fail "localize"; }
+for f in trajectory.tum states.csv stats.json summary.md timeline.png errors.png; do
+  [ -s "$work/loc/$f" ] || fail "localize: $f missing"
+done
+grep -q '"after_first_tight_lock"' "$work/loc/stats.json" || fail "localize: no error in stats.json"
+head -c $(( $(stat -c %s "$work/map_a.smap") - 10 )) "$work/map_a.smap" > "$work/truncated.smap"
+if "$semroad" localize "$work/map_data/map_summer" --map "$work/truncated.smap" --out "$work/loc_none" \
+  2> "$work/loc.err"; then
+  fail "localize on a truncated map accepted"
+fi
+grep -q "truncated.smap: truncated" "$work/loc.err" || { cat "$work/loc.err"; fail "localize error message"; }
+mkdir -p "$work/no_frames/mav0"
+cp -r "$work/map_data/map_summer/mav0/imu0" "$work/map_data/map_summer/mav0/gnss0" \
+  "$work/map_data/map_summer/mav0/georeference.yaml" "$work/no_frames/mav0/"
+mkdir -p "$work/no_frames/mav0/cam0"
+cp "$work/map_data/map_summer/mav0/cam0/sensor.yaml" "$work/no_frames/mav0/cam0/"
+head -1 "$work/map_data/map_summer/mav0/cam0/data.csv" > "$work/no_frames/mav0/cam0/data.csv"
+if "$semroad" localize "$work/no_frames" --map "$work/map_a.smap" --out "$work/loc_none" \
+  2> "$work/loc_frames.err"; then
+  fail "localize without frames accepted"
+fi
+grep -q "no camera frames" "$work/loc_frames.err" || { cat "$work/loc_frames.err"; fail "localize: frames message"; }
+[ ! -e "$work/loc_none" ] || fail "a refused localization left outputs behind"
 if "$semroad" map "$work/sim_a/map_summer" --detector oracle --out "$work/none.smap" 2> "$work/map.err"; then
   fail "map without images accepted"
 fi
