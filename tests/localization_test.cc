@@ -19,7 +19,7 @@
 #include "core/localization/localizer.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/oracle/oracle_map.h"
-#include "sim/scenario/frame_maker.h"
+#include "tests/rendered_window.h"
 #include "tests/simulated_dataset.h"
 
 namespace semroad::sim {
@@ -43,18 +43,10 @@ const Window& TheWindow() {
     w->world = GenerateWorld(w->scenario.world);
     w->streams = testing::SimulateStreams(w->scenario, "loc_summer");
     w->map = MakeOracleMap(w->world, testing::SimulateStreams(w->scenario, "map_summer").dataset);
-    const DriveOptions& drive = *w->scenario.FindDrive("loc_summer");
-    constexpr size_t kFirst = 30, kFrames = 120;
-    std::vector<double> times_s;
-    for (size_t k = kFirst; k < kFirst + kFrames; ++k) {
-      w->times_ns.push_back(w->streams.dataset.frames[k].t_ns);
-      times_s.push_back(SecondsFromNs(w->times_ns.back() - kDriveEpochNs));
-    }
-    const Trajectory trajectory = DriveTrajectory(w->scenario, w->world, drive).value();
-    FrameMaker maker(w->scenario, w->world);
-    maker.StartDrive(drive, trajectory, times_s);
-    for (size_t k = 0; k < kFrames; ++k)
-      w->frames.push_back(maker.Make(times_s[k], w->times_ns[k], kFirst + k));
+    testing::RenderedFrames rendered =
+        testing::RenderFrames(w->scenario, w->world, "loc_summer", w->streams.dataset, 30, 120);
+    w->times_ns = std::move(rendered.times_ns);
+    w->frames = std::move(rendered.frames);
     return w;
   }();
   return *window;

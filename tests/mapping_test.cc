@@ -20,6 +20,7 @@
 #include "sim/oracle/oracle_detector.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/world/ground_truth_io.h"
+#include "tests/rendered_window.h"
 #include "tests/simulated_dataset.h"
 
 namespace semroad::sim {
@@ -41,18 +42,10 @@ const RenderedWindow& Window() {
     w->scenario = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml")).value();
     w->world = GenerateWorld(w->scenario.world);
     w->streams = testing::SimulateStreams("scenarios/town_loop.yaml", "map_summer");
-    const DriveOptions& drive = *w->scenario.FindDrive("map_summer");
-    constexpr size_t kFirst = 140, kFrames = 80;
-    std::vector<double> times_s;
-    for (size_t k = kFirst; k < kFirst + kFrames; ++k) {
-      w->times_ns.push_back(w->streams.dataset.frames[k].t_ns);
-      times_s.push_back(SecondsFromNs(w->times_ns.back() - kDriveEpochNs));
-    }
-    const Trajectory trajectory = DriveTrajectory(w->scenario, w->world, drive).value();
-    FrameMaker maker(w->scenario, w->world);
-    maker.StartDrive(drive, trajectory, times_s);
-    for (size_t k = 0; k < kFrames; ++k)
-      w->frames.push_back(maker.Make(times_s[k], w->times_ns[k], kFirst + k));
+    testing::RenderedFrames rendered =
+        testing::RenderFrames(w->scenario, w->world, "map_summer", w->streams.dataset, 140, 80);
+    w->times_ns = std::move(rendered.times_ns);
+    w->frames = std::move(rendered.frames);
     return w;
   }();
   return *window;
