@@ -65,7 +65,7 @@ add_library(semroad_core
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video opencv_calib3d PRIVATE ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video opencv_calib3d PRIVATE opengv ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 semroad_precompile_headers(semroad_core)
 
 if(SEMROAD_BUILD_TESTS)
@@ -76,6 +76,7 @@ if(SEMROAD_BUILD_TESTS)
     estimation/factors/spline_observation_factor_test.cc
     estimation/imu_preintegration_test.cc
     estimation/marginalization_test.cc
+    localization/map_matcher_test.cc
     eval/map_error_view_test.cc
     eval/perception_eval_test.cc
     eval/world_surfaces_test.cc

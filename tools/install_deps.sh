@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libceres-dev libopencv-dev
+  libeigen3-dev libceres-dev libopencv-dev libopengv-dev
   libembree-dev libosmesa6-dev
   libtinygltf-dev libstb-dev
   libgeographiclib-dev libyaml-cpp-dev nlohmann-json3-dev

@@ -179,6 +179,37 @@ Eigen::Matrix<T, 3, 1> AntennaInWorld(const T* q_world_map,
   return qm * (pc + qc * p_cam_antenna.cast<T>()) + pm;
 }
 
+/// A car does not slide sideways or lift off (the nonholonomic constraint of land-vehicle
+/// navigation): the IMU's velocity in the body frame (x forward, z up) has no y or z part, within
+/// sigma (tyre slip and suspension). With the GPS's velocity it makes the yaw observable off the
+/// map, where the fixes alone leave a heading error that turns the IMU's motion sideways.
+/// r = (v_body.y, v_body.z) / sigma. Parameter blocks: q_map_cam (4), motion (9: v_map_imu first).
+class NonholonomicFactor {
+ public:
+  NonholonomicFactor(const Eigen::Matrix3d& R_cam_body, double sigma_mps)
+      : R_cam_body_(R_cam_body), sigma_mps_(sigma_mps) {}
+
+  template <typename T>
+  bool operator()(const T* q_map_cam, const T* motion, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(q_map_cam);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> v_map(motion);
+    const Eigen::Matrix<T, 3, 1> v_body =
+        R_cam_body_.transpose().cast<T>() * (q.conjugate() * v_map);
+    residual[0] = v_body.y() / T(sigma_mps_);
+    residual[1] = v_body.z() / T(sigma_mps_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Matrix3d& R_cam_body, double sigma_mps) {
+    return new ceres::AutoDiffCostFunction<NonholonomicFactor, 2, 4, 9>(
+        new NonholonomicFactor(R_cam_body, sigma_mps));
+  }
+
+ private:
+  Eigen::Matrix3d R_cam_body_;
+  double sigma_mps_;
+};
+
 /// A consumer GPS fix, the first of a chain: r = L (antenna_world - fix), L^T L = C^-1, C the
 /// receiver's covariance (its wandering error's stationary spread).
 /// Parameter blocks: q_world_map (4), p_world_map (3), q_map_cam (4), p_map_cam (3).

@@ -43,6 +43,7 @@ std::string LocalizerOptions::Check() const {
   if (const std::string w = window.Check(); !w.empty()) return "window: " + w;
   if (!(tight_gate_px > 0.0 && loose_gate_px >= tight_gate_px))
     return "expected 0 < tight_gate_px <= loose_gate_px";
+  if (search_frames < 1) return "search_frames must be >= 1";
   if (min_stable_associations < 1 || frames_to_tighten < 1 || frames_to_loosen < 1 ||
       max_unstable_frames < frames_to_loosen)
     return "stability counts must be >= 1";
@@ -77,6 +78,7 @@ void Localizer::AddFix(const EnuFix& fix) { fixes_.push_back(fix); }
 
 void Localizer::Restart() {
   window_.Clear();
+  recent_.clear();
   state_ = LocalizerState::kUninitialized;
   last_tracked_ns_ = -1;
   stable_run_ = unstable_run_ = 0;
@@ -96,10 +98,12 @@ bool Localizer::FarFromNewFix(int64_t t_ns) const {
 }
 
 std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_world,
-                                                      const Eigen::Vector3d& track) const {
+                                                      const Eigen::Vector3d& track,
+                                                      double max_angle_rad) const {
   std::optional<Eigen::Vector3d> best;
   double best_distance = std::numeric_limits<double>::infinity();
-  const Eigen::Vector2d along = track.head<2>().normalized();
+  const Eigen::Vector2d along =
+      track.head<2>().norm() > 0.0 ? track.head<2>().normalized() : Eigen::Vector2d(1.0, 0.0);
   for (int o : matcher_.ObserversNear(p_world)) {
     const MapObserver& observer = matcher_.map().observers[o];
     const double angle = observer.rotvec_world_cam.norm();
@@ -109,8 +113,7 @@ std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_w
     const Eigen::Vector2d forward = R.col(2).head<2>();  // the optical axis, horizontal
     if (forward.norm() < 0.5) continue;
     const double distance = (observer.p_world_cam - p_world).head<2>().norm();
-    if (std::acos(std::clamp(forward.normalized().dot(along), -1.0, 1.0)) <=
-            options_.map_heading_max_rad &&
+    if (std::acos(std::clamp(forward.normalized().dot(along), -1.0, 1.0)) <= max_angle_rad &&
         distance < best_distance) {
       best_distance = distance;
       best = Eigen::Vector3d(forward.x(), forward.y(), 0.0).normalized();
@@ -128,9 +131,16 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     const double dt = SecondsFromNs(last.t_ns - before.t_ns);
     if (dt > options_.gps_start_max_s) break;
     const Eigen::Vector3d d = last.p_world - before.p_world;
-    if (d.head<2>().norm() < options_.gps_start_map_distance_m) continue;
-    const std::optional<Eigen::Vector3d> road = RoadHeading(last.p_world, d);
-    if (!road && d.head<2>().norm() < options_.gps_start_min_distance_m) continue;
+    const double moved = d.head<2>().norm();
+    // Standing (or nearly): the fixes' scatter says nothing of the heading, the road's does;
+    // the mapping drive's way along it, until the car moves (a car facing the other way is
+    // then seen driving backward, and starts again).
+    const bool standing = moved < options_.gps_standing_distance_m && i + 1 == fixes_.size() - 1 &&
+                          dt >= options_.gps_standing_min_s;
+    if (!standing && moved < options_.gps_start_map_distance_m) continue;
+    const std::optional<Eigen::Vector3d> road =
+        RoadHeading(last.p_world, d, standing ? M_PI : options_.map_heading_max_rad);
+    if (!road && (standing || moved < options_.gps_start_min_distance_m)) continue;
     const Eigen::Vector3d v = d / dt;
     SE3 T_world_body = SE3::Identity();
     T_world_body.linear() = BodyAlong(road ? *road : v);
@@ -149,10 +159,16 @@ bool Localizer::StartFromGps(int64_t t_ns) {
         Eigen::Vector3d(options_.gps_start_tilt_sigma_rad, options_.gps_start_tilt_sigma_rad,
                         road ? options_.map_heading_sigma_rad : options_.gps_start_yaw_sigma_rad),
         position_sigma, motion_sigma);
+    recent_.clear();
     next_fix_ = fixes_.size();  // these fixes are in the start's prior
     return true;
   }
   return false;
+}
+
+bool Localizer::DrivingBackward(const WindowEstimate& e) const {
+  const Eigen::Vector3d forward = (e.T_map_cam * Inverse(T_cam_body_)).linear().col(0);
+  return forward.dot(e.motion.head<3>()) < -options_.backward_speed_mps;
 }
 
 namespace {
@@ -174,6 +190,23 @@ void Localizer::SetState(LocalizerState s, const std::string& reason, LocalizedF
   out->state = s;
 }
 
+LocalSearchResult Localizer::Search(const FrameDetections& detections,
+                                    const SE3& T_map_cam,
+                                    const std::vector<int>& observers) {
+  // Only frames the window still holds have a pose relative to this one.
+  const std::vector<std::pair<int64_t, SE3>> poses = window_.Poses();
+  std::vector<SearchView> views;
+  for (const auto& [t, d] : recent_) {
+    const auto it = std::find_if(poses.begin(), poses.end(),
+                                 [t = t](const auto& pose) { return pose.first == t; });
+    if (it != poses.end()) views.push_back({&d, it->second});
+  }
+  views.push_back({&detections, T_map_cam});
+  if (static_cast<int>(views.size()) > options_.search_frames)
+    views.erase(views.begin(), views.end() - options_.search_frames);
+  return matcher_.LocalSearch(views, observers);
+}
+
 Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetections& detections) {
   LocalizedFrame out;
   out.t_ns = t_ns;
@@ -187,7 +220,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     SetState(LocalizerState::kUninitialized, "started from the GPS", &out);
   } else if (!IsTracking(state_) &&
              (window_.GatedSeconds(t_ns) > options_.gps_restart_after_gated_s ||
-              FarFromNewFix(t_ns))) {
+              FarFromNewFix(t_ns) || DrivingBackward(window_.Newest()))) {
     if (StartFromGps(t_ns)) {
       last_tracked_ns_ = -1;
       out.transition = true;
@@ -235,7 +268,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       const LocalSearchResult search =
           recent && reacquired.Count() >= options_.min_stable_associations
               ? LocalSearchResult{}
-              : matcher_.LocalSearch(detections, observers, predicted->T_map_cam);
+              : Search(detections, predicted->T_map_cam, observers);
       out.local_search_s = SecondsSince(search_start);
       if (recent && reacquired.Count() >= options_.min_stable_associations) {
         matches = std::move(reacquired);
@@ -321,6 +354,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   if (IsTracking(state_)) last_tracked_ns_ = t_ns;
   const WindowEstimate now = window_.Newest();
   last_correction_m_ = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
+  recent_.emplace_back(t_ns, detections);
+  while (static_cast<int>(recent_.size()) >= options_.search_frames) recent_.pop_front();
   out.has_pose = true;
   out.T_world_imu = now.T_map_cam * T_cam_imu_;
   return out;

@@ -5,7 +5,8 @@
 // its time, and the pose it reports is the one the window has then.
 //
 //   uninitialized --(map observers within 30 m of the GPS fix)--> local search
-//   local search --(PnP-RANSAC: >= 12 inliers from >= 5 entities)--> loose tracking
+//   local search --(PnP-RANSAC over the last second: >= 12 landmarks from >= 5 entities)-->
+//                                                                       loose tracking
 //   loose tracking --(stable, > 4 associations, for a few frames)--> tight tracking
 //   tight tracking --(not stable)--> loose tracking --(unstable for a second)--> local search
 //   any --(no map observers near the pose)--> uninitialized
@@ -14,8 +15,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/result.h"
@@ -55,6 +58,10 @@ struct LocalizerOptions {
   // Lost this recently, the pose is still good enough to associate by projection: the local
   // search first tries the loose gate around it.
   double reacquire_s = 10.0;
+  // A local search pools this many frames, the newest and those before it in the window (their
+  // GPS-inertial poses relative to it hold to a decimetre over a second): one frame of the image
+  // detector rarely holds 12 inliers from 5 entities.
+  int search_frames = 10;
   // Starting from GPS: two fixes this far apart within this long give the heading; or, where
   // the map has an observer near the fix heading within 45 deg of theirs, the road's heading
   // from it, as soon as the fixes are this far apart (a consumer fix scatters by 0.3 m).
@@ -62,6 +69,11 @@ struct LocalizerOptions {
   double gps_start_map_distance_m = 1.2;
   double map_heading_max_rad = 0.785;
   double gps_start_max_s = 3.0;
+  // Two consecutive fixes this long apart and closer than this: the car stands (or creeps), and
+  // starts at the map's nearest observer's heading.
+  double gps_standing_distance_m = 1.5, gps_standing_min_s = 0.5;
+  // Off the map, a pose this fast backward faces the wrong way (a standing start's heading).
+  double backward_speed_mps = 1.0;
   double max_fix_age_s = 2.0;  // a fix older than this selects no observers
   // The pose's spread per axis, for the GPS gate: on the map, centimetres to decimetres; off
   // it, the GPS-inertial pose is as good as the consumer fixes that made it.
@@ -117,10 +129,17 @@ class Localizer {
   bool StartFromGps(int64_t t_ns);
   /// The newest fix, not yet weighed, lies gps_restart_sigma from the predicted antenna.
   bool FarFromNewFix(int64_t t_ns) const;
-  /// The road's heading at a GPS fix from the map's observers, for a track going along `track`.
+  /// The road's heading at a GPS fix from the map's nearest observer heading within
+  /// max_angle_rad of `track`.
   std::optional<Eigen::Vector3d> RoadHeading(const Eigen::Vector3d& p_world,
-                                             const Eigen::Vector3d& track) const;
+                                             const Eigen::Vector3d& track,
+                                             double max_angle_rad) const;
+  bool DrivingBackward(const WindowEstimate& e) const;
   void SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out);
+  /// The local search over the frame and those before it that the window holds.
+  LocalSearchResult Search(const FrameDetections& detections,
+                           const SE3& T_map_cam,
+                           const std::vector<int>& observers);
 
   LocalizerOptions options_;
   MapMatcher matcher_;
@@ -128,8 +147,9 @@ class Localizer {
   SE3 T_cam_body_, T_cam_imu_;
   SE3 T_body_antenna_ = SE3::Identity();
   std::vector<ImuMeasurement> imu_;
-  std::vector<EnuFix> fixes_;  // every fix so far
-  size_t next_fix_ = 0;        // the first not yet given to the window
+  std::vector<EnuFix> fixes_;                               // every fix so far
+  std::deque<std::pair<int64_t, FrameDetections>> recent_;  // the frames before this one
+  size_t next_fix_ = 0;                                     // the first not yet given to the window
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
   int64_t last_tracked_ns_ = -1;    // the last frame in tracking (-1: none since the start)

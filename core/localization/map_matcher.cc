@@ -4,7 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <opencv2/calib3d.hpp>
+#include <memory>
+#include <opengv/absolute_pose/NoncentralAbsoluteAdapter.hpp>
+#include <opengv/absolute_pose/methods.hpp>
+#include <opengv/sac/Ransac.hpp>
+#include <opengv/sac_problems/absolute_pose/AbsolutePoseSacProblem.hpp>
 #include <set>
 
 #include "core/common/check.h"
@@ -110,6 +114,41 @@ std::vector<int> UnambiguousAssignment(const Eigen::MatrixXd& cost,
   return col_of;
 }
 
+using PoseProblem = opengv::sac_problems::absolute_pose::AbsolutePoseSacProblem;
+
+// Minimal samples only from landmarks that do not repeat along the road (not dash corners),
+// each of another landmark and keypoint. Dash corners a dash period off fit the frames nearly
+// as well as the true ones, and there are many: a pose sampled from them wins the count. They
+// still vote, in the score over every candidate.
+class DistinctiveSampling : public PoseProblem {
+ public:
+  DistinctiveSampling(adapter_t& adapter,
+                      std::vector<int> drawable,
+                      std::vector<int> landmark_of,
+                      std::vector<int> keypoint_of)
+      : PoseProblem(adapter, PoseProblem::GP3P, /*randomSeed=*/false),
+        drawable_(std::move(drawable)),
+        landmark_of_(std::move(landmark_of)),
+        keypoint_of_(std::move(keypoint_of)) {}
+
+  void getSamples(int& /*iterations*/, std::vector<int>& samples) override {
+    samples.resize(getSampleSize());
+    // The caller saw to enough distinct landmarks: a draw of distinct ones comes quickly.
+    while (true) {
+      for (int& s : samples) s = drawable_[rnd() % drawable_.size()];
+      bool distinct = true;
+      for (size_t i = 0; i < samples.size() && distinct; ++i)
+        for (size_t j = 0; j < i && distinct; ++j)
+          distinct = landmark_of_[samples[i]] != landmark_of_[samples[j]] &&
+                     keypoint_of_[samples[i]] != keypoint_of_[samples[j]];
+      if (distinct) return;
+    }
+  }
+
+ private:
+  std::vector<int> drawable_, landmark_of_, keypoint_of_;
+};
+
 }  // namespace
 
 std::string MatcherOptions::Check() const {
@@ -179,9 +218,9 @@ void MapMatcher::AddPoint(int landmark, const Keypoint& k, MapMatches* out) cons
   ++out->points_by_class[static_cast<int>(l.semantic_class)];
 }
 
-LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
-                                          const std::vector<int>& observers,
-                                          const SE3& T_map_cam_prior) const {
+LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
+                                          const std::vector<int>& observers) const {
+  SEMROAD_CHECK(!views.empty()) << "a local search needs a frame";
   LocalSearchResult result;
   std::map<std::pair<int, int>, std::vector<int>> by_kind;  // (class, index) -> landmarks
   std::set<int> seen;
@@ -191,99 +230,128 @@ LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
       if (m.index == kClassicalPointIndex || !seen.insert(l).second) continue;
       by_kind[{static_cast<int>(m.semantic_class), m.index}].push_back(l);
     }
-  const std::vector<Keypoint> keypoints = KeypointsOf(detections);
-  const SE3 T_cam_map = Inverse(T_map_cam_prior);
-  const Eigen::Vector3d center = T_map_cam_prior.translation();
-  std::vector<cv::Point3d> object;           // relative to the prior's camera centre (conditioning)
-  std::vector<cv::Point2d> image;            // normalized
-  std::vector<std::pair<int, int>> pair_of;  // (keypoint, landmark)
-  for (size_t k = 0; k < keypoints.size(); ++k) {
-    const auto it =
-        by_kind.find({static_cast<int>(keypoints[k].semantic_class), keypoints[k].index});
-    if (it == by_kind.end()) continue;
-    std::vector<std::pair<double, int>> near;
-    for (int l : it->second) {
-      const std::optional<Eigen::Vector2d> px =
-          camera_.Project(T_cam_map * map_.landmarks[l].p_world, nullptr, options_.min_depth_m);
-      if (!px) continue;
-      const double d = (*px - keypoints[k].pixel).norm();
-      if (d < options_.search_gate_px) near.emplace_back(d, l);
-    }
-    std::sort(near.begin(), near.end());
-    if (static_cast<int>(near.size()) > options_.search_candidates_per_keypoint)
-      near.resize(options_.search_candidates_per_keypoint);
-    const Eigen::Vector3d ray = camera_.Unproject(keypoints[k].pixel);
-    for (const auto& [d, l] : near) {
-      const Eigen::Vector3d p = map_.landmarks[l].p_world - center;
-      object.emplace_back(p.x(), p.y(), p.z());
-      image.emplace_back(ray.x() / ray.z(), ray.y() / ray.z());
-      pair_of.emplace_back(static_cast<int>(k), l);
+  // The generalized camera: every view's camera in the frame of the newest (the viewpoint), and
+  // the map points relative to the newest's prior centre (conditioning).
+  const SE3 T_now_map = Inverse(views.back().T_map_cam);
+  const Eigen::Vector3d center = views.back().T_map_cam.translation();
+  opengv::translations_t offsets;
+  opengv::rotations_t rotations;
+  opengv::bearingVectors_t bearings;
+  opengv::points_t points;
+  std::vector<int> view_of;
+  struct Candidate {
+    int view, keypoint, landmark;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<std::vector<Keypoint>> keypoints(views.size());
+  for (size_t v = 0; v < views.size(); ++v) {
+    const SE3 T_now_view = T_now_map * views[v].T_map_cam;
+    offsets.push_back(T_now_view.translation());
+    rotations.push_back(T_now_view.linear());
+    const SE3 T_view_map = Inverse(views[v].T_map_cam);
+    keypoints[v] = KeypointsOf(*views[v].detections);
+    for (size_t k = 0; k < keypoints[v].size(); ++k) {
+      const Keypoint& kp = keypoints[v][k];
+      const auto it = by_kind.find({static_cast<int>(kp.semantic_class), kp.index});
+      if (it == by_kind.end()) continue;
+      std::vector<std::pair<double, int>> near;
+      for (int l : it->second) {
+        const std::optional<Eigen::Vector2d> px =
+            camera_.Project(T_view_map * map_.landmarks[l].p_world, nullptr, options_.min_depth_m);
+        if (!px) continue;
+        const double d = (*px - kp.pixel).norm();
+        if (d < options_.search_gate_px) near.emplace_back(d, l);
+      }
+      std::sort(near.begin(), near.end());
+      if (static_cast<int>(near.size()) > options_.search_candidates_per_keypoint)
+        near.resize(options_.search_candidates_per_keypoint);
+      const Eigen::Vector3d ray = camera_.Unproject(kp.pixel).normalized();
+      for (const auto& [d, l] : near) {
+        bearings.push_back(ray);
+        points.push_back(map_.landmarks[l].p_world - center);
+        view_of.push_back(static_cast<int>(v));
+        candidates.push_back({static_cast<int>(v), static_cast<int>(k), l});
+      }
     }
   }
-  result.candidates = static_cast<int>(pair_of.size());
+  result.candidates = static_cast<int>(candidates.size());
   if (result.candidates < options_.min_inliers) {
     result.reason = "too few class-and-index candidates (" + std::to_string(result.candidates) +
                     " of " + std::to_string(options_.min_inliers) + ")";
     return result;
   }
-  const cv::Matx33d K = cv::Matx33d::eye();
-  cv::Mat rvec, tvec;
-  std::vector<int> ransac_inliers;
-  const double threshold = options_.ransac_reprojection_px / camera_.fx;
-  // OpenCV's RNG is seeded per call from a fixed state: the same frame gives the same pose.
-  cv::theRNG().state = 0x5eed;
-  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false,
-                          options_.ransac_iterations, static_cast<float>(threshold), 0.999,
-                          ransac_inliers, cv::SOLVEPNP_EPNP)) {
+  std::vector<int> drawable, landmark_of, keypoint_of;
+  std::map<int, std::set<int>> keypoints_of_landmark;  // of the drawable
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    landmark_of.push_back(c.landmark);
+    keypoint_of.push_back(c.view * 1000000 + c.keypoint);
+    if (map_.landmarks[c.landmark].semantic_class == SemanticClass::kLaneDashed) continue;
+    drawable.push_back(static_cast<int>(i));
+    keypoints_of_landmark[c.landmark].insert(keypoint_of.back());
+  }
+  // Enough for a sample of distinct landmarks and keypoints (a sample is 4: P3P and a check).
+  std::set<int> sample_keypoints;
+  for (const auto& [l, ks] : keypoints_of_landmark) sample_keypoints.insert(*ks.begin());
+  if (keypoints_of_landmark.size() < 4 || sample_keypoints.size() < 4) {
+    result.reason = "too few candidates besides dash ends (" +
+                    std::to_string(keypoints_of_landmark.size()) + " landmarks of 4)";
+    return result;
+  }
+  opengv::absolute_pose::NoncentralAbsoluteAdapter adapter(bearings, view_of, points, offsets,
+                                                           rotations);
+  opengv::sac::Ransac<PoseProblem> ransac;
+  // A fixed seed: the same frames give the same pose.
+  ransac.sac_model_ =
+      std::make_shared<DistinctiveSampling>(adapter, std::move(drawable), landmark_of, keypoint_of);
+  const double max_angle = options_.ransac_reprojection_px / camera_.fx;
+  ransac.threshold_ = 1.0 - std::cos(max_angle);
+  ransac.max_iterations_ = options_.ransac_iterations;
+  if (!ransac.computeModel()) {
     result.reason = "PnP-RANSAC found no pose";
     return result;
   }
-  // Each keypoint keeps its best candidate under the pose, refined on those and counted again.
-  const auto best_per_keypoint = [&](const cv::Mat& r, const cv::Mat& t) {
-    std::vector<cv::Point2d> projected;
-    cv::projectPoints(object, r, t, K, cv::noArray(), projected);
-    std::map<int, std::pair<double, int>> best;  // keypoint -> (error, pair)
-    for (size_t i = 0; i < pair_of.size(); ++i) {
-      const double e = cv::norm(projected[i] - image[i]);
-      if (e > threshold) continue;
-      auto [it, inserted] = best.try_emplace(pair_of[i].first, e, static_cast<int>(i));
-      if (!inserted && e < it->second.first) it->second = {e, static_cast<int>(i)};
+  // Each keypoint keeps its best candidate under the pose (viewpoint to map, opengv's
+  // convention), refined on those and counted again.
+  const auto best_per_keypoint = [&](const opengv::transformation_t& model) {
+    const Eigen::Matrix3d R = model.leftCols<3>();
+    const Eigen::Vector3d t = model.col(3);
+    std::map<std::pair<int, int>, std::pair<double, int>> best;  // keypoint -> (angle, candidate)
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const int v = candidates[i].view;
+      const Eigen::Vector3d p_view =
+          rotations[v].transpose() * (R.transpose() * (points[i] - t) - offsets[v]);
+      if (p_view.z() < options_.min_depth_m) continue;
+      const double angle = std::acos(std::clamp(p_view.normalized().dot(bearings[i]), -1.0, 1.0));
+      if (angle > max_angle) continue;
+      auto [it, inserted] =
+          best.try_emplace({v, candidates[i].keypoint}, angle, static_cast<int>(i));
+      if (!inserted && angle < it->second.first) it->second = {angle, static_cast<int>(i)};
     }
-    std::vector<int> pairs;
-    for (const auto& [k, v] : best) pairs.push_back(v.second);
-    return pairs;
+    std::vector<int> chosen;
+    for (const auto& [k, v] : best) chosen.push_back(v.second);
+    return chosen;
   };
-  std::vector<int> inliers = best_per_keypoint(rvec, tvec);
+  opengv::transformation_t model = ransac.model_coefficients_;
+  std::vector<int> inliers = best_per_keypoint(model);
   if (static_cast<int>(inliers.size()) >= 4) {
-    std::vector<cv::Point3d> o;
-    std::vector<cv::Point2d> i2;
-    for (int i : inliers) {
-      o.push_back(object[i]);
-      i2.push_back(image[i]);
-    }
-    cv::solvePnPRefineLM(o, i2, K, cv::noArray(), rvec, tvec);
-    inliers = best_per_keypoint(rvec, tvec);
+    adapter.sett(model.col(3));
+    adapter.setR(model.leftCols<3>());
+    model = opengv::absolute_pose::optimize_nonlinear(adapter, inliers);
+    inliers = best_per_keypoint(model);
   }
-  std::set<int> entities, others;
+  // A landmark seen in several frames is one inlier: the acceptance counts what the map holds.
+  std::set<int> landmarks, entities, others;
   for (int i : inliers) {
-    const MapLandmark& m = map_.landmarks[pair_of[i].second];
+    const MapLandmark& m = map_.landmarks[candidates[i].landmark];
+    landmarks.insert(candidates[i].landmark);
     entities.insert(m.entity);
     if (m.semantic_class != SemanticClass::kLaneDashed) others.insert(m.entity);
   }
-  result.inliers = static_cast<int>(inliers.size());
+  result.inliers = static_cast<int>(landmarks.size());
   result.entities = static_cast<int>(entities.size());
-  cv::Matx33d R_cv;
-  cv::Rodrigues(rvec, R_cv);
-  Eigen::Matrix3d R_cam_map;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R_cam_map(r, c) = R_cv(r, c);
-  SE3 T_cam_shifted = SE3::Identity();
-  T_cam_shifted.linear() = R_cam_map;
-  T_cam_shifted.translation() =
-      Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
-  SE3 T_shifted_map = SE3::Identity();
-  T_shifted_map.translation() = -center;
-  result.T_map_cam = Inverse(T_cam_shifted * T_shifted_map);
+  result.T_map_cam = MakeSE3(Eigen::Quaterniond(Eigen::Matrix3d(model.leftCols<3>())),
+                             Eigen::Vector3d(model.col(3)) + center);
   if (result.inliers < options_.min_inliers || result.entities < options_.min_entities) {
     result.reason = "too few inliers (" + std::to_string(result.inliers) + " from " +
                     std::to_string(result.entities) + " entities; " +
@@ -303,7 +371,10 @@ LocalSearchResult MapMatcher::LocalSearch(const FrameDetections& detections,
     return result;
   }
   result.found = true;
-  for (int i : inliers) AddPoint(pair_of[i].second, keypoints[pair_of[i].first], &result.matches);
+  const int now = static_cast<int>(views.size()) - 1;
+  for (int i : inliers)
+    if (candidates[i].view == now)
+      AddPoint(candidates[i].landmark, keypoints[now][candidates[i].keypoint], &result.matches);
   return result;
 }
 

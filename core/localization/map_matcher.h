@@ -1,7 +1,8 @@
 #pragma once
 
 // The localizer's map queries (Sec. II-I): which observers lie near a GPS fix, a local search
-// (class-and-index 2D-3D candidates from the landmarks those observers see, PnP-RANSAC), and,
+// (class-and-index 2D-3D candidates from the landmarks those observers see, generalized
+// PnP-RANSAC over the last frames), and,
 // while tracking, the association of a frame's detections with the map entities projected
 // from the predicted pose (Hungarian method, a pixel gate, a ratio test).
 
@@ -36,8 +37,9 @@ struct MatcherOptions {
   int min_inliers = 12;  // the paper's acceptance
   int min_entities = 5;
   // Dash ends repeat along a line: a pose from them alone can be a dash period off along the
-  // road, further than the GPS can tell. So many entities must be something else.
-  int min_other_entities = 2;
+  // road, further than the GPS can tell. RANSAC samples only other landmarks (each pose is
+  // another object's: a sign, a lamp, an arrow), and so many entities must be among the inliers.
+  int min_other_entities = 1;
   // A PnP pose this far from the prior is a wrong solution: a consumer fix is within 3 sigma
   // (6 m) of the truth, and lamps and dashes repeat every 6 to 40 m along the road.
   double max_search_offset_m = 8.0;
@@ -60,12 +62,18 @@ struct MapMatches {
   int Count() const { return static_cast<int>(landmarks.size()) + lane_detections; }
 };
 
+/// A frame of a local search: its detections and the window's (GPS-inertial) pose of it.
+struct SearchView {
+  const FrameDetections* detections = nullptr;
+  SE3 T_map_cam = SE3::Identity();
+};
+
 struct LocalSearchResult {
   bool found = false;
   std::string reason;  // why not, when not
   SE3 T_map_cam = SE3::Identity();
   int candidates = 0, inliers = 0, entities = 0;
-  MapMatches matches;  // the inliers
+  MapMatches matches;  // the inliers in the newest frame
 };
 
 class MapMatcher {
@@ -76,9 +84,11 @@ class MapMatcher {
   const SemanticMap& map() const { return map_; }
   std::vector<int> ObserversNear(const Eigen::Vector3d& p_map) const;
 
-  LocalSearchResult LocalSearch(const FrameDetections& detections,
-                                const std::vector<int>& observers,
-                                const SE3& T_map_cam_prior) const;
+  /// The pose of the newest of `views` (the others, earlier frames, hold with it through their
+  /// poses relative to it: one generalized camera, as the window carries them) from the
+  /// landmarks the observers see; the matches are the newest frame's.
+  LocalSearchResult LocalSearch(const std::vector<SearchView>& views,
+                                const std::vector<int>& observers) const;
 
   /// Associations within `gate_px` of the projections from T_map_cam.
   MapMatches Track(const FrameDetections& detections, const SE3& T_map_cam, double gate_px) const;

@@ -32,6 +32,7 @@ std::string SlidingWindowOptions::Check() const {
   if (!(visual_loss_scale > 0.0)) return "visual_loss_scale must be > 0";
   if (!(outlier_sigma > 0.0)) return "outlier_sigma must be > 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(nonholonomic_sigma_mps >= 0.0)) return "nonholonomic_sigma_mps must be >= 0";
   return "";
 }
 
@@ -48,6 +49,7 @@ SlidingWindow::SlidingWindow(const Dataset& calibration, const SlidingWindowOpti
   accel_random_walk_ = imu.accelerometer_random_walk;
   const SE3 T_cam_body = Inverse(calibration.camera_calibration.T_body_cam);
   T_cam_imu_ = T_cam_body * imu.T_body_imu;
+  R_cam_body_ = T_cam_body.linear();
   p_cam_antenna_ = T_cam_body * calibration.gnss_calibration.p_body_antenna;
   g_world_ = Eigen::Vector3d(0.0, 0.0, -NormalGravityMagnitude(calibration.origin));
 }
@@ -91,7 +93,16 @@ void SlidingWindow::Reset(int64_t t_ns,
                                 Eigen::Matrix<double, 9, 1>::Ones())),
        false,
        {q_world_map_, p_world_map_}});
+  AddNonholonomic(s.get());
   states_.push_back(std::move(s));
+}
+
+void SlidingWindow::AddNonholonomic(State* s) {
+  if (options_.nonholonomic_sigma_mps <= 0.0) return;
+  factors_.push_back({std::shared_ptr<ceres::CostFunction>(
+                          NonholonomicFactor::Create(R_cam_body_, options_.nonholonomic_sigma_mps)),
+                      false,
+                      {s->q, s->motion}});
 }
 
 Result<WindowEstimate> SlidingWindow::Predict(const std::vector<ImuMeasurement>& imu,
@@ -129,6 +140,14 @@ WindowEstimate SlidingWindow::Newest() const {
       MakeSE3(Quat(q_world_map_).normalized(), Eigen::Map<const Eigen::Vector3d>(p_world_map_));
   e.motion = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(s.motion);
   return e;
+}
+
+std::vector<std::pair<int64_t, SE3>> SlidingWindow::Poses() const {
+  std::vector<std::pair<int64_t, SE3>> out;
+  for (const auto& s : states_)
+    out.emplace_back(s->t_ns,
+                     MakeSE3(Quat(s->q).normalized(), Eigen::Map<const Eigen::Vector3d>(s->p)));
+  return out;
 }
 
 double SlidingWindow::GatedSeconds(int64_t t_ns) const {
@@ -213,6 +232,7 @@ Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
              pre.value(), g_world_, T_cam_imu_, gyro_random_walk_, accel_random_walk_)),
          false,
          {previous->q, previous->p, previous->motion, s->q, s->p, s->motion}});
+    AddNonholonomic(s);
     states_.push_back(std::move(next));
   }
   const Eigen::Vector3d v_world = Eigen::Map<const Eigen::Vector3d>(s->motion);

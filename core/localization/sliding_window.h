@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/result.h"
@@ -55,6 +56,8 @@ struct SlidingWindowOptions {
   // contour taken for its neighbour): it leaves the window, which is solved again.
   double outlier_sigma = 5.0;
   int max_iterations = 6;
+  // The body's sideways and vertical velocity (NonholonomicFactor); 0 leaves it out.
+  double nonholonomic_sigma_mps = 0.1;
   std::string Check() const;
 };
 
@@ -123,6 +126,8 @@ class SlidingWindow {
                                 const FrameObservations& observations);
 
   WindowEstimate Newest() const;
+  /// Every state's time and camera pose, oldest first.
+  std::vector<std::pair<int64_t, SE3>> Poses() const;
   /// Seconds since the first fix the gate refused without one accepted after it (0 when the
   /// last fix was accepted).
   double GatedSeconds(int64_t t_ns) const;
@@ -147,6 +152,7 @@ class SlidingWindow {
 
   Eigen::Vector3d AntennaInWorld(const State& s) const;
   void AddGps(const EnuFix& fix, State* state, double prediction_sigma_m, WindowUpdate* update);
+  void AddNonholonomic(State* s);
   Status Solve(WindowUpdate* update);
   void MarginalizeOldest();
 
@@ -154,6 +160,7 @@ class SlidingWindow {
   ImuNoise imu_noise_;
   double gyro_random_walk_ = 0.0, accel_random_walk_ = 0.0;
   SE3 T_cam_imu_ = SE3::Identity();
+  Eigen::Matrix3d R_cam_body_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_cam_antenna_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d g_world_ = Eigen::Vector3d::Zero();
 

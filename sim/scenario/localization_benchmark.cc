@@ -1,7 +1,7 @@
 // The localizer's stages on town_loop's loc_summer frames (oracle detections) and the oracle map
 // of map_summer, one thread: the map query of tight tracking (projection and association), a
-// local search from a pose metres off, one frame of the whole localizer in tight tracking (the
-// window's update with its association). Pin to one core:
+// local search from a pose metres off (one frame, and ten pooled), one frame of the whole localizer
+// in tight tracking (the window's update with its association). Pin to one core:
 //   taskset -c 0 build/bin/semroad_sim_benchmark --benchmark_filter=Localiz
 
 #include <benchmark/benchmark.h>
@@ -91,15 +91,26 @@ void BM_LocalizationTrackingQuery(benchmark::State& state) {
 void BM_LocalizationLocalSearch(benchmark::State& state) {
   const Setup& s = TheSetup();
   const MapMatcher matcher(s.map, s.dataset.camera_calibration.camera, MatcherOptions{});
-  // The prior a consumer fix gives: 2 m off to the side and ahead, 2 deg off in heading.
-  SE3 offset = SE3::Identity();
-  offset.linear() = Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  offset.translation() = Eigen::Vector3d(2.0, 0.0, 1.5);
+  // The prior a consumer fix gives, alike for every frame of the window: 2 m off to the side and
+  // 1.5 m ahead, 2 deg off in heading about the newest camera.
+  const auto prior_error = [&](const SE3& T_world_newest) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d c = T_world_newest.translation();
+    return MakeSE3(Eigen::Quaterniond(R),
+                   c + T_world_newest.linear() * Eigen::Vector3d(2.0, 0.0, 1.5) - R * c);
+  };
+  // The frames pooled: the newest and those before it, as the window holds them.
+  const size_t frames = static_cast<size_t>(state.range(0));
   size_t k = 0, found = 0;
   for (auto _ : state) {
-    const SE3 prior = s.Camera(k % Setup::kFrames) * offset;
-    const std::vector<int> observers = matcher.ObserversNear(prior.translation());
-    found += matcher.LocalSearch(s.detections[k % Setup::kFrames], observers, prior).found;
+    const size_t now = frames - 1 + k % (Setup::kFrames - frames + 1);
+    const SE3 error = prior_error(s.Camera(now));
+    std::vector<SearchView> views;
+    for (size_t j = now + 1 - frames; j <= now; ++j)
+      views.push_back({&s.detections[j], error * s.Camera(j)});
+    const std::vector<int> observers = matcher.ObserversNear(views.back().T_map_cam.translation());
+    const LocalSearchResult r = matcher.LocalSearch(views, observers);
+    found += r.found;
     ++k;
   }
   state.counters["found"] = static_cast<double>(found) / k;
@@ -140,7 +151,11 @@ void BM_LocalizationFrame(benchmark::State& state) {
 }
 
 BENCHMARK(BM_LocalizationTrackingQuery)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LocalizationLocalSearch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalizationLocalSearch)
+    ->ArgName("frames")
+    ->Arg(1)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalizationFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
