@@ -153,9 +153,15 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     motion_sigma << Eigen::Vector3d::Constant(options_.gps_start_velocity_sigma_mps),
         Eigen::Vector3d::Constant(options_.gyro_bias_sigma_rad_s),
         Eigen::Vector3d::Constant(options_.accel_bias_sigma_mps2);
-    const Eigen::Vector3d position_sigma = last.covariance_m2.diagonal().cwiseSqrt();
+    Eigen::Vector3d position_sigma = last.covariance_m2.diagonal().cwiseSqrt();
+    // The map frame is the world's at a start (T_M the identity).
+    SE3 T_map_cam = T_world_body * Inverse(T_cam_body_);
+    if (const std::optional<double> h = matcher_.CameraHeightNear(T_map_cam.translation())) {
+      T_map_cam.translation().z() = *h;
+      position_sigma.z() = std::min(position_sigma.z(), options_.map_height_sigma_m);
+    }
     window_.Reset(
-        t_ns, T_world_body * Inverse(T_cam_body_), motion,
+        t_ns, T_map_cam, motion,
         Eigen::Vector3d(options_.gps_start_tilt_sigma_rad, options_.gps_start_tilt_sigma_rad,
                         road ? options_.map_heading_sigma_rad : options_.gps_start_yaw_sigma_rad),
         position_sigma, motion_sigma);
@@ -204,6 +210,9 @@ LocalSearchResult Localizer::Search(const FrameDetections& detections,
   views.push_back({&detections, T_map_cam});
   if (static_cast<int>(views.size()) > options_.search_frames)
     views.erase(views.begin(), views.end() - options_.search_frames);
+  // The car is on the mapped road: the views rise or sink together to its height.
+  if (const std::optional<double> h = matcher_.CameraHeightNear(T_map_cam.translation()))
+    for (SearchView& v : views) v.T_map_cam.translation().z() += *h - T_map_cam.translation().z();
   return matcher_.LocalSearch(views, observers);
 }
 

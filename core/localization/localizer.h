@@ -88,6 +88,9 @@ struct LocalizerOptions {
   double gps_start_tilt_sigma_rad = 0.03, gps_start_yaw_sigma_rad = 0.1;
   double map_heading_sigma_rad = 0.05;  // a lane change or a curve between observers
   double gps_start_velocity_sigma_mps = 1.0;
+  // A start's height from the map's nearest observer (the road's, a grade and a crossfall off)
+  // rather than the consumer fix's (4 m sigma vertically).
+  double map_height_sigma_m = 0.5;
   double search_rotation_sigma_rad = 0.02, search_position_sigma_m = 0.5;
   double velocity_sigma_mps = 0.5;
   double gyro_bias_sigma_rad_s = 0.0175, accel_bias_sigma_mps2 = 0.196;  // BMI088 turn-on

@@ -200,6 +200,20 @@ std::vector<int> MapMatcher::ObserversNear(const Eigen::Vector3d& p_map) const {
   return observers_.Within(p_map, options_.observer_radius_m);
 }
 
+std::optional<double> MapMatcher::CameraHeightNear(const Eigen::Vector3d& p_map) const {
+  std::optional<double> height;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int o : ObserversNear(p_map)) {
+    const Eigen::Vector3d& p = map_.observers[o].p_world_cam;
+    const double d = (p - p_map).head<2>().norm();
+    if (d < nearest) {
+      nearest = d;
+      height = p.z();
+    }
+  }
+  return height;
+}
+
 std::vector<MapMatcher::Keypoint> MapMatcher::KeypointsOf(const FrameDetections& detections) {
   std::vector<Keypoint> out;
   for (const ObjectDetection& o : detections.objects)

@@ -83,6 +83,9 @@ class MapMatcher {
 
   const SemanticMap& map() const { return map_; }
   std::vector<int> ObserversNear(const Eigen::Vector3d& p_map) const;
+  /// The camera height of the observer horizontally nearest p_map, if one lies within the
+  /// observer radius: where the road is, which a consumer fix knows to metres only.
+  std::optional<double> CameraHeightNear(const Eigen::Vector3d& p_map) const;
 
   /// The pose of the newest of `views` (the others, earlier frames, hold with it through their
   /// poses relative to it: one generalized camera, as the window carries them) from the
