@@ -76,6 +76,7 @@ if(SEMROAD_BUILD_TESTS)
     estimation/factors/spline_observation_factor_test.cc
     estimation/imu_preintegration_test.cc
     estimation/marginalization_test.cc
+    localization/localization_factors_test.cc
     localization/map_matcher_test.cc
     eval/map_error_view_test.cc
     eval/perception_eval_test.cc
