@@ -215,6 +215,25 @@ TEST(LocalizationTest, StatesChangeForTheirReasons) {
     EXPECT_NE(frames.back().reason.find("no map observers within 30 m"), std::string::npos)
         << frames.back().reason;
   }
+  {
+    // Fixes the gate takes one by one (each 1.2 m on from the last, as a drifting pose would see a
+    // good receiver) but 4 sigma of the receiver's spread away: the pose, not the fix, is judged
+    // off, and the window starts again from the GPS.
+    Dataset drifting = d;
+    const int64_t from = w.times_ns[10];
+    for (GnssMeasurement& m : drifting.gnss)
+      if (m.t_ns > from) m.position.latitude_deg += 1.2 * SecondsFromNs(m.t_ns - from) / 111000.0;
+    Localizer localizer(w.map.map, drifting);
+    const auto frames = Replay(&localizer, drifting, Oracle, 0, 110);
+    const auto drifted = std::find_if(frames.begin(), frames.end(), [](const LocalizedFrame& f) {
+      return f.reason.find("sigma from the pose (drifted); restarted from the GPS") !=
+             std::string::npos;
+    });
+    ASSERT_NE(drifted, frames.end());
+    EXPECT_EQ(drifted->state, LocalizerState::kUninitialized);
+    // Tight until then: the fixes were taken, not refused.
+    EXPECT_EQ(std::prev(drifted)->state, LocalizerState::kTightTracking);
+  }
   Localizer localizer(w.map.map, d);
   std::vector<LocalizedFrame> frames = Replay(&localizer, d, Oracle, 0, 60);
   const auto first_of = [&](LocalizerState s) {

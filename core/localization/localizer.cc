@@ -172,6 +172,11 @@ bool Localizer::StartFromGps(int64_t t_ns) {
   return false;
 }
 
+bool Localizer::LanesAgree(const FrameDetections& detections, const SE3& T_map_cam) const {
+  if (static_cast<int>(detections.lanes.size()) < options_.lanes_to_check) return true;
+  return matcher_.Track(detections, T_map_cam, options_.tight_gate_px).lane_detections > 0;
+}
+
 bool Localizer::DrivingBackward(const WindowEstimate& e) const {
   const Eigen::Vector3d forward = (e.T_map_cam * Inverse(T_cam_body_)).linear().col(0);
   return forward.dot(e.motion.head<3>()) < -options_.backward_speed_mps;
@@ -284,6 +289,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
         SetState(LocalizerState::kLooseTracking,
                  "reacquired by projection: " + std::to_string(matches.Count()) + " associations",
                  &out);
+      } else if (search.found && !LanesAgree(detections, search.T_map_cam)) {
+        Note("local search: the pose's lane lines miss every detected one", &out);
       } else if (search.found) {
         Eigen::Matrix<double, 9, 1> motion = predicted->motion, motion_sigma;
         motion_sigma << Eigen::Vector3d::Constant(options_.velocity_sigma_mps),
@@ -360,8 +367,33 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   out.spline_samples = static_cast<int>(matches.observations.spline_samples.size());
   out.associations = matches.Count();
   out.ambiguous = matches.ambiguous;
+  WindowEstimate now = window_.Newest();
+  if (IsTracking(state_) && update->gps_used > 0 && update->gps_gated == 0) {
+    // The gate weighs a fix's error against the last one's (the receiver's error wanders): a
+    // pose drifting along the road a metre a second passes it. Its distance from the fix does
+    // not: beyond the receiver's own spread the pose, not the fix, is off.
+    const EnuFix& fix = fixes.back();
+    const Eigen::Vector3d antenna =
+        now.T_world_map * now.T_map_cam * T_cam_body_ * T_body_antenna_.translation();
+    const Eigen::Vector3d e =
+        antenna - (fix.p_world + (now.T_world_map.linear() * now.motion.head<3>()) *
+                                     SecondsFromNs(t_ns - fix.t_ns));
+    const double sigmas = std::sqrt(e.dot(fix.covariance_m2.inverse() * e));
+    if (sigmas > options_.gps_restart_sigma) {
+      // Nothing of the drifted pose is worth reacquiring by projection: start over from the GPS.
+      const std::string reason = "lost: a fix the gate accepted lies " +
+                                 std::to_string(static_cast<int>(sigmas)) +
+                                 " sigma from the pose (drifted)";
+      last_tracked_ns_ = -1;
+      if (StartFromGps(t_ns)) {
+        SetState(LocalizerState::kUninitialized, reason + "; restarted from the GPS", &out);
+        now = window_.Newest();
+      } else {
+        SetState(LocalizerState::kLocalSearch, reason, &out);
+      }
+    }
+  }
   if (IsTracking(state_)) last_tracked_ns_ = t_ns;
-  const WindowEstimate now = window_.Newest();
   last_correction_m_ = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
   recent_.emplace_back(t_ns, detections);
   while (static_cast<int>(recent_.size()) >= options_.search_frames) recent_.pop_front();

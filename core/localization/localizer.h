@@ -62,6 +62,9 @@ struct LocalizerOptions {
   // GPS-inertial poses relative to it hold to a decimetre over a second): one frame of the image
   // detector rarely holds 12 inliers from 5 entities.
   int search_frames = 10;
+  // A search's pose is refused when none of the frame's lane detections, this many or more,
+  // meets a map lane line from it: the keypoints can agree on a pose degrees or a lane off.
+  int lanes_to_check = 2;
   // Starting from GPS: two fixes this far apart within this long give the heading; or, where
   // the map has an observer near the fix heading within 45 deg of theirs, the road's heading
   // from it, as soon as the fixes are this far apart (a consumer fix scatters by 0.3 m).
@@ -138,6 +141,9 @@ class Localizer {
                                              const Eigen::Vector3d& track,
                                              double max_angle_rad) const;
   bool DrivingBackward(const WindowEstimate& e) const;
+  /// A search's pose projects the map's lane lines onto at least one of the frame's detected
+  /// ones (tight gate), where the frame has lanes_to_check or more.
+  bool LanesAgree(const FrameDetections& detections, const SE3& T_map_cam) const;
   void SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out);
   /// The local search over the frame and those before it that the window holds.
   LocalSearchResult Search(const FrameDetections& detections,

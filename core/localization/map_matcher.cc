@@ -67,23 +67,28 @@ ProjectedCurve Project(const CatmullRomSpline& spline,
 
 // Distance from a pixel to the projected curve, and the curve parameter there.
 std::pair<double, double> NearestOnCurve(const Eigen::Vector2d& pixel, const ProjectedCurve& c) {
+  // Squared distances: a segment's clamped projection covers its end points, so a lone point
+  // (the first after a gap) is the only one measured by itself.
   double best = std::numeric_limits<double>::infinity(), best_t = 0.0;
   for (size_t i = 0; i < c.pixel.size(); ++i) {
-    if ((c.pixel[i] - pixel).norm() < best) {
-      best = (c.pixel[i] - pixel).norm();
-      best_t = c.t[i];
+    if (i == 0 || c.breaks_before[i]) {
+      const double d2 = (c.pixel[i] - pixel).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        best_t = c.t[i];
+      }
+      continue;
     }
-    if (i == 0 || c.breaks_before[i]) continue;
     const Eigen::Vector2d d = c.pixel[i] - c.pixel[i - 1];
     const double u =
         std::clamp((pixel - c.pixel[i - 1]).dot(d) / std::max(d.squaredNorm(), 1e-18), 0.0, 1.0);
-    const double dist = (c.pixel[i - 1] + u * d - pixel).norm();
-    if (dist < best) {
-      best = dist;
+    const double d2 = (c.pixel[i - 1] + u * d - pixel).squaredNorm();
+    if (d2 < best) {
+      best = d2;
       best_t = c.t[i - 1] + u * (c.t[i] - c.t[i - 1]);
     }
   }
-  return {best, best_t};
+  return {std::sqrt(best), best_t};
 }
 
 double Median(std::vector<double> v) {

@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <set>
+#include <string>
 
 #include "core/common/check.h"
 #include "core/estimation/factors/imu_factor.h"
@@ -252,22 +254,28 @@ Result<WindowUpdate> SlidingWindow::AddFrame(int64_t t_ns,
     factors_.push_back({std::shared_ptr<ceres::CostFunction>(MapSplineFactor::Create(
                             o.control, o.tension, o.pixel, o.sigma_px, camera_)),
                         true,
-                        {s->q, s->p}});
+                        {s->q, s->p},
+                        true});
   }
   if (const Status solved = Solve(&update); !solved.ok()) return solved.error();
   // The frame's own map observations judged at the solution.
   const size_t before = factors_.size();
-  factors_.erase(std::remove_if(factors_.begin() + first_new, factors_.end(),
-                                [&](const Factor& f) {
-                                  if (!f.robust) return false;
-                                  std::vector<double> r(f.cost->num_residuals());
-                                  std::vector<const double*> values(f.blocks.begin(),
-                                                                    f.blocks.end());
-                                  return !f.cost->Evaluate(values.data(), r.data(), nullptr) ||
-                                         Eigen::Map<Eigen::VectorXd>(r.data(), r.size()).norm() >
-                                             options_.outlier_sigma;
-                                }),
-                 factors_.end());
+  factors_.erase(
+      std::remove_if(factors_.begin() + first_new, factors_.end(),
+                     [&](const Factor& f) {
+                       if (!f.spline) return false;
+                       const char* mode = std::getenv("SEMROAD_DROP");
+                       if (mode && std::string(mode) == "splines" && f.cost->num_residuals() != 1)
+                         return false;
+                       if (mode && std::string(mode) == "points" && f.cost->num_residuals() == 1)
+                         return false;
+                       std::vector<double> r(f.cost->num_residuals());
+                       std::vector<const double*> values(f.blocks.begin(), f.blocks.end());
+                       return !f.cost->Evaluate(values.data(), r.data(), nullptr) ||
+                              Eigen::Map<Eigen::VectorXd>(r.data(), r.size()).norm() >
+                                  options_.outlier_sigma;
+                     }),
+      factors_.end());
   update.outliers = static_cast<int>(before - factors_.size());
   if (update.outliers > 0) {
     if (const Status solved = Solve(&update); !solved.ok()) return solved.error();

@@ -52,8 +52,11 @@ struct SlidingWindowOptions {
   // the pose trail the map by 0.46 m along the road for seconds, 10 kept it to 0.07 m RMSE, 30
   // let wrong associations in (9 m).
   double visual_loss_scale = 10.0;
-  // After the solve, a new map observation this many sigma off is a wrong association (a lane
-  // contour taken for its neighbour): it leaves the window, which is solved again.
+  // After the solve, a new spline observation this many sigma off is a wrong association (a lane
+  // contour taken for its neighbour): it leaves the window, which is solved again. Map points
+  // stay, under the Cauchy loss: their associations passed the Hungarian gate and the ratio
+  // test, and dropped as outliers they let a drifting pose drift on (dusk_visit: 1.2 m/s along
+  // the road after a stop, every dash corner pointing back refused, 11 m off within 10 s).
   double outlier_sigma = 5.0;
   int max_iterations = 6;
   // The body's sideways and vertical velocity (NonholonomicFactor); 0 leaves it out.
@@ -143,6 +146,7 @@ class SlidingWindow {
     std::shared_ptr<ceres::CostFunction> cost;
     bool robust = false;
     std::vector<double*> blocks;
+    bool spline = false;  // a spline observation: the one kind the outlier test drops
   };
   struct ChainLink {  // the last accepted fix
     int64_t t_ns = 0;
