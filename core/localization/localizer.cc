@@ -44,8 +44,8 @@ std::string LocalizerOptions::Check() const {
   if (!(tight_gate_px > 0.0 && loose_gate_px >= tight_gate_px))
     return "expected 0 < tight_gate_px <= loose_gate_px";
   if (search_frames < 1) return "search_frames must be >= 1";
-  if (min_stable_associations < 1 || frames_to_tighten < 1 || frames_to_loosen < 1 ||
-      max_unstable_frames < frames_to_loosen)
+  if (min_stable_associations < 1 || min_stable_points < 0 || frames_to_tighten < 1 ||
+      frames_to_loosen < 1 || max_unstable_frames < frames_to_loosen)
     return "stability counts must be >= 1";
   if (!(gps_start_min_distance_m > 0.0 && gps_start_max_s > 0.0)) return "GPS start settings";
   if (!(max_fix_age_s > 0.0 && max_fix_lag_s > 0.0 && gps_restart_after_gated_s > 0.0))
@@ -322,8 +322,9 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
                                tight ? options_.tight_gate_px : options_.loose_gate_px);
       out.map_query_s = SecondsSince(query_start);
       const int n = matches.Count();
+      const int points = static_cast<int>(matches.landmarks.size());
       const std::string count = std::to_string(n) + " associations";
-      if (n >= options_.min_stable_associations) {
+      if (n >= options_.min_stable_associations && points >= options_.min_stable_points) {
         unstable_run_ = 0;
         ++stable_run_;
         if (!tight && stable_run_ >= options_.frames_to_tighten &&

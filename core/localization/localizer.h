@@ -47,7 +47,9 @@ struct LocalizerOptions {
   double tight_gate_px = 20.0;  // the paper's sigma2 for deep keypoints
   double loose_gate_px = 30.0;
   int min_stable_associations = 5;  // "stable with > 4 associations"
-  int frames_to_tighten = 3;        // stable frames in loose tracking before tight...
+  // ...of which so many map points: lane lines alone do not hold the pose along the road.
+  int min_stable_points = 2;
+  int frames_to_tighten = 3;  // stable frames in loose tracking before tight...
   // ...the last of which the window moved by less than this from its IMU prediction: a pose
   // still converging onto the map (a local search's from far points) is not tight yet.
   double settled_m = 0.2;
