@@ -135,8 +135,10 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     // Standing (or nearly): the fixes' scatter says nothing of the heading, the road's does;
     // the mapping drive's way along it, until the car moves (a car facing the other way is
     // then seen driving backward, and starts again).
-    const bool standing = moved < options_.gps_standing_distance_m && i + 1 == fixes_.size() - 1 &&
-                          dt >= options_.gps_standing_min_s;
+    // Only a first start: a restart waits for the car to move, as the nearest observer of a car
+    // stopped at a junction can be on the crossing road (loc_cross: 90 deg off).
+    const bool standing = !window_.initialized() && moved < options_.gps_standing_distance_m &&
+                          i + 1 == fixes_.size() - 1 && dt >= options_.gps_standing_min_s;
     if (!standing && moved < options_.gps_start_map_distance_m) continue;
     const std::optional<Eigen::Vector3d> road =
         RoadHeading(last.p_world, d, standing ? M_PI : options_.map_heading_max_rad);
