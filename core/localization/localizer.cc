@@ -85,16 +85,21 @@ void Localizer::Restart() {
   next_fix_ = fixes_.size();
 }
 
+double Localizer::SigmasFromFix(const WindowEstimate& e,
+                                const Eigen::Vector3d& p_world_fix,
+                                const Eigen::Matrix3d& covariance_m2) const {
+  const Eigen::Vector3d antenna =
+      e.T_world_map * e.T_map_cam * T_cam_body_ * T_body_antenna_.translation();
+  const Eigen::Vector3d d = antenna - p_world_fix;
+  return std::sqrt(d.dot(covariance_m2.inverse() * d));
+}
+
 bool Localizer::FarFromNewFix(int64_t t_ns) const {
   if (next_fix_ >= fixes_.size() || fixes_.back().t_ns > t_ns) return false;
   const EnuFix& fix = fixes_.back();
   const Result<WindowEstimate> predicted = window_.Predict(imu_, t_ns);
   if (!predicted.ok()) return false;
-  const Eigen::Vector3d antenna =
-      predicted->T_world_map * predicted->T_map_cam * T_cam_body_ * T_body_antenna_.translation();
-  const Eigen::Vector3d e = antenna - fix.p_world;
-  return e.dot(fix.covariance_m2.inverse() * e) >
-         options_.gps_restart_sigma * options_.gps_restart_sigma;
+  return SigmasFromFix(*predicted, fix.p_world, fix.covariance_m2) > options_.gps_restart_sigma;
 }
 
 std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_world,
@@ -132,11 +137,10 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     if (dt > options_.gps_start_max_s) break;
     const Eigen::Vector3d d = last.p_world - before.p_world;
     const double moved = d.head<2>().norm();
-    // Standing (or nearly): the fixes' scatter says nothing of the heading, the road's does;
-    // the mapping drive's way along it, until the car moves (a car facing the other way is
-    // then seen driving backward, and starts again).
-    // Only a first start: a restart waits for the car to move, as the nearest observer of a car
-    // stopped at a junction can be on the crossing road (loc_cross: 90 deg off).
+    // Standing (or nearly) at a first start: the fixes' scatter says nothing of the heading, the
+    // road's does; the mapping drive's way along it, until the car moves (a car facing the
+    // other way is then seen driving backward, and starts again). A restart waits for the car to
+    // move: stopped at a junction, the nearest observer can be on the crossing road.
     const bool standing = !window_.initialized() && moved < options_.gps_standing_distance_m &&
                           i + 1 == fixes_.size() - 1 && dt >= options_.gps_standing_min_s;
     if (!standing && moved < options_.gps_start_map_distance_m) continue;
@@ -376,12 +380,11 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     // pose drifting along the road a metre a second passes it. Its distance from the fix does
     // not: beyond the receiver's own spread the pose, not the fix, is off.
     const EnuFix& fix = fixes.back();
-    const Eigen::Vector3d antenna =
-        now.T_world_map * now.T_map_cam * T_cam_body_ * T_body_antenna_.translation();
-    const Eigen::Vector3d e =
-        antenna - (fix.p_world + (now.T_world_map.linear() * now.motion.head<3>()) *
-                                     SecondsFromNs(t_ns - fix.t_ns));
-    const double sigmas = std::sqrt(e.dot(fix.covariance_m2.inverse() * e));
+    const double sigmas =
+        SigmasFromFix(now,
+                      fix.p_world + (now.T_world_map.linear() * now.motion.head<3>()) *
+                                        SecondsFromNs(t_ns - fix.t_ns),
+                      fix.covariance_m2);
     if (sigmas > options_.gps_restart_sigma) {
       // Nothing of the drifted pose is worth reacquiring by projection: start over from the GPS.
       const std::string reason = "lost: a fix the gate accepted lies " +

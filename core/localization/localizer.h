@@ -135,6 +135,10 @@ class Localizer {
 
  private:
   bool StartFromGps(int64_t t_ns);
+  /// How many sigmas of the fix's covariance the estimate's antenna lies from it.
+  double SigmasFromFix(const WindowEstimate& e,
+                       const Eigen::Vector3d& p_world_fix,
+                       const Eigen::Matrix3d& covariance_m2) const;
   /// The newest fix, not yet weighed, lies gps_restart_sigma from the predicted antenna.
   bool FarFromNewFix(int64_t t_ns) const;
   /// The road's heading at a GPS fix from the map's nearest observer heading within
