@@ -99,16 +99,22 @@ SE3 PriorError(const SE3& T_map_newest) {
   return MakeSE3(Eigen::Quaterniond(R), c + Eigen::Vector3d(1.5, 2.0, 0.0) - R * c);
 }
 
+// Five frames `spacing_m` apart along the road, frame k seeing only entity k.
+std::vector<FrameDetections> FramesEachSeeingOneEntity(const Scene& s, double spacing_m) {
+  std::vector<FrameDetections> detections;
+  for (int k = 0; k < 5; ++k)
+    detections.push_back(Detect(s, CameraAt(spacing_m * k), s.landmarks_of_entity[k]));
+  return detections;
+}
+
 // Five frames a metre apart, each seeing one entity (the image detector's recall): no frame
-// alone has 12 landmarks from 5 entities; pooled, with the poses the window holds (here exact,
-// all offset alike from the truth by the GPS's error), they give the pose of the newest.
+// alone has 12 landmarks from 5 entities; pooled, with the poses the window holds (exact relative
+// to each other, all off alike by the GPS's error), they give the pose of the newest.
 TEST(MapMatcherTest, PooledFramesFindThePoseNoSingleFrameHolds) {
   const Scene s = MakeScene(/*with_dashes=*/false);
   const MapMatcher matcher(s.map, Camera(), MatcherOptions{});
-  std::vector<FrameDetections> detections;
+  const std::vector<FrameDetections> detections = FramesEachSeeingOneEntity(s, 1.0);
   std::vector<SearchView> views;
-  for (int k = 0; k < 5; ++k)
-    detections.push_back(Detect(s, CameraAt(k), s.landmarks_of_entity[k]));
   for (int k = 0; k < 5; ++k)
     views.push_back({&detections[k], PriorError(CameraAt(4)) * CameraAt(k)});
 
@@ -134,10 +140,8 @@ TEST(MapMatcherTest, PooledFramesFindThePoseNoSingleFrameHolds) {
 TEST(MapMatcherTest, PooledFramesNeedTheirOwnPoses) {
   const Scene s = MakeScene(/*with_dashes=*/false);
   const MapMatcher matcher(s.map, Camera(), MatcherOptions{});
-  std::vector<FrameDetections> detections;
+  const std::vector<FrameDetections> detections = FramesEachSeeingOneEntity(s, 3.0);
   std::vector<SearchView> views;
-  for (int k = 0; k < 5; ++k)
-    detections.push_back(Detect(s, CameraAt(3.0 * k), s.landmarks_of_entity[k]));
   for (int k = 0; k < 5; ++k)
     views.push_back({&detections[k], PriorError(CameraAt(12.0)) * CameraAt(12.0)});
   const LocalSearchResult r = matcher.LocalSearch(views, {0});
