@@ -222,7 +222,7 @@ TEST(ImageDetectorTest, AnArrowsStemIsNotALane) {
                });
   std::printf("lane samples on arrows %d -> %d, elsewhere %d -> %d\n", on_arrows[0], on_arrows[1],
               elsewhere[0], elsewhere[1]);
-  // Measured: on arrows 288 -> 69, elsewhere 19016 -> 18586 (some of those false too).
+  // Measured: on arrows 206 -> 57, elsewhere 18486 -> 18153 (some of those false too).
   EXPECT_LT(on_arrows[1], 0.35 * on_arrows[0]);
   EXPECT_GT(elsewhere[1], 0.95 * elsewhere[0]);
 }
@@ -250,7 +250,7 @@ TEST(ImageDetectorTest, WindowFramesAtDuskAreNotLanes) {
   without_rule.ray_angle_rad = 0.0;
   const GroupStats with = JudgeLanes("autumn_dusk", times, {}),
                    without = JudgeLanes("autumn_dusk", times, without_rule);
-  // Measured: false samples 1950 -> 214, true ones 1381 -> 1239.
+  // Measured: false samples 508 -> 114, true ones 1377 -> 1241.
   EXPECT_LT(with.false_positives, 0.25 * without.false_positives);
   EXPECT_GT(with.true_positives, 0.85 * without.true_positives);  // most paint stays
 }
@@ -264,9 +264,36 @@ TEST(ImageDetectorTest, ADoubleCentreLineInTheRainIsKnownByItsTwoLines) {
   without_rule.min_two_line_rows = 1.0;  // every row two runs: never
   const GroupStats with = JudgeLanes("rain_day", times, {}),
                    without = JudgeLanes("rain_day", times, without_rule);
-  // Measured: recall 0.254 -> 0.477, precision 0.763 -> 0.806.
+  // Measured: recall 0.254 -> 0.477, precision 0.836 -> 0.861.
   EXPECT_GT(with.recall(), without.recall() + 0.1);
   EXPECT_GT(with.precision(), without.precision() - 0.02);
+}
+
+// south_three_lanes is mapped in its outer lane beside dense background: walls' feet, planters
+// and shadows on the verge right of the edge line pass as paint, and so does the road under the
+// vehicle ahead, bright between its wheels' shadows. Nothing is a lane beyond the right edge
+// line or under the car's middle (frames where each showed, rendered once, judged both ways).
+TEST(ImageDetectorTest, NoLaneLiesBeyondTheEdgeLineOrUnderTheVehicleAhead) {
+  std::vector<double> times;
+  for (const double start : {10.0, 40.0, 84.0, 127.0, 143.0})
+    for (double t = start; t < start + 6.0; t += 1.0) times.push_back(t);
+  LaneDetectorOptions without_rules;
+  without_rules.edge_line_min_length_m = 1e3;
+  without_rules.own_lane_middle_m = 0.0;
+  const std::vector<PerceptionEvaluator> evaluators =
+      JudgeEachOnDrive("scenarios/south_three_lanes.yaml", "map_south", times,
+                       {DetectWith<LaneDetector>(), DetectWith<LaneDetector>(without_rules)});
+  std::array<GroupStats, 2> lanes;
+  for (size_t i = 0; i < 2; ++i) {
+    lanes[i] = evaluators[i].overall()[static_cast<int>(PerceptionGroup::kLaneSamples)];
+    std::printf("lane samples %s: %ld true, %ld false\n", i == 0 ? "with the rules" : "without",
+                static_cast<long>(lanes[i].true_positives),
+                static_cast<long>(lanes[i].false_positives));
+  }
+  // Measured: false samples 866 -> 481 (the rest lie along true lines, beyond their sample
+  // gate), true ones 5100 -> 5100.
+  EXPECT_LT(lanes[0].false_positives, 0.65 * lanes[1].false_positives);
+  EXPECT_GE(lanes[0].true_positives, 0.99 * lanes[1].true_positives);
 }
 
 TEST(ImageDetectorTest, PolesSignsAndGroundSignsOnASummerDrive) {

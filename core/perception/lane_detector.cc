@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/check.h"
@@ -91,6 +92,10 @@ std::string LaneDetectorOptions::Check() const {
   if (!(min_two_line_rows > 0.0 && min_two_line_rows <= 1.0))
     return "min_two_line_rows: expected in (0, 1]";
   if (!(max_ray_offset_m >= 0.0)) return "max_ray_offset_m: expected >= 0";
+  if (!(edge_line_min_length_m > 0.0 && edge_line_min_offset_m >= 0.0 &&
+        edge_line_reach_m >= 0.0 && edge_line_slope_m > 0.0 && beyond_edge_line_m >= 0.0))
+    return "edge line: expected min_length > 0, min_offset, reach, beyond >= 0, slope > 0";
+  if (!(own_lane_middle_m >= 0.0)) return "own_lane_middle_m: expected >= 0";
   return "";
 }
 
@@ -165,6 +170,7 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
 
   const int step_rows =
       std::max(1, static_cast<int>(std::lround(options_.sample_step_m / options_.cell_m)));
+  std::vector<Piece> pieces;
   for (int k = 1; k < components.count(); ++k) {
     const cv::Rect& box = components.boxes[k];
     const int top = box.y, height = box.height, left = box.x, width = box.width;
@@ -347,10 +353,31 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
     if (dashed && !standard_dash && median_width * options_.cell_m > options_.max_dash_width_m)
       continue;
     const SemanticClass type = dashed ? SemanticClass::kLaneDashed : SemanticClass::kLaneSolid;
-    LaneDetection contours[2];
-    for (LaneDetection& d : contours) {
-      d.semantic_class = type;
-      d.sigma_px = options_.sigma_px;
+    std::vector<Eigen::Vector2d> left_side, right_side;  // on the ground, row by row
+    for (const Row& row : rows) {
+      left_side.push_back(ground_.GroundOfCell(row.row + 0.5, row.first));
+      right_side.push_back(ground_.GroundOfCell(row.row + 0.5, row.last + 1.0));
+    }
+    // A car drives between lines, not along one: paint wholly under its middle and clear of the
+    // view's near edge is the gap under the vehicle ahead, bright between its wheels' shadows
+    // (a line the car crosses changing lanes reaches the near edge).
+    const auto under_middle = [&](const Eigen::Vector2d& p) {
+      return std::abs(p.y()) < options_.own_lane_middle_m;
+    };
+    if (!cut_near && std::all_of(left_side.begin(), left_side.end(), under_middle) &&
+        std::all_of(right_side.begin(), right_side.end(), under_middle))
+      continue;
+    Piece& piece = pieces.emplace_back();
+    piece.left = std::move(left_side);
+    piece.right = std::move(right_side);
+    piece.edge_line = !dashed && !double_line && !yellow && !two_lines &&
+                      length_m >= options_.edge_line_min_length_m &&
+                      piece.left.back().y() < -options_.edge_line_min_offset_m;
+    LaneDetection* contours = piece.contours;
+    for (int side = 0; side < 2; ++side) {
+      contours[side].semantic_class = type;
+      contours[side].sigma_px = options_.sigma_px;
+      contours[side].left_edge = side == 0;  // the smaller column is the left in the image
     }
     for (const Row& row : rows) {
       if ((row.row - top) % step_rows != 0) continue;
@@ -366,14 +393,6 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         const Eigen::Vector2d inward = to_centre.normalized();
         contours[side].samples.push_back(*p + EdgeOffset(light, *p, inward) * inward);
       }
-    }
-    int ids[2] = {-1, -1};
-    for (int side = 0; side < 2; ++side) {
-      if (contours[side].samples.size() < 3) continue;
-      ids[side] = static_cast<int>(out->lanes.size());
-      contours[side].lane_id = ids[side];
-      contours[side].left_edge = side == 0;  // the smaller column is the left in the image
-      out->lanes.push_back(std::move(contours[side]));
     }
     // An end cut by the searched area's border or by the image's edge is not a dash's end.
     const auto end_in_view = [&](bool near_end) {
@@ -442,15 +461,88 @@ void LaneDetector::Detect(const cv::Mat& image_bgr, FrameDetections* out) const 
         corners[i] += EdgeOffset(patch_light, side, to_centre, 0.5 * inset) * to_centre;
       }
       LaneCornerPair pair;
-      pair.lane_id = ids[0];
       // Seen from outside a dash its end's left corner is 0: from the camera for the near end,
       // from beyond the dash for the far one, where it is the right corner in the image.
       const int index_a = near_end ? 0 : 1, index_b = near_end ? 1 : 0;
       pair.corners = {KeypointDetection{index_a, corners[0], options_.corner_sigma_px},
                       KeypointDetection{index_b, corners[1], options_.corner_sigma_px}};
+      piece.corner_pairs.push_back(pair);
+    }
+  }
+  const std::vector<bool> beyond = BeyondEdgeLine(pieces);
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    if (beyond[i]) continue;
+    int ids[2] = {-1, -1};
+    for (int side = 0; side < 2; ++side) {
+      LaneDetection& contour = pieces[i].contours[side];
+      if (contour.samples.size() < 3) continue;
+      ids[side] = static_cast<int>(out->lanes.size());
+      contour.lane_id = ids[side];
+      out->lanes.push_back(std::move(contour));
+    }
+    for (LaneCornerPair& pair : pieces[i].corner_pairs) {
+      pair.lane_id = ids[0];
       out->corner_pairs.push_back(pair);
     }
   }
+}
+
+std::vector<bool> LaneDetector::BeyondEdgeLine(const std::vector<Piece>& pieces) const {
+  // An edge line's centre y at x: between its rows as they are (x forward, y left; rows share
+  // the bird's-eye view's x), beyond its ends on the slope of its last metres, up to a reach.
+  struct Edge {
+    size_t piece;
+    std::vector<Eigen::Vector2d> centre;  // by x, near to far
+    std::optional<double> YAt(double x, double reach_m, double slope_m) const {
+      const Eigen::Vector2d &near = centre.front(), &far = centre.back();
+      if (x < near.x() - reach_m || x > far.x() + reach_m) return std::nullopt;
+      const auto line = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return std::abs(b.x() - a.x()) > 1e-6
+                   ? a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x())
+                   : a.y();
+      };
+      const auto inside = [&](const Eigen::Vector2d& end) {  // slope_m in from an end
+        return *std::min_element(centre.begin(), centre.end(), [&](const auto& a, const auto& b) {
+          return std::abs(std::abs(a.x() - end.x()) - slope_m) <
+                 std::abs(std::abs(b.x() - end.x()) - slope_m);
+        });
+      };
+      if (x <= near.x()) return line(near, inside(near));
+      if (x >= far.x()) return line(far, inside(far));
+      const auto it =
+          std::lower_bound(centre.begin(), centre.end(), x,
+                           [](const Eigen::Vector2d& c, double v) { return c.x() < v; });
+      return line(*(it - 1), *it);
+    }
+  };
+  std::vector<Edge> edges;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    if (!pieces[i].edge_line) continue;
+    Edge edge{i, {}};
+    for (size_t r = 0; r < pieces[i].left.size(); ++r)
+      edge.centre.push_back(0.5 * (pieces[i].left[r] + pieces[i].right[r]));
+    std::sort(edge.centre.begin(), edge.centre.end(),
+              [](const auto& a, const auto& b) { return a.x() < b.x(); });
+    edges.push_back(std::move(edge));
+  }
+  std::vector<bool> beyond(pieces.size(), false);
+  for (size_t i = 0; i < pieces.size() && !edges.empty(); ++i) {
+    int overlapping = 0, outside = 0;
+    for (const Eigen::Vector2d& p : pieces[i].left) {
+      bool overlaps = false, out = false;
+      for (const Edge& edge : edges) {
+        if (edge.piece == i) continue;
+        const auto y = edge.YAt(p.x(), options_.edge_line_reach_m, options_.edge_line_slope_m);
+        if (!y) continue;
+        overlaps = true;
+        out = out || p.y() < *y - options_.beyond_edge_line_m;
+      }
+      overlapping += overlaps ? 1 : 0;
+      outside += out ? 1 : 0;
+    }
+    beyond[i] = overlapping >= 3 && 2 * outside >= overlapping;
+  }
+  return beyond;
 }
 
 }  // namespace semroad

@@ -49,6 +49,15 @@ struct LaneDetectorOptions {
   double corner_inset_m = 0.25;  // inside a dash's end, where its sides are found
   double sigma_px = 0.524;       // reported per sample (the paper's median, Table I)
   double corner_sigma_px = 0.717;
+  // Nothing is a lane beyond the road's right edge line (traffic keeps right): a solid single
+  // white line this long, its near end this far right of the body. Beyond it lie kerbs, walls'
+  // feet and shadows on the verge, which pass as paint.
+  double edge_line_min_length_m = 3.0;
+  double edge_line_min_offset_m = 1.0;
+  double edge_line_reach_m = 5.0;   // beyond the line's ends, on the slope of its last
+  double edge_line_slope_m = 2.0;   // metres
+  double beyond_edge_line_m = 0.3;  // a piece whose left side lies this far right of it
+  double own_lane_middle_m = 1.0;   // to each side of the body: no line lies there
   std::string Check() const;
 };
 
@@ -75,6 +84,17 @@ class LaneDetector {
   const PinholeRadtanCamera& camera() const { return ground_.camera(); }
 
  private:
+  // One stripe of paint: its contours and corner pairs, its left and right side on the
+  // ground row by row.
+  struct Piece {
+    LaneDetection contours[2];
+    std::vector<LaneCornerPair> corner_pairs;
+    std::vector<Eigen::Vector2d> left, right;
+    bool edge_line = false;
+  };
+  // Which pieces lie beyond an edge line of another piece over most of the rows they share.
+  std::vector<bool> BeyondEdgeLine(const std::vector<Piece>& pieces) const;
+
   LaneDetectorOptions options_;
   GroundView ground_;
   cv::Mat linear_light_;  // CV_32F lookup table: 8-bit grey to exposure
