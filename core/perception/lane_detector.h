@@ -66,7 +66,8 @@ struct LaneDetectorOptions {
 /// bright stripes (a lateral top-hat), each stripe's left and right edges are sampled every
 /// half metre and placed to sub-pixel precision on the image's edge (in linear light, through
 /// the camera's inverse response), and the ends of dashes give corner pairs, placed on the
-/// dash's end and sides within 64x64 patches (Sec. II-C's cascaded stage).
+/// dash's end and sides within 64x64 patches (Sec. II-C's cascaded stage). Pieces beyond the
+/// road's right edge line or under the car's middle are not lanes.
 class LaneDetector {
  public:
   /// `inverse_response`: the camera's (CameraCalibration's); empty: sRGB's gamma is assumed.
