@@ -119,21 +119,29 @@ double ChiSquare99(int dof) {
   return k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3);
 }
 
-// Whether the observations of `loose` together agree with `tight`'s points: their squared
-// distances, but for the `ignored` largest (leaving two at least), sum within the 99 %
-// quantile for their degrees of freedom (a track followed for long may stray past the single
-// gate once; one view of a short one may have been of something else).
-bool AgreesOverall(const std::vector<KeyframeState>& keyframes,
-                   const PinholeRadtanCamera& camera,
-                   const std::vector<SemanticLandmark>& landmarks,
-                   const Entity& loose,
-                   const Entity& tight,
-                   int ignored) {
+// How the observations of `loose` agree with `tight`'s points. kAll: their squared distances,
+// but for the `ignored` largest (leaving two at least), sum within the 99 % quantile for their
+// degrees of freedom (a track followed for long may stray past the single gate once; one view
+// of a short one may have been of something else). kMost: their median lies within
+// `median_chi2` (if > 0); kSome: a third of them do.
+enum class Agreement { kNone, kSome, kMost, kAll };
+Agreement AgreementOf(const std::vector<KeyframeState>& keyframes,
+                      const PinholeRadtanCamera& camera,
+                      const std::vector<SemanticLandmark>& landmarks,
+                      const Entity& loose,
+                      const Entity& tight,
+                      int ignored,
+                      double median_chi2) {
   std::vector<double> d = GateDistances(keyframes, camera, landmarks, loose, tight);
+  if (d.empty()) return Agreement::kNone;
   std::sort(d.begin(), d.end());
   const int kept =
       std::max(std::min(2, static_cast<int>(d.size())), static_cast<int>(d.size()) - ignored);
-  return kept > 0 && std::accumulate(d.begin(), d.begin() + kept, 0.0) <= ChiSquare99(2 * kept);
+  if (std::accumulate(d.begin(), d.begin() + kept, 0.0) <= ChiSquare99(2 * kept))
+    return Agreement::kAll;
+  if (!(median_chi2 > 0.0)) return Agreement::kNone;
+  if (d[d.size() / 2] <= median_chi2) return Agreement::kMost;
+  return d[d.size() / 3] <= median_chi2 ? Agreement::kSome : Agreement::kNone;
 }
 
 // How many pairs of the two points' descriptors are within max_hamming of each other.
@@ -229,6 +237,7 @@ std::string ReidentificationOptions::Check() const {
     return "dash_seen_radius_m must lie between dash_wide_radius_m and seen_radius_m";
   if (!(loose_sigma_m >= 0.0)) return "loose_sigma_m must be >= 0";
   if (loose_views_ignored < 0) return "loose_views_ignored must be >= 0";
+  if (!(loose_median_chi2 >= 0.0)) return "loose_median_chi2 must be >= 0";
   if (classical_max_hamming < 0 || classical_max_hamming > 512)
     return "classical_max_hamming must be in [0, 512]";
   if (classical_min_votes < 1) return "classical_min_votes must be >= 1";
@@ -315,17 +324,24 @@ ReidentificationSummary MergeReidentified(const std::vector<KeyframeState>& keyf
     for (size_t a = 0; a < entities.size(); ++a) {
       if (!is_loose[a]) continue;
       const Entity& ea = entities[a];
-      std::vector<size_t> seen_on;
-      for (size_t b = 0; b < entities.size() && seen_on.size() < 2; ++b) {
+      // The entities its observations see: all of them, most, or some (a track that strayed
+      // between two ends sees each in some views). All of them decide; most only when none
+      // does and no other entity holds some of them.
+      std::vector<size_t> seen_on[3];  // by agreement: some, most, all
+      for (size_t b = 0; b < entities.size(); ++b) {
         const Entity& eb = entities[b];
         if (is_loose[b] || eb.semantic_class != ea.semantic_class || eb.dash_end != ea.dash_end ||
             SeenTogether(ea.keyframes, eb.keyframes))
           continue;
-        if (AgreesOverall(keyframes, camera, *landmarks, ea, eb, options.loose_views_ignored))
-          seen_on.push_back(b);
+        const Agreement agreement =
+            AgreementOf(keyframes, camera, *landmarks, ea, eb, options.loose_views_ignored,
+                        options.loose_median_chi2);
+        if (agreement != Agreement::kNone) seen_on[static_cast<int>(agreement) - 1].push_back(b);
       }
-      if (seen_on.size() != 1) continue;
-      const int b = static_cast<int>(seen_on.front());
+      const std::vector<size_t>& all = seen_on[2];
+      const bool by_most = all.empty() && seen_on[1].size() == 1 && seen_on[0].empty();
+      if (all.size() != 1 && !by_most) continue;
+      const int b = static_cast<int>(by_most ? seen_on[1].front() : all.front());
       pairs.push_back({(ea.centroid - entities[b].centroid).norm(),
                        {std::min(static_cast<int>(a), b), std::max(static_cast<int>(a), b)}});
     }

@@ -65,6 +65,14 @@ struct ReidentificationOptions {
   // 95.45 -> 100 % (two dash ends, each a 3-4 keyframe track with one view 5.5 sigma off);
   // precision and the oracle maps unchanged.
   int loose_views_ignored = 1;
+  // ... or, where no entity passes that bound, the one whose median of those squared distances
+  // lies within this, if no other holds a third of them within it: a loose track followed for
+  // long strays in some views (far off a corner is a pixel or two out; some views were of
+  // another dash's end), and one that strayed between two ends sees each in some. On
+  // south_three_lanes' image map the right entity's median was 1.4-9.4, the next dash's end's
+  // (6 m on) 700 and more; an object seen 4 px off throughout, 16, is something else. 0: no
+  // such test.
+  double loose_median_chi2 = 12.0;
   // Classical points of one entity (its tracks merged) are one corner when their descriptors
   // vote so (Sec. II-G): at least min_votes pairs of their BRISK descriptors within
   // max_hamming bits of 512, the points within classical_radius_m, never seen in one keyframe.

@@ -317,10 +317,44 @@ TEST(ReidentificationTest, ALooseDashEndOneOfWhoseViewsWasOfSomethingElseStillJo
   };
   EXPECT_EQ(entities(0), 1);
   EXPECT_EQ(entities(1), 1);  // the one view farthest off is left out
-  EXPECT_EQ(entities(2), 2);  // a second is not: what it saw is not that end
-  ReidentificationOptions all_views;
-  all_views.loose_views_ignored = 0;
-  EXPECT_EQ(entities(1, all_views), 2);
+  EXPECT_EQ(entities(3), 1);  // by the median: five of the eight views see that end
+  EXPECT_EQ(entities(4), 2);  // half of them do not: what it saw is not that end
+  ReidentificationOptions sum_alone;
+  sum_alone.loose_median_chi2 = 0.0;
+  EXPECT_EQ(entities(2, sum_alone), 2);  // by the sum alone a second view off is one too many
+  sum_alone.loose_views_ignored = 0;
+  EXPECT_EQ(entities(1, sum_alone), 2);
+}
+
+TEST(ReidentificationTest, ALooseDashEndThatStrayedToAnotherEndJoinsNeither) {
+  const PinholeRadtanCamera camera = testing::TestCamera640x400();
+  std::vector<KeyframeState> keyframes(6);
+  for (int k = 0; k < 6; ++k) keyframes[k].p_world_cam = Eigen::Vector3d(0.0, 0.0, k);
+  // Track 2, loose (2 m sigma, 15 m beyond), saw track 1's dash end from keyframes 2-5 (0.3 px
+  // off, sigma 1 px) but for three of its eight corner views, which were of `stray`: track 3's
+  // end, 6 m on and 0.5 m aside, or nothing (10 px off).
+  const auto entities = [&](bool stray_to_track_3) {
+    std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
+    for (const SemanticLandmark& l : DashEnd(3, 1, {0.5, 1.5, 26.0}, 0.05))
+      landmarks.push_back(l);
+    const std::vector<SemanticLandmark> seen = landmarks;
+    for (SemanticLandmark l : DashEnd(2, 2, {0.0, 1.5, 35.0}, 2.0)) {
+      l.observations.clear();
+      for (int k = 2; k < 6; ++k) {
+        const bool stray = l.index == 0 && k < 5;
+        const Eigen::Vector3d truth =
+            seen[(stray && stray_to_track_3 ? 2 : 0) + l.index].PointInWorld(keyframes);
+        const Eigen::Vector3d p_cam = Inverse(keyframes[k].T_world_cam()) * truth;
+        const double off_px = stray && !stray_to_track_3 ? 10.0 : 0.3;
+        l.observations.push_back(
+            {k, camera.Project(p_cam).value() + Eigen::Vector2d(off_px, 0.0), 1.0});
+      }
+      landmarks.push_back(l);
+    }
+    return MergeReidentified(keyframes, camera, {}, &landmarks).entities_after;
+  };
+  EXPECT_EQ(entities(false), 2);  // most views see track 1's end: it joins it
+  EXPECT_EQ(entities(true), 3);   // some see track 3's: either could be what it followed
 }
 
 // A classical point of `track` at `p`, seen in `keyframe`, with one descriptor.
