@@ -335,8 +335,7 @@ TEST(ReidentificationTest, ALooseDashEndThatStrayedToAnotherEndJoinsNeither) {
   // end, 6 m on and 0.5 m aside, or nothing (10 px off).
   const auto entities = [&](bool stray_to_track_3) {
     std::vector<SemanticLandmark> landmarks = DashEnd(1, 0, {0.0, 1.5, 20.0}, 0.05);
-    for (const SemanticLandmark& l : DashEnd(3, 1, {0.5, 1.5, 26.0}, 0.05))
-      landmarks.push_back(l);
+    for (const SemanticLandmark& l : DashEnd(3, 1, {0.5, 1.5, 26.0}, 0.05)) landmarks.push_back(l);
     const std::vector<SemanticLandmark> seen = landmarks;
     for (SemanticLandmark l : DashEnd(2, 2, {0.0, 1.5, 35.0}, 2.0)) {
       l.observations.clear();

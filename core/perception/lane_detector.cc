@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <optional>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "core/common/check.h"
 #include "core/perception/components.h"
@@ -92,8 +92,8 @@ std::string LaneDetectorOptions::Check() const {
   if (!(min_two_line_rows > 0.0 && min_two_line_rows <= 1.0))
     return "min_two_line_rows: expected in (0, 1]";
   if (!(max_ray_offset_m >= 0.0)) return "max_ray_offset_m: expected >= 0";
-  if (!(edge_line_min_length_m > 0.0 && edge_line_min_offset_m >= 0.0 &&
-        edge_line_reach_m >= 0.0 && edge_line_slope_m > 0.0 && beyond_edge_line_m >= 0.0))
+  if (!(edge_line_min_length_m > 0.0 && edge_line_min_offset_m >= 0.0 && edge_line_reach_m >= 0.0 &&
+        edge_line_slope_m > 0.0 && beyond_edge_line_m >= 0.0))
     return "edge line: expected min_length > 0, min_offset, reach, beyond >= 0, slope > 0";
   if (!(own_lane_middle_m >= 0.0)) return "own_lane_middle_m: expected >= 0";
   return "";
@@ -493,27 +493,28 @@ std::vector<bool> LaneDetector::BeyondEdgeLine(const std::vector<Piece>& pieces)
   struct Edge {
     size_t piece;
     std::vector<Eigen::Vector2d> centre;  // by x, near to far
-    std::optional<double> YAt(double x, double reach_m, double slope_m) const {
+    double near_slope = 0.0, far_slope = 0.0;
+    std::optional<double> YAt(double x, double reach_m) const {
       const Eigen::Vector2d &near = centre.front(), &far = centre.back();
       if (x < near.x() - reach_m || x > far.x() + reach_m) return std::nullopt;
-      const auto line = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-        return std::abs(b.x() - a.x()) > 1e-6
-                   ? a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x())
-                   : a.y();
-      };
-      const auto inside = [&](const Eigen::Vector2d& end) {  // slope_m in from an end
-        return *std::min_element(centre.begin(), centre.end(), [&](const auto& a, const auto& b) {
-          return std::abs(std::abs(a.x() - end.x()) - slope_m) <
-                 std::abs(std::abs(b.x() - end.x()) - slope_m);
-        });
-      };
-      if (x <= near.x()) return line(near, inside(near));
-      if (x >= far.x()) return line(far, inside(far));
+      if (x <= near.x()) return near.y() + near_slope * (x - near.x());
+      if (x >= far.x()) return far.y() + far_slope * (x - far.x());
       const auto it =
           std::lower_bound(centre.begin(), centre.end(), x,
                            [](const Eigen::Vector2d& c, double v) { return c.x() < v; });
-      return line(*(it - 1), *it);
+      const Eigen::Vector2d &a = *(it - 1), &b = *it;
+      return a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x());
     }
+  };
+  // The slope from an end to the centre point slope_m in from it.
+  const auto end_slope = [&](const std::vector<Eigen::Vector2d>& centre,
+                             const Eigen::Vector2d& end) {
+    const Eigen::Vector2d& in =
+        *std::min_element(centre.begin(), centre.end(), [&](const auto& a, const auto& b) {
+          return std::abs(std::abs(a.x() - end.x()) - options_.edge_line_slope_m) <
+                 std::abs(std::abs(b.x() - end.x()) - options_.edge_line_slope_m);
+        });
+    return std::abs(in.x() - end.x()) > 1e-6 ? (in.y() - end.y()) / (in.x() - end.x()) : 0.0;
   };
   std::vector<Edge> edges;
   for (size_t i = 0; i < pieces.size(); ++i) {
@@ -523,6 +524,8 @@ std::vector<bool> LaneDetector::BeyondEdgeLine(const std::vector<Piece>& pieces)
       edge.centre.push_back(0.5 * (pieces[i].left[r] + pieces[i].right[r]));
     std::sort(edge.centre.begin(), edge.centre.end(),
               [](const auto& a, const auto& b) { return a.x() < b.x(); });
+    edge.near_slope = end_slope(edge.centre, edge.centre.front());
+    edge.far_slope = end_slope(edge.centre, edge.centre.back());
     edges.push_back(std::move(edge));
   }
   std::vector<bool> beyond(pieces.size(), false);
@@ -532,7 +535,7 @@ std::vector<bool> LaneDetector::BeyondEdgeLine(const std::vector<Piece>& pieces)
       bool overlaps = false, out = false;
       for (const Edge& edge : edges) {
         if (edge.piece == i) continue;
-        const auto y = edge.YAt(p.x(), options_.edge_line_reach_m, options_.edge_line_slope_m);
+        const auto y = edge.YAt(p.x(), options_.edge_line_reach_m);
         if (!y) continue;
         overlaps = true;
         out = out || p.y() < *y - options_.beyond_edge_line_m;
