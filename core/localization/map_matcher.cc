@@ -124,7 +124,9 @@ using PoseProblem = opengv::sac_problems::absolute_pose::AbsolutePoseSacProblem;
 // Minimal samples only from landmarks that do not repeat along the road (not dash corners),
 // each of another landmark and keypoint. Dash corners a dash period off fit the frames nearly
 // as well as the true ones, and there are many: a pose sampled from them wins the count. They
-// still vote, in the score over every candidate.
+// still vote, in the score over every candidate. A pose its own sample's fourth point does not
+// fit (GP3P solves from three, the fourth only chooses among the solutions) is not scored:
+// most samples mix candidates of other landmarks, and scoring every candidate is the cost.
 class DistinctiveSampling : public PoseProblem {
  public:
   DistinctiveSampling(adapter_t& adapter,
@@ -146,12 +148,23 @@ class DistinctiveSampling : public PoseProblem {
         for (size_t j = 0; j < i && distinct; ++j)
           distinct = landmark_of_[samples[i]] != landmark_of_[samples[j]] &&
                      keypoint_of_[samples[i]] != keypoint_of_[samples[j]];
-      if (distinct) return;
+      if (distinct) break;
     }
+    sample_ = samples;
+  }
+
+  int countWithinDistance(const model_t& model, double threshold) override {
+    sample_distances_.clear();
+    getSelectedDistancesToModel(model, sample_, sample_distances_);
+    for (double d : sample_distances_)
+      if (!(d < threshold)) return 0;
+    return PoseProblem::countWithinDistance(model, threshold);
   }
 
  private:
   std::vector<int> drawable_, landmark_of_, keypoint_of_;
+  std::vector<int> sample_;
+  std::vector<double> sample_distances_;
 };
 
 }  // namespace
