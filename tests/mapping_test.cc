@@ -210,11 +210,7 @@ TEST(SemanticMappingTest, NearlyExactKeypointsLandOnTheWorldsKeypoints) {
   // Oracle keypoints with a twentieth of a pixel of noise (and that sigma in the factors): what
   // is left comes from the trajectory (2 cm RTK, 0.1 deg). Measured 0.7 cm median after
   // re-identification; the issue asks for 5 cm, the bound holds the measured level with margin.
-  OracleOptions exact;
-  for (OracleGroupOptions* g :
-       {&exact.poles, &exact.signs, &exact.ground, &exact.lane_samples, &exact.lane_corners})
-    g->sigma_px = 0.05;
-  const LandmarkErrors errors = MapWindow(exact);
+  const LandmarkErrors errors = MapWindow(NearlyExactOracleOptions());
   ASSERT_GT(errors.all.size(), 100u);
   constexpr double kExactMedianTolM = 0.02;
   EXPECT_LT(errors.Median(), kExactMedianTolM);

@@ -52,12 +52,12 @@ usage:
                                           (DIR/map.smap, DIR/mapping/), every localization drive
                                           localized on it (DIR/localization/<drive>/), and
                                           DIR/report.md, DIR/results.json
-  semroad eval-perception DATASET_DIR [--detector image|oracle] --out DIR
+  semroad eval-perception DATASET_DIR [--detector image|oracle|oracle-exact] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
                                           results.json); DATASET_DIR is a dataset or a folder of
                                           them
-  semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle]
+  semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle|oracle-exact]
               [--truth WORLD_DIR/ground_truth] [--threads N]
               [--ground-init extrinsics|observations]
               [--float-fixes correlated|independent|ignore]
@@ -72,7 +72,7 @@ usage:
                                           the ground signs and road corners each keyframe sees;
                                           RTK float fixes are weighed as one wandering error per
                                           episode (default), each alone, or left out
-  semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle]
+  semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle|oracle-exact]
                    [--restart-at S]
                                           online localization of a drive on a map (Sec. II-I):
                                           DIR/trajectory.tum (the IMU pose per frame, world ENU),
@@ -262,8 +262,9 @@ int DatasetInfo(int argc, char** argv) {
 std::optional<std::string> DetectorName(const Args& args) {
   const std::string detector =
       args.options.count("detector") ? args.options.at("detector") : "image";
-  if (detector != "oracle" && detector != "image") {
-    std::cerr << "semroad: --detector: expected image or oracle, got '" << detector << "'\n";
+  if (detector != "oracle" && detector != "oracle-exact" && detector != "image") {
+    std::cerr << "semroad: --detector: expected image, oracle or oracle-exact, got '" << detector
+              << "'\n";
     return std::nullopt;
   }
   return detector;
@@ -274,6 +275,10 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
   if (name == "oracle") {
     return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
                                                           semroad::sim::OracleOptions{});
+  }
+  if (name == "oracle-exact") {
+    return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
+                                                          semroad::sim::NearlyExactOracleOptions());
   }
   return std::make_unique<semroad::ImageDetector>(dataset.camera_calibration);
 }
@@ -374,10 +379,11 @@ int Map(int argc, char** argv) {
       ParseArgs(argc, argv, 2,
                 {"detector", "report", "out", "truth", "threads", "ground-init", "float-fixes"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
-    std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
-                 "[--detector image|oracle] [--truth WORLD_DIR/ground_truth] [--threads N] "
-                 "[--ground-init extrinsics|observations] "
-                 "[--float-fixes correlated|independent|ignore]\n";
+    std::cerr
+        << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
+           "[--detector image|oracle|oracle-exact] [--truth WORLD_DIR/ground_truth] [--threads N] "
+           "[--ground-init extrinsics|observations] "
+           "[--float-fixes correlated|independent|ignore]\n";
     return 2;
   }
   semroad::MappingOptions options;
@@ -476,7 +482,7 @@ int Localize(int argc, char** argv) {
   if (!args || args->positional.size() != 1 || !args->options.count("map") ||
       !args->options.count("out")) {
     std::cerr << "usage: semroad localize DATASET_DIR --map MAP.smap --out DIR "
-                 "[--detector image|oracle] [--restart-at S]\n";
+                 "[--detector image|oracle|oracle-exact] [--restart-at S]\n";
     return 2;
   }
   semroad::LocalizationRunOptions options;
@@ -532,7 +538,8 @@ int View(int argc, char** argv) {
 int EvalPerception(int argc, char** argv) {
   const auto args = ParseArgs(argc, argv, 2, {"detector", "out"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
-    std::cerr << "usage: semroad eval-perception DATASET_DIR [--detector image|oracle] --out DIR\n";
+    std::cerr << "usage: semroad eval-perception DATASET_DIR [--detector "
+                 "image|oracle|oracle-exact] --out DIR\n";
     return 2;
   }
   const std::optional<std::string> name = DetectorName(*args);

@@ -67,6 +67,14 @@ std::string OracleOptions::Check() const {
   return "";
 }
 
+OracleOptions NearlyExactOracleOptions() {
+  OracleOptions exact;
+  for (OracleGroupOptions* g :
+       {&exact.poles, &exact.signs, &exact.ground, &exact.lane_samples, &exact.lane_corners})
+    g->sigma_px = 0.05;
+  return exact;
+}
+
 OracleDetector::OracleDetector(std::string dataset_dir, const OracleOptions& options)
     : labels_dir_(std::move(dataset_dir) + "/mav0/cam0/labels"), options_(options) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();

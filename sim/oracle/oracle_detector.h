@@ -35,6 +35,11 @@ struct OracleOptions {
   std::string Check() const;
 };
 
+/// The oracle with a twentieth of a pixel of noise (and that sigma reported), nothing missed or
+/// made up: the floor of what mapping and localization can do with perfect detections. Not
+/// zero: the factors weigh each observation by its sigma.
+OracleOptions NearlyExactOracleOptions();
+
 /// A detector that reads the dataset's ground-truth labels (mav0/cam0/labels/<t_ns>.json) and
 /// reports them through the detector interface with controlled noise, misses, false positives
 /// and class confusion, seeded per frame (the same frame gives the same detections whatever the
