@@ -264,5 +264,35 @@ TEST(LocalizationTest, StatesChangeForTheirReasons) {
   EXPECT_EQ(frames.back().state, LocalizerState::kTightTracking);
 }
 
+// Dark for 2.5 s under an accelerometer bias, the pose drifts a metre along the road; when the
+// camera is back, the associations pull it onto the map at 0.1-0.2 m a frame. Stable from the
+// first of those frames, it is not tight until the updates have settled: never more than
+// 0.25 m off in tight tracking (the bound of tracking on this map, above). Tightening after
+// three stable frames whose last update moved the pose less than 0.2 m, it was 0.86 m off.
+TEST(LocalizationTest, APosePulledBackOntoTheMapIsNotTightUntilItSettles) {
+  const Window& w = TheWindow();
+  Dataset d = w.streams.dataset;
+  const int64_t from = w.times_ns[40], to = w.times_ns[65];
+  const Eigen::Vector3d bias =
+      d.imu_calibration.T_body_imu.linear().transpose() * Eigen::Vector3d(0.4, 0.0, 0.0);
+  for (ImuMeasurement& m : d.imu)
+    if (m.t_ns > from && m.t_ns <= to) m.accel_mps2 += bias;
+  Localizer localizer(w.map.map, d);
+  std::vector<LocalizedFrame> frames = Replay(&localizer, d, Oracle, 0, 40);
+  ASSERT_EQ(frames.back().state, LocalizerState::kTightTracking);
+  const auto none = [](size_t) { return FrameDetections{}; };
+  for (const auto& part :
+       {Replay(&localizer, d, none, 40, 25), Replay(&localizer, d, Oracle, 65, 40)})
+    frames.insert(frames.end(), part.begin(), part.end());
+  const LocalizationErrors e = EvaluateLocalization(d, AsRun(frames)).value();
+  EXPECT_GT(e.error_m[64], 1.0);  // drifted
+  EXPECT_EQ(frames[64].state, LocalizerState::kLooseTracking);
+  EXPECT_EQ(frames.back().state, LocalizerState::kTightTracking);
+  for (size_t k = 65; k < frames.size(); ++k)
+    if (frames[k].state == LocalizerState::kTightTracking) {
+      EXPECT_LT(e.error_m[k], 0.25) << k;
+    }
+}
+
 }  // namespace
 }  // namespace semroad::sim

@@ -226,7 +226,8 @@ Status WriteLocalizationReport(const Dataset& dataset,
   // Per frame: what the localizer did, and where the time went.
   std::string csv =
       "t_s,timestamp_ns,state,poles,signs,ground,dash_corners,lanes,spline_samples,ambiguous,"
-      "gps_used,gps_gated,perception_ms,map_query_ms,local_search_ms,optimization_ms,"
+      "point_sigmas,correction_m,gps_used,gps_gated,perception_ms,map_query_ms,local_search_ms,"
+      "optimization_ms,"
       "latency_ms,error_m,reason\n";
   std::array<std::array<int64_t, kPointKinds>, kNumLocalizerStates> points{};
   std::array<int, kNumLocalizerStates> frames_in{};
@@ -254,16 +255,17 @@ Status WriteLocalizationReport(const Dataset& dataset,
     sum_opt += f.optimization_s;
     std::string reason = f.reason;
     std::replace(reason.begin(), reason.end(), ',', ';');
-    char line[512];
+    // The fixed-width fields, then the reason, of any length.
+    char line[320];
     std::snprintf(line, sizeof(line),
-                  "%.3f,%lld,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.2f,%.3f,%.2f,%.2f,%.2f,%s,%s\n",
+                  "%.3f,%lld,%s,%d,%d,%d,%d,%d,%d,%d,%s,%.4f,%d,%d,%.2f,%.3f,%.2f,%.2f,%.2f,%s,",
                   Seconds(run, f.t_ns), static_cast<long long>(f.t_ns), LocalizerStateName(f.state),
                   kinds[0], kinds[1], kinds[2], kinds[3], f.lane_detections, f.spline_samples,
-                  f.ambiguous, f.gps_used, f.gps_gated, 1e3 * run.perception_s[i],
+                  f.ambiguous, f.point_sigmas ? Format("%.2f", *f.point_sigmas).c_str() : "",
+                  f.correction_m, f.gps_used, f.gps_gated, 1e3 * run.perception_s[i],
                   1e3 * f.map_query_s, 1e3 * f.local_search_s, 1e3 * f.optimization_s,
-                  1e3 * latency, errors ? Format("%.4f", errors->error_m[i]).c_str() : "",
-                  reason.c_str());
-    csv += line;
+                  1e3 * latency, errors ? Format("%.4f", errors->error_m[i]).c_str() : "");
+    csv += line + reason + "\n";
   }
   if (Status s = WriteFileAtomic(dir + "/states.csv", csv); !s.ok()) return s;
 

@@ -47,6 +47,7 @@ std::string LocalizerOptions::Check() const {
   if (min_stable_associations < 1 || min_stable_points < 0 || frames_to_tighten < 1 ||
       frames_to_loosen < 1 || max_unstable_frames < frames_to_loosen)
     return "stability counts must be >= 1";
+  if (!(settled_m > 0.0)) return "settled_m must be > 0";
   if (!(gps_start_min_distance_m > 0.0 && gps_start_max_s > 0.0)) return "GPS start settings";
   if (!(max_fix_age_s > 0.0 && max_fix_lag_s > 0.0 && gps_restart_after_gated_s > 0.0))
     return "GPS ages must be > 0";
@@ -81,7 +82,7 @@ void Localizer::Restart() {
   recent_.clear();
   state_ = LocalizerState::kUninitialized;
   last_tracked_ns_ = -1;
-  stable_run_ = unstable_run_ = 0;
+  stable_run_ = unstable_run_ = settled_run_ = 0;
   next_fix_ = fixes_.size();
 }
 
@@ -334,7 +335,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
         unstable_run_ = 0;
         ++stable_run_;
         if (!tight && stable_run_ >= options_.frames_to_tighten &&
-            last_correction_m_ < options_.settled_m) {
+            settled_run_ >= options_.frames_to_tighten) {
           SetState(LocalizerState::kTightTracking,
                    "stable for " + std::to_string(options_.frames_to_tighten) + " frames (" +
                        count + ")",
@@ -375,6 +376,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   out.associations = matches.Count();
   out.ambiguous = matches.ambiguous;
   WindowEstimate now = window_.Newest();
+  out.point_sigmas = matcher_.MedianPointSigmas(matches.observations.points, now.T_map_cam);
   if (IsTracking(state_) && update->gps_used > 0 && update->gps_gated == 0) {
     // The gate weighs a fix's error against the last one's (the receiver's error wanders): a
     // pose drifting along the road a metre a second passes it. Its distance from the fix does
@@ -400,7 +402,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     }
   }
   if (IsTracking(state_)) last_tracked_ns_ = t_ns;
-  last_correction_m_ = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
+  out.correction_m = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
+  settled_run_ = out.correction_m < options_.settled_m ? settled_run_ + 1 : 0;
   recent_.emplace_back(t_ns, detections);
   while (static_cast<int>(recent_.size()) >= options_.search_frames) recent_.pop_front();
   out.has_pose = true;

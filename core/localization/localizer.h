@@ -50,9 +50,11 @@ struct LocalizerOptions {
   // ...of which so many map points: lane lines alone do not hold the pose along the road.
   int min_stable_points = 2;
   int frames_to_tighten = 3;  // stable frames in loose tracking before tight...
-  // ...the last of which the window moved by less than this from its IMU prediction: a pose
-  // still converging onto the map (a local search's from far points) is not tight yet.
-  double settled_m = 0.2;
+  // ...and as many frames in a row whose update moved the pose by less than this from its IMU
+  // prediction: a pose still converging onto the map (a local search's from far points, or
+  // pulled back after a drift) is not tight yet. In tight tracking on town_loop 99 % of the
+  // updates move it less than 0.045 m; converging from a metre off, 0.05-0.6 m a frame.
+  double settled_m = 0.05;
   int frames_to_loosen = 2;  // unstable frames in tight tracking before loose
   // Unstable frames before tracking counts as lost: the IMU carries the pose within the loose
   // gate for seconds, and the image detector's recall leaves stretches of few associations.
@@ -115,6 +117,10 @@ struct LocalizedFrame {
   int spline_samples = 0;
   int associations = 0;
   int ambiguous = 0;
+  // The median reprojection error of the associated map points from the reported pose, in
+  // their sigmas: how well the pose agrees with what it associated.
+  std::optional<double> point_sigmas;
+  double correction_m = 0.0;  // how far the window's update moved the pose from its prediction
   int gps_used = 0, gps_gated = 0;
   double map_query_s = 0.0, local_search_s = 0.0, optimization_s = 0.0;
 };
@@ -167,8 +173,8 @@ class Localizer {
   size_t next_fix_ = 0;                                     // the first not yet given to the window
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
-  int64_t last_tracked_ns_ = -1;    // the last frame in tracking (-1: none since the start)
-  double last_correction_m_ = 0.0;  // how far the last update moved the pose from its prediction
+  int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
+  int settled_run_ = 0;           // frames in a row whose update moved the pose less than settled_m
 };
 
 }  // namespace semroad

@@ -410,6 +410,20 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
   return result;
 }
 
+std::optional<double> MapMatcher::MedianPointSigmas(const std::vector<MapPointObservation>& points,
+                                                    const SE3& T_map_cam) const {
+  if (points.empty()) return std::nullopt;
+  const SE3 T_cam_map = Inverse(T_map_cam);
+  std::vector<double> sigmas;
+  for (const MapPointObservation& o : points) {
+    const std::optional<Eigen::Vector2d> px =
+        camera_.Project(T_cam_map * o.p_map, nullptr, options_.min_depth_m);
+    sigmas.push_back(px ? (*px - o.pixel).norm() / o.sigma_px
+                        : std::numeric_limits<double>::infinity());
+  }
+  return Median(std::move(sigmas));
+}
+
 MapMatches MapMatcher::Track(const FrameDetections& detections,
                              const SE3& T_map_cam,
                              double gate_px) const {

@@ -93,6 +93,11 @@ class MapMatcher {
   LocalSearchResult LocalSearch(const std::vector<SearchView>& views,
                                 const std::vector<int>& observers) const;
 
+  /// The median over `points` of their reprojection error from T_map_cam in sigmas (each its
+  /// own); none without points.
+  std::optional<double> MedianPointSigmas(const std::vector<MapPointObservation>& points,
+                                          const SE3& T_map_cam) const;
+
   /// Associations within `gate_px` of the projections from T_map_cam.
   MapMatches Track(const FrameDetections& detections, const SE3& T_map_cam, double gate_px) const;
 
