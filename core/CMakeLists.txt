@@ -80,6 +80,7 @@ if(SEMROAD_BUILD_TESTS)
     localization/map_matcher_test.cc
     eval/map_error_view_test.cc
     eval/perception_eval_test.cc
+    eval/run_report_test.cc
     eval/world_surfaces_test.cc
     perception/components_test.cc
     perception/image_resampler_test.cc

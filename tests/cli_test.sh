@@ -91,11 +91,18 @@ grep -q "nowhere/entities.json" "$work/map_truth.err" || { cat "$work/map_truth.
 # Localization on that map (the mapping drive itself, oracle detections): every output; a
 # truncated map and a dataset without frames are refused, and leave no output folder behind.
 "$semroad" localize "$work/map_data/map_summer" --map "$work/map_a.smap" --detector oracle \
-  --out "$work/loc" > "$work/loc.log" 2>&1 || { cat "$work/loc.log"; fail "localize"; }
+  --out "$work/loc" --truth "$work/town_loop/ground_truth" > "$work/loc.log" 2>&1 \
+  || { cat "$work/loc.log"; fail "localize"; }
 for f in trajectory.tum states.csv stats.json summary.md timeline.png errors.png; do
   [ -s "$work/loc/$f" ] || fail "localize: $f missing"
 done
 grep -q '"after_first_tight_lock"' "$work/loc/stats.json" || fail "localize: no error in stats.json"
+grep -q '"associations"' "$work/loc/stats.json" || fail "localize: no associations judged in stats.json"
+if "$semroad" localize "$work/map_data/map_summer" --map "$work/map_a.smap" --out "$work/loc_none" \
+  --truth "$work/nowhere" 2> "$work/loc_truth.err"; then
+  fail "localize with a missing ground truth accepted"
+fi
+grep -q "nowhere/entities.json" "$work/loc_truth.err" || { cat "$work/loc_truth.err"; fail "localize --truth error message"; }
 head -c $(( $(stat -c %s "$work/map_a.smap") - 10 )) "$work/map_a.smap" > "$work/truncated.smap"
 if "$semroad" localize "$work/map_data/map_summer" --map "$work/truncated.smap" --out "$work/loc_none" \
   2> "$work/loc.err"; then

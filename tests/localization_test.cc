@@ -19,6 +19,7 @@
 #include "core/localization/localizer.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/oracle/oracle_map.h"
+#include "sim/world/ground_truth_io.h"
 #include "tests/rendered_window.h"
 #include "tests/simulated_dataset.h"
 
@@ -186,6 +187,40 @@ TEST(LocalizationTest, TightTrackingAssociatesTheTrueEntities) {
   printf("%d of %d associations in tight tracking of the true entity\n", right, judged);
   EXPECT_GT(judged, 500);
   EXPECT_GE(right, 0.99 * judged);
+
+  // The report's judge (JudgeAssociations: the world's keypoints projected from the true pose,
+  // no ids) agrees, and calls every association with another landmark of its kind wrong.
+  const std::string truth_dir =
+      ::testing::TempDir() + "/semroad_localization_truth_" + std::to_string(getpid());
+  ASSERT_TRUE(WriteWorldGroundTruth(w.world, truth_dir).ok());
+  const WorldTruth truth = ReadWorldTruth(truth_dir).value();
+  std::filesystem::remove_all(truth_dir);
+  const auto judge = [&](const std::vector<LocalizedFrame>& run) {
+    LocalizationErrors e = EvaluateLocalization(w.streams.dataset, AsRun(run)).value();
+    JudgeAssociations(w.streams.dataset, AsRun(run), w.map.map, truth, &e);
+    return (*e.associations)[static_cast<int>(LocalizerState::kTightTracking)];
+  };
+  const LocalizationErrors::Associations a = judge(frames);
+  printf("the report's judge: %d of %d right, %d unjudged\n", a.right, a.judged, a.unjudged);
+  EXPECT_GT(a.judged, 500);
+  // The oracle map's landmarks are the world's keypoints: what is unjudged is crowded, mostly
+  // far dashes whose two ends project a pixel or two apart (measured 1027 of 6053).
+  EXPECT_LT(a.unjudged, a.judged / 4);
+  EXPECT_GE(a.right, 0.99 * a.judged);
+  std::map<std::pair<int, int>, std::vector<int>> of_kind;
+  for (size_t l = 0; l < w.map.map.landmarks.size(); ++l) {
+    const MapLandmark& m = w.map.map.landmarks[l];
+    of_kind[{static_cast<int>(m.semantic_class), m.index}].push_back(static_cast<int>(l));
+  }
+  std::vector<LocalizedFrame> swapped = frames;
+  for (LocalizedFrame& f : swapped)
+    for (PointAssociation& p : f.point_associations) {
+      const MapLandmark& m = w.map.map.landmarks[p.landmark];
+      const std::vector<int>& kind = of_kind[{static_cast<int>(m.semantic_class), m.index}];
+      const size_t at = std::find(kind.begin(), kind.end(), p.landmark) - kind.begin();
+      p.landmark = kind[(at + 1) % kind.size()];
+    }
+  EXPECT_LT(judge(swapped).right, 0.02 * a.judged);
 }
 
 // Each transition, forced: no fix, no map near the fix, detections gone, a restart.

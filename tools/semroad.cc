@@ -73,12 +73,14 @@ usage:
                                           RTK float fixes are weighed as one wandering error per
                                           episode (default), each alone, or left out
   semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle|oracle-exact]
-                   [--restart-at S]
+                   [--restart-at S] [--truth WORLD_DIR/ground_truth]
                                           online localization of a drive on a map (Sec. II-I):
                                           DIR/trajectory.tum (the IMU pose per frame, world ENU),
                                           states.csv, stats.json, summary.md; with ground truth in
                                           the dataset, the absolute error per state, timeline.png
-                                          and errors.png; --restart-at forgets every state S s in
+                                          and errors.png; with the world's, the share of map point
+                                          associations of the right landmark per state;
+                                          --restart-at forgets every state S s in
   semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
                                           splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -292,6 +294,18 @@ struct MapFigures {
 
 // `semroad map` after its options: the map file, and with `report` its report (judged against
 // the world's ground truth in `truth`, if given).
+// The world's truth from `dir`, when one is given; false after reporting an unreadable one.
+bool ReadTruth(const std::string& dir, std::optional<semroad::WorldTruth>* truth) {
+  if (dir.empty()) return true;
+  auto t = semroad::ReadWorldTruth(dir);
+  if (!t.ok()) {
+    std::cerr << "semroad: " << t.error().message << "\n";
+    return false;
+  }
+  *truth = std::move(t.value());
+  return true;
+}
+
 int MapJob(const std::string& dataset_dir,
            const std::string& detector,
            const semroad::MappingOptions& options,
@@ -300,14 +314,7 @@ int MapJob(const std::string& dataset_dir,
            const std::string& truth_dir,
            MapFigures* figures) {
   std::optional<semroad::WorldTruth> truth;
-  if (!truth_dir.empty()) {
-    auto t = semroad::ReadWorldTruth(truth_dir);
-    if (!t.ok()) {
-      std::cerr << "semroad: " << t.error().message << "\n";
-      return 1;
-    }
-    truth = std::move(t.value());
-  }
+  if (!ReadTruth(truth_dir, &truth)) return 1;
   const auto dataset = semroad::ReadDataset(dataset_dir);
   if (!dataset.ok()) {
     std::cerr << "semroad: " << dataset.error().message << "\n";
@@ -432,7 +439,10 @@ int LocalizeJob(const std::string& dataset_dir,
                 const std::string& detector,
                 const semroad::LocalizationRunOptions& options,
                 const std::string& out,
+                const std::string& truth_dir,
                 LocalizeFigures* figures) {
+  std::optional<semroad::WorldTruth> truth;
+  if (!ReadTruth(truth_dir, &truth)) return 1;
   const auto map = semroad::ReadSemanticMap(map_path);
   if (!map.ok()) {
     std::cerr << "semroad: " << map.error().message << "\n";
@@ -459,6 +469,8 @@ int LocalizeJob(const std::string& dataset_dir,
       return 1;
     }
     errors = std::move(e.value());
+    if (truth)
+      semroad::JudgeAssociations(dataset.value(), run.value(), map.value(), *truth, &*errors);
   }
   if (const auto s = semroad::WriteLocalizationReport(dataset.value(), run.value(),
                                                       errors ? &*errors : nullptr, out);
@@ -478,11 +490,12 @@ int LocalizeJob(const std::string& dataset_dir,
 }
 
 int Localize(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"map", "out", "detector", "restart-at"});
+  const auto args = ParseArgs(argc, argv, 2, {"map", "out", "detector", "restart-at", "truth"});
   if (!args || args->positional.size() != 1 || !args->options.count("map") ||
       !args->options.count("out")) {
     std::cerr << "usage: semroad localize DATASET_DIR --map MAP.smap --out DIR "
-                 "[--detector image|oracle|oracle-exact] [--restart-at S]\n";
+                 "[--detector image|oracle|oracle-exact] [--restart-at S] "
+                 "[--truth WORLD_DIR/ground_truth]\n";
     return 2;
   }
   semroad::LocalizationRunOptions options;
@@ -497,7 +510,8 @@ int Localize(int argc, char** argv) {
   const std::optional<std::string> detector = DetectorName(*args);
   if (!detector) return 2;
   return LocalizeJob(args->positional[0], args->options.at("map"), *detector, options,
-                     args->options.at("out"), nullptr);
+                     args->options.at("out"),
+                     args->options.count("truth") ? args->options.at("truth") : "", nullptr);
 }
 
 int View(int argc, char** argv) {
@@ -604,7 +618,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
     LocalizeFigures figures;
     if (int c = LocalizeJob(out + "/datasets/" + d.name, map_path, "image",
                             semroad::LocalizationRunOptions{}, out + "/localization/" + d.name,
-                            &figures);
+                            out + "/world/ground_truth", &figures);
         c != 0)
       return c;
     drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});

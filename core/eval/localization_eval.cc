@@ -10,6 +10,7 @@
 
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
+#include "core/geometry/point_grid.h"
 #include "core/io/tum.h"
 #include "core/plot/top_view_canvas.h"
 
@@ -26,6 +27,18 @@ std::optional<Eigen::Vector3d> TruthAt(const std::vector<GroundTruthState>& trut
   const GroundTruthState& a = *(it - 1);
   const double u = static_cast<double>(t - a.t_ns) / static_cast<double>(it->t_ns - a.t_ns);
   return a.p_world_imu + u * (it->p_world_imu - a.p_world_imu);
+}
+
+// The true IMU pose at t, between the ground truth's states; empty outside them.
+std::optional<SE3> TruthPoseAt(const std::vector<GroundTruthState>& truth, int64_t t) {
+  const auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                                   [](const GroundTruthState& s, int64_t v) { return s.t_ns < v; });
+  if (it == truth.end() || (it == truth.begin() && it->t_ns != t)) return std::nullopt;
+  const SE3 b = MakeSE3(it->q_world_imu, it->p_world_imu);
+  if (it->t_ns == t) return b;
+  const GroundTruthState& a = *(it - 1);
+  return Interpolate(MakeSE3(a.q_world_imu, a.p_world_imu), b,
+                     static_cast<double>(t - a.t_ns) / static_cast<double>(it->t_ns - a.t_ns));
 }
 
 double Seconds(const LocalizationRun& run, int64_t t) {
@@ -158,7 +171,7 @@ cv::Mat DrawErrorMap(const Dataset& dataset,
 
 }  // namespace
 
-ErrorStats StatsOf(const std::vector<double>& errors) {
+ErrorStats RmseOf(const std::vector<double>& errors) {
   ErrorStats s;
   double sum = 0.0, max = 0.0;
   for (double e : errors) {
@@ -202,12 +215,78 @@ Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
     in_false_lock = false_lock;
   }
   for (int s = 0; s < kNumLocalizerStates; ++s) {
-    out.by_state[s] = StatsOf(by_state[s]);
+    out.by_state[s] = RmseOf(by_state[s]);
     out.by_state[s].frames = static_cast<int>(by_state[s].size());
   }
-  out.all = StatsOf(out.error_m);
-  out.after_lock = StatsOf(after);
+  out.all = RmseOf(out.error_m);
+  out.after_lock = RmseOf(after);
   return out;
+}
+
+void JudgeAssociations(const Dataset& dataset,
+                       const LocalizationRun& run,
+                       const SemanticMap& given_map,
+                       const WorldTruth& truth,
+                       LocalizationErrors* errors) {
+  constexpr double kLooseGatePx = 30.0, kRangeM = 100.0;
+  const double kCrowdedPx = PerceptionEvalOptions{}.match_px;
+  const SemanticMap map = MapInFrameOf(given_map, dataset.origin);  // as RunLocalization has it
+  std::vector<Eigen::Vector2d> xy;
+  for (const WorldTruth::Keypoint& k : truth.keypoints) xy.push_back(k.p_world.head<2>());
+  const PointGrid2d grid(std::move(xy), kRangeM);
+  // Each landmark's true point: the nearest keypoint of its kind, within kMatchedM.
+  std::vector<const WorldTruth::Keypoint*> true_point(map.landmarks.size(), nullptr);
+  for (size_t l = 0; l < map.landmarks.size(); ++l) {
+    const MapLandmark& m = map.landmarks[l];
+    const WorldTruth::Keypoint* k = NearestKeypoint(truth, m.semantic_class, m.index, m.p_world);
+    if (k != nullptr && (k->p_world - m.p_world).norm() <= MapErrors::kMatchedM) true_point[l] = k;
+  }
+  const PinholeRadtanCamera& camera = dataset.camera_calibration.camera;
+  const SE3 T_imu_cam =
+      Inverse(dataset.imu_calibration.T_body_imu) * dataset.camera_calibration.T_body_cam;
+  std::array<LocalizationErrors::Associations, kNumLocalizerStates> counts{};
+  for (const LocalizedFrame& f : run.frames) {
+    if (f.point_associations.empty()) continue;
+    const std::optional<SE3> T_world_imu = TruthPoseAt(dataset.ground_truth, f.t_ns);
+    if (!T_world_imu) continue;
+    const SE3 T_cam_world = Inverse(*T_world_imu * T_imu_cam);
+    const std::vector<int> near = grid.Within(T_world_imu->translation().head<2>(), kRangeM);
+    LocalizationErrors::Associations& c = counts[static_cast<int>(f.state)];
+    for (const PointAssociation& a : f.point_associations) {
+      const WorldTruth::Keypoint* own = true_point[a.landmark];
+      if (own == nullptr) {
+        ++c.unjudged;
+        continue;
+      }
+      // The true keypoint of the landmark's kind whose projection lies nearest the detection,
+      // and the runner-up's distance.
+      const WorldTruth::Keypoint* nearest = nullptr;
+      double best = kLooseGatePx, second = std::numeric_limits<double>::infinity();
+      for (int i : near) {
+        const WorldTruth::Keypoint& k = truth.keypoints[i];
+        if (k.semantic_class != own->semantic_class || k.index != own->index) continue;
+        const std::optional<Eigen::Vector2d> px = camera.Project(T_cam_world * k.p_world);
+        if (!px) continue;
+        const double d = (*px - a.pixel).norm();
+        if (d < best) {
+          second = best;
+          best = d;
+          nearest = &k;
+        } else {
+          second = std::min(second, d);
+        }
+      }
+      // Two true points nearly as near (a far dash's two ends, each with a corner of the index)
+      // name neither.
+      if (nearest != nullptr && second - best < kCrowdedPx) {
+        ++c.unjudged;
+        continue;
+      }
+      ++c.judged;
+      c.right += nearest == own;
+    }
+  }
+  errors->associations = counts;
 }
 
 Status WriteLocalizationReport(const Dataset& dataset,
@@ -287,6 +366,14 @@ Status WriteLocalizationReport(const Dataset& dataset,
     state["points_used"] = used;
     state["map_query_ms_mean"] = frames_in[s] > 0 ? 1e3 * sum_query[s] / frames_in[s] : 0.0;
     if (errors) state["error"] = StatsJson(errors->by_state[s]);
+    if (errors && errors->associations) {
+      const LocalizationErrors::Associations& a = (*errors->associations)[s];
+      state["associations"] = {{"judged", a.judged},
+                               {"right", a.right},
+                               {"unjudged", a.unjudged},
+                               {"precision", a.judged > 0 ? nlohmann::json(1.0 * a.right / a.judged)
+                                                          : nlohmann::json()}};
+    }
     stats["states"][LocalizerStateName(static_cast<LocalizerState>(s))] = state;
   }
   stats["time_ms"] = {{"perception_mean", n > 0 ? 1e3 * sum_perception / n : 0.0},
@@ -334,6 +421,21 @@ Status WriteLocalizationReport(const Dataset& dataset,
           Format("%.3f m", errors->after_lock.max_m) + "); " + std::to_string(errors->false_locks) +
           " false locks (" + std::to_string(errors->false_lock_frames) +
           " tight frames more than " + Format("%.1f m", errors->false_lock_m) + " off).\n";
+  }
+  if (errors && errors->associations) {
+    md +=
+        "\nMap point associations against the world (right: the landmark's true point projects "
+        "from the true pose nearest the detection of all of its kind; unjudged: a landmark with "
+        "no true point within 0.5 m, or two true points about as near the detection):";
+    for (const LocalizerState s :
+         {LocalizerState::kTightTracking, LocalizerState::kLooseTracking}) {
+      const LocalizationErrors::Associations& a = (*errors->associations)[static_cast<int>(s)];
+      md += std::string(" ") + LocalizerStateName(s) + " " + std::to_string(a.right) + " of " +
+            std::to_string(a.judged) + " right (" +
+            Format("%.2f %%", a.judged > 0 ? 100.0 * a.right / a.judged : std::nan("")) + "), " +
+            std::to_string(a.unjudged) + " unjudged" +
+            (s == LocalizerState::kTightTracking ? ";" : ".\n");
+    }
   }
   md += "\nTime per frame: perception " + Format("%.1f ms", n > 0 ? 1e3 * sum_perception / n : 0) +
         ", map query in tight tracking " +

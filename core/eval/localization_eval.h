@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "core/common/result.h"
+#include "core/eval/map_eval.h"
 #include "core/io/dataset.h"
 #include "core/localization/localization_run.h"
+#include "core/map/semantic_map.h"
 
 namespace semroad {
 
@@ -30,13 +32,32 @@ struct LocalizationErrors {
   double first_tight_s = std::nan("");         // after the first GPS fix
   double false_lock_m = 1.0;                   // tight tracking this far off is a false lock
   int false_lock_frames = 0, false_locks = 0;  // frames, and runs of them
+  // With the world's truth (JudgeAssociations), per state, the map point associations judged
+  // and how many were right; `unjudged`: of a landmark with no true point within
+  // MapErrors::kMatchedM (what the map holds of nothing, or too far off to name), or with two
+  // true points of its kind about as near the detection.
+  struct Associations {
+    int judged = 0, right = 0, unjudged = 0;
+  };
+  std::optional<std::array<Associations, kNumLocalizerStates>> associations;
 };
 
 /// Fails when the dataset has no ground truth.
 Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset, const LocalizationRun& run);
 
+/// Judges every map point association of the run against the world: right when, from the true
+/// camera pose, the landmark's true point (the world's keypoint of its class and index nearest
+/// it) projects nearer the detection's pixel than any other true keypoint of that class and
+/// index, and within the loose gate (30 px); unjudged where the runner-up lies within
+/// PerceptionEvalOptions::match_px as near. `map` as the run was given it.
+void JudgeAssociations(const Dataset& dataset,
+                       const LocalizationRun& run,
+                       const SemanticMap& map,
+                       const WorldTruth& truth,
+                       LocalizationErrors* errors);
+
 /// Root mean square of the finite values.
-ErrorStats StatsOf(const std::vector<double>& errors);
+ErrorStats RmseOf(const std::vector<double>& errors);
 
 /// DIR/trajectory.tum (the IMU pose of every frame with a pose, world ENU, as groundtruth.tum),
 /// states.csv, stats.json, summary.md, and with errors, timeline.png and errors.png.

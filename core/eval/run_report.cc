@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/common/file_io.h"
 
@@ -58,8 +59,8 @@ Status WriteRunReport(const std::string& scenario,
   md +=
       ".\n\n## Localization on it\n\n"
       "| drive | frames | tight | loose | search | uninit. | first tight lock | RMSE from it | "
-      "max | RMSE tight | false locks | mean latency | real time |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "max | RMSE tight | false locks | associations right (tight) | mean latency | real time "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunDriveEntry& d : drives) {
     const LocalizationRun& r = d.run;
     double latency = 0.0;
@@ -84,6 +85,12 @@ Status WriteRunReport(const std::string& scenario,
       j["rmse_all_m"] = Number(e->all.rmse_m);
       j["false_locks"] = e->false_locks;
     }
+    std::optional<double> right;  // of the judged associations in tight tracking
+    if (e && e->associations) {
+      const LocalizationErrors::Associations& a = (*e->associations)[3];
+      if (a.judged > 0) right = 1.0 * a.right / a.judged;
+      j["tight_associations"] = {{"judged", a.judged}, {"right", a.right}};
+    }
     results["drives"].push_back(j);
     const auto pct = [&](LocalizerState s) { return Cell("%.1f %%", 100.0 * Share(r, s)); };
     md += "| " + d.drive + " | " + std::to_string(r.frames.size()) + " | " +
@@ -93,13 +100,17 @@ Status WriteRunReport(const std::string& scenario,
           (e ? Cell("%.3f m", e->after_lock.rmse_m) : "-") + " | " +
           (e ? Cell("%.3f m", e->after_lock.max_m) : "-") + " | " +
           (e ? Cell("%.3f m", e->by_state[3].rmse_m) : "-") + " | " +
-          (e ? std::to_string(e->false_locks) : "-") + " | " + Cell("%.1f ms", 1e3 * latency) +
+          (e ? std::to_string(e->false_locks) : "-") + " | " +
+          (right ? Cell("%.2f %%", 100.0 * *right) : "-") + " | " + Cell("%.1f ms", 1e3 * latency) +
           " | " + Cell("%.1fx", real_time) + " |\n";
   }
   md +=
       "\nFirst tight lock: after the drive's first GPS fix. RMSE and max from it: every frame "
       "from the first tight lock to the end, whatever the state (no alignment: the map is "
-      "georeferenced). A false lock: tight tracking more than 1 m off. Per drive: "
+      "georeferenced). A false lock: tight tracking more than 1 m off. Associations right: "
+      "the map point associations of tight tracking whose landmark's true point projects from "
+      "the true pose nearest the detection (summary.md per drive says how many were judged). "
+      "Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
   if (Status s = WriteFileAtomic(dir + "/results.json", results.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/report.md", md);

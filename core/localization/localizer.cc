@@ -373,6 +373,8 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   for (int c = 0; c < kNumSemanticClasses; ++c) out.points_by_class[c] = matches.points_by_class[c];
   out.lane_detections = matches.lane_detections;
   out.spline_samples = static_cast<int>(matches.observations.spline_samples.size());
+  for (size_t i = 0; i < matches.landmarks.size(); ++i)
+    out.point_associations.push_back({matches.landmarks[i], matches.observations.points[i].pixel});
   out.associations = matches.Count();
   out.ambiguous = matches.ambiguous;
   WindowEstimate now = window_.Newest();

@@ -104,6 +104,12 @@ struct LocalizerOptions {
   std::string Check() const;
 };
 
+/// A detection's pixel associated with a map landmark (an index into the map's landmarks).
+struct PointAssociation {
+  int landmark = -1;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+};
+
 /// What the localizer reports for one camera frame.
 struct LocalizedFrame {
   int64_t t_ns = 0;
@@ -115,6 +121,7 @@ struct LocalizedFrame {
   int points_by_class[kNumSemanticClasses] = {0};  // associated map points
   int lane_detections = 0;                         // associated with a spline
   int spline_samples = 0;
+  std::vector<PointAssociation> point_associations;  // the frame's, as the window weighed them
   int associations = 0;
   int ambiguous = 0;
   // The median reprojection error of the associated map points from the reported pose, in

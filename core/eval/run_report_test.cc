@@ -1,0 +1,50 @@
+#include "core/eval/run_report.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/common/file_io.h"
+
+namespace semroad {
+namespace {
+
+// Two drives of two tight frames, one judged against the world: the report shows its share of
+// right associations, and the other a dash.
+TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
+  RunDriveEntry judged{"judged", {}, LocalizationErrors{}};
+  for (int k = 0; k < 2; ++k) {
+    LocalizedFrame f;
+    f.t_ns = 100000000LL * k;
+    f.state = LocalizerState::kTightTracking;
+    judged.run.frames.push_back(f);
+    judged.run.perception_s.push_back(0.01);
+  }
+  judged.run.drive_seconds = 0.1;
+  judged.run.seconds = 0.05;
+  judged.errors->associations.emplace();
+  (*judged.errors->associations)[3] = {200, 199, 5};
+  RunDriveEntry unjudged = judged;
+  unjudged.drive = "unjudged";
+  unjudged.errors->associations.reset();
+  const std::string dir = ::testing::TempDir() + "/semroad_run_report_" + std::to_string(getpid());
+  ASSERT_TRUE(
+      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged}, dir)
+          .ok());
+  const std::string md = ReadFile(dir + "/report.md").value();
+  const auto row = [&](const std::string& drive) {
+    const size_t at = md.find("| " + drive + " |");
+    return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
+  };
+  EXPECT_NE(row("judged").find("| 99.50 % |"), std::string::npos) << row("judged");
+  EXPECT_NE(row("unjudged").find("| 0 | - |"), std::string::npos) << row("unjudged");
+  const nlohmann::json results = nlohmann::json::parse(ReadFile(dir + "/results.json").value());
+  EXPECT_EQ(results["drives"][0]["tight_associations"]["right"].get<int>(), 199);
+  EXPECT_FALSE(results["drives"][1].contains("tight_associations"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semroad
