@@ -280,7 +280,8 @@ TEST(LocalizationTest, StatesChangeForTheirReasons) {
   EXPECT_NE(first_of(LocalizerState::kLooseTracking)->reason.find("local search: "),
             std::string::npos);
   ASSERT_NE(first_of(LocalizerState::kTightTracking), frames.end());
-  EXPECT_NE(first_of(LocalizerState::kTightTracking)->reason.find("stable for"), std::string::npos);
+  EXPECT_NE(first_of(LocalizerState::kTightTracking)->reason.find("stable and settled for"),
+            std::string::npos);
   EXPECT_EQ(frames.back().state, LocalizerState::kTightTracking);
   // The camera goes dark: loose after two frames, lost after thirty.
   frames = Replay(&localizer, d, none, 60, 35);

@@ -260,6 +260,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
 
   FrameObservations observations;
   MapMatches matches;
+  std::optional<std::string> stable;  // a stable frame of tracking: its associations
   const auto query_start = std::chrono::steady_clock::now();
   if (!IsTracking(state_)) {
     // The GPS fix selects the observers (Sec. II-I): the newest, if recent.
@@ -334,15 +335,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       if (n >= options_.min_stable_associations && points >= options_.min_stable_points) {
         unstable_run_ = 0;
         ++stable_run_;
-        if (!tight && stable_run_ >= options_.frames_to_tighten &&
-            settled_run_ >= options_.frames_to_tighten) {
-          SetState(LocalizerState::kTightTracking,
-                   "stable for " + std::to_string(options_.frames_to_tighten) + " frames (" +
-                       count + ")",
-                   &out);
-        } else {
-          Note(count, &out);
-        }
+        stable = count;  // tight or not once the update shows whether the pose has settled
       } else {
         stable_run_ = 0;
         ++unstable_run_;
@@ -406,6 +399,15 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   if (IsTracking(state_)) last_tracked_ns_ = t_ns;
   out.correction_m = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
   settled_run_ = out.correction_m < options_.settled_m ? settled_run_ + 1 : 0;
+  if (stable && state_ == LocalizerState::kLooseTracking &&
+      stable_run_ >= options_.frames_to_tighten && settled_run_ >= options_.frames_to_tighten) {
+    SetState(LocalizerState::kTightTracking,
+             "stable and settled for " + std::to_string(options_.frames_to_tighten) + " frames (" +
+                 *stable + ")",
+             &out);
+  } else if (stable) {
+    Note(*stable, &out);
+  }
   recent_.emplace_back(t_ns, detections);
   while (static_cast<int>(recent_.size()) >= options_.search_frames) recent_.pop_front();
   out.has_pose = true;
