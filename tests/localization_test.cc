@@ -204,7 +204,7 @@ TEST(LocalizationTest, TightTrackingAssociatesTheTrueEntities) {
   printf("the report's judge: %d of %d right, %d unjudged\n", a.right, a.judged, a.unjudged);
   EXPECT_GT(a.judged, 500);
   // The oracle map's landmarks are the world's keypoints: what is unjudged is crowded, mostly
-  // far dashes whose two ends project a pixel or two apart (measured 1027 of 6053).
+  // far dashes whose two ends project a pixel or two apart (measured 1035 of 6122).
   EXPECT_LT(a.unjudged, a.judged / 4);
   EXPECT_GE(a.right, 0.99 * a.judged);
   std::map<std::pair<int, int>, std::vector<int>> of_kind;
