@@ -17,18 +17,6 @@
 namespace semroad {
 namespace {
 
-// The true IMU position at t, linearly between the ground truth's states; empty outside them.
-std::optional<Eigen::Vector3d> TruthAt(const std::vector<GroundTruthState>& truth, int64_t t) {
-  const auto it = std::lower_bound(truth.begin(), truth.end(), t,
-                                   [](const GroundTruthState& s, int64_t v) { return s.t_ns < v; });
-  if (it == truth.end()) return std::nullopt;
-  if (it->t_ns == t) return it->p_world_imu;
-  if (it == truth.begin()) return std::nullopt;
-  const GroundTruthState& a = *(it - 1);
-  const double u = static_cast<double>(t - a.t_ns) / static_cast<double>(it->t_ns - a.t_ns);
-  return a.p_world_imu + u * (it->p_world_imu - a.p_world_imu);
-}
-
 // The true IMU pose at t, between the ground truth's states; empty outside them.
 std::optional<SE3> TruthPoseAt(const std::vector<GroundTruthState>& truth, int64_t t) {
   const auto it = std::lower_bound(truth.begin(), truth.end(), t,
@@ -198,8 +186,8 @@ Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
   for (const LocalizedFrame& f : run.frames) {
     double e = std::nan("");
     if (f.has_pose) {
-      if (const auto truth = TruthAt(dataset.ground_truth, f.t_ns))
-        e = (f.T_world_imu.translation() - *truth).norm();
+      if (const auto truth = TruthPoseAt(dataset.ground_truth, f.t_ns))
+        e = (f.T_world_imu.translation() - truth->translation()).norm();
     }
     out.error_m.push_back(e);
     by_state[static_cast<int>(f.state)].push_back(e);
@@ -306,8 +294,7 @@ Status WriteLocalizationReport(const Dataset& dataset,
   std::string csv =
       "t_s,timestamp_ns,state,poles,signs,ground,dash_corners,lanes,spline_samples,ambiguous,"
       "point_sigmas,correction_m,gps_used,gps_gated,perception_ms,map_query_ms,local_search_ms,"
-      "optimization_ms,"
-      "latency_ms,error_m,reason\n";
+      "optimization_ms,latency_ms,error_m,reason\n";
   std::array<std::array<int64_t, kPointKinds>, kNumLocalizerStates> points{};
   std::array<int, kNumLocalizerStates> frames_in{};
   double sum_perception = 0, sum_query[kNumLocalizerStates] = {0}, sum_search = 0, sum_opt = 0;
