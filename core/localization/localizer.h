@@ -7,7 +7,7 @@
 //   uninitialized --(map observers within 30 m of the GPS fix)--> local search
 //   local search --(PnP-RANSAC over the last second: >= 12 landmarks from >= 5 entities)-->
 //                                                                       loose tracking
-//   loose tracking --(stable, > 4 associations, for a few frames)--> tight tracking
+//   loose tracking --(stable, > 4 associations, and settled, for a few frames)--> tight tracking
 //   tight tracking --(not stable)--> loose tracking --(unstable for a second)--> local search
 //   any --(no map observers near the pose)--> uninitialized
 //
