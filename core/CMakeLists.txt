@@ -38,6 +38,7 @@ add_library(semroad_core
   localization/localizer.cc
   localization/map_matcher.cc
   localization/sliding_window.cc
+  map/map_codec.cc
   map/map_gltf.cc
   map/map_view.cc
   map/observer_index.cc
