@@ -35,7 +35,9 @@ add_library(semroad_core
   io/messages.cc
   io/tum.cc
   localization/localization_run.cc
+  localization/localization_map.cc
   localization/localizer.cc
+  localization/point_map_matcher.cc
   localization/map_matcher.cc
   localization/sliding_window.cc
   map/map_codec.cc
@@ -63,6 +65,8 @@ add_library(semroad_core
   tracking/ground_reprojection.cc
   perception/lane_detector.cc
   perception/point_features.cc
+  pointmap/point_map.cc
+  pointmap/point_map_builder.cc
 )
 target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
@@ -103,6 +107,7 @@ if(SEMROAD_BUILD_TESTS)
     mapping/reidentification_eval_test.cc
     mapping/reidentification_test.cc
     map/semantic_map_test.cc
+    pointmap/point_map_test.cc
     geometry/se3_test.cc
   )
   target_link_libraries(semroad_core_test PRIVATE semroad_core semroad_test_support GTest::gmock GTest::gtest_main ZLIB::ZLIB)

@@ -169,7 +169,7 @@ TEST(LocalizationTest, TightTrackingAssociatesTheTrueEntities) {
     const SE3 T_map_cam = frames[k].T_world_imu *
                           Inverse(w.streams.dataset.imu_calibration.T_body_imu) *
                           w.streams.dataset.camera_calibration.T_body_cam;
-    const MapMatches m = localizer.matcher().Track(detections, T_map_cam, 20.0);
+    const MapMatches m = localizer.map().Track(detections, T_map_cam, TrackGates{});
     for (size_t i = 0; i < m.landmarks.size(); ++i) {
       const Eigen::Vector2d& px = m.observations.points[i].pixel;
       int64_t truth = -1;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,12 +19,15 @@
 #include "core/eval/perception_eval.h"
 #include "core/eval/run_report.h"
 #include "core/io/dataset.h"
+#include "core/map/map_codec.h"
 #include "core/map/map_gltf.h"
 #include "core/map/map_view.h"
 #include "core/mapping/mapping_pipeline.h"
 #include "core/mapping/plane_eval.h"
 #include "core/mapping/reidentification_eval.h"
 #include "core/perception/image_detector.h"
+#include "core/perception/point_features.h"
+#include "core/pointmap/point_map_builder.h"
 #include "sim/assets/scene_assets.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/scenario/render_job.h"
@@ -72,9 +76,19 @@ usage:
                                           the ground signs and road corners each keyframe sees;
                                           RTK float fixes are weighed as one wandering error per
                                           episode (default), each alone, or left out
+  semroad point-map DATASET_DIR --trajectory TUM --out DIR [--keep 10,25,50,100,200,all]
+                    [--threads N]
+                                          the conventional baseline: GFTT corners with BRISK
+                                          descriptors (PCA to 10 floats) tracked over the
+                                          keyframes of a mapping trajectory (a map report's
+                                          trajectory.tum), triangulated, and sparsified by set
+                                          cover to K points a keyframe: DIR/points_k<K>.pmap,
+                                          points_all.pmap, summary.md, report.json
   semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle|oracle-exact]
                    [--restart-at S] [--truth WORLD_DIR/ground_truth]
-                                          online localization of a drive on a map (Sec. II-I):
+                                          online localization of a drive on a map (Sec. II-I),
+                                          semantic (.smap) or conventional (.pmap, with its
+                                          point features as the detector):
                                           DIR/trajectory.tum (the IMU pose per frame, world ENU),
                                           states.csv, stats.json, summary.md; with ground truth in
                                           the dataset, the absolute error per state, timeline.png
@@ -443,20 +457,42 @@ int LocalizeJob(const std::string& dataset_dir,
                 LocalizeFigures* figures) {
   std::optional<semroad::WorldTruth> truth;
   if (!ReadTruth(truth_dir, &truth)) return 1;
-  const auto map = semroad::ReadSemanticMap(map_path);
-  if (!map.ok()) {
-    std::cerr << "semroad: " << map.error().message << "\n";
+  const auto bytes = semroad::ReadFile(map_path);
+  if (!bytes.ok()) {
+    std::cerr << "semroad: " << bytes.error().message << "\n";
     return 1;
+  }
+  const bool point_map = semroad::IsPointMapFile(bytes.value());
+  std::optional<semroad::SemanticMap> semantic;
+  std::optional<semroad::PointMap> points;
+  if (point_map) {
+    auto m = semroad::DecodePointMap(bytes.value(), map_path);
+    if (!m.ok()) {
+      std::cerr << "semroad: " << m.error().message << "\n";
+      return 1;
+    }
+    points = std::move(m.value());
+  } else {
+    auto m = semroad::DecodeSemanticMap(bytes.value(), map_path);
+    if (!m.ok()) {
+      std::cerr << "semroad: " << m.error().message << "\n";
+      return 1;
+    }
+    semantic = std::move(m.value());
   }
   const auto dataset = semroad::ReadDataset(dataset_dir);
   if (!dataset.ok()) {
     std::cerr << "semroad: " << dataset.error().message << "\n";
     return 1;
   }
-  std::unique_ptr<semroad::Detector> d = MakeDetector(detector, dataset.value());
-  std::cerr << "localizing " << dataset->dir << " on " << map_path << " with the " << detector
-            << " detector\n";
-  auto run = semroad::RunLocalization(dataset.value(), map.value(), d.get(), options, std::cerr);
+  std::unique_ptr<semroad::Detector> d = point_map
+                                             ? std::make_unique<semroad::PointFeatureDetector>()
+                                             : MakeDetector(detector, dataset.value());
+  std::cerr << "localizing " << dataset->dir << " on " << map_path << " with the "
+            << (point_map ? "point-feature" : detector) << " detector\n";
+  auto run =
+      point_map ? semroad::RunLocalization(dataset.value(), *points, d.get(), options, std::cerr)
+                : semroad::RunLocalization(dataset.value(), *semantic, d.get(), options, std::cerr);
   if (!run.ok()) {
     std::cerr << "semroad: " << run.error().message << "\n";
     return 1;
@@ -469,8 +505,9 @@ int LocalizeJob(const std::string& dataset_dir,
       return 1;
     }
     errors = std::move(e.value());
-    if (truth)
-      semroad::JudgeAssociations(dataset.value(), run.value(), map.value(), *truth, &*errors);
+    // A point map's corners have no counterpart in the world to judge them by.
+    if (truth && semantic)
+      semroad::JudgeAssociations(dataset.value(), run.value(), *semantic, *truth, &*errors);
   }
   if (const auto s = semroad::WriteLocalizationReport(dataset.value(), run.value(),
                                                       errors ? &*errors : nullptr, out);
@@ -512,6 +549,94 @@ int Localize(int argc, char** argv) {
   return LocalizeJob(args->positional[0], args->options.at("map"), *detector, options,
                      args->options.at("out"),
                      args->options.count("truth") ? args->options.at("truth") : "", nullptr);
+}
+
+// `--keep 10,25,all`: the set cover's K per map, 0 for all; empty after reporting a bad list.
+std::optional<std::vector<int>> KeepList(const std::string& text) {
+  std::vector<int> keeps;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const long k = std::strtol(item.c_str(), &end, 10);
+    if (item == "all") {
+      keeps.push_back(0);
+    } else if (!item.empty() && *end == '\0' && k >= 1 && k <= 100000) {
+      keeps.push_back(static_cast<int>(k));
+    } else {
+      std::cerr << "semroad: --keep: expected whole numbers from 1 to 100000 or 'all', got '"
+                << item << "'\n";
+      return std::nullopt;
+    }
+  }
+  if (keeps.empty()) {
+    std::cerr << "semroad: --keep: expected at least one K\n";
+    return std::nullopt;
+  }
+  return keeps;
+}
+
+const char* const kDefaultKeeps = "10,25,50,100,200,all";
+
+// `semroad point-map` after its options: the maps in `out`, their sizes in `written`.
+int PointMapJob(const std::string& dataset_dir,
+                const std::string& trajectory,
+                const std::vector<int>& keeps,
+                const semroad::PointMapOptions& options,
+                const std::string& out,
+                std::vector<semroad::WrittenPointMap>* written,
+                double* distance_m) {
+  const auto dataset = semroad::ReadDataset(dataset_dir);
+  if (!dataset.ok()) {
+    std::cerr << "semroad: " << dataset.error().message << "\n";
+    return 1;
+  }
+  const auto keyframes = semroad::ReadKeyframeTrajectory(trajectory, dataset.value());
+  if (!keyframes.ok()) {
+    std::cerr << "semroad: " << keyframes.error().message << "\n";
+    return 1;
+  }
+  std::cerr << "point map of " << dataset->dir << " on " << keyframes->size() << " keyframes of "
+            << trajectory << "\n";
+  const auto build = semroad::BuildPointMap(dataset.value(), keyframes.value(), options, std::cerr);
+  if (!build.ok()) {
+    std::cerr << "semroad: " << build.error().message << "\n";
+    return 1;
+  }
+  auto maps = semroad::WritePointMaps(build.value(), keeps, out);
+  if (!maps.ok()) {
+    std::cerr << "semroad: " << maps.error().message << "\n";
+    return 1;
+  }
+  const auto summary = semroad::ReadFile(out + "/summary.md");
+  if (summary.ok()) std::cout << summary.value();
+  std::printf("wrote %zu point maps, summary.md and report.json in %s\n", maps->size(),
+              out.c_str());
+  if (written != nullptr) *written = std::move(maps.value());
+  if (distance_m != nullptr) *distance_m = build->distance_m;
+  return 0;
+}
+
+int PointMap(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2, {"trajectory", "out", "keep", "threads"});
+  if (!args || args->positional.size() != 1 || !args->options.count("trajectory") ||
+      !args->options.count("out")) {
+    std::cerr << "usage: semroad point-map DATASET_DIR --trajectory TUM --out DIR "
+                 "[--keep 10,25,50,100,200,all] [--threads N]\n";
+    return 2;
+  }
+  const auto keeps =
+      KeepList(args->options.count("keep") ? args->options.at("keep") : kDefaultKeeps);
+  if (!keeps) return 2;
+  semroad::PointMapOptions options;
+  const auto threads = NumberOption(args->options, "threads", options.threads);
+  if (!threads || *threads < 1 || *threads != std::floor(*threads) || *threads > 64) {
+    if (threads) std::cerr << "semroad: --threads: expected a whole number from 1 to 64\n";
+    return 2;
+  }
+  options.threads = static_cast<int>(*threads);
+  return PointMapJob(args->positional[0], args->options.at("trajectory"), *keeps, options,
+                     args->options.at("out"), nullptr, nullptr);
 }
 
 int View(int argc, char** argv) {
@@ -703,6 +828,7 @@ int main(int argc, char** argv) {
     if (command == "eval-perception") return EvalPerception(argc, argv);
     if (command == "map") return Map(argc, argv);
     if (command == "localize") return Localize(argc, argv);
+    if (command == "point-map") return PointMap(argc, argv);
     if (command == "view") return View(argc, argv);
   } catch (const std::exception& e) {
     // A broken invariant: report it rather than abort without a word.

@@ -45,10 +45,11 @@ cv::Scalar ErrorColor(double e) {
   return {60, 170, 40};
 }
 
-// The kinds of points Table IV counts: the map point classes in four, and the lane samples.
-constexpr int kPointKinds = 5;
-const char* const kPointKindNames[kPointKinds] = {"poles", "signs", "ground_signs", "dash_corners",
-                                                  "lane_samples"};
+// The kinds of points Table IV counts: the map point classes in four, the lane samples, and a
+// point map's corners.
+constexpr int kPointKinds = 6;
+const char* const kPointKindNames[kPointKinds] = {"poles",        "signs",        "ground_signs",
+                                                  "dash_corners", "lane_samples", "feature_points"};
 int PointKindOf(SemanticClass c) {
   if (c == SemanticClass::kLaneDashed) return 3;
   switch (GroupOfClass(c)) {
@@ -292,7 +293,8 @@ Status WriteLocalizationReport(const Dataset& dataset,
 
   // Per frame: what the localizer did, and where the time went.
   std::string csv =
-      "t_s,timestamp_ns,state,poles,signs,ground,dash_corners,lanes,spline_samples,ambiguous,"
+      "t_s,timestamp_ns,state,poles,signs,ground,dash_corners,lanes,spline_samples,feature_points,"
+      "ambiguous,"
       "point_sigmas,correction_m,gps_used,gps_gated,perception_ms,map_query_ms,local_search_ms,"
       "optimization_ms,latency_ms,error_m,reason\n";
   std::array<std::array<int64_t, kPointKinds>, kNumLocalizerStates> points{};
@@ -308,6 +310,7 @@ Status WriteLocalizationReport(const Dataset& dataset,
     for (int c = 0; c < kNumSemanticClasses; ++c)
       kinds[PointKindOf(static_cast<SemanticClass>(c))] += f.points_by_class[c];
     kinds[4] = f.spline_samples;
+    kinds[5] = f.feature_points;
     for (int k = 0; k < kPointKinds; ++k) points[s][k] += kinds[k];
     const double latency =
         run.perception_s[i] + f.map_query_s + f.local_search_s + f.optimization_s;
@@ -324,13 +327,14 @@ Status WriteLocalizationReport(const Dataset& dataset,
     // The fixed-width fields, then the reason, of any length.
     char line[320];
     std::snprintf(line, sizeof(line),
-                  "%.3f,%lld,%s,%d,%d,%d,%d,%d,%d,%d,%s,%.4f,%d,%d,%.2f,%.3f,%.2f,%.2f,%.2f,%s,",
+                  "%.3f,%lld,%s,%d,%d,%d,%d,%d,%d,%d,%d,%s,%.4f,%d,%d,%.2f,%.3f,%.2f,%.2f,%.2f,%s,",
                   Seconds(run, f.t_ns), static_cast<long long>(f.t_ns), LocalizerStateName(f.state),
                   kinds[0], kinds[1], kinds[2], kinds[3], f.lane_detections, f.spline_samples,
-                  f.ambiguous, f.point_sigmas ? Format("%.2f", *f.point_sigmas).c_str() : "",
-                  f.correction_m, f.gps_used, f.gps_gated, 1e3 * run.perception_s[i],
-                  1e3 * f.map_query_s, 1e3 * f.local_search_s, 1e3 * f.optimization_s,
-                  1e3 * latency, errors ? Format("%.4f", errors->error_m[i]).c_str() : "");
+                  f.feature_points, f.ambiguous,
+                  f.point_sigmas ? Format("%.2f", *f.point_sigmas).c_str() : "", f.correction_m,
+                  f.gps_used, f.gps_gated, 1e3 * run.perception_s[i], 1e3 * f.map_query_s,
+                  1e3 * f.local_search_s, 1e3 * f.optimization_s, 1e3 * latency,
+                  errors ? Format("%.4f", errors->error_m[i]).c_str() : "");
     csv += line + reason + "\n";
   }
   if (Status s = WriteFileAtomic(dir + "/states.csv", csv); !s.ok()) return s;
@@ -388,7 +392,7 @@ Status WriteLocalizationReport(const Dataset& dataset,
         Format("%.1f", run.drive_seconds / std::max(run.seconds, 1e-9)) + "x real time).\n\n";
   md +=
       "| state | frames | share | RMSE | max | poles | signs | ground signs | dash corners | "
-      "lane samples |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "lane samples | feature points |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int s = 0; s < kNumLocalizerStates; ++s) {
     const auto& p = points[s];
     md += std::string("| ") + LocalizerStateName(static_cast<LocalizerState>(s)) + " | " +
@@ -397,7 +401,8 @@ Status WriteLocalizationReport(const Dataset& dataset,
           (errors ? Format("%.3f m", errors->by_state[s].rmse_m) : "-") + " | " +
           (errors ? Format("%.3f m", errors->by_state[s].max_m) : "-") + " | " +
           std::to_string(p[0]) + " | " + std::to_string(p[1]) + " | " + std::to_string(p[2]) +
-          " | " + std::to_string(p[3]) + " | " + std::to_string(p[4]) + " |\n";
+          " | " + std::to_string(p[3]) + " | " + std::to_string(p[4]) + " | " +
+          std::to_string(p[5]) + " |\n";
   }
   if (errors) {
     md += "\nAbsolute error (no alignment): all frames with a pose " +

@@ -5,25 +5,29 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/estimation/gnss_track.h"
+#include "core/localization/map_matcher.h"
+#include "core/localization/point_map_matcher.h"
 
 namespace semroad {
 
-Result<LocalizationRun> RunLocalization(const Dataset& dataset,
-                                        const SemanticMap& map,
-                                        Detector* detector,
-                                        const LocalizationRunOptions& options,
-                                        std::ostream& progress) {
+namespace {
+
+bool SameOrigin(const GeodeticPosition& a, const GeodeticPosition& b) {
+  return a.latitude_deg == b.latitude_deg && a.longitude_deg == b.longitude_deg &&
+         a.altitude_m == b.altitude_m;
+}
+
+Result<LocalizationRun> Run(const Dataset& dataset,
+                            std::unique_ptr<LocalizationMap> map,
+                            Detector* detector,
+                            const LocalizationRunOptions& options,
+                            std::ostream& progress) {
   const auto start = std::chrono::steady_clock::now();
-  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
-  const bool same_origin = map.origin.latitude_deg == dataset.origin.latitude_deg &&
-                           map.origin.longitude_deg == dataset.origin.longitude_deg &&
-                           map.origin.altitude_m == dataset.origin.altitude_m;
   LocalizationRun run;
-  run.map_landmarks = static_cast<int>(map.landmarks.size());
-  run.map_splines = static_cast<int>(map.splines.size());
-  run.map_observers = static_cast<int>(map.observers.size());
-  Localizer localizer(same_origin ? map : MapInFrameOf(map, dataset.origin), dataset,
-                      options.localizer);
+  run.map_landmarks = map->landmark_count();
+  run.map_splines = map->spline_count();
+  run.map_observers = static_cast<int>(map->observers().size());
+  Localizer localizer(std::move(map), dataset, options.localizer);
   const GnssTrack gnss(dataset);
   const std::vector<EnuFix>& fixes = gnss.fixes();
   if (!fixes.empty()) run.first_fix_ns = fixes.front().t_ns;
@@ -76,6 +80,35 @@ Result<LocalizationRun> RunLocalization(const Dataset& dataset,
   progress << "\n";
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
+}
+
+}  // namespace
+
+Result<LocalizationRun> RunLocalization(const Dataset& dataset,
+                                        const SemanticMap& map,
+                                        Detector* detector,
+                                        const LocalizationRunOptions& options,
+                                        std::ostream& progress) {
+  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
+  return Run(dataset,
+             std::make_unique<MapMatcher>(
+                 SameOrigin(map.origin, dataset.origin) ? map : MapInFrameOf(map, dataset.origin),
+                 dataset.camera_calibration.camera, options.localizer.matcher),
+             detector, options, progress);
+}
+
+Result<LocalizationRun> RunLocalization(const Dataset& dataset,
+                                        const PointMap& map,
+                                        Detector* detector,
+                                        const LocalizationRunOptions& options,
+                                        std::ostream& progress) {
+  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
+  return Run(
+      dataset,
+      std::make_unique<PointMapMatcher>(
+          SameOrigin(map.origin, dataset.origin) ? map : PointMapInFrameOf(map, dataset.origin),
+          dataset.camera_calibration.camera, options.localizer.matcher),
+      detector, options, progress);
 }
 
 }  // namespace semroad

@@ -14,6 +14,7 @@
 #include "core/localization/localizer.h"
 #include "core/map/semantic_map.h"
 #include "core/perception/detector.h"
+#include "core/pointmap/point_map.h"
 
 namespace semroad {
 
@@ -36,6 +37,12 @@ struct LocalizationRun {
 /// their origins differ). Fails on a dataset without frames, or when the IMU does not cover one.
 Result<LocalizationRun> RunLocalization(const Dataset& dataset,
                                         const SemanticMap& map,
+                                        Detector* detector,
+                                        const LocalizationRunOptions& options,
+                                        std::ostream& progress);
+/// On a conventional point map: `detector` must report point features (PointFeatureDetector).
+Result<LocalizationRun> RunLocalization(const Dataset& dataset,
+                                        const PointMap& map,
                                         Detector* detector,
                                         const LocalizationRunOptions& options,
                                         std::ostream& progress);

@@ -43,6 +43,8 @@ std::string LocalizerOptions::Check() const {
   if (const std::string w = window.Check(); !w.empty()) return "window: " + w;
   if (!(tight_gate_px > 0.0 && loose_gate_px >= tight_gate_px))
     return "expected 0 < tight_gate_px <= loose_gate_px";
+  if (!(tight_point_gate_px > 0.0 && loose_point_gate_px >= tight_point_gate_px))
+    return "expected 0 < tight_point_gate_px <= loose_point_gate_px";
   if (search_frames < 1) return "search_frames must be >= 1";
   if (min_stable_associations < 1 || min_stable_points < 0 || frames_to_tighten < 1 ||
       frames_to_loosen < 1 || max_unstable_frames < frames_to_loosen)
@@ -55,8 +57,16 @@ std::string LocalizerOptions::Check() const {
 }
 
 Localizer::Localizer(SemanticMap map, const Dataset& calibration, const LocalizerOptions& options)
+    : Localizer(std::make_unique<MapMatcher>(
+                    std::move(map), calibration.camera_calibration.camera, options.matcher),
+                calibration,
+                options) {}
+
+Localizer::Localizer(std::unique_ptr<LocalizationMap> map,
+                     const Dataset& calibration,
+                     const LocalizerOptions& options)
     : options_(options),
-      matcher_(std::move(map), calibration.camera_calibration.camera, options.matcher),
+      map_(std::move(map)),
       window_(calibration, options.window),
       T_cam_body_(Inverse(calibration.camera_calibration.T_body_cam)),
       T_cam_imu_(T_cam_body_ * calibration.imu_calibration.T_body_imu) {
@@ -110,8 +120,8 @@ std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_w
   double best_distance = std::numeric_limits<double>::infinity();
   const Eigen::Vector2d along =
       track.head<2>().norm() > 0.0 ? track.head<2>().normalized() : Eigen::Vector2d(1.0, 0.0);
-  for (int o : matcher_.ObserversNear(p_world)) {
-    const MapObserver& observer = matcher_.map().observers[o];
+  for (int o : map_->ObserversNear(p_world)) {
+    const MapObserver& observer = map_->observers()[o];
     const double angle = observer.rotvec_world_cam.norm();
     const Eigen::Matrix3d R =
         angle > 0.0 ? Eigen::AngleAxisd(angle, observer.rotvec_world_cam / angle).toRotationMatrix()
@@ -163,7 +173,7 @@ bool Localizer::StartFromGps(int64_t t_ns) {
     Eigen::Vector3d position_sigma = last.covariance_m2.diagonal().cwiseSqrt();
     // The map frame is the world's at a start (T_M the identity).
     SE3 T_map_cam = T_world_body * Inverse(T_cam_body_);
-    if (const std::optional<double> h = matcher_.CameraHeightNear(T_map_cam.translation())) {
+    if (const std::optional<double> h = map_->CameraHeightNear(T_map_cam.translation())) {
       T_map_cam.translation().z() = *h;
       position_sigma.z() = std::min(position_sigma.z(), options_.map_height_sigma_m);
     }
@@ -181,7 +191,7 @@ bool Localizer::StartFromGps(int64_t t_ns) {
 
 bool Localizer::LanesAgree(const FrameDetections& detections, const SE3& T_map_cam) const {
   if (static_cast<int>(detections.lanes.size()) < options_.lanes_to_check) return true;
-  return matcher_.Track(detections, T_map_cam, options_.tight_gate_px).lane_detections > 0;
+  return map_->Track(detections, T_map_cam, TightGates()).lane_detections > 0;
 }
 
 bool Localizer::DrivingBackward(const WindowEstimate& e) const {
@@ -223,9 +233,9 @@ LocalSearchResult Localizer::Search(const FrameDetections& detections,
   if (static_cast<int>(views.size()) > options_.search_frames)
     views.erase(views.begin(), views.end() - options_.search_frames);
   // The car is on the mapped road: the views rise or sink together to its height.
-  if (const std::optional<double> h = matcher_.CameraHeightNear(T_map_cam.translation()))
+  if (const std::optional<double> h = map_->CameraHeightNear(T_map_cam.translation()))
     for (SearchView& v : views) v.T_map_cam.translation().z() += *h - T_map_cam.translation().z();
-  return matcher_.LocalSearch(views, observers);
+  return map_->LocalSearch(views, observers);
 }
 
 Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetections& detections) {
@@ -269,7 +279,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     const Eigen::Vector3d fix_in_map =
         fresh ? predicted->T_world_map.inverse() * fixes_.back().p_world
               : predicted->T_map_cam.translation();
-    const std::vector<int> observers = matcher_.ObserversNear(fix_in_map);
+    const std::vector<int> observers = map_->ObserversNear(fix_in_map);
     out.map_query_s = SecondsSince(query_start);
     if (observers.empty()) {
       SetState(LocalizerState::kUninitialized,
@@ -285,8 +295,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       const bool recent =
           last_tracked_ns_ >= 0 && SecondsFromNs(t_ns - last_tracked_ns_) <= options_.reacquire_s;
       MapMatches reacquired;
-      if (recent)
-        reacquired = matcher_.Track(detections, predicted->T_map_cam, options_.loose_gate_px);
+      if (recent) reacquired = map_->Track(detections, predicted->T_map_cam, LooseGates());
       const LocalSearchResult search =
           recent && reacquired.Count() >= options_.min_stable_associations
               ? LocalSearchResult{}
@@ -320,14 +329,13 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       }
     }
   } else {
-    const std::vector<int> observers = matcher_.ObserversNear(predicted->T_map_cam.translation());
+    const std::vector<int> observers = map_->ObserversNear(predicted->T_map_cam.translation());
     if (observers.empty()) {
       out.map_query_s = SecondsSince(query_start);
       SetState(LocalizerState::kUninitialized, "left the map: no observers near the pose", &out);
     } else {
       const bool tight = state_ == LocalizerState::kTightTracking;
-      matches = matcher_.Track(detections, predicted->T_map_cam,
-                               tight ? options_.tight_gate_px : options_.loose_gate_px);
+      matches = map_->Track(detections, predicted->T_map_cam, tight ? TightGates() : LooseGates());
       out.map_query_s = SecondsSince(query_start);
       const int n = matches.Count();
       const int points = static_cast<int>(matches.landmarks.size());
@@ -364,6 +372,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   out.gps_used = update->gps_used;
   out.gps_gated = update->gps_gated;
   for (int c = 0; c < kNumSemanticClasses; ++c) out.points_by_class[c] = matches.points_by_class[c];
+  out.feature_points = matches.feature_points;
   out.lane_detections = matches.lane_detections;
   out.spline_samples = static_cast<int>(matches.observations.spline_samples.size());
   for (size_t i = 0; i < matches.landmarks.size(); ++i)
@@ -371,7 +380,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
   out.associations = matches.Count();
   out.ambiguous = matches.ambiguous;
   WindowEstimate now = window_.Newest();
-  out.point_sigmas = matcher_.MedianPointSigmas(matches.observations.points, now.T_map_cam);
+  out.point_sigmas = map_->MedianPointSigmas(matches.observations.points, now.T_map_cam);
   if (IsTracking(state_) && update->gps_used > 0 && update->gps_gated == 0) {
     // The gate weighs a fix's error against the last one's (the receiver's error wanders): a
     // pose drifting along the road a metre a second passes it. Its distance from the fix does

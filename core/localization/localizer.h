@@ -1,8 +1,8 @@
 #pragma once
 
-// Online localization on a semantic map (Sec. II-I): the paper's state machine over a sliding
-// window estimator. Causal: each frame is processed with the IMU samples and GPS fixes up to
-// its time, and the pose it reports is the one the window has then.
+// Online localization on a map (Sec. II-I), semantic or conventional: the paper's state machine
+// over a sliding window estimator. Causal: each frame is processed with the IMU samples and GPS
+// fixes up to its time, and the pose it reports is the one the window has then.
 //
 //   uninitialized --(map observers within 30 m of the GPS fix)--> local search
 //   local search --(PnP-RANSAC over the last second: >= 12 landmarks from >= 5 entities)-->
@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -46,6 +47,10 @@ struct LocalizerOptions {
   SlidingWindowOptions window;
   double tight_gate_px = 20.0;  // the paper's sigma2 for deep keypoints
   double loose_gate_px = 30.0;
+  // A point map's corners: the paper's 3 px for classical points in tight tracking; loose
+  // tracking, which the paper does without them, takes them within a wider gate.
+  double tight_point_gate_px = 3.0;
+  double loose_point_gate_px = 10.0;
   int min_stable_associations = 5;  // "stable with > 4 associations"
   // ...of which so many map points: lane lines alone do not hold the pose along the road.
   int min_stable_points = 2;
@@ -119,6 +124,7 @@ struct LocalizedFrame {
   bool has_pose = false;              // false before the GPS gave a start
   SE3 T_world_imu = SE3::Identity();  // the IMU's pose, world ENU (as the ground truth's)
   int points_by_class[kNumSemanticClasses] = {0};  // associated map points
+  int feature_points = 0;                          // associated points of a point map
   int lane_detections = 0;                         // associated with a spline
   int spline_samples = 0;
   std::vector<PointAssociation> point_associations;  // the frame's, as the window weighed them
@@ -134,7 +140,11 @@ struct LocalizedFrame {
 
 class Localizer {
  public:
-  /// `map` in the frame of the dataset's origin (MapInFrameOf).
+  /// `map` in the frame of the dataset's origin (MapInFrameOf), built with options.matcher.
+  Localizer(std::unique_ptr<LocalizationMap> map,
+            const Dataset& calibration,
+            const LocalizerOptions& options = {});
+  /// On a semantic map (MapMatcher).
   Localizer(SemanticMap map, const Dataset& calibration, const LocalizerOptions& options = {});
 
   void AddImu(const ImuMeasurement& m);
@@ -144,7 +154,7 @@ class Localizer {
   /// Forgets every state (a restart fault): the next frames start from the GPS again.
   void Restart();
 
-  const MapMatcher& matcher() const { return matcher_; }
+  const LocalizationMap& map() const { return *map_; }
 
  private:
   bool StartFromGps(int64_t t_ns);
@@ -163,6 +173,8 @@ class Localizer {
   /// A search's pose projects the map's lane lines onto at least one of the frame's detected
   /// ones (tight gate), where the frame has lanes_to_check or more.
   bool LanesAgree(const FrameDetections& detections, const SE3& T_map_cam) const;
+  TrackGates TightGates() const { return {options_.tight_gate_px, options_.tight_point_gate_px}; }
+  TrackGates LooseGates() const { return {options_.loose_gate_px, options_.loose_point_gate_px}; }
   void SetState(LocalizerState s, const std::string& reason, LocalizedFrame* out);
   /// The local search over the frame and those before it that the window holds.
   LocalSearchResult Search(const FrameDetections& detections,
@@ -170,7 +182,7 @@ class Localizer {
                            const std::vector<int>& observers);
 
   LocalizerOptions options_;
-  MapMatcher matcher_;
+  std::unique_ptr<LocalizationMap> map_;
   SlidingWindow window_;
   SE3 T_cam_body_, T_cam_imu_;
   SE3 T_body_antenna_ = SE3::Identity();

@@ -169,26 +169,11 @@ class DistinctiveSampling : public PoseProblem {
 
 }  // namespace
 
-std::string MatcherOptions::Check() const {
-  if (!(observer_radius_m > 0.0)) return "observer_radius_m must be > 0";
-  if (!(max_range_m > min_depth_m && min_depth_m > 0.0))
-    return "expected 0 < min_depth_m < max_range_m";
-  if (!(search_gate_px > 0.0) || search_candidates_per_keypoint < 1)
-    return "search gate and candidates must be > 0";
-  if (!(ransac_reprojection_px > 0.0) || ransac_iterations < 1) return "RANSAC settings";
-  if (min_inliers < 4 || min_entities < 1) return "min_inliers >= 4, min_entities >= 1";
-  if (!(ambiguity_ratio >= 1.0)) return "ambiguity_ratio must be >= 1";
-  if (max_samples_per_lane < 1 || !(lane_step_m > 0.0)) return "lane sampling";
-  return "";
-}
-
 MapMatcher::MapMatcher(SemanticMap map,
                        const PinholeRadtanCamera& camera,
                        const MatcherOptions& options)
-    : map_(std::move(map)),
-      camera_(camera),
-      options_(options),
-      observers_(map_.observers, options.observer_radius_m),
+    : LocalizationMap(map.observers, camera, options),
+      map_(std::move(map)),
       landmark_grid_(LandmarkPoints(map_), options.max_range_m),
       spline_grid_({}, options.max_range_m) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
@@ -212,24 +197,6 @@ MapMatcher::MapMatcher(SemanticMap map,
     for (int o : map_.landmarks[l].observers)
       if (o >= 0 && o < static_cast<int>(landmarks_of_observer_.size()))
         landmarks_of_observer_[o].push_back(static_cast<int>(l));
-}
-
-std::vector<int> MapMatcher::ObserversNear(const Eigen::Vector3d& p_map) const {
-  return observers_.Within(p_map, options_.observer_radius_m);
-}
-
-std::optional<double> MapMatcher::CameraHeightNear(const Eigen::Vector3d& p_map) const {
-  std::optional<double> height;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (int o : ObserversNear(p_map)) {
-    const Eigen::Vector3d& p = map_.observers[o].p_world_cam;
-    const double d = (p - p_map).head<2>().norm();
-    if (d < nearest) {
-      nearest = d;
-      height = p.z();
-    }
-  }
-  return height;
 }
 
 std::vector<MapMatcher::Keypoint> MapMatcher::KeypointsOf(const FrameDetections& detections) {
@@ -410,23 +377,10 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
   return result;
 }
 
-std::optional<double> MapMatcher::MedianPointSigmas(const std::vector<MapPointObservation>& points,
-                                                    const SE3& T_map_cam) const {
-  if (points.empty()) return std::nullopt;
-  const SE3 T_cam_map = Inverse(T_map_cam);
-  std::vector<double> sigmas;
-  for (const MapPointObservation& o : points) {
-    const std::optional<Eigen::Vector2d> px =
-        camera_.Project(T_cam_map * o.p_map, nullptr, options_.min_depth_m);
-    sigmas.push_back(px ? (*px - o.pixel).norm() / o.sigma_px
-                        : std::numeric_limits<double>::infinity());
-  }
-  return Median(std::move(sigmas));
-}
-
 MapMatches MapMatcher::Track(const FrameDetections& detections,
                              const SE3& T_map_cam,
-                             double gate_px) const {
+                             const TrackGates& gates) const {
+  const double gate_px = gates.deep_px;
   MapMatches out;
   const SE3 T_cam_map = Inverse(T_map_cam);
   std::map<std::pair<int, int>, std::vector<std::pair<int, Eigen::Vector2d>>> projected;

@@ -21,6 +21,45 @@ constexpr double kTensionUnit = 0.01;
 
 }  // namespace
 
+std::string EncodeObservers(const std::vector<MapObserver>& observers) {
+  std::string out;
+  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
+  int64_t t_previous = 0;
+  for (const MapObserver& o : observers) {
+    PutSigned(o.t_ns - t_previous, &out);
+    t_previous = o.t_ns;
+    PutDelta(o.p_world_cam, kPositionUnitM, &p, &out);
+    PutDelta(o.rotvec_world_cam, kAngleUnitRad, &r, &out);
+    // The fix as its offset from the observer (metres at most).
+    Eigen::Matrix<int64_t, 3, 1> anchor = p;
+    PutDelta(o.p_world_fix, kPositionUnitM, &anchor, &out);
+  }
+  return out;
+}
+
+std::string DecodeObservers(const std::string& payload,
+                            uint64_t n,
+                            std::vector<MapObserver>* observers) {
+  ByteReader in(payload);
+  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
+  int64_t t = 0;
+  for (uint64_t i = 0; i < n; ++i) {
+    MapObserver o;
+    int64_t dt = 0;
+    bool ok = in.Signed(&dt);
+    t += dt;
+    o.t_ns = t;
+    ok = ok && in.Delta(kPositionUnitM, &p, &o.p_world_cam) &&
+         in.Delta(kAngleUnitRad, &r, &o.rotvec_world_cam);
+    Eigen::Matrix<int64_t, 3, 1> anchor = p;
+    ok = ok && in.Delta(kPositionUnitM, &anchor, &o.p_world_fix);
+    if (!ok) return "OBSV section malformed at observer " + std::to_string(i);
+    observers->push_back(o);
+  }
+  if (!in.Done()) return "OBSV section: bytes beyond its observers";
+  return "";
+}
+
 std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   std::string header, observers, landmarks, splines, covisibility, entities;
   PutFixed(map.origin.latitude_deg, &header);
@@ -30,18 +69,8 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
   PutVarint(map.landmarks.size(), &header);
   PutVarint(map.splines.size(), &header);
 
-  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
-  int64_t t_previous = 0;
-  for (const MapObserver& o : map.observers) {
-    PutSigned(o.t_ns - t_previous, &observers);
-    t_previous = o.t_ns;
-    PutDelta(o.p_world_cam, kPositionUnitM, &p, &observers);
-    PutDelta(o.rotvec_world_cam, kAngleUnitRad, &r, &observers);
-    // The fix as its offset from the observer (metres at most).
-    Eigen::Matrix<int64_t, 3, 1> anchor = p;
-    PutDelta(o.p_world_fix, kPositionUnitM, &anchor, &observers);
-  }
-  p.setZero();
+  observers = EncodeObservers(map.observers);
+  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero();
   int previous_first = 0;
   int64_t previous_entity = 0;
   for (const MapLandmark& l : map.landmarks) {
@@ -92,9 +121,9 @@ std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes) {
 
 Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::string& source) {
   const auto fail = [&](const std::string& why) { return Error{source + ": " + why}; };
-  Result<MapFile> file = DecodeMapFile(bytes, source, kMagic, "semroad map",
-                                       kOldestSemanticMapVersion, kSemanticMapVersion,
-                                       {"OBSV", "LMRK", "SPLN", "COVS", "ENTY"});
+  Result<MapFile> file =
+      DecodeMapFile(bytes, source, kMagic, "semroad map", kOldestSemanticMapVersion,
+                    kSemanticMapVersion, {"OBSV", "LMRK", "SPLN", "COVS", "ENTY"});
   if (!file.ok()) return file.error();
   const uint16_t version = file->version;
   for (const char* tag : {"HEAD", "OBSV", "LMRK", "SPLN", "COVS"}) {
@@ -116,24 +145,10 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
       n_splines > payload.at("SPLN").size())
     return fail("HEAD section: counts larger than their sections");
 
-  ByteReader obsv = reader("OBSV");
-  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero(), r = p;
-  int64_t t = 0;
-  for (uint64_t i = 0; i < n_observers; ++i) {
-    MapObserver o;
-    int64_t dt = 0;
-    Eigen::Matrix<int64_t, 3, 1> anchor;
-    bool ok = obsv.Signed(&dt);
-    t += dt;
-    o.t_ns = t;
-    ok = ok && obsv.Delta(kPositionUnitM, &p, &o.p_world_cam) &&
-         obsv.Delta(kAngleUnitRad, &r, &o.rotvec_world_cam);
-    anchor = p;
-    ok = ok && obsv.Delta(kPositionUnitM, &anchor, &o.p_world_fix);
-    if (!ok) return fail("OBSV section malformed at observer " + std::to_string(i));
-    map.observers.push_back(o);
-  }
-  if (!obsv.Done()) return fail("OBSV section: bytes beyond its observers");
+  if (const std::string e = DecodeObservers(payload.at("OBSV"), n_observers, &map.observers);
+      !e.empty())
+    return fail(e);
+  Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero();
 
   ByteReader lmrk = reader("LMRK");
   ByteReader covs = reader("COVS");

@@ -75,6 +75,13 @@ struct MapSizes {
          total = 0;
 };
 
+/// The observers as the OBSV section stores them (the point map's file shares it), and back: an
+/// empty string, or what is wrong.
+std::string EncodeObservers(const std::vector<MapObserver>& observers);
+std::string DecodeObservers(const std::string& payload,
+                            uint64_t n,
+                            std::vector<MapObserver>* observers);
+
 /// The file's bytes; `sizes`, if given, receives the size of each section.
 std::string EncodeSemanticMap(const SemanticMap& map, MapSizes* sizes = nullptr);
 /// Reads a map back; refuses foreign, truncated, corrupt or newer files, naming `source` and what

@@ -243,19 +243,16 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
   return result;
 }
 
-SemanticMap BuildSemanticMap(const Dataset& dataset,
-                             const MappingResult& result,
-                             double observer_spacing_m) {
-  SemanticMap map;
-  map.origin = dataset.origin;
-  const GnssTrack gnss(dataset);
-  const std::vector<EnuFix>& fixes = gnss.fixes();
-  // observer_of[k]: the observer keyframe k is represented by (the last kept at or before it).
-  std::vector<int> observer_of(result.keyframes.size(), 0);
+std::vector<MapObserver> SelectObservers(const std::vector<KeyframeState>& keyframes,
+                                         const std::vector<EnuFix>& fixes,
+                                         double spacing_m,
+                                         std::vector<int>* observer_of) {
+  std::vector<MapObserver> observers;
+  observer_of->assign(keyframes.size(), 0);
   Eigen::Vector3d last = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < result.keyframes.size(); ++k) {
-    const KeyframeState& s = result.keyframes[k];
-    if (map.observers.empty() || (s.p_world_cam - last).norm() >= observer_spacing_m) {
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    const KeyframeState& s = keyframes[k];
+    if (observers.empty() || (s.p_world_cam - last).norm() >= spacing_m) {
       MapObserver o;
       o.t_ns = s.t_ns;
       o.p_world_cam = s.p_world_cam;
@@ -267,11 +264,22 @@ SemanticMap BuildSemanticMap(const Dataset& dataset,
             return std::llabs(a.t_ns - s.t_ns) < std::llabs(b.t_ns - s.t_ns);
           });
       if (near != fixes.end()) o.p_world_fix = near->p_world;
-      map.observers.push_back(o);
+      observers.push_back(o);
       last = s.p_world_cam;
     }
-    observer_of[k] = static_cast<int>(map.observers.size()) - 1;
+    (*observer_of)[k] = static_cast<int>(observers.size()) - 1;
   }
+  return observers;
+}
+
+SemanticMap BuildSemanticMap(const Dataset& dataset,
+                             const MappingResult& result,
+                             double observer_spacing_m) {
+  SemanticMap map;
+  map.origin = dataset.origin;
+  const GnssTrack gnss(dataset);
+  std::vector<int> observer_of;
+  map.observers = SelectObservers(result.keyframes, gnss.fixes(), observer_spacing_m, &observer_of);
   for (const SemanticLandmark& l : result.landmarks) {
     MapLandmark m;
     m.semantic_class = l.semantic_class;

@@ -98,6 +98,14 @@ Result<MappingResult> RunMapping(const Dataset& dataset,
                                  const MappingOptions& options,
                                  std::ostream& progress);
 
+/// The keyframes kept as a map's observers, `spacing_m` apart along the drive, each with the
+/// GNSS fix nearest its time; `observer_of[k]` is the observer keyframe k is represented by (the
+/// last kept at or before it).
+std::vector<MapObserver> SelectObservers(const std::vector<KeyframeState>& keyframes,
+                                         const std::vector<EnuFix>& fixes,
+                                         double spacing_m,
+                                         std::vector<int>* observer_of);
+
 /// The map of a mapping result: keyframes `observer_spacing_m` apart as observers, each with
 /// the GNSS fix nearest its time; every landmark with the observers nearest the keyframes that
 /// saw it.

@@ -54,11 +54,22 @@ struct LaneCornerPair {
   bool NearEnd() const { return corners[0].index == 0; }
 };
 
+using BriskDescriptor = std::array<uint8_t, 64>;  // 512 bits
+
+/// A conventional point feature: a GFTT corner with its BRISK descriptor (what a point map holds,
+/// core/pointmap), detected over the whole frame.
+struct PointFeatureDetection {
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  BriskDescriptor descriptor{};
+  double sigma_px = 1.0;  // GFTT's (Sec. II-F)
+};
+
 struct FrameDetections {
   int64_t t_ns = 0;
   std::vector<ObjectDetection> objects;
   std::vector<LaneDetection> lanes;
   std::vector<LaneCornerPair> corner_pairs;
+  std::vector<PointFeatureDetection> points;  // from the point-feature detector only
 };
 
 }  // namespace semroad

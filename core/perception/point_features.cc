@@ -17,8 +17,18 @@ std::string PointFeatureOptions::Check() const {
   return "";
 }
 
-PointFeatures DetectPointFeatures(const cv::Mat& image, const PointFeatureOptions& options) {
+namespace {
+
+cv::Ptr<cv::GFTTDetector> MakeGftt(const PointFeatureOptions& options) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
+  return cv::GFTTDetector::create(options.max_corners, options.quality_level,
+                                  options.min_distance_px, options.block_size);
+}
+
+PointFeatures DetectWith(const cv::Mat& image,
+                         const PointFeatureOptions& options,
+                         cv::GFTTDetector* gftt,
+                         cv::Feature2D* brisk) {
   SEMROAD_CHECK(image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3))
       << "expected an 8-bit grey or BGR image";
   cv::Mat gray;
@@ -28,12 +38,34 @@ PointFeatures DetectPointFeatures(const cv::Mat& image, const PointFeatureOption
     gray = image;
   }
   PointFeatures out;
-  cv::Ptr<cv::GFTTDetector> gftt = cv::GFTTDetector::create(
-      options.max_corners, options.quality_level, options.min_distance_px, options.block_size);
   gftt->detect(gray, out.keypoints);
   for (cv::KeyPoint& k : out.keypoints) k.size = static_cast<float>(options.descriptor_size_px);
-  cv::Ptr<cv::BRISK> brisk = cv::BRISK::create();
   brisk->compute(gray, out.keypoints, out.descriptors);
+  return out;
+}
+
+}  // namespace
+
+PointFeatures DetectPointFeatures(const cv::Mat& image, const PointFeatureOptions& options) {
+  return DetectWith(image, options, MakeGftt(options).get(), cv::BRISK::create().get());
+}
+
+PointFeatureDetector::PointFeatureDetector(const PointFeatureOptions& options)
+    : options_(options), gftt_(MakeGftt(options)), brisk_(cv::BRISK::create()) {}
+
+Result<FrameDetections> PointFeatureDetector::Detect(int64_t t_ns, const cv::Mat& image_bgr) {
+  if (image_bgr.empty()) return Error{"point features: an empty frame"};
+  const PointFeatures features = DetectWith(image_bgr, options_, gftt_.get(), brisk_.get());
+  FrameDetections out;
+  out.t_ns = t_ns;
+  for (size_t i = 0; i < features.keypoints.size(); ++i) {
+    PointFeatureDetection p;
+    p.pixel = {features.keypoints[i].pt.x, features.keypoints[i].pt.y};
+    std::copy(features.descriptors.ptr<uint8_t>(static_cast<int>(i)),
+              features.descriptors.ptr<uint8_t>(static_cast<int>(i)) + p.descriptor.size(),
+              p.descriptor.begin());
+    out.points.push_back(p);
+  }
   return out;
 }
 

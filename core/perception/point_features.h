@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "core/perception/detection.h"
+#include "core/perception/detector.h"
+
 namespace semroad {
 
 /// The conventional point features the paper compares against and uses inside objects (Sec.
@@ -36,7 +39,6 @@ struct PointFeatures {
 /// describe (too near the border) are dropped. Deterministic for the same image.
 PointFeatures DetectPointFeatures(const cv::Mat& image, const PointFeatureOptions& options = {});
 
-using BriskDescriptor = std::array<uint8_t, 64>;
 int HammingDistance(const BriskDescriptor& a, const BriskDescriptor& b);
 
 /// BRISK descriptors of corners found elsewhere (the tracker's), sampled over `size_px`: for
@@ -53,6 +55,21 @@ class PointDescriber {
  private:
   cv::Ptr<cv::Feature2D> brisk_;
   double size_px_;
+};
+
+/// The conventional front end as a Detector: every frame's GFTT corners with their BRISK
+/// descriptors (FrameDetections::points), nothing semantic. What localization on a point map
+/// detects.
+class PointFeatureDetector : public Detector {
+ public:
+  explicit PointFeatureDetector(const PointFeatureOptions& options = {});
+  Result<FrameDetections> Detect(int64_t t_ns, const cv::Mat& image_bgr) override;
+
+ private:
+  PointFeatureOptions options_;
+  // Built once: BRISK's sampling pattern takes longer to build than a frame to describe.
+  cv::Ptr<cv::GFTTDetector> gftt_;
+  cv::Ptr<cv::Feature2D> brisk_;
 };
 
 }  // namespace semroad

@@ -81,7 +81,7 @@ void BM_LocalizationTrackingQuery(benchmark::State& state) {
   size_t k = 0, associations = 0;
   for (auto _ : state) {
     const MapMatches m =
-        matcher.Track(s.detections[k % Setup::kFrames], s.Camera(k % Setup::kFrames), 20.0);
+        matcher.Track(s.detections[k % Setup::kFrames], s.Camera(k % Setup::kFrames), TrackGates{});
     associations += m.Count();
     ++k;
   }
