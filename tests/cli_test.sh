@@ -109,6 +109,32 @@ if "$semroad" localize "$work/map_data/map_summer" --map "$work/truncated.smap" 
   fail "localize on a truncated map accepted"
 fi
 grep -q "truncated.smap: truncated" "$work/loc.err" || { cat "$work/loc.err"; fail "localize error message"; }
+# The conventional baseline on the same trajectory: its maps over K, byte-identical twice, and
+# localization on one (the point features as detector); a trajectory of another drive is refused.
+for run in a b; do
+  "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/map_a/trajectory.tum" \
+    --out "$work/points_$run" --keep 10,all > "$work/points_$run.log" 2>&1 \
+    || { cat "$work/points_$run.log"; fail "point-map"; }
+done
+for f in points_k10.pmap points_all.pmap summary.md report.json; do
+  [ -s "$work/points_a/$f" ] || fail "point-map: $f missing"
+done
+cmp -s "$work/points_a/points_all.pmap" "$work/points_b/points_all.pmap" || fail "two point maps differ"
+"$semroad" localize "$work/map_data/map_summer" --map "$work/points_a/points_all.pmap" \
+  --out "$work/loc_points" > "$work/loc_points.log" 2>&1 || { cat "$work/loc_points.log"; fail "localize on a point map"; }
+grep -q "point-feature detector" "$work/loc_points.log" || fail "localize on a point map: detector"
+grep -q '"feature_points"' "$work/loc_points/stats.json" || fail "localize on a point map: no feature points counted"
+awk '{ $1 = $1 + 1000; print }' "$work/map_a/trajectory.tum" > "$work/elsewhere.tum"
+if "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/elsewhere.tum" --out "$work/points_none" \
+  2> "$work/points.err"; then
+  fail "point-map on another drive's trajectory accepted"
+fi
+grep -q "elsewhere.tum:1: no frame of" "$work/points.err" || { cat "$work/points.err"; fail "point-map error message"; }
+if "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/map_a/trajectory.tum" --out "$work/points_none" \
+  --keep 10,many 2> "$work/keep.err"; then
+  fail "point-map with a bad --keep accepted"
+fi
+grep -q "expected whole numbers" "$work/keep.err" || { cat "$work/keep.err"; fail "--keep error message"; }
 mkdir -p "$work/no_frames/mav0"
 cp -r "$work/map_data/map_summer/mav0/imu0" "$work/map_data/map_summer/mav0/gnss0" \
   "$work/map_data/map_summer/mav0/georeference.yaml" "$work/no_frames/mav0/"

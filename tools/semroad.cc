@@ -53,9 +53,11 @@ usage:
                                           the place under every appearance preset
   semroad run SCENARIO.yaml --out DIR     the main job: the world (DIR/world), every drive's
                                           dataset (DIR/datasets), the map of the mapping drive
-                                          (DIR/map.smap, DIR/mapping/), every localization drive
-                                          localized on it (DIR/localization/<drive>/), and
-                                          DIR/report.md, DIR/results.json
+                                          (DIR/map.smap, DIR/mapping/), the conventional point
+                                          maps of it (DIR/pointmaps/), every localization drive
+                                          localized on each (DIR/localization/<drive>/,
+                                          DIR/baseline/<map>/<drive>/), and DIR/report.md (with
+                                          Table II), DIR/results.json
   semroad eval-perception DATASET_DIR [--detector image|oracle|oracle-exact] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
@@ -717,8 +719,10 @@ int Scenes(int argc, char** argv) {
 }
 
 // The rest of `semroad run` once the world and the datasets are written: the scenario's first
-// mapping drive mapped (OUT/map.smap, OUT/mapping/), every localization drive localized on that
-// map (OUT/localization/<drive>/), and the report of them all (OUT/report.md, results.json).
+// mapping drive mapped (OUT/map.smap, OUT/mapping/) and, on its trajectory, the conventional
+// point maps over the set cover's K (OUT/pointmaps/); every localization drive localized on each
+// (OUT/localization/<drive>/, OUT/baseline/<map>/<drive>/), and the report of them all
+// (OUT/report.md, results.json).
 int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& out) {
   const auto mapping =
       std::find_if(scenario.drives.begin(), scenario.drives.end(),
@@ -748,9 +752,34 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
       return c;
     drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
   }
+  std::cerr << "[point maps] " << mapping->name << "\n";
+  std::vector<semroad::WrittenPointMap> written;
+  if (int c = PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum",
+                          *KeepList(kDefaultKeeps), semroad::PointMapOptions{}, out + "/pointmaps",
+                          &written, nullptr);
+      c != 0)
+    return c;
+  std::vector<semroad::RunPointMapEntry> point_maps;
+  for (const semroad::WrittenPointMap& w : written) {
+    semroad::RunPointMapEntry p{w.keep_per_keyframe, w.sizes.total, w.points, {}};
+    const std::string name = std::filesystem::path(w.path).stem().string();
+    for (const auto& d : scenario.drives) {
+      if (d.role != semroad::sim::DriveRole::kLocalization) continue;
+      std::cerr << "[localize on " << name << "] " << d.name << "\n";
+      LocalizeFigures figures;
+      if (int c = LocalizeJob(out + "/datasets/" + d.name, w.path, "image",
+                              semroad::LocalizationRunOptions{},
+                              out + "/baseline/" + name + "/" + d.name, "", &figures);
+          c != 0)
+        return c;
+      p.drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
+    }
+    point_maps.push_back(std::move(p));
+  }
   const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,
                                    map.splines,   map.distance_m, map.errors};
-  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, out); !s.ok()) {
+  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, point_maps, out);
+      !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;
   }

@@ -1,5 +1,6 @@
 #include "core/eval/run_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -26,11 +27,30 @@ double Share(const LocalizationRun& run, LocalizerState s) {
   return static_cast<double>(n) / run.frames.size();
 }
 
+// The share of the frames after the first fix that the localizer spent tracking the map.
+double TrackingShareAfterFix(const LocalizationRun& run) {
+  int after = 0, tracking = 0;
+  for (const LocalizedFrame& f : run.frames) {
+    if (run.first_fix_ns < 0 || f.t_ns < run.first_fix_ns) continue;
+    ++after;
+    tracking += IsTracking(f.state);
+  }
+  return after > 0 ? static_cast<double>(tracking) / after : 0.0;
+}
+
 }  // namespace
+
+bool LocalizationFailed(const RunDriveEntry& drive) {
+  if (!drive.errors) return false;
+  const LocalizationErrors& e = *drive.errors;
+  return TrackingShareAfterFix(drive.run) < 0.8 || !std::isfinite(e.after_lock.rmse_m) ||
+         e.after_lock.rmse_m > 5.0;
+}
 
 Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,
                       const std::vector<RunDriveEntry>& drives,
+                      const std::vector<RunPointMapEntry>& point_maps,
                       const std::string& dir) {
   nlohmann::json results;
   results["scenario"] = scenario;
@@ -104,6 +124,62 @@ Status WriteRunReport(const std::string& scenario,
           (right ? Cell("%.2f %%", 100.0 * *right) : "-") + " | " + Cell("%.1f ms", 1e3 * latency) +
           " | " + Cell("%.1fx", real_time) + " |\n";
   }
+  // Table II: every map's size and its RMSE per drive, "failed" by LocalizationFailed.
+  const auto table_cell = [](const RunDriveEntry& d) {
+    if (!d.errors) return std::string("-");
+    return LocalizationFailed(d)
+               ? "failed (" + Cell("%.0f %%", 100.0 * TrackingShareAfterFix(d.run)) + " tracked)"
+               : Cell("%.3f m", d.errors->after_lock.rmse_m);
+  };
+  const auto table_json = [](const RunDriveEntry& d) {
+    nlohmann::json j = {{"drive", d.drive},
+                        {"tracking_share_after_fix", TrackingShareAfterFix(d.run)},
+                        {"failed", LocalizationFailed(d)}};
+    if (d.errors) {
+      j["rmse_after_lock_m"] = Number(d.errors->after_lock.rmse_m);
+      j["first_tight_lock_s"] = Number(d.errors->first_tight_s);
+      j["false_locks"] = d.errors->false_locks;
+    }
+    return j;
+  };
+  std::string table =
+      "\n## Table II: map size and localization error\n\n| map | size | size ratio |";
+  std::string rule = "|---|---|---|";
+  for (const RunDriveEntry& d : drives) {
+    table += " " + d.drive + " |";
+    rule += "---|";
+  }
+  table +=
+      "\n" + rule + "\n| semantic (full) | " + Cell("%.1f KB", map.bytes / 1024.0) + " | 1.0 |";
+  nlohmann::json semantic_row = {{"map", "semantic"}, {"bytes", map.bytes}, {"size_ratio", 1.0}};
+  for (const RunDriveEntry& d : drives) {
+    table += " " + table_cell(d) + " |";
+    semantic_row["drives"].push_back(table_json(d));
+  }
+  results["table_ii"].push_back(semantic_row);
+  for (const RunPointMapEntry& p : point_maps) {
+    const std::string name =
+        p.keep_per_keyframe > 0 ? "K = " + std::to_string(p.keep_per_keyframe) : "all points";
+    const double ratio = static_cast<double>(p.bytes) / std::max<size_t>(map.bytes, 1);
+    table += "\n| conventional, " + name + " (" + std::to_string(p.points) + " points) | " +
+             Cell("%.1f KB", p.bytes / 1024.0) + " | " + Cell("%.1f", ratio) + " |";
+    nlohmann::json row = {{"map", "conventional"},
+                          {"keep_per_keyframe", p.keep_per_keyframe},
+                          {"points", p.points},
+                          {"bytes", p.bytes},
+                          {"size_ratio", ratio}};
+    for (const RunDriveEntry& d : p.drives) {
+      table += " " + table_cell(d) + " |";
+      row["drives"].push_back(table_json(d));
+    }
+    results["table_ii"].push_back(row);
+  }
+  table +=
+      "\n\nRMSE from the first tight lock. Failed: tracking the map for less than 80 % of the "
+      "drive after its first GPS fix, no tight lock, or more than 5 m RMSE. The conventional "
+      "maps: about 500 GFTT corners a keyframe with BRISK descriptors (the paper's FREAK is not in "
+      "Debian's OpenCV) projected to 10 floats, sparsified by set cover to K points a keyframe; "
+      "localized by the same localizer (pointmaps/summary.md; baseline/<map>/<drive>/).\n";
   md +=
       "\nFirst tight lock: after the drive's first GPS fix. RMSE and max from it: every frame "
       "from the first tight lock to the end, whatever the state (no alignment: the map is "
@@ -112,6 +188,7 @@ Status WriteRunReport(const std::string& scenario,
       "the true pose nearest the detection (summary.md per drive says how many were judged). "
       "Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
+  if (!point_maps.empty()) md += table;
   if (Status s = WriteFileAtomic(dir + "/results.json", results.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/report.md", md);
 }

@@ -26,10 +26,24 @@ struct RunDriveEntry {
   std::optional<LocalizationErrors> errors;
 };
 
-/// Writes DIR/report.md and DIR/results.json.
+/// A conventional point map of the same drive (core/pointmap), and the drives localized on it.
+struct RunPointMapEntry {
+  int keep_per_keyframe = 0;  // the set cover's K; 0: every point
+  size_t bytes = 0, points = 0;
+  std::vector<RunDriveEntry> drives;  // in the order of the semantic map's
+};
+
+/// Localization fails on a drive (Table II's "failed") when the localizer tracks the map for less
+/// than 80 % of the drive after its first GPS fix, never locks tight, or is off by more than 5 m
+/// RMSE from its first tight lock.
+bool LocalizationFailed(const RunDriveEntry& drive);
+
+/// Writes DIR/report.md and DIR/results.json: the map, every drive on it, and Table II (each map's
+/// size against the semantic map's, and its RMSE per drive) with the point maps.
 Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,
                       const std::vector<RunDriveEntry>& drives,
+                      const std::vector<RunPointMapEntry>& point_maps,
                       const std::string& dir);
 
 }  // namespace semroad

@@ -31,7 +31,7 @@ TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
   unjudged.errors->associations.reset();
   const std::string dir = ::testing::TempDir() + "/semroad_run_report_" + std::to_string(getpid());
   ASSERT_TRUE(
-      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged}, dir)
+      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged}, {}, dir)
           .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
   const auto row = [&](const std::string& drive) {
