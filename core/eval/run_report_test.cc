@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -30,9 +31,9 @@ TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
   unjudged.drive = "unjudged";
   unjudged.errors->associations.reset();
   const std::string dir = ::testing::TempDir() + "/semroad_run_report_" + std::to_string(getpid());
-  ASSERT_TRUE(
-      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged}, {}, dir)
-          .ok());
+  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged},
+                             {}, dir)
+                  .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
   const auto row = [&](const std::string& drive) {
     const size_t at = md.find("| " + drive + " |");
@@ -43,6 +44,43 @@ TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
   const nlohmann::json results = nlohmann::json::parse(ReadFile(dir + "/results.json").value());
   EXPECT_EQ(results["drives"][0]["tight_associations"]["right"].get<int>(), 199);
   EXPECT_FALSE(results["drives"][1].contains("tight_associations"));
+  std::filesystem::remove_all(dir);
+}
+
+// Table II: the semantic map's drive tracked throughout, a point map's drive searching after its
+// first fix: the first shows its RMSE, the second fails, and the size ratio is the files'.
+TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
+  const auto drive = [](LocalizerState state) {
+    RunDriveEntry d{"loc", {}, LocalizationErrors{}};
+    d.run.first_fix_ns = 0;
+    for (int k = 0; k < 10; ++k) {
+      LocalizedFrame f;
+      f.t_ns = 100000000LL * k;
+      f.state = state;
+      d.run.frames.push_back(f);
+      d.run.perception_s.push_back(0.01);
+    }
+    d.errors->after_lock.rmse_m = state == LocalizerState::kTightTracking ? 0.05 : std::nan("");
+    return d;
+  };
+  const RunDriveEntry tracked = drive(LocalizerState::kTightTracking);
+  const RunDriveEntry searching = drive(LocalizerState::kLocalSearch);
+  EXPECT_FALSE(LocalizationFailed(tracked));
+  EXPECT_TRUE(LocalizationFailed(searching));
+  const std::string dir = ::testing::TempDir() + "/semroad_table_ii_" + std::to_string(getpid());
+  const RunPointMapEntry points{25, 5000, 400, {searching}};
+  ASSERT_TRUE(
+      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {tracked}, {points}, dir)
+          .ok());
+  const std::string md = ReadFile(dir + "/report.md").value();
+  EXPECT_NE(md.find("| semantic (full) | 1.0 KB | 1.0 | 0.050 m |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| conventional, K = 25 (400 points) | 4.9 KB | 5.0 | failed (0 % tracked) |"),
+            std::string::npos)
+      << md;
+  const nlohmann::json results = nlohmann::json::parse(ReadFile(dir + "/results.json").value());
+  ASSERT_EQ(results["table_ii"].size(), 2u);
+  EXPECT_DOUBLE_EQ(results["table_ii"][1]["size_ratio"].get<double>(), 5.0);
+  EXPECT_TRUE(results["table_ii"][1]["drives"][0]["failed"].get<bool>());
   std::filesystem::remove_all(dir);
 }
 
