@@ -1,5 +1,7 @@
 // The semroad command line: each subcommand parses its options, calls the library, reports.
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/common/file_io.h"
@@ -140,6 +143,7 @@ std::optional<Args> ParseArgs(int argc,
 // SCENARIO.yaml --out DIR: the scenario and the output folder, or a message and exit code 2/1.
 struct ScenarioArgs {
   semroad::sim::Scenario scenario;
+  std::string path;  // the scenario file
   std::string out;
   std::map<std::string, std::string> options;
 };
@@ -162,7 +166,8 @@ std::optional<ScenarioArgs> ReadScenarioArgs(int argc,
     *exit_code = 1;
     return std::nullopt;
   }
-  return ScenarioArgs{std::move(scenario).value(), args->options.at("out"), args->options};
+  return ScenarioArgs{std::move(scenario).value(), args->positional[0], args->options.at("out"),
+                      args->options};
 }
 
 int WorldJob(const semroad::sim::Scenario& scenario,
@@ -723,7 +728,18 @@ int Scenes(int argc, char** argv) {
 // point maps over the set cover's K (OUT/pointmaps/); every localization drive localized on each
 // (OUT/localization/<drive>/, OUT/baseline/<map>/<drive>/), and the report of them all
 // (OUT/report.md, results.json).
-int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& out) {
+// The wall time since `start` and the process's peak memory, as a stage of the run report.
+semroad::RunStages::Stage StageSince(const std::string& name,
+                                     std::chrono::steady_clock::time_point start) {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return {name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          usage.ru_maxrss / 1024.0};  // kilobytes on Linux
+}
+
+int MapAndLocalize(const semroad::sim::Scenario& scenario,
+                   const std::string& out,
+                   semroad::RunStages stages) {
   const auto mapping =
       std::find_if(scenario.drives.begin(), scenario.drives.end(),
                    [](const auto& d) { return d.role == semroad::sim::DriveRole::kMapping; });
@@ -734,10 +750,13 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
   const std::string map_path = out + "/map.smap";
   std::cerr << "[map] " << mapping->name << "\n";
   MapFigures map;
+  auto stage_start = std::chrono::steady_clock::now();
   if (int c = MapJob(out + "/datasets/" + mapping->name, "image", semroad::MappingOptions{},
                      map_path, out + "/mapping", out + "/world/ground_truth", &map);
       c != 0)
     return c;
+  stages.stages.push_back(StageSince("semantic map of " + mapping->name, stage_start));
+  stage_start = std::chrono::steady_clock::now();
   std::vector<semroad::RunDriveEntry> drives;
   int k = 0, n = 0;
   for (const auto& d : scenario.drives) n += d.role == semroad::sim::DriveRole::kLocalization;
@@ -752,6 +771,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
       return c;
     drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
   }
+  stages.stages.push_back(StageSince("localization on the semantic map", stage_start));
+  stage_start = std::chrono::steady_clock::now();
   std::cerr << "[point maps] " << mapping->name << "\n";
   std::vector<semroad::WrittenPointMap> written;
   if (int c = PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum",
@@ -759,6 +780,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
                           &written, nullptr);
       c != 0)
     return c;
+  stages.stages.push_back(StageSince("point maps of " + mapping->name, stage_start));
+  stage_start = std::chrono::steady_clock::now();
   std::vector<semroad::RunPointMapEntry> point_maps;
   for (const semroad::WrittenPointMap& w : written) {
     semroad::RunPointMapEntry p{w.keep_per_keyframe, w.sizes.total, w.points, {}};
@@ -776,9 +799,10 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
     }
     point_maps.push_back(std::move(p));
   }
+  stages.stages.push_back(StageSince("localization on the point maps", stage_start));
   const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,
                                    map.splines,   map.distance_m, map.errors};
-  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, point_maps, out);
+  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, point_maps, stages, out);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;
@@ -786,6 +810,77 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario, const std::string& ou
   const auto report = semroad::ReadFile(out + "/report.md");
   if (report.ok()) std::cout << report.value();
   std::printf("wrote %s/report.md and results.json\n", out.c_str());
+  return 0;
+}
+
+// Bytes of the regular files under `dir`, and of those in a cam0/data folder (the frames).
+std::pair<size_t, size_t> DatasetBytes(const std::string& dir) {
+  size_t all = 0, frames = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (!it->is_regular_file()) continue;
+    const size_t size = it->file_size();
+    all += size;
+    if (it->path().parent_path().filename() == "data" &&
+        it->path().parent_path().parent_path().filename() == "cam0")
+      frames += size;
+  }
+  return {all, frames};
+}
+
+// `semroad run`: the world and datasets (or those an earlier run of the same scenario file and
+// options left in OUT), then the maps, the localizations and the report.
+int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
+  const std::string keep = a.options.count("keep-frames") ? a.options.at("keep-frames") : "yes";
+  if (keep != "yes" && keep != "no") {
+    std::cerr << "semroad: --keep-frames: expected yes or no, got '" << keep << "'\n";
+    return 2;
+  }
+  const auto scenario_text = semroad::ReadFile(a.path);
+  if (!scenario_text.ok()) {
+    std::cerr << "semroad: " << scenario_text.error().message << "\n";
+    return 1;
+  }
+  // What the datasets were simulated from: written last, so only a whole simulation has it.
+  std::string inputs = "scenario file " + a.path + "\n" + scenario_text.value() + "\noptions";
+  for (const auto& [key, value] : a.options)
+    if (key == "drives" || key == "max-seconds" || key == "frames")
+      inputs += " --" + key + " " + value;
+  inputs += "\n";
+  const std::string inputs_path = a.out + "/datasets/simulated_from.txt";
+  const auto previous = semroad::ReadFile(inputs_path);
+  semroad::RunStages stages;
+  stages.frames_kept = keep == "yes";
+  if (previous.ok() && previous.value() == inputs) {
+    std::cerr << "reusing " << a.out << "/world and " << a.out
+              << "/datasets: simulated from this scenario file with these options before (delete "
+              << a.out << "/datasets to simulate again)\n";
+    stages.reused_datasets = true;
+  } else {
+    const auto start = std::chrono::steady_clock::now();
+    std::cerr << "generating world ... " << std::flush;
+    const semroad::sim::World world = semroad::sim::GenerateWorld(a.scenario.world);
+    std::fprintf(stderr, "%.2f s\n",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::filesystem::remove(inputs_path);
+    if (int c = WorldJob(a.scenario, world, a.out + "/world"); c != 0) return c;
+    if (int c = SimulateJob(a.scenario, world, a.out + "/datasets", simulate); c != 0) return c;
+    if (const auto s = semroad::WriteFileAtomic(inputs_path, inputs); !s.ok()) {
+      std::cerr << "semroad: " << s.error().message << "\n";
+      return 1;
+    }
+    stages.stages.push_back(StageSince("world and datasets", start));
+  }
+  std::tie(stages.dataset_bytes, stages.frame_bytes) = DatasetBytes(a.out + "/datasets");
+  if (int c = MapAndLocalize(a.scenario, a.out, stages); c != 0) return c;
+  if (keep == "no") {
+    // The datasets without their frames are no longer what a rerun could reuse.
+    std::filesystem::remove(inputs_path);
+    for (const auto& d : a.scenario.drives)
+      std::filesystem::remove_all(a.out + "/datasets/" + d.name + "/mav0/cam0/data");
+    std::printf("deleted the rendered frames (--keep-frames no)\n");
+  }
   return 0;
 }
 
@@ -806,8 +901,15 @@ int main(int argc, char** argv) {
               ? ReadScenarioArgs(argc, argv, {"drive", "time", "contact-sheet"},
                                  "FRAME.png --drive NAME --time T [--contact-sheet yes]", &code)
           : simulates
-              ? ReadScenarioArgs(argc, argv, {"drives", "max-seconds", "frames"},
-                                 "DIR [--drives A,B] [--max-seconds S] [--frames png|none]", &code)
+              ? command == "run"
+                    ? ReadScenarioArgs(argc, argv,
+                                       {"drives", "max-seconds", "frames", "keep-frames"},
+                                       "DIR [--drives A,B] [--max-seconds S] [--frames png|none] "
+                                       "[--keep-frames yes|no]",
+                                       &code)
+                    : ReadScenarioArgs(argc, argv, {"drives", "max-seconds", "frames"},
+                                       "DIR [--drives A,B] [--max-seconds S] [--frames png|none]",
+                                       &code)
               : ReadScenarioArgs(argc, argv, {}, "DIR", &code);
       if (!a) return code;
       std::optional<semroad::sim::SimulateOptions> simulate;
@@ -829,6 +931,7 @@ int main(int argc, char** argv) {
         }
         still.contact_sheet = sheet == "yes";
       }
+      if (command == "run") return Run(*a, *simulate);
       // One world for every stage of the job.
       const auto start = std::chrono::steady_clock::now();
       std::cerr << "generating world ... " << std::flush;
@@ -847,10 +950,6 @@ int main(int argc, char** argv) {
                     still.contact_sheet ? " and the contact sheet" : "");
         return 0;
       }
-      if (int c = WorldJob(a->scenario, world, a->out + "/world"); c != 0) return c;
-      if (int c = SimulateJob(a->scenario, world, a->out + "/datasets", *simulate); c != 0)
-        return c;
-      return MapAndLocalize(a->scenario, a->out);
     }
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);

@@ -51,6 +51,7 @@ Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,
                       const std::vector<RunDriveEntry>& drives,
                       const std::vector<RunPointMapEntry>& point_maps,
+                      const RunStages& stages,
                       const std::string& dir) {
   nlohmann::json results;
   results["scenario"] = scenario;
@@ -189,6 +190,29 @@ Status WriteRunReport(const std::string& scenario,
       "Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
   if (!point_maps.empty()) md += table;
+  if (!stages.stages.empty()) {
+    md += "\n## Stages\n\n| stage | wall time | peak memory so far |\n|---|---|---|\n";
+    double total = 0.0;
+    for (const RunStages::Stage& s : stages.stages) {
+      md += "| " + s.name + " | " + Cell("%.1f s", s.seconds) + " | " +
+            Cell("%.0f MiB", s.peak_mib) + " |\n";
+      results["stages"].push_back(
+          {{"stage", s.name}, {"seconds", s.seconds}, {"peak_mib", s.peak_mib}});
+      total += s.seconds;
+    }
+    md += "| all | " + Cell("%.1f s", total) + " | |\n";
+  }
+  md += "\nDatasets: " + Cell("%.0f MB", stages.dataset_bytes / 1e6) +
+        ", of which the rendered frames " + Cell("%.0f MB", stages.frame_bytes / 1e6) +
+        (stages.frames_kept ? " (kept in datasets/; `--keep-frames no` deletes them after the run)"
+                            : " (deleted after the run: --keep-frames no)") +
+        (stages.reused_datasets ? "; the world and datasets of an earlier run of this scenario "
+                                  "were reused.\n"
+                                : ".\n");
+  results["datasets"] = {{"bytes", stages.dataset_bytes},
+                         {"frame_bytes", stages.frame_bytes},
+                         {"frames_kept", stages.frames_kept},
+                         {"reused", stages.reused_datasets}};
   if (Status s = WriteFileAtomic(dir + "/results.json", results.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/report.md", md);
 }

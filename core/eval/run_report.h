@@ -33,6 +33,20 @@ struct RunPointMapEntry {
   std::vector<RunDriveEntry> drives;  // in the order of the semantic map's
 };
 
+/// How the job went: each stage's wall time and the process's peak memory when it ended, and
+/// what the datasets hold.
+struct RunStages {
+  struct Stage {
+    std::string name;
+    double seconds = 0.0;
+    double peak_mib = 0.0;  // the process's peak resident memory so far
+  };
+  std::vector<Stage> stages;
+  bool reused_datasets = false;  // the world and datasets of an earlier run of this scenario
+  size_t dataset_bytes = 0, frame_bytes = 0;
+  bool frames_kept = true;
+};
+
 /// Localization fails on a drive (Table II's "failed") when the localizer tracks the map for less
 /// than 80 % of the drive after its first GPS fix, never locks tight, or is off by more than 5 m
 /// RMSE from its first tight lock.
@@ -44,6 +58,7 @@ Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,
                       const std::vector<RunDriveEntry>& drives,
                       const std::vector<RunPointMapEntry>& point_maps,
+                      const RunStages& stages,
                       const std::string& dir);
 
 }  // namespace semroad

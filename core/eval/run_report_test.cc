@@ -32,7 +32,7 @@ TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
   unjudged.errors->associations.reset();
   const std::string dir = ::testing::TempDir() + "/semroad_run_report_" + std::to_string(getpid());
   ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged},
-                             {}, dir)
+                             {}, {}, dir)
                   .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
   const auto row = [&](const std::string& drive) {
@@ -69,9 +69,9 @@ TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
   EXPECT_TRUE(LocalizationFailed(searching));
   const std::string dir = ::testing::TempDir() + "/semroad_table_ii_" + std::to_string(getpid());
   const RunPointMapEntry points{25, 5000, 400, {searching}};
-  ASSERT_TRUE(
-      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {tracked}, {points}, dir)
-          .ok());
+  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {tracked},
+                             {points}, {}, dir)
+                  .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
   EXPECT_NE(md.find("| semantic (full) | 1.0 KB | 1.0 | 0.050 m |"), std::string::npos) << md;
   EXPECT_NE(md.find("| conventional, K = 25 (400 points) | 4.9 KB | 5.0 | failed (0 % tracked) |"),
