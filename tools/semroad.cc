@@ -843,7 +843,12 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
     return 1;
   }
   // What the datasets were simulated from: written last, so only a whole simulation has it.
-  std::string inputs = "scenario file " + a.path + "\n" + scenario_text.value() + "\noptions";
+  std::string inputs = "scenario file " + a.path + "\n" + scenario_text.value();
+  for (const std::string& shared : a.scenario.shared_from) {
+    const auto text = semroad::ReadFile(shared);
+    inputs += "\nsections from " + shared + "\n" + (text.ok() ? text.value() : "");
+  }
+  inputs += "\noptions";
   for (const auto& [key, value] : a.options)
     if (key == "drives" || key == "max-seconds" || key == "frames")
       inputs += " --" + key + " " + value;

@@ -3,6 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <deque>
+#include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -436,10 +439,50 @@ Result<Scenario> ParseScenario(const std::string& yaml_text, const std::string& 
       m.Fail(root["version"] ? root["version"] : root, "version",
              "expected 1 (the only scenario format so far)");
     s.name = m.String("name", "", true);
-    s.world = ReadWorld(m.Map("world"));
-    ReadRig(m.Map("rig"), &s);
+    // `world: {from: OTHER.yaml}` (or rig, routes): that section of another scenario file, by a
+    // path relative to this one, so scenarios that drive one world share it. One level only.
+    std::deque<std::string> sources;  // of the sections read elsewhere, alive as their readers
+    std::deque<YAML::Node> roots;
+    const auto shared = [&](const std::string& key) -> std::optional<MapReader> {
+      const YAML::Node n = root[key];
+      if (!n || !n.IsMap() || !n["from"]) return std::nullopt;
+      MapReader here = m.Map(key);
+      const std::string from = here.String("from", "", true);
+      here.Finish();
+      const std::filesystem::path path =
+          std::filesystem::path(source).parent_path() / std::filesystem::path(from);
+      Result<std::string> text = ReadFile(path.string());
+      if (!text.ok()) here.Fail(n["from"], key + ".from", text.error().message);
+      try {
+        roots.push_back(YAML::Load(text.value()));
+      } catch (const YAML::Exception& e) {
+        here.Fail(n["from"], key + ".from", path.string() + " is not valid YAML: " + e.msg);
+      }
+      const YAML::Node section = roots.back()[key];
+      if (!section) here.Fail(n["from"], key + ".from", path.string() + " has no " + key);
+      if (section.IsMap() && section["from"])
+        here.Fail(n["from"], key + ".from",
+                  path.string() + "'s " + key + " is itself from another file");
+      sources.push_back(path.string());
+      s.shared_from.push_back(path.string());
+      roots.push_back(YAML::Node(YAML::NodeType::Map));
+      roots.back()[key] = section;
+      return MapReader(roots.back(), "", sources.back());
+    };
+    if (std::optional<MapReader> other = shared("world")) {
+      s.world = ReadWorld(other->Map("world"));
+    } else {
+      s.world = ReadWorld(m.Map("world"));
+    }
+    if (std::optional<MapReader> other = shared("rig")) {
+      ReadRig(other->Map("rig"), &s);
+    } else {
+      ReadRig(m.Map("rig"), &s);
+    }
     ReadRender(m.Map("render"), &s);
-    const std::vector<MapReader> route_nodes = m.List("routes", true);
+    std::optional<MapReader> other_routes = shared("routes");
+    const std::vector<MapReader> route_nodes =
+        other_routes ? other_routes->List("routes", true) : m.List("routes", true);
     for (const MapReader& r : route_nodes) s.routes.push_back(ReadRoute(r));
     const std::vector<MapReader> drive_nodes = m.List("drives", true);
     for (const MapReader& d : drive_nodes) s.drives.push_back(ReadDrive(d));

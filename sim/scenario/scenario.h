@@ -53,6 +53,8 @@ struct DriveOptions {
 struct Scenario {
   std::string name;
   std::string source;  // the file it was read from
+  // The files its `{from: FILE}` sections were read from (world, rig, routes).
+  std::vector<std::string> shared_from;
   WorldOptions world;
   sensors::Rig rig;
   sensors::ImuOptions imu;

@@ -8,7 +8,7 @@ namespace semroad::sim {
 namespace {
 
 TEST(Scenario, ShippedScenariosLoad) {
-  for (const char* name : {"town_loop", "hills"}) {
+  for (const char* name : {"town_loop", "hills", "season_cross", "heavy_traffic"}) {
     const Result<Scenario> s =
         LoadScenario(testing::SourcePath(std::string("scenarios/") + name + ".yaml"));
     ASSERT_TRUE(s.ok()) << s.error().message;
@@ -94,6 +94,35 @@ TEST(Scenario, ErrorsNameFileLineKeyAndExpectation) {
   EXPECT_EQ(
       ErrorOf(Replace(kValid, "  - name: d\n", "  - name: r2\n") + "  - name: r2\n    route: r\n"),
       "test.yaml:14: drives[1].name: duplicate drive name 'r2'");
+}
+
+// season_cross drives town_loop's world with town_loop's rig and the seasons' routes.
+TEST(Scenario, SectionsFromAnotherFileAreThatFilesSections) {
+  const Result<Scenario> shared = LoadScenario(testing::SourcePath("scenarios/season_cross.yaml"));
+  const Result<Scenario> town = LoadScenario(testing::SourcePath("scenarios/town_loop.yaml"));
+  ASSERT_TRUE(shared.ok() && town.ok()) << shared.error().message << town.error().message;
+  EXPECT_EQ(shared->world.seed, town->world.seed);
+  EXPECT_EQ(shared->world.loop_width_m, town->world.loop_width_m);
+  EXPECT_EQ(shared->rig.camera.width, town->rig.camera.width);
+  EXPECT_NE(shared->FindRoute("loop_second_visit"), nullptr);
+  EXPECT_EQ(shared->shared_from.size(), 3u);
+  // Errors name the including file and the key, and what is wrong with the other file.
+  const std::string dir = testing::SourcePath("scenarios") + "/";
+  const auto error = [&](const std::string& yaml) {
+    const Result<Scenario> s = ParseScenario(yaml, dir + "inline.yaml");
+    return s.ok() ? std::string("(accepted)") : s.error().message;
+  };
+  const std::string missing = error(Replace(
+      kValid, "world:\n  seed: 3\n  lanes: {per_direction: 2}", "world: {from: nowhere.yaml}"));
+  EXPECT_NE(missing.find("inline.yaml:3: world.from: "), std::string::npos) << missing;
+  EXPECT_NE(missing.find("nowhere.yaml"), std::string::npos) << missing;
+  const std::string chained =
+      error(Replace(kValid, "world:\n  seed: 3\n  lanes: {per_direction: 2}",
+                    "world: {from: season_cross.yaml}"));
+  EXPECT_NE(chained.find("is itself from another file"), std::string::npos) << chained;
+  const std::string none = error(Replace(kValid, "world:\n  seed: 3\n  lanes: {per_direction: 2}",
+                                         "world: {from: season_cross.yaml, seed: 4}"));
+  EXPECT_NE(none.find("world.seed: unknown key"), std::string::npos) << none;
 }
 
 TEST(Scenario, MissingFileIsNamed) {
