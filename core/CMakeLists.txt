@@ -10,6 +10,7 @@ add_library(semroad_core
   estimation/gnss_track.cc
   estimation/imu_preintegration.cc
   estimation/marginalization.cc
+  eval/bounds.cc
   eval/localization_eval.cc
   eval/map_error_view.cc
   eval/map_eval.cc
@@ -106,6 +107,7 @@ if(SEMROAD_BUILD_TESTS)
     mapping/plane_eval_test.cc
     mapping/reidentification_eval_test.cc
     mapping/reidentification_test.cc
+    eval/bounds_test.cc
     map/semantic_map_test.cc
     pointmap/point_map_test.cc
     geometry/se3_test.cc

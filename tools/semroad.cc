@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/common/file_io.h"
+#include "core/eval/bounds.h"
 #include "core/eval/localization_eval.h"
 #include "core/eval/perception_eval.h"
 #include "core/eval/run_report.h"
@@ -54,13 +55,17 @@ usage:
                                           render one frame at T s into a drive, with its labels
                                           (FRAME_labels.png, FRAME.json); the contact sheet shows
                                           the place under every appearance preset
-  semroad run SCENARIO.yaml --out DIR     the main job: the world (DIR/world), every drive's
+  semroad run SCENARIO.yaml --out DIR [--point-maps K,...|none] [--keep-frames yes|no]
+              [--expect BOUNDS.yaml]      the main job: the world (DIR/world), every drive's
                                           dataset (DIR/datasets), the map of the mapping drive
                                           (DIR/map.smap, DIR/mapping/), the conventional point
                                           maps of it (DIR/pointmaps/), every localization drive
                                           localized on each (DIR/localization/<drive>/,
                                           DIR/baseline/<map>/<drive>/), and DIR/report.md (with
-                                          Table II), DIR/results.json
+                                          Table II), DIR/results.json; a rerun reuses the world
+                                          and datasets of the same scenario; --expect exits 1
+                                          when a figure of results.json is out of its bound
+                                          (DIR/junit.xml: a test case per bound)
   semroad eval-perception DATASET_DIR [--detector image|oracle|oracle-exact] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
@@ -739,6 +744,7 @@ semroad::RunStages::Stage StageSince(const std::string& name,
 
 int MapAndLocalize(const semroad::sim::Scenario& scenario,
                    const std::string& out,
+                   const std::vector<int>& keeps,
                    semroad::RunStages stages) {
   const auto mapping =
       std::find_if(scenario.drives.begin(), scenario.drives.end(),
@@ -773,14 +779,16 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   }
   stages.stages.push_back(StageSince("localization on the semantic map", stage_start));
   stage_start = std::chrono::steady_clock::now();
-  std::cerr << "[point maps] " << mapping->name << "\n";
   std::vector<semroad::WrittenPointMap> written;
-  if (int c = PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum",
-                          *KeepList(kDefaultKeeps), semroad::PointMapOptions{}, out + "/pointmaps",
-                          &written, nullptr);
-      c != 0)
-    return c;
-  stages.stages.push_back(StageSince("point maps of " + mapping->name, stage_start));
+  if (!keeps.empty()) {
+    std::cerr << "[point maps] " << mapping->name << "\n";
+    if (int c =
+            PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum", keeps,
+                        semroad::PointMapOptions{}, out + "/pointmaps", &written, nullptr);
+        c != 0)
+      return c;
+    stages.stages.push_back(StageSince("point maps of " + mapping->name, stage_start));
+  }
   stage_start = std::chrono::steady_clock::now();
   std::vector<semroad::RunPointMapEntry> point_maps;
   for (const semroad::WrittenPointMap& w : written) {
@@ -799,7 +807,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     }
     point_maps.push_back(std::move(p));
   }
-  stages.stages.push_back(StageSince("localization on the point maps", stage_start));
+  if (!keeps.empty())
+    stages.stages.push_back(StageSince("localization on the point maps", stage_start));
   const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,
                                    map.splines,   map.distance_m, map.errors};
   if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, point_maps, stages, out);
@@ -836,6 +845,24 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
   if (keep != "yes" && keep != "no") {
     std::cerr << "semroad: --keep-frames: expected yes or no, got '" << keep << "'\n";
     return 2;
+  }
+  const std::string point_maps =
+      a.options.count("point-maps") ? a.options.at("point-maps") : kDefaultKeeps;
+  std::vector<int> keeps;
+  if (point_maps != "none") {
+    const auto k = KeepList(point_maps);
+    if (!k) return 2;
+    keeps = *k;
+  }
+  // The bounds are read first: a bad file is named before an hour of work, not after.
+  std::optional<std::vector<semroad::Bound>> bounds;
+  if (a.options.count("expect")) {
+    auto b = semroad::ReadBounds(a.options.at("expect"));
+    if (!b.ok()) {
+      std::cerr << "semroad: " << b.error().message << "\n";
+      return 2;
+    }
+    bounds = std::move(b.value());
   }
   const auto scenario_text = semroad::ReadFile(a.path);
   if (!scenario_text.ok()) {
@@ -878,7 +905,7 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
     stages.stages.push_back(StageSince("world and datasets", start));
   }
   std::tie(stages.dataset_bytes, stages.frame_bytes) = DatasetBytes(a.out + "/datasets");
-  if (int c = MapAndLocalize(a.scenario, a.out, stages); c != 0) return c;
+  if (int c = MapAndLocalize(a.scenario, a.out, keeps, stages); c != 0) return c;
   if (keep == "no") {
     // The datasets without their frames are no longer what a rerun could reuse.
     std::filesystem::remove(inputs_path);
@@ -886,7 +913,29 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
       std::filesystem::remove_all(a.out + "/datasets/" + d.name + "/mav0/cam0/data");
     std::printf("deleted the rendered frames (--keep-frames no)\n");
   }
-  return 0;
+  if (!bounds) return 0;
+  const auto results = semroad::ReadFile(a.out + "/results.json");
+  if (!results.ok()) {
+    std::cerr << "semroad: " << results.error().message << "\n";
+    return 1;
+  }
+  const std::vector<semroad::BoundCheck> checks =
+      semroad::CheckBounds(nlohmann::json::parse(results.value()), *bounds);
+  int failed = 0;
+  for (const semroad::BoundCheck& c : checks) {
+    if (c.passed) continue;
+    ++failed;
+    std::cerr << "semroad: out of bounds: " << c.message << "\n";
+  }
+  if (const auto s = semroad::WriteFileAtomic(a.out + "/junit.xml",
+                                              semroad::JunitXml(a.scenario.name, checks));
+      !s.ok()) {
+    std::cerr << "semroad: " << s.error().message << "\n";
+    return 1;
+  }
+  std::printf("%zu of %zu bounds of %s met; wrote %s/junit.xml\n", checks.size() - failed,
+              checks.size(), a.options.at("expect").c_str(), a.out.c_str());
+  return failed > 0 ? 1 : 0;
 }
 
 }  // namespace
@@ -908,9 +957,11 @@ int main(int argc, char** argv) {
           : simulates
               ? command == "run"
                     ? ReadScenarioArgs(argc, argv,
-                                       {"drives", "max-seconds", "frames", "keep-frames"},
+                                       {"drives", "max-seconds", "frames", "keep-frames",
+                                        "point-maps", "expect"},
                                        "DIR [--drives A,B] [--max-seconds S] [--frames png|none] "
-                                       "[--keep-frames yes|no]",
+                                       "[--keep-frames yes|no] [--point-maps K,...|none] "
+                                       "[--expect BOUNDS.yaml]",
                                        &code)
                     : ReadScenarioArgs(argc, argv, {"drives", "max-seconds", "frames"},
                                        "DIR [--drives A,B] [--max-seconds S] [--frames png|none]",

@@ -113,6 +113,7 @@ Status WriteRunReport(const std::string& scenario,
       j["tight_associations"] = {{"judged", a.judged}, {"right", a.right}};
     }
     results["drives"].push_back(j);
+    results["localization"][d.drive] = j;  // by name, for bounds on a drive's figures
     const auto pct = [&](LocalizerState s) { return Cell("%.1f %%", 100.0 * Share(r, s)); };
     md += "| " + d.drive + " | " + std::to_string(r.frames.size()) + " | " +
           pct(LocalizerState::kTightTracking) + " | " + pct(LocalizerState::kLooseTracking) +
