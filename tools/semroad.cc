@@ -728,11 +728,6 @@ int Scenes(int argc, char** argv) {
   return 0;
 }
 
-// The rest of `semroad run` once the world and the datasets are written: the scenario's first
-// mapping drive mapped (OUT/map.smap, OUT/mapping/) and, on its trajectory, the conventional
-// point maps over the set cover's K (OUT/pointmaps/); every localization drive localized on each
-// (OUT/localization/<drive>/, OUT/baseline/<map>/<drive>/), and the report of them all
-// (OUT/report.md, results.json).
 // The wall time since `start` and the process's peak memory, as a stage of the run report.
 semroad::RunStages::Stage StageSince(const std::string& name,
                                      std::chrono::steady_clock::time_point start) {
@@ -742,6 +737,12 @@ semroad::RunStages::Stage StageSince(const std::string& name,
           usage.ru_maxrss / 1024.0};  // kilobytes on Linux
 }
 
+// The rest of `semroad run` once the world and the datasets are written: the scenario's first
+// mapping drive mapped (OUT/map.smap, OUT/mapping/), its box objects alone (OUT/map_objects.smap)
+// and, on its trajectory, the conventional point maps over the set cover's K (OUT/pointmaps/);
+// every localization drive localized on each (OUT/localization/<drive>/,
+// OUT/localization_objects/<drive>/, OUT/baseline/<map>/<drive>/), and the report of them all
+// (OUT/report.md, results.json).
 int MapAndLocalize(const semroad::sim::Scenario& scenario,
                    const std::string& out,
                    const std::vector<int>& keeps,
@@ -778,6 +779,45 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
   }
   stages.stages.push_back(StageSince("localization on the semantic map", stage_start));
+  std::vector<semroad::RunMapRow> other_maps;
+  // The paper's ablation: the same map of box objects alone (no lane splines, no dash corners).
+  stage_start = std::chrono::steady_clock::now();
+  {
+    auto full = semroad::ReadSemanticMap(map_path);
+    if (!full.ok()) {
+      std::cerr << "semroad: " << full.error().message << "\n";
+      return 1;
+    }
+    semroad::SemanticMap objects = full.value();
+    objects.splines.clear();
+    objects.landmarks.erase(std::remove_if(objects.landmarks.begin(), objects.landmarks.end(),
+                                           [](const semroad::MapLandmark& l) {
+                                             return l.semantic_class ==
+                                                    semroad::SemanticClass::kLaneDashed;
+                                           }),
+                            objects.landmarks.end());
+    const std::string objects_path = out + "/map_objects.smap";
+    semroad::MapSizes sizes;
+    if (const auto s = semroad::WriteSemanticMap(objects, objects_path, &sizes); !s.ok()) {
+      std::cerr << "semroad: " << s.error().message << "\n";
+      return 1;
+    }
+    semroad::RunMapRow row{
+        semroad::RunMapRow::Kind::kSemanticObjects, 0, sizes.total, objects.landmarks.size(), {}};
+    for (const auto& d : scenario.drives) {
+      if (d.role != semroad::sim::DriveRole::kLocalization) continue;
+      std::cerr << "[localize on box objects only] " << d.name << "\n";
+      LocalizeFigures figures;
+      if (int c = LocalizeJob(
+              out + "/datasets/" + d.name, objects_path, "image", semroad::LocalizationRunOptions{},
+              out + "/localization_objects/" + d.name, out + "/world/ground_truth", &figures);
+          c != 0)
+        return c;
+      row.drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
+    }
+    other_maps.push_back(std::move(row));
+  }
+  stages.stages.push_back(StageSince("localization on the box objects only", stage_start));
   stage_start = std::chrono::steady_clock::now();
   std::vector<semroad::WrittenPointMap> written;
   if (!keeps.empty()) {
@@ -790,9 +830,9 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     stages.stages.push_back(StageSince("point maps of " + mapping->name, stage_start));
   }
   stage_start = std::chrono::steady_clock::now();
-  std::vector<semroad::RunPointMapEntry> point_maps;
   for (const semroad::WrittenPointMap& w : written) {
-    semroad::RunPointMapEntry p{w.keep_per_keyframe, w.sizes.total, w.points, {}};
+    semroad::RunMapRow p{
+        semroad::RunMapRow::Kind::kConventional, w.keep_per_keyframe, w.sizes.total, w.points, {}};
     const std::string name = std::filesystem::path(w.path).stem().string();
     for (const auto& d : scenario.drives) {
       if (d.role != semroad::sim::DriveRole::kLocalization) continue;
@@ -805,13 +845,13 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
         return c;
       p.drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
     }
-    point_maps.push_back(std::move(p));
+    other_maps.push_back(std::move(p));
   }
   if (!keeps.empty())
     stages.stages.push_back(StageSince("localization on the point maps", stage_start));
   const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,
                                    map.splines,   map.distance_m, map.errors};
-  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, point_maps, stages, out);
+  if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, other_maps, stages, out);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
     return 1;

@@ -50,7 +50,7 @@ bool LocalizationFailed(const RunDriveEntry& drive) {
 Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,
                       const std::vector<RunDriveEntry>& drives,
-                      const std::vector<RunPointMapEntry>& point_maps,
+                      const std::vector<RunMapRow>& other_maps,
                       const RunStages& stages,
                       const std::string& dir) {
   nlohmann::json results;
@@ -159,17 +159,21 @@ Status WriteRunReport(const std::string& scenario,
     semantic_row["drives"].push_back(table_json(d));
   }
   results["table_ii"].push_back(semantic_row);
-  for (const RunPointMapEntry& p : point_maps) {
+  for (const RunMapRow& p : other_maps) {
+    const bool objects = p.kind == RunMapRow::Kind::kSemanticObjects;
     const std::string name =
-        p.keep_per_keyframe > 0 ? "K = " + std::to_string(p.keep_per_keyframe) : "all points";
+        objects ? "semantic, box objects only (" + std::to_string(p.points) + " landmarks)"
+        : p.keep_per_keyframe > 0 ? "conventional, K = " + std::to_string(p.keep_per_keyframe) +
+                                        " (" + std::to_string(p.points) + " points)"
+                                  : "conventional, all points (" + std::to_string(p.points) + ")";
     const double ratio = static_cast<double>(p.bytes) / std::max<size_t>(map.bytes, 1);
-    table += "\n| conventional, " + name + " (" + std::to_string(p.points) + " points) | " +
-             Cell("%.1f KB", p.bytes / 1024.0) + " | " + Cell("%.1f", ratio) + " |";
-    nlohmann::json row = {{"map", "conventional"},
-                          {"keep_per_keyframe", p.keep_per_keyframe},
+    table += "\n| " + name + " | " + Cell("%.1f KB", p.bytes / 1024.0) + " | " +
+             Cell("%.2f", ratio) + " |";
+    nlohmann::json row = {{"map", objects ? "semantic_objects" : "conventional"},
                           {"points", p.points},
                           {"bytes", p.bytes},
                           {"size_ratio", ratio}};
+    if (!objects) row["keep_per_keyframe"] = p.keep_per_keyframe;
     for (const RunDriveEntry& d : p.drives) {
       table += " " + table_cell(d) + " |";
       row["drives"].push_back(table_json(d));
@@ -178,8 +182,10 @@ Status WriteRunReport(const std::string& scenario,
   }
   table +=
       "\n\nRMSE from the first tight lock. Failed: tracking the map for less than 80 % of the "
-      "drive after its first GPS fix, no tight lock, or more than 5 m RMSE. The conventional "
-      "maps: about 500 GFTT corners a keyframe with BRISK descriptors (the paper's FREAK is not in "
+      "drive after its first GPS fix, no tight lock, or more than 5 m RMSE. Box objects only: "
+      "the semantic map without its lane splines and dash corners (the paper's ablation; "
+      "map_objects.smap, localization_objects/<drive>/). The conventional maps: about 500 GFTT "
+      "corners a keyframe with BRISK descriptors (the paper's FREAK is not in "
       "Debian's OpenCV) projected to 10 floats, sparsified by set cover to K points a keyframe; "
       "localized by the same localizer (pointmaps/summary.md; baseline/<map>/<drive>/).\n";
   md +=
@@ -190,7 +196,7 @@ Status WriteRunReport(const std::string& scenario,
       "the true pose nearest the detection (summary.md per drive says how many were judged). "
       "Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
-  if (!point_maps.empty()) md += table;
+  if (!other_maps.empty()) md += table;
   if (!stages.stages.empty()) {
     md += "\n## Stages\n\n| stage | wall time | peak memory so far |\n|---|---|---|\n";
     double total = 0.0;

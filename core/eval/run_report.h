@@ -26,9 +26,13 @@ struct RunDriveEntry {
   std::optional<LocalizationErrors> errors;
 };
 
-/// A conventional point map of the same drive (core/pointmap), and the drives localized on it.
-struct RunPointMapEntry {
-  int keep_per_keyframe = 0;  // the set cover's K; 0: every point
+/// Another map of the same drive, and the drives localized on it: the semantic map of box
+/// objects alone (the paper's ablation: no lanes, no dash corners), or a conventional point map
+/// (core/pointmap).
+struct RunMapRow {
+  enum class Kind { kSemanticObjects, kConventional };
+  Kind kind = Kind::kConventional;
+  int keep_per_keyframe = 0;  // conventional: the set cover's K; 0: every point
   size_t bytes = 0, points = 0;
   std::vector<RunDriveEntry> drives;  // in the order of the semantic map's
 };
@@ -53,11 +57,11 @@ struct RunStages {
 bool LocalizationFailed(const RunDriveEntry& drive);
 
 /// Writes DIR/report.md and DIR/results.json: the map, every drive on it, and Table II (each map's
-/// size against the semantic map's, and its RMSE per drive) with the point maps.
+/// size against the semantic map's, and its RMSE per drive) with the other maps.
 Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,
                       const std::vector<RunDriveEntry>& drives,
-                      const std::vector<RunPointMapEntry>& point_maps,
+                      const std::vector<RunMapRow>& other_maps,
                       const RunStages& stages,
                       const std::string& dir);
 

@@ -68,13 +68,13 @@ TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
   EXPECT_FALSE(LocalizationFailed(tracked));
   EXPECT_TRUE(LocalizationFailed(searching));
   const std::string dir = ::testing::TempDir() + "/semroad_table_ii_" + std::to_string(getpid());
-  const RunPointMapEntry points{25, 5000, 400, {searching}};
+  const RunMapRow points{RunMapRow::Kind::kConventional, 25, 5000, 400, {searching}};
   ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {tracked},
                              {points}, {}, dir)
                   .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
   EXPECT_NE(md.find("| semantic (full) | 1.0 KB | 1.0 | 0.050 m |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| conventional, K = 25 (400 points) | 4.9 KB | 5.0 | failed (0 % tracked) |"),
+  EXPECT_NE(md.find("| conventional, K = 25 (400 points) | 4.9 KB | 5.00 | failed (0 % tracked) |"),
             std::string::npos)
       << md;
   const nlohmann::json results = nlohmann::json::parse(ReadFile(dir + "/results.json").value());

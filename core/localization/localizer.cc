@@ -190,7 +190,10 @@ bool Localizer::StartFromGps(int64_t t_ns) {
 }
 
 bool Localizer::LanesAgree(const FrameDetections& detections, const SE3& T_map_cam) const {
-  if (static_cast<int>(detections.lanes.size()) < options_.lanes_to_check) return true;
+  // A map without lanes (a point map, the box objects alone) cannot check them.
+  if (static_cast<int>(detections.lanes.size()) < options_.lanes_to_check ||
+      map_->spline_count() == 0)
+    return true;
   return map_->Track(detections, T_map_cam, TightGates()).lane_detections > 0;
 }
 

@@ -171,7 +171,7 @@ class Localizer {
                                              double max_angle_rad) const;
   bool DrivingBackward(const WindowEstimate& e) const;
   /// A search's pose projects the map's lane lines onto at least one of the frame's detected
-  /// ones (tight gate), where the frame has lanes_to_check or more.
+  /// ones (tight gate), where the frame has lanes_to_check or more and the map has lanes.
   bool LanesAgree(const FrameDetections& detections, const SE3& T_map_cam) const;
   TrackGates TightGates() const { return {options_.tight_gate_px, options_.tight_point_gate_px}; }
   TrackGates LooseGates() const { return {options_.loose_gate_px, options_.loose_point_gate_px}; }
