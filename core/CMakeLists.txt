@@ -46,6 +46,7 @@ add_library(semroad_core
   map/map_view.cc
   map/observer_index.cc
   map/semantic_map.cc
+  plot/png.cc
   plot/top_view_canvas.cc
   mapping/ground_initialization.cc
   mapping/lane_landmarks.cc

@@ -12,6 +12,7 @@
 #include "core/eval/perception_eval.h"
 #include "core/geometry/point_grid.h"
 #include "core/io/tum.h"
+#include "core/plot/png.h"
 #include "core/plot/top_view_canvas.h"
 
 namespace semroad {
@@ -73,12 +74,6 @@ std::string Format(const char* format, double v) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), format, v);
   return buffer;
-}
-
-Status WritePng(const cv::Mat& image, const std::string& path) {
-  std::vector<unsigned char> png;
-  cv::imencode(".png", image, png);
-  return WriteFileAtomic(path, std::string(png.begin(), png.end()));
 }
 
 cv::Mat DrawTimeline(const LocalizationRun& run, const LocalizationErrors& errors) {

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 #include "core/common/file_io.h"
+#include "core/plot/png.h"
 
 namespace semroad {
 namespace {
@@ -36,6 +38,86 @@ double TrackingShareAfterFix(const LocalizationRun& run) {
     tracking += IsTracking(f.state);
   }
   return after > 0 ? static_cast<double>(tracking) / after : 0.0;
+}
+
+// A drive's marker in the size/accuracy plot.
+constexpr int kDriveMarkers[4] = {cv::MARKER_STAR, cv::MARKER_SQUARE, cv::MARKER_DIAMOND,
+                                  cv::MARKER_TRIANGLE_UP};
+
+// One map of Table II in the size/accuracy plot.
+struct ParetoPoint {
+  double kb = 0.0;
+  std::vector<const RunDriveEntry*> drives;
+  cv::Scalar colour;
+  std::string label;
+};
+
+// Map size (log, KB) against RMSE from the first lock (log, m) for every map and drive, failed
+// drives drawn as crosses on the top line: the paper's size/accuracy curve.
+cv::Mat DrawPareto(const std::vector<ParetoPoint>& maps, const std::vector<std::string>& drives) {
+  const int width = 900, height = 560, left = 80, right = 200, top = 40, bottom = 60;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double kb_lo = 1.0, kb_hi = 1e5, m_lo = 0.01, m_hi = 10.0;
+  const auto x_of = [&](double kb) {
+    const double u = std::log10(std::clamp(kb, kb_lo, kb_hi) / kb_lo) / std::log10(kb_hi / kb_lo);
+    return left + static_cast<int>(u * (width - left - right));
+  };
+  const int failed_y = top - 20;
+  const auto y_of = [&](double m) {
+    const double u = std::log10(std::clamp(m, m_lo, m_hi) / m_lo) / std::log10(m_hi / m_lo);
+    return height - bottom - static_cast<int>(u * (height - top - bottom));
+  };
+  const cv::Scalar grid(220, 220, 220), ink(0, 0, 0);
+  for (double kb = kb_lo; kb <= kb_hi; kb *= 10) {
+    cv::line(image, {x_of(kb), top}, {x_of(kb), height - bottom}, grid, 1);
+    cv::putText(
+        image,
+        Cell(kb < 1000 ? "%.0f KB" : "%.0f", kb < 1000 ? kb : kb / 1000) + (kb < 1000 ? "" : " MB"),
+        {x_of(kb) - 20, height - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1);
+  }
+  for (double m = m_lo; m <= m_hi * 1.001; m *= 10) {
+    cv::line(image, {left, y_of(m)}, {width - right, y_of(m)}, grid, 1);
+    cv::putText(image,
+                Cell(m < 0.1 ? "%.2f m"
+                     : m < 1 ? "%.1f m"
+                             : "%.0f m",
+                     m),
+                {10, y_of(m) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1);
+  }
+  cv::putText(image, "failed", {10, failed_y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1);
+  cv::putText(image, "map size", {(width - right) / 2, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              ink, 1);
+  cv::putText(image, "RMSE from the first tight lock, per drive (marker per drive)", {left, 20},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1);
+  for (const ParetoPoint& p : maps) {
+    const int x = x_of(p.kb);
+    for (size_t d = 0; d < p.drives.size(); ++d) {
+      const RunDriveEntry& drive = *p.drives[d];
+      if (!drive.errors) continue;
+      const int marker = static_cast<int>(d % 4);
+      if (LocalizationFailed(drive)) {
+        cv::drawMarker(image, {x + 4 * static_cast<int>(d), failed_y}, p.colour,
+                       cv::MARKER_TILTED_CROSS, 10, 2);
+      } else {
+        cv::drawMarker(image, {x, y_of(drive.errors->after_lock.rmse_m)}, p.colour,
+                       kDriveMarkers[marker], 10, 2);
+      }
+    }
+  }
+  // The legend: maps by colour, drives by marker.
+  int y = top + 10;
+  for (const ParetoPoint& p : maps) {
+    cv::putText(image, p.label, {width - right + 10, y}, cv::FONT_HERSHEY_SIMPLEX, 0.4, p.colour,
+                1);
+    y += 16;
+  }
+  y += 10;
+  for (size_t d = 0; d < drives.size() && d < 4; ++d) {
+    cv::drawMarker(image, {width - right + 14, y - 4}, ink, kDriveMarkers[d], 8, 1);
+    cv::putText(image, drives[d], {width - right + 26, y}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1);
+    y += 16;
+  }
+  return image;
 }
 
 }  // namespace
@@ -196,7 +278,30 @@ Status WriteRunReport(const std::string& scenario,
       "the true pose nearest the detection (summary.md per drive says how many were judged). "
       "Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
-  if (!other_maps.empty()) md += table;
+  if (!other_maps.empty()) {
+    std::vector<ParetoPoint> pareto;
+    std::vector<std::string> names;
+    ParetoPoint semantic{map.bytes / 1024.0, {}, cv::Scalar(40, 160, 40), "semantic"};
+    for (const RunDriveEntry& d : drives) {
+      semantic.drives.push_back(&d);
+      names.push_back(d.drive);
+    }
+    pareto.push_back(semantic);
+    for (const RunMapRow& p : other_maps) {
+      const bool objects = p.kind == RunMapRow::Kind::kSemanticObjects;
+      ParetoPoint point{p.bytes / 1024.0,
+                        {},
+                        objects ? cv::Scalar(200, 120, 20) : cv::Scalar(40, 40, 200),
+                        objects ? "box objects only"
+                        : p.keep_per_keyframe > 0
+                            ? "points, K = " + std::to_string(p.keep_per_keyframe)
+                            : "points, all"};
+      for (const RunDriveEntry& d : p.drives) point.drives.push_back(&d);
+      pareto.push_back(point);
+    }
+    if (Status s = WritePng(DrawPareto(pareto, names), dir + "/pareto.png"); !s.ok()) return s;
+    md += table + "\n![map size against RMSE, every map and drive](pareto.png)\n";
+  }
   if (!stages.stages.empty()) {
     md += "\n## Stages\n\n| stage | wall time | peak memory so far |\n|---|---|---|\n";
     double total = 0.0;
