@@ -50,7 +50,7 @@ std::vector<PointMapMatcher::Projected> PointMapMatcher::ProjectPoints(
 std::vector<PointDescriptor> PointMapMatcher::Describe(const FrameDetections& detections) const {
   std::vector<PointDescriptor> out;
   for (const PointFeatureDetection& p : detections.points)
-    out.push_back(map_.pca.Project(p.descriptor));
+    out.push_back(map_.projection.Project(p.descriptor));
   return out;
 }
 

@@ -27,14 +27,15 @@ Eigen::VectorXf Bits(const BriskDescriptor& d) {
 
 }  // namespace
 
-PointDescriptor DescriptorPca::Project(const BriskDescriptor& d) const {
+PointDescriptor DescriptorProjection::Project(const BriskDescriptor& d) const {
   const Eigen::Matrix<float, kPointDescriptorDims, 1> y = basis * (Bits(d) - mean);
   PointDescriptor out;
   for (int i = 0; i < kPointDescriptorDims; ++i) out[i] = y[i];
   return out;
 }
 
-DescriptorPca DescriptorPca::Fit(const std::vector<std::vector<BriskDescriptor>>& descriptors) {
+DescriptorProjection DescriptorProjection::Fit(
+    const std::vector<std::vector<BriskDescriptor>>& descriptors) {
   size_t total = 0;
   for (const auto& d : descriptors) total += d.size();
   SEMROAD_CHECK(total > 0) << "a descriptor projection needs descriptors";
@@ -73,9 +74,9 @@ DescriptorPca DescriptorPca::Fit(const std::vector<std::vector<BriskDescriptor>>
   // own spread.
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(between_scatter,
                                                                          within_scatter);
-  DescriptorPca pca;
+  DescriptorProjection out;
   for (int i = 0; i < kDescriptorBits; ++i)
-    pca.mean[i] = std::round(static_cast<float>(mean[i]) / kMeanUnit) * kMeanUnit;
+    out.mean[i] = std::round(static_cast<float>(mean[i]) / kMeanUnit) * kMeanUnit;
   for (int k = 0; k < kPointDescriptorDims; ++k) {
     Eigen::VectorXd axis = solver.eigenvectors().col(kDescriptorBits - 1 - k);  // ascending order
     Eigen::Index largest;
@@ -84,9 +85,9 @@ DescriptorPca DescriptorPca::Fit(const std::vector<std::vector<BriskDescriptor>>
     // Stored as the scale and steps of scale / 32767.
     const float unit = static_cast<float>(scale) * kAxisUnit;
     for (int i = 0; i < kDescriptorBits; ++i)
-      pca.basis(k, i) = std::round(static_cast<float>(axis[i]) / unit) * unit;
+      out.basis(k, i) = std::round(static_cast<float>(axis[i]) / unit) * unit;
   }
-  return pca;
+  return out;
 }
 
 float DescriptorDistance(const PointDescriptor& a, const PointDescriptor& b) {
@@ -102,7 +103,7 @@ float MapPoint::DistanceTo(const PointDescriptor& d) const {
 }
 
 std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
-  std::string header, pca, points, descriptors, covisibility;
+  std::string header, projection, points, descriptors, covisibility;
   PutFixed(map.origin.latitude_deg, &header);
   PutFixed(map.origin.longitude_deg, &header);
   PutFixed(map.origin.altitude_m, &header);
@@ -112,12 +113,13 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
   PutVarint(kDescriptorBits, &header);
 
   for (int i = 0; i < kDescriptorBits; ++i)
-    PutFixed(static_cast<uint8_t>(std::lround(map.pca.mean[i] / kMeanUnit)), &pca);
+    PutFixed(static_cast<uint8_t>(std::lround(map.projection.mean[i] / kMeanUnit)), &projection);
   for (int k = 0; k < kPointDescriptorDims; ++k) {
-    const float scale = std::max(map.pca.basis.row(k).cwiseAbs().maxCoeff(), 1e-30f);
-    PutFixed(scale, &pca);
+    const float scale = std::max(map.projection.basis.row(k).cwiseAbs().maxCoeff(), 1e-30f);
+    PutFixed(scale, &projection);
     for (int i = 0; i < kDescriptorBits; ++i)
-      PutFixed(static_cast<int16_t>(std::lround(map.pca.basis(k, i) / (scale * kAxisUnit))), &pca);
+      PutFixed(static_cast<int16_t>(std::lround(map.projection.basis(k, i) / (scale * kAxisUnit))),
+               &projection);
   }
 
   Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero();
@@ -134,7 +136,7 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
   std::string out = EncodeMapFile(kMagic, kPointMapVersion,
                                   {{"HEAD", header, false},
                                    {"OBSV", EncodeObservers(map.observers)},
-                                   {"PCAS", pca},
+                                   {"PROJ", projection},
                                    {"PNTS", points},
                                    {"DESC", descriptors, false},
                                    {"COVS", covisibility}},
@@ -154,9 +156,9 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
 Result<PointMap> DecodePointMap(const std::string& bytes, const std::string& source) {
   const auto fail = [&](const std::string& why) { return Error{source + ": " + why}; };
   Result<MapFile> file = DecodeMapFile(bytes, source, kMagic, "semroad point map", kPointMapVersion,
-                                       kPointMapVersion, {"OBSV", "PCAS", "PNTS", "COVS"});
+                                       kPointMapVersion, {"OBSV", "PROJ", "PNTS", "COVS"});
   if (!file.ok()) return file.error();
-  for (const char* tag : {"HEAD", "OBSV", "PCAS", "PNTS", "DESC", "COVS"})
+  for (const char* tag : {"HEAD", "OBSV", "PROJ", "PNTS", "DESC", "COVS"})
     if (!file->Has(tag)) return fail(std::string("no ") + tag + " section");
   const auto& payload = file->sections;
 
@@ -182,23 +184,23 @@ Result<PointMap> DecodePointMap(const std::string& bytes, const std::string& sou
       !e.empty())
     return fail(e);
 
-  ByteReader pca(payload.at("PCAS"));
+  ByteReader proj(payload.at("PROJ"));
   for (int i = 0; i < kDescriptorBits; ++i) {
     uint8_t q = 0;
-    if (!pca.Fixed(&q)) return fail("PCAS section truncated in the mean");
-    map.pca.mean[i] = static_cast<float>(q) * kMeanUnit;
+    if (!proj.Fixed(&q)) return fail("PROJ section truncated in the mean");
+    map.projection.mean[i] = static_cast<float>(q) * kMeanUnit;
   }
   for (int k = 0; k < kPointDescriptorDims; ++k) {
     float scale = 0.0f;
-    if (!pca.Fixed(&scale) || !std::isfinite(scale) || !(scale > 0.0f))
-      return fail("PCAS section: axis " + std::to_string(k) + " has no valid scale");
+    if (!proj.Fixed(&scale) || !std::isfinite(scale) || !(scale > 0.0f))
+      return fail("PROJ section: axis " + std::to_string(k) + " has no valid scale");
     for (int i = 0; i < kDescriptorBits; ++i) {
       int16_t q = 0;
-      if (!pca.Fixed(&q)) return fail("PCAS section truncated in axis " + std::to_string(k));
-      map.pca.basis(k, i) = static_cast<float>(q) * scale * kAxisUnit;
+      if (!proj.Fixed(&q)) return fail("PROJ section truncated in axis " + std::to_string(k));
+      map.projection.basis(k, i) = static_cast<float>(q) * scale * kAxisUnit;
     }
   }
-  if (!pca.Done()) return fail("PCAS section: bytes beyond its axes");
+  if (!proj.Done()) return fail("PROJ section: bytes beyond its axes");
 
   ByteReader pnts(payload.at("PNTS")), desc(payload.at("DESC")), covs(payload.at("COVS"));
   Eigen::Matrix<int64_t, 3, 1> p = Eigen::Matrix<int64_t, 3, 1>::Zero();

@@ -1,10 +1,10 @@
 #pragma once
 
 // The conventional point map the paper compares against (Sec. III): GFTT corners triangulated
-// from a mapping drive, each with its BRISK descriptor compressed by PCA to 10 floats (40 bytes,
-// as the paper's), and the keyframes that saw them. Stored in a versioned binary file in
+// from a mapping drive, each with its BRISK descriptors projected to 10 floats (40 bytes, as the
+// paper's), and the keyframes that saw them. Stored in a versioned binary file in
 // the semantic map's framing (core/map/map_codec.h), magic "SRPT":
-//   HEAD (origin, counts), OBSV (observers, as the semantic map's), PCAS (the descriptor
+//   HEAD (origin, counts), OBSV (observers, as the semantic map's), PROJ (the descriptor
 //   projection: mean and axes), PNTS (positions to 1 cm, zigzag deltas), DESC (per point, a
 //   descriptor per observer, float32), COVS (each point's observers as runs).
 
@@ -23,7 +23,7 @@ namespace semroad {
 
 inline constexpr uint16_t kPointMapVersion = 1;
 inline constexpr int kDescriptorBits = 512;      // BRISK
-inline constexpr int kPointDescriptorDims = 10;  // after PCA (the paper's 40 bytes)
+inline constexpr int kPointDescriptorDims = 10;  // projected (the paper's 40 bytes)
 
 using PointDescriptor = std::array<float, kPointDescriptorDims>;
 
@@ -35,7 +35,7 @@ using PointDescriptor = std::array<float, kPointDescriptorDims>;
 /// different points do: a point's nearest other lay nearer than its own observations. The file
 /// stores the mean to 1/255 and each axis as a scale and 16-bit steps, so a map's projection is
 /// the one its reader computes.
-struct DescriptorPca {
+struct DescriptorProjection {
   Eigen::VectorXf mean = Eigen::VectorXf::Zero(kDescriptorBits);
   Eigen::Matrix<float, kPointDescriptorDims, Eigen::Dynamic> basis =
       Eigen::Matrix<float, kPointDescriptorDims, Eigen::Dynamic>::Zero(kPointDescriptorDims,
@@ -44,7 +44,7 @@ struct DescriptorPca {
   /// The axes from the observations of each point (`descriptors[p]`: point p's, one or more);
   /// deterministic (each axis's sign fixed by its largest component), rounded to what the file
   /// stores.
-  static DescriptorPca Fit(const std::vector<std::vector<BriskDescriptor>>& descriptors);
+  static DescriptorProjection Fit(const std::vector<std::vector<BriskDescriptor>>& descriptors);
 };
 
 float DescriptorDistance(const PointDescriptor& a, const PointDescriptor& b);  // Euclidean
@@ -63,12 +63,12 @@ struct MapPoint {
 struct PointMap {
   GeodeticPosition origin;
   std::vector<MapObserver> observers;  // in time order
-  DescriptorPca pca;
+  DescriptorProjection projection;
   std::vector<MapPoint> points;
 };
 
 struct PointMapSizes {
-  size_t header = 0, observers = 0, pca = 0, points = 0, descriptors = 0, covisibility = 0,
+  size_t header = 0, observers = 0, projection = 0, points = 0, descriptors = 0, covisibility = 0,
          total = 0;
 };
 

@@ -201,7 +201,7 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
   map.origin = dataset.origin;
   std::vector<std::vector<BriskDescriptor>> fit;
   for (int i : kept) fit.push_back(descriptors_of[i]);
-  map.pca = DescriptorPca::Fit(fit);
+  map.projection = DescriptorProjection::Fit(fit);
   std::vector<int> observer_of;
   map.observers = SelectObservers(keyframes, GnssTrack(dataset).fixes(), options.observer_spacing_m,
                                   &observer_of);
@@ -227,7 +227,7 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
     std::map<int, std::pair<PointDescriptor, int>> sums;
     PointDescriptor overall{};
     for (const auto& [k, d] : described_of[i]) {
-      const PointDescriptor y = map.pca.Project(d);
+      const PointDescriptor y = map.projection.Project(d);
       auto& [sum, count] = sums[observer_of[k]];
       for (int j = 0; j < kPointDescriptorDims; ++j) {
         sum[j] += y[j];
@@ -328,7 +328,7 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const PointMapBuild& build,
     std::snprintf(line, sizeof(line), "| %s | %zu | %zu | %.1f | %zu | %zu | %zu | %zu |\n",
                   w.keep_per_keyframe > 0 ? std::to_string(w.keep_per_keyframe).c_str() : "all",
                   w.points, w.sizes.total, w.sizes.total / 1024.0 / km, w.sizes.descriptors,
-                  w.sizes.points, w.sizes.covisibility, w.sizes.pca);
+                  w.sizes.points, w.sizes.covisibility, w.sizes.projection);
     md += line;
     report["maps"].push_back({{"keep_per_keyframe", w.keep_per_keyframe},
                               {"file", PointMapFileName(w.keep_per_keyframe)},
@@ -338,7 +338,7 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const PointMapBuild& build,
                               {"sections",
                                {{"header", w.sizes.header},
                                 {"observers", w.sizes.observers},
-                                {"pca", w.sizes.pca},
+                                {"projection", w.sizes.projection},
                                 {"points", w.sizes.points},
                                 {"descriptors", w.sizes.descriptors},
                                 {"covisibility", w.sizes.covisibility}}}});
@@ -347,7 +347,9 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const PointMapBuild& build,
   md +=
       "\nSet cover (Lynen et al. 2015): every keyframe keeps at least K of the points it saw, "
       "points seen by more keyframes first. Descriptors: BRISK (the paper's FREAK is not in "
-      "Debian's OpenCV) projected by PCA to 10 floats, 40 bytes a point.\n";
+      "Debian's OpenCV) projected to 10 floats (40 bytes) by discriminant axes fitted on the "
+      "drive, "
+      "one per observer that saw the point.\n";
   if (Status s = WriteFileAtomic(dir + "/summary.md", md); !s.ok()) return s.error();
   if (Status s = WriteFileAtomic(dir + "/report.json", report.dump(2) + "\n"); !s.ok())
     return s.error();

@@ -4,8 +4,8 @@
 // corners per keyframe over the whole frame, followed by Lucas-Kanade (the frame tracker), each
 // described by BRISK in every keyframe, triangulated against the mapping trajectory and refined
 // by their reprojections (the semantic landmarks' triangulation and Ceres refinement), their
-// descriptors compressed by PCA fitted on the drive. Sparsified by set cover (Lynen et al., "Get
-// Out of My Lab", 2015): every keyframe keeps at least K of the points it sees.
+// descriptors projected to 10 floats by axes fitted on the drive. Sparsified by set cover (Lynen et
+// al., "Get Out of My Lab", 2015): every keyframe keeps at least K of the points it sees.
 
 #include <ostream>
 #include <string>

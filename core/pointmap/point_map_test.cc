@@ -45,7 +45,7 @@ PointMap RandomMap(uint64_t seed) {
     observations.emplace_back();
     for (int k = 0; k < 4; ++k) observations.back().push_back(Noisy(base, 0.1, &random));
   }
-  map.pca = DescriptorPca::Fit(observations);
+  map.projection = DescriptorProjection::Fit(observations);
   for (int i = 0; i < 300; ++i) {
     MapPoint m;
     m.p_world =
@@ -54,7 +54,7 @@ PointMap RandomMap(uint64_t seed) {
     const int first = random.UniformInt(0, 95);
     for (int k = first; k < first + random.UniformInt(1, 4); ++k) {
       m.observers.push_back(k);
-      m.descriptors.push_back(map.pca.Project(observations[i][k - first]));
+      m.descriptors.push_back(map.projection.Project(observations[i][k - first]));
     }
     map.points.push_back(m);
   }
@@ -66,7 +66,7 @@ TEST(PointMapTest, RoundTripKeepsPositionsToACentimetreAndDescriptorsExactly) {
   PointMapSizes sizes;
   const std::string bytes = EncodePointMap(map, &sizes);
   EXPECT_EQ(sizes.total, bytes.size());
-  EXPECT_EQ(sizes.header + sizes.observers + sizes.pca + sizes.points + sizes.descriptors +
+  EXPECT_EQ(sizes.header + sizes.observers + sizes.projection + sizes.points + sizes.descriptors +
                 sizes.covisibility,
             sizes.total);
   const Result<PointMap> back = DecodePointMap(bytes, "test.pmap");
@@ -86,7 +86,7 @@ TEST(PointMapTest, RoundTripKeepsPositionsToACentimetreAndDescriptorsExactly) {
   Random random(3);
   for (int i = 0; i < 20; ++i) {
     const BriskDescriptor d = RandomDescriptor(&random);
-    const PointDescriptor a = map.pca.Project(d), b = back->pca.Project(d);
+    const PointDescriptor a = map.projection.Project(d), b = back->projection.Project(d);
     for (int k = 0; k < kPointDescriptorDims; ++k)
       EXPECT_NEAR(a[k], b[k], 1e-4 * std::abs(a[k]) + 1e-5);
   }
@@ -125,19 +125,19 @@ TEST(PointMapTest, DiscriminantAxesTellPointsApartBetterThanTheirOwnSpread) {
     observations.emplace_back();
     for (int k = 0; k < 6; ++k) observations.back().push_back(Noisy(base, 0.15, &random));
   }
-  const DescriptorPca pca = DescriptorPca::Fit(observations);
+  const DescriptorProjection projection = DescriptorProjection::Fit(observations);
   std::vector<PointDescriptor> means;
   for (const auto& obs : observations) {
     PointDescriptor m{};
     for (const BriskDescriptor& d : obs) {
-      const PointDescriptor y = pca.Project(d);
+      const PointDescriptor y = projection.Project(d);
       for (int k = 0; k < kPointDescriptorDims; ++k) m[k] += y[k] / obs.size();
     }
     means.push_back(m);
   }
   int nearest_own = 0;
   for (int i = 0; i < 200; ++i) {
-    const PointDescriptor y = pca.Project(Noisy(observations[i][0], 0.05, &random));
+    const PointDescriptor y = projection.Project(Noisy(observations[i][0], 0.05, &random));
     int best = 0;
     for (int j = 1; j < 200; ++j)
       if (DescriptorDistance(y, means[j]) < DescriptorDistance(y, means[best])) best = j;
