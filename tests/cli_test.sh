@@ -135,6 +135,19 @@ if "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/map_a/tr
   fail "point-map with a bad --keep accepted"
 fi
 grep -q "expected whole numbers" "$work/keep.err" || { cat "$work/keep.err"; fail "--keep error message"; }
+# semroad run refuses bad bounds and options before it starts (the run itself is CI's
+# ci_short step).
+if "$semroad" run "$src/scenarios/ci_short.yaml" --out "$work/run_none" --expect "$work/nowhere.yaml" \
+  2> "$work/expect.err"; then
+  fail "run with a missing bounds file accepted"
+fi
+grep -q "nowhere.yaml" "$work/expect.err" || { cat "$work/expect.err"; fail "run --expect error message"; }
+if "$semroad" run "$src/scenarios/ci_short.yaml" --out "$work/run_none" --keep-frames maybe \
+  2> "$work/keep_frames.err"; then
+  fail "run with a bad --keep-frames accepted"
+fi
+grep -q "expected yes or no" "$work/keep_frames.err" || { cat "$work/keep_frames.err"; fail "--keep-frames message"; }
+[ ! -e "$work/run_none" ] || fail "a refused run left outputs behind"
 mkdir -p "$work/no_frames/mav0"
 cp -r "$work/map_data/map_summer/mav0/imu0" "$work/map_data/map_summer/mav0/gnss0" \
   "$work/map_data/map_summer/mav0/georeference.yaml" "$work/no_frames/mav0/"
