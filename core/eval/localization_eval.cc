@@ -46,11 +46,6 @@ cv::Scalar ErrorColor(double e) {
   return {60, 170, 40};
 }
 
-// The kinds of points Table IV counts: the map point classes in four, the lane samples, and a
-// point map's corners.
-constexpr int kPointKinds = 6;
-const char* const kPointKindNames[kPointKinds] = {"poles",        "signs",        "ground_signs",
-                                                  "dash_corners", "lane_samples", "feature_points"};
 int PointKindOf(SemanticClass c) {
   if (c == SemanticClass::kLaneDashed) return 3;
   switch (GroupOfClass(c)) {
@@ -154,6 +149,18 @@ cv::Mat DrawErrorMap(const Dataset& dataset,
 }
 
 }  // namespace
+
+const char* const kPointKindNames[kPointKinds] = {"poles",        "signs",        "ground_signs",
+                                                  "dash_corners", "lane_samples", "feature_points"};
+
+std::array<int, kPointKinds> PointKindsOf(const LocalizedFrame& f) {
+  std::array<int, kPointKinds> kinds{};
+  for (int c = 0; c < kNumSemanticClasses; ++c)
+    kinds[PointKindOf(static_cast<SemanticClass>(c))] += f.points_by_class[c];
+  kinds[4] = f.spline_samples;
+  kinds[5] = f.feature_points;
+  return kinds;
+}
 
 ErrorStats RmseOf(const std::vector<double>& errors) {
   ErrorStats s;
@@ -301,11 +308,7 @@ Status WriteLocalizationReport(const Dataset& dataset,
     const LocalizedFrame& f = run.frames[i];
     const int s = static_cast<int>(f.state);
     ++frames_in[s];
-    int kinds[kPointKinds] = {0};
-    for (int c = 0; c < kNumSemanticClasses; ++c)
-      kinds[PointKindOf(static_cast<SemanticClass>(c))] += f.points_by_class[c];
-    kinds[4] = f.spline_samples;
-    kinds[5] = f.feature_points;
+    const std::array<int, kPointKinds> kinds = PointKindsOf(f);
     for (int k = 0; k < kPointKinds; ++k) points[s][k] += kinds[k];
     const double latency =
         run.perception_s[i] + f.map_query_s + f.local_search_s + f.optimization_s;

@@ -18,6 +18,12 @@
 
 namespace semroad {
 
+/// The kinds of associated points Table IV counts: the map point classes in four (poles, signs,
+/// ground signs, dash corners), the lane samples, and a point map's corners.
+inline constexpr int kPointKinds = 6;
+extern const char* const kPointKindNames[kPointKinds];  // "poles", ..., "feature_points"
+std::array<int, kPointKinds> PointKindsOf(const LocalizedFrame& f);
+
 struct ErrorStats {
   int frames = 0;
   double rmse_m = std::nan("");

@@ -1,6 +1,7 @@
 #include "core/eval/run_report.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -38,6 +39,27 @@ double TrackingShareAfterFix(const LocalizationRun& run) {
     tracking += IsTracking(f.state);
   }
   return after > 0 ? static_cast<double>(tracking) / after : 0.0;
+}
+
+// Table IV: what a frame of tight tracking associated, per kind, on average.
+std::array<double, kPointKinds> MeanUsedInTight(const LocalizationRun& run) {
+  std::array<double, kPointKinds> sum{};
+  int n = 0;
+  for (const LocalizedFrame& f : run.frames) {
+    if (f.state != LocalizerState::kTightTracking) continue;
+    ++n;
+    const std::array<int, kPointKinds> kinds = PointKindsOf(f);
+    for (int k = 0; k < kPointKinds; ++k) sum[k] += kinds[k];
+  }
+  for (double& v : sum) v = n > 0 ? v / n : std::nan("");
+  return sum;
+}
+
+// A map of Table II in a few words.
+std::string ShortName(const RunMapRow& row) {
+  if (row.kind == RunMapRow::Kind::kSemanticObjects) return "box objects only";
+  return row.keep_per_keyframe > 0 ? "points, K = " + std::to_string(row.keep_per_keyframe)
+                                   : "points, all";
 }
 
 // A drive's marker in the size/accuracy plot.
@@ -279,6 +301,33 @@ Status WriteRunReport(const std::string& scenario,
       "Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
   if (!other_maps.empty()) {
+    // Tables III and IV of every map: the states' shares, and what tight tracking used.
+    std::string states =
+        "\n## Table III: tracking states per map\n\n| map | drive | tight | loose | "
+        "search | uninit. |\n|---|---|---|---|---|---|\n";
+    std::string used =
+        "\n## Table IV: map points a frame of tight tracking used, on average\n\n| map | drive |";
+    std::string rule = "|---|---|";
+    for (const char* k : kPointKindNames) {
+      used += std::string(" ") + k + " |";
+      rule += "---|";
+    }
+    used += "\n" + rule + "\n";
+    const auto rows = [&](const std::string& name, const std::vector<RunDriveEntry>& ds) {
+      for (const RunDriveEntry& d : ds) {
+        const auto pct = [&](LocalizerState s) { return Cell("%.1f %%", 100.0 * Share(d.run, s)); };
+        states += "| " + name + " | " + d.drive + " | " + pct(LocalizerState::kTightTracking) +
+                  " | " + pct(LocalizerState::kLooseTracking) + " | " +
+                  pct(LocalizerState::kLocalSearch) + " | " + pct(LocalizerState::kUninitialized) +
+                  " |\n";
+        used += "| " + name + " | " + d.drive + " |";
+        for (double v : MeanUsedInTight(d.run)) used += " " + Cell("%.1f", v) + " |";
+        used += "\n";
+      }
+    };
+    rows("semantic", drives);
+    for (const RunMapRow& p : other_maps) rows(ShortName(p), p.drives);
+    table += states + used;
     std::vector<ParetoPoint> pareto;
     std::vector<std::string> names;
     ParetoPoint semantic{map.bytes / 1024.0, {}, cv::Scalar(40, 160, 40), "semantic"};
@@ -292,10 +341,7 @@ Status WriteRunReport(const std::string& scenario,
       ParetoPoint point{p.bytes / 1024.0,
                         {},
                         objects ? cv::Scalar(200, 120, 20) : cv::Scalar(40, 40, 200),
-                        objects ? "box objects only"
-                        : p.keep_per_keyframe > 0
-                            ? "points, K = " + std::to_string(p.keep_per_keyframe)
-                            : "points, all"};
+                        ShortName(p)};
       for (const RunDriveEntry& d : p.drives) point.drives.push_back(&d);
       pareto.push_back(point);
     }
