@@ -157,8 +157,9 @@ Status WriteRunReport(const std::string& scenario,
                       const std::vector<RunMapRow>& other_maps,
                       const RunStages& stages,
                       const std::string& dir) {
-  nlohmann::json results;
+  nlohmann::json results, timing;
   results["scenario"] = scenario;
+  timing["scenario"] = scenario;
   nlohmann::json m = {{"drive", map.drive},
                       {"bytes", map.bytes},
                       {"kb_per_km", map.bytes / 1024.0 / std::max(map.distance_m / 1000.0, 1e-3)},
@@ -194,10 +195,10 @@ Status WriteRunReport(const std::string& scenario,
                  r.frames[i].optimization_s;
     latency /= std::max<size_t>(r.frames.size(), 1);
     const double real_time = r.drive_seconds / std::max(r.seconds, 1e-9);
-    nlohmann::json j = {{"drive", d.drive},
-                        {"frames", r.frames.size()},
-                        {"latency_mean_ms", 1e3 * latency},
-                        {"real_time_factor", real_time}};
+    nlohmann::json j = {{"drive", d.drive}, {"frames", r.frames.size()}};
+    // Machine-dependent figures go to timing.json: results.json is the same from run to run.
+    timing["drives"][d.drive] = {{"latency_mean_ms", 1e3 * latency},
+                                 {"real_time_factor", real_time}};
     for (int s = 0; s < kNumLocalizerStates; ++s)
       j["share"][LocalizerStateName(static_cast<LocalizerState>(s))] =
           Number(Share(r, static_cast<LocalizerState>(s)));
@@ -354,7 +355,7 @@ Status WriteRunReport(const std::string& scenario,
     for (const RunStages::Stage& s : stages.stages) {
       md += "| " + s.name + " | " + Cell("%.1f s", s.seconds) + " | " +
             Cell("%.0f MiB", s.peak_mib) + " |\n";
-      results["stages"].push_back(
+      timing["stages"].push_back(
           {{"stage", s.name}, {"seconds", s.seconds}, {"peak_mib", s.peak_mib}});
       total += s.seconds;
     }
@@ -372,6 +373,7 @@ Status WriteRunReport(const std::string& scenario,
                          {"frames_kept", stages.frames_kept},
                          {"reused", stages.reused_datasets}};
   if (Status s = WriteFileAtomic(dir + "/results.json", results.dump(2) + "\n"); !s.ok()) return s;
+  if (Status s = WriteFileAtomic(dir + "/timing.json", timing.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/report.md", md);
 }
 

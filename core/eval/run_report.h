@@ -56,7 +56,8 @@ struct RunStages {
 /// RMSE from its first tight lock.
 bool LocalizationFailed(const RunDriveEntry& drive);
 
-/// Writes DIR/report.md and DIR/results.json: the map, every drive on it, and Table II (each map's
+/// Writes DIR/report.md, DIR/results.json (the same from run to run) and DIR/timing.json (wall
+/// times, latency, memory: the machine's): the map, every drive on it, and Table II (each map's
 /// size against the semantic map's, and its RMSE per drive) with the other maps.
 Status WriteRunReport(const std::string& scenario,
                       const RunMapEntry& map,

@@ -84,5 +84,36 @@ TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
   std::filesystem::remove_all(dir);
 }
 
+// Wall times differ from run to run and machine to machine: they go to timing.json, and
+// results.json of the same figures is byte-identical.
+TEST(RunReportTest, ResultsDoNotDependOnWallTimes) {
+  RunDriveEntry d{"loc", {}, LocalizationErrors{}};
+  for (int k = 0; k < 3; ++k) {
+    LocalizedFrame f;
+    f.t_ns = 100000000LL * k;
+    f.state = LocalizerState::kTightTracking;
+    d.run.frames.push_back(f);
+    d.run.perception_s.push_back(0.01);
+  }
+  d.run.drive_seconds = 0.2;
+  const std::string dir = ::testing::TempDir() + "/semroad_timing_" + std::to_string(getpid());
+  std::string results[2], timing[2];
+  for (int run = 0; run < 2; ++run) {
+    d.run.seconds = run == 0 ? 0.05 : 0.5;
+    d.run.perception_s.assign(3, run == 0 ? 0.01 : 0.04);
+    RunStages stages;
+    stages.stages.push_back({"map", run == 0 ? 10.0 : 30.0, 100.0});
+    ASSERT_TRUE(
+        WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {d}, {}, stages, dir)
+            .ok());
+    results[run] = ReadFile(dir + "/results.json").value();
+    timing[run] = ReadFile(dir + "/timing.json").value();
+  }
+  EXPECT_EQ(results[0], results[1]);
+  EXPECT_NE(timing[0], timing[1]);
+  EXPECT_NE(timing[0].find("latency_mean_ms"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace semroad
