@@ -788,14 +788,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       std::cerr << "semroad: " << full.error().message << "\n";
       return 1;
     }
-    semroad::SemanticMap objects = full.value();
-    objects.splines.clear();
-    objects.landmarks.erase(std::remove_if(objects.landmarks.begin(), objects.landmarks.end(),
-                                           [](const semroad::MapLandmark& l) {
-                                             return l.semantic_class ==
-                                                    semroad::SemanticClass::kLaneDashed;
-                                           }),
-                            objects.landmarks.end());
+    const semroad::SemanticMap objects = semroad::BoxObjectsOnly(full.value());
     const std::string objects_path = out + "/map_objects.smap";
     semroad::MapSizes sizes;
     if (const auto s = semroad::WriteSemanticMap(objects, objects_path, &sizes); !s.ok()) {

@@ -224,6 +224,20 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
   return map;
 }
 
+SemanticMap BoxObjectsOnly(const SemanticMap& map) {
+  SemanticMap out = map;
+  out.splines.clear();
+  out.landmarks.clear();
+  std::map<int, int> entity_of;
+  for (const MapLandmark& l : map.landmarks) {
+    if (l.semantic_class == SemanticClass::kLaneDashed) continue;
+    out.landmarks.push_back(l);
+    out.landmarks.back().entity =
+        entity_of.try_emplace(l.entity, static_cast<int>(entity_of.size())).first->second;
+  }
+  return out;
+}
+
 Status WriteSemanticMap(const SemanticMap& map, const std::string& path, MapSizes* sizes) {
   return WriteFileAtomic(path, EncodeSemanticMap(map, sizes));
 }

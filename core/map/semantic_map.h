@@ -94,6 +94,11 @@ Result<SemanticMap> DecodeSemanticMap(const std::string& bytes, const std::strin
 /// one frame.
 SemanticMap MapInFrameOf(const SemanticMap& map, const GeodeticPosition& origin);
 
+/// The map of its box objects alone (poles, signs, ground signs: the paper's ablation): no lane
+/// splines, no dash corners; the entities numbered again in order (the file bounds them by the
+/// landmark count).
+SemanticMap BoxObjectsOnly(const SemanticMap& map);
+
 Status WriteSemanticMap(const SemanticMap& map, const std::string& path, MapSizes* sizes = nullptr);
 Result<SemanticMap> ReadSemanticMap(const std::string& path);
 

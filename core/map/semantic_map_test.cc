@@ -247,5 +247,21 @@ TEST(SemanticMapTest, InAnotherFrameKeepsGeodeticPositionsAndOrientations) {
   EXPECT_LT(std::acos(std::min(1.0, axis.dot(R(m.rotvec_world_cam).col(2)))), 1e-6);
 }
 
+TEST(SemanticMapTest, BoxObjectsOnlyKeepsTheObjectsAndReadsBack) {
+  const SemanticMap map = RandomMap(21);
+  const SemanticMap objects = BoxObjectsOnly(map);
+  EXPECT_TRUE(objects.splines.empty());
+  size_t kept = 0;
+  for (const MapLandmark &l : map.landmarks) kept += l.semantic_class != SemanticClass::kLaneDashed;
+  ASSERT_EQ(objects.landmarks.size(), kept);
+  ASSERT_LT(kept, map.landmarks.size());  // the random map has dash corners to drop
+  // Entities numbered within the landmark count, as the file needs them.
+  for (size_t i = 1; i < objects.landmarks.size(); ++i)
+    EXPECT_LT(objects.landmarks[i].entity, static_cast<int>(objects.landmarks.size()));
+  const Result<SemanticMap> back = DecodeSemanticMap(EncodeSemanticMap(objects), "objects.smap");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->landmarks.size(), kept);
+}
+
 }  // namespace
 }  // namespace semroad
