@@ -63,8 +63,8 @@ std::string ShortName(const RunMapRow& row) {
 }
 
 // A drive's marker in the size/accuracy plot.
-constexpr int kDriveMarkers[4] = {cv::MARKER_STAR, cv::MARKER_SQUARE, cv::MARKER_DIAMOND,
-                                  cv::MARKER_TRIANGLE_UP};
+constexpr int kDriveMarkers[4] = {cv::MARKER_DIAMOND, cv::MARKER_SQUARE, cv::MARKER_TRIANGLE_UP,
+                                  cv::MARKER_TRIANGLE_DOWN};
 
 // One map of Table II in the size/accuracy plot.
 struct ParetoPoint {
@@ -77,14 +77,14 @@ struct ParetoPoint {
 // Map size (log, KB) against RMSE from the first lock (log, m) for every map and drive, failed
 // drives drawn as crosses on the top line: the paper's size/accuracy curve.
 cv::Mat DrawPareto(const std::vector<ParetoPoint>& maps, const std::vector<std::string>& drives) {
-  const int width = 900, height = 560, left = 80, right = 200, top = 40, bottom = 60;
+  const int width = 900, height = 580, left = 80, right = 200, top = 70, bottom = 60;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const double kb_lo = 1.0, kb_hi = 1e5, m_lo = 0.01, m_hi = 10.0;
   const auto x_of = [&](double kb) {
     const double u = std::log10(std::clamp(kb, kb_lo, kb_hi) / kb_lo) / std::log10(kb_hi / kb_lo);
     return left + static_cast<int>(u * (width - left - right));
   };
-  const int failed_y = top - 20;
+  const int failed_y = top - 25;
   const auto y_of = [&](double m) {
     const double u = std::log10(std::clamp(m, m_lo, m_hi) / m_lo) / std::log10(m_hi / m_lo);
     return height - bottom - static_cast<int>(u * (height - top - bottom));
