@@ -269,6 +269,22 @@ TEST(LocalizationTest, StatesChangeForTheirReasons) {
     // Tight until then: the fixes were taken, not refused.
     EXPECT_EQ(std::prev(drifted)->state, LocalizerState::kTightTracking);
   }
+  {
+    // Nothing to find (the camera dark): a search on every frame until a pool of them has been
+    // searched in vain, then on every third.
+    LocalizerOptions options;
+    Localizer localizer(w.map.map, d, options);
+    const auto frames = Replay(&localizer, d, none, 0, 50);
+    std::vector<size_t> searched;
+    for (size_t k = 0; k < frames.size(); ++k)
+      if (frames[k].searched) searched.push_back(k);
+    ASSERT_GT(searched.size(), static_cast<size_t>(options.search_frames + 3));
+    for (int i = 1; i < options.search_frames; ++i)
+      EXPECT_EQ(searched[i] - searched[i - 1], 1u) << i;
+    for (size_t i = options.search_frames; i < searched.size(); ++i)
+      EXPECT_EQ(searched[i] - searched[i - 1], static_cast<size_t>(options.search_every_frames))
+          << i;
+  }
   Localizer localizer(w.map.map, d);
   std::vector<LocalizedFrame> frames = Replay(&localizer, d, Oracle, 0, 60);
   const auto first_of = [&](LocalizerState s) {

@@ -315,10 +315,8 @@ Status WriteLocalizationReport(const Dataset& dataset,
     max_latency = std::max(max_latency, latency);
     sum_perception += run.perception_s[i];
     sum_query[s] += f.map_query_s;
-    if (f.local_search_s > 0) {
-      sum_search += f.local_search_s;
-      ++searches;
-    }
+    sum_search += f.local_search_s;
+    searches += f.searched;
     sum_opt += f.optimization_s;
     std::string reason = f.reason;
     std::replace(reason.begin(), reason.end(), ',', ';');

@@ -46,6 +46,8 @@ std::string LocalizerOptions::Check() const {
   if (!(tight_point_gate_px > 0.0 && loose_point_gate_px >= tight_point_gate_px))
     return "expected 0 < tight_point_gate_px <= loose_point_gate_px";
   if (search_frames < 1) return "search_frames must be >= 1";
+  if (search_every_frames < 1 || search_every_frames > search_frames)
+    return "search_every_frames must be in [1, search_frames]";
   if (min_stable_associations < 1 || min_stable_points < 0 || frames_to_tighten < 1 ||
       frames_to_loosen < 1 || max_unstable_frames < frames_to_loosen)
     return "stability counts must be >= 1";
@@ -92,7 +94,7 @@ void Localizer::Restart() {
   recent_.clear();
   state_ = LocalizerState::kUninitialized;
   last_tracked_ns_ = -1;
-  stable_run_ = unstable_run_ = settled_run_ = 0;
+  stable_run_ = unstable_run_ = settled_run_ = frames_to_search_ = failed_searches_ = 0;
   next_fix_ = fixes_.size();
 }
 
@@ -299,12 +301,20 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
           last_tracked_ns_ >= 0 && SecondsFromNs(t_ns - last_tracked_ns_) <= options_.reacquire_s;
       MapMatches reacquired;
       if (recent) reacquired = map_->Track(detections, predicted->T_map_cam, LooseGates());
+      const bool reacquire = recent && reacquired.Count() >= options_.min_stable_associations;
+      const bool due = !reacquire && frames_to_search_ <= 0;
       const LocalSearchResult search =
-          recent && reacquired.Count() >= options_.min_stable_associations
-              ? LocalSearchResult{}
-              : Search(detections, predicted->T_map_cam, observers);
-      out.local_search_s = SecondsSince(search_start);
-      if (recent && reacquired.Count() >= options_.min_stable_associations) {
+          due ? Search(detections, predicted->T_map_cam, observers) : LocalSearchResult{};
+      if (due) {
+        // A full pool of frames searched in vain: from then on every few frames.
+        frames_to_search_ =
+            ++failed_searches_ >= options_.search_frames ? options_.search_every_frames - 1 : 0;
+      } else if (!reacquire) {
+        --frames_to_search_;
+      }
+      out.searched = due;
+      if (due || recent) out.local_search_s = SecondsSince(search_start);
+      if (reacquire) {
         matches = std::move(reacquired);
         SetState(LocalizerState::kLooseTracking,
                  "reacquired by projection: " + std::to_string(matches.Count()) + " associations",
@@ -327,7 +337,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
                  "local search: " + std::to_string(search.inliers) + " inliers from " +
                      std::to_string(search.entities) + " entities",
                  &out);
-      } else {
+      } else if (due) {
         Note("local search: " + search.reason, &out);
       }
     }
@@ -408,7 +418,10 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
       }
     }
   }
-  if (IsTracking(state_)) last_tracked_ns_ = t_ns;
+  if (IsTracking(state_)) {
+    last_tracked_ns_ = t_ns;
+    frames_to_search_ = failed_searches_ = 0;  // a lost track searches every frame again
+  }
   out.correction_m = (now.T_map_cam.translation() - predicted->T_map_cam.translation()).norm();
   settled_run_ = out.correction_m < options_.settled_m ? settled_run_ + 1 : 0;
   if (stable && state_ == LocalizerState::kLooseTracking &&

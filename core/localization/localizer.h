@@ -71,6 +71,9 @@ struct LocalizerOptions {
   // GPS-inertial poses relative to it hold to a decimetre over a second): one frame of the image
   // detector rarely holds 12 inliers from 5 entities.
   int search_frames = 10;
+  // After that many searches in vain, one every this many frames: each frame is still in some
+  // search's pool, and a map that never matches costs a third.
+  int search_every_frames = 3;
   // A search's pose is refused when none of the frame's lane detections, this many or more,
   // meets a map lane line from it: the keypoints can agree on a pose degrees or a lane off.
   int lanes_to_check = 2;
@@ -135,6 +138,7 @@ struct LocalizedFrame {
   std::optional<double> point_sigmas;
   double correction_m = 0.0;  // how far the window's update moved the pose from its prediction
   int gps_used = 0, gps_gated = 0;
+  bool searched = false;  // a local search ran on this frame
   double map_query_s = 0.0, local_search_s = 0.0, optimization_s = 0.0;
 };
 
@@ -192,6 +196,8 @@ class Localizer {
   size_t next_fix_ = 0;                                     // the first not yet given to the window
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
+  int frames_to_search_ = 0;  // frames until the next local search (0: this one)
+  int failed_searches_ = 0;   // in a row, since the last tracked frame
   int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
   int settled_run_ = 0;           // frames in a row whose update moved the pose less than settled_m
 };

@@ -169,7 +169,9 @@ TEST(PointMapTest, SetCoverKeepsKPointsForEveryKeyframeThatSawThem) {
     // A larger K keeps more, and fewer than all while keyframes see more than K.
     EXPECT_GE(kept.size(), previous);
     previous = kept.size();
-    if (K <= 5) EXPECT_LT(kept.size(), keyframes_of_point.size());
+    if (K <= 5) {
+      EXPECT_LT(kept.size(), keyframes_of_point.size());
+    }
   }
   EXPECT_EQ(SetCover(keyframes_of_point, n_keyframes, 0).size(), keyframes_of_point.size());
 }
