@@ -147,6 +147,11 @@ if "$semroad" run "$src/scenarios/ci_short.yaml" --out "$work/run_none" --keep-f
   fail "run with a bad --keep-frames accepted"
 fi
 grep -q "expected yes or no" "$work/keep_frames.err" || { cat "$work/keep_frames.err"; fail "--keep-frames message"; }
+if "$semroad" run "$src/scenarios/ci_short.yaml" --out "$work/run_none" --threads 0 \
+  2> "$work/threads.err"; then
+  fail "run with --threads 0 accepted"
+fi
+grep -q "expected a whole number from 1 to 64" "$work/threads.err" || { cat "$work/threads.err"; fail "--threads message"; }
 [ ! -e "$work/run_none" ] || fail "a refused run left outputs behind"
 mkdir -p "$work/no_frames/mav0"
 cp -r "$work/map_data/map_summer/mav0/imu0" "$work/map_data/map_summer/mav0/gnss0" \

@@ -10,7 +10,7 @@ packages=(
   libtinygltf-dev libstb-dev
   libgeographiclib-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
-  nodejs npm
+  nodejs npm jq
 )
 
 missing=()

@@ -2,18 +2,22 @@
 
 #include <sys/resource.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -56,7 +60,8 @@ usage:
                                           (FRAME_labels.png, FRAME.json); the contact sheet shows
                                           the place under every appearance preset
   semroad run SCENARIO.yaml --out DIR [--point-maps K,...|none] [--keep-frames yes|no]
-              [--expect BOUNDS.yaml]      the main job: the world (DIR/world), every drive's
+              [--expect BOUNDS.yaml] [--threads N]
+                                          the main job: the world (DIR/world), every drive's
                                           dataset (DIR/datasets), the map of the mapping drive
                                           (DIR/map.smap, DIR/mapping/), the conventional point
                                           maps of it (DIR/pointmaps/), every localization drive
@@ -65,7 +70,8 @@ usage:
                                           Table II), DIR/results.json; a rerun reuses the world
                                           and datasets of the same scenario; --expect exits 1
                                           when a figure of results.json is out of its bound
-                                          (DIR/junit.xml: a test case per bound)
+                                          (DIR/junit.xml: a test case per bound); N localizations
+                                          at a time (2)
   semroad eval-perception DATASET_DIR [--detector image|oracle|oracle-exact] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
@@ -316,7 +322,19 @@ struct MapFigures {
   size_t bytes = 0, landmarks = 0, splines = 0;
   double distance_m = 0.0;
   std::optional<semroad::MapErrors> errors;
+  std::vector<semroad::MappingTrajectoryError> trajectories;  // against ground truth
 };
+
+// A keyframe trajectory's error against the dataset's ground truth, if it has one.
+std::optional<semroad::MappingTrajectoryError> TrajectoryRow(
+    const std::string& mapping,
+    const semroad::Dataset& dataset,
+    const std::vector<semroad::KeyframeState>& keyframes) {
+  const nlohmann::json e = semroad::TrajectoryErrors(dataset, keyframes);
+  if (e.is_null()) return std::nullopt;
+  return semroad::MappingTrajectoryError{mapping, e["rmse_m"].get<double>(),
+                                         e["max_m"].get<double>(), e["keyframes"].get<int>()};
+}
 
 // `semroad map` after its options: the map file, and with `report` its report (judged against
 // the world's ground truth in `truth`, if given).
@@ -370,6 +388,8 @@ int MapJob(const std::string& dataset_dir,
     figures->landmarks = map.landmarks.size();
     figures->splines = map.splines.size();
     figures->distance_m = result->distance_m;
+    if (const auto row = TrajectoryRow("semantic", dataset.value(), result->keyframes))
+      figures->trajectories.push_back(*row);
   }
   if (report.empty()) return 0;
   std::optional<semroad::MapErrors> errors;
@@ -459,63 +479,61 @@ struct LocalizeFigures {
   std::optional<semroad::LocalizationErrors> errors;
 };
 
-// `semroad localize` after its options.
+// `semroad localize` after its options. With `recorded`, the detections of the dataset's
+// frames come from there; with `log`, the progress, the summary and any error go there (a job
+// of many running together), else to the terminal.
 int LocalizeJob(const std::string& dataset_dir,
                 const std::string& map_path,
                 const std::string& detector,
                 const semroad::LocalizationRunOptions& options,
                 const std::string& out,
                 const std::string& truth_dir,
-                LocalizeFigures* figures) {
+                LocalizeFigures* figures,
+                const semroad::RecordedDetections* recorded = nullptr,
+                std::ostream* log = nullptr) {
+  std::ostream& progress = log ? *log : std::cerr;
+  std::ostream& summary_out = log ? *log : std::cout;
+  const auto fail = [&](const std::string& message) {
+    progress << "semroad: " << message << "\n";
+    return 1;
+  };
   std::optional<semroad::WorldTruth> truth;
   if (!ReadTruth(truth_dir, &truth)) return 1;
   const auto bytes = semroad::ReadFile(map_path);
-  if (!bytes.ok()) {
-    std::cerr << "semroad: " << bytes.error().message << "\n";
-    return 1;
-  }
+  if (!bytes.ok()) return fail(bytes.error().message);
   const bool point_map = semroad::IsPointMapFile(bytes.value());
+  const auto dataset = semroad::ReadDataset(dataset_dir);
+  if (!dataset.ok()) return fail(dataset.error().message);
+  const semroad::MatcherOptions& matcher = options.localizer.matcher;
   std::optional<semroad::SemanticMap> semantic;
-  std::optional<semroad::PointMap> points;
+  std::unique_ptr<semroad::LocalizationMap> map;
   if (point_map) {
     auto m = semroad::DecodePointMap(bytes.value(), map_path);
-    if (!m.ok()) {
-      std::cerr << "semroad: " << m.error().message << "\n";
-      return 1;
-    }
-    points = std::move(m.value());
+    if (!m.ok()) return fail(m.error().message);
+    map = semroad::MapForDataset(dataset.value(), m.value(), matcher);
   } else {
     auto m = semroad::DecodeSemanticMap(bytes.value(), map_path);
-    if (!m.ok()) {
-      std::cerr << "semroad: " << m.error().message << "\n";
-      return 1;
-    }
+    if (!m.ok()) return fail(m.error().message);
     semantic = std::move(m.value());
+    map = semroad::MapForDataset(dataset.value(), *semantic, matcher);
   }
-  const auto dataset = semroad::ReadDataset(dataset_dir);
-  if (!dataset.ok()) {
-    std::cerr << "semroad: " << dataset.error().message << "\n";
-    return 1;
+  const std::vector<semroad::MapObserver> observers = map->observers();  // the mapped roads
+  std::unique_ptr<semroad::Detector> d;
+  if (!recorded) {
+    d = point_map ? std::make_unique<semroad::PointFeatureDetector>()
+                  : MakeDetector(detector, dataset.value());
   }
-  std::unique_ptr<semroad::Detector> d = point_map
-                                             ? std::make_unique<semroad::PointFeatureDetector>()
-                                             : MakeDetector(detector, dataset.value());
-  std::cerr << "localizing " << dataset->dir << " on " << map_path << " with the "
-            << (point_map ? "point-feature" : detector) << " detector\n";
-  auto run =
-      point_map ? semroad::RunLocalization(dataset.value(), *points, d.get(), options, std::cerr)
-                : semroad::RunLocalization(dataset.value(), *semantic, d.get(), options, std::cerr);
-  if (!run.ok()) {
-    std::cerr << "semroad: " << run.error().message << "\n";
-    return 1;
-  }
+  progress << "localizing " << dataset->dir << " on " << map_path << " with the "
+           << (point_map ? "point-feature" : detector) << " detector\n";
+  auto run = recorded ? semroad::RunLocalization(dataset.value(), std::move(map), *recorded,
+                                                 options, progress)
+                      : semroad::RunLocalization(dataset.value(), std::move(map), d.get(),
+                                                 options, progress);
+  if (!run.ok()) return fail(run.error().message);
   std::optional<semroad::LocalizationErrors> errors;
   if (!dataset->ground_truth.empty()) {
-    auto e = semroad::EvaluateLocalization(dataset.value(), run.value());
-    if (!e.ok()) {
-      std::cerr << "semroad: " << e.error().message << "\n";
-      return 1;
-    }
+    auto e = semroad::EvaluateLocalization(dataset.value(), run.value(), &observers);
+    if (!e.ok()) return fail(e.error().message);
     errors = std::move(e.value());
     // A point map's corners have no counterpart in the world to judge them by.
     if (truth && semantic)
@@ -523,14 +541,12 @@ int LocalizeJob(const std::string& dataset_dir,
   }
   if (const auto s = semroad::WriteLocalizationReport(dataset.value(), run.value(),
                                                       errors ? &*errors : nullptr, out);
-      !s.ok()) {
-    std::cerr << "semroad: " << s.error().message << "\n";
-    return 1;
-  }
+      !s.ok())
+    return fail(s.error().message);
   const auto summary = semroad::ReadFile(out + "/summary.md");
-  if (summary.ok()) std::cout << summary.value();
-  std::printf("wrote %s/trajectory.tum, states.csv, stats.json, summary.md%s\n", out.c_str(),
-              errors ? ", timeline.png, errors.png" : "");
+  if (summary.ok()) summary_out << summary.value();
+  summary_out << "wrote " << out << "/trajectory.tum, states.csv, stats.json, summary.md"
+              << (errors ? ", timeline.png, errors.png" : "") << "\n";
   if (figures != nullptr) {
     figures->run = std::move(run.value());
     figures->errors = std::move(errors);
@@ -597,7 +613,7 @@ int PointMapJob(const std::string& dataset_dir,
                 const semroad::PointMapOptions& options,
                 const std::string& out,
                 std::vector<semroad::WrittenPointMap>* written,
-                double* distance_m) {
+                std::vector<semroad::MappingTrajectoryError>* trajectories) {
   const auto dataset = semroad::ReadDataset(dataset_dir);
   if (!dataset.ok()) {
     std::cerr << "semroad: " << dataset.error().message << "\n";
@@ -615,7 +631,7 @@ int PointMapJob(const std::string& dataset_dir,
     std::cerr << "semroad: " << build.error().message << "\n";
     return 1;
   }
-  auto maps = semroad::WritePointMaps(build.value(), keeps, out);
+  auto maps = semroad::WritePointMaps(dataset.value(), build.value(), keeps, out);
   if (!maps.ok()) {
     std::cerr << "semroad: " << maps.error().message << "\n";
     return 1;
@@ -625,7 +641,13 @@ int PointMapJob(const std::string& dataset_dir,
   std::printf("wrote %zu point maps, summary.md and report.json in %s\n", maps->size(),
               out.c_str());
   if (written != nullptr) *written = std::move(maps.value());
-  if (distance_m != nullptr) *distance_m = build->distance_m;
+  if (trajectories != nullptr) {
+    if (const auto row = TrajectoryRow("GNSS-inertial", dataset.value(), build->gnss_inertial);
+        row && !build->gnss_inertial.empty())
+      trajectories->push_back(*row);
+    if (const auto row = TrajectoryRow("conventional", dataset.value(), build->keyframe_states))
+      trajectories->push_back(*row);
+  }
   return 0;
 }
 
@@ -737,6 +759,47 @@ semroad::RunStages::Stage StageSince(const std::string& name,
           usage.ru_maxrss / 1024.0};  // kilobytes on Linux
 }
 
+// How much of a localization drive was tracked on the map, for the progress line.
+std::string TrackedLine(const semroad::LocalizationRun& run) {
+  size_t tracked = 0;
+  for (const semroad::LocalizedFrame& f : run.frames) tracked += semroad::IsTracking(f.state);
+  char line[96];
+  std::snprintf(line, sizeof(line), "%.1f %% of %zu frames tracked (%.0f s)",
+                run.frames.empty() ? 0.0 : 100.0 * tracked / run.frames.size(),
+                run.frames.size(), run.seconds);
+  return line;
+}
+
+// Runs `jobs` on `threads` threads, each job writing its log; prints each job's last line as it
+// ends ("[what k/n] ..."), and the whole log of one that fails. Returns the first failure's code.
+int RunJobs(const std::string& what,
+            const std::vector<std::function<int(std::ostream&)>>& jobs,
+            int threads) {
+  std::atomic<size_t> next{0};
+  std::mutex print;
+  size_t done = 0;
+  std::vector<int> codes(jobs.size(), 0);
+  const auto work = [&] {
+    for (size_t j = next++; j < jobs.size(); j = next++) {
+      std::ostringstream log;
+      codes[j] = jobs[j](log);
+      std::string text = log.str();
+      while (!text.empty() && text.back() == '\n') text.pop_back();
+      const std::lock_guard<std::mutex> lock(print);
+      ++done;
+      std::cerr << "[" << what << " " << done << "/" << jobs.size() << "] "
+                << (codes[j] != 0 ? text : text.substr(text.find_last_of("\r\n") + 1)) << "\n";
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (int c : codes)
+    if (c != 0) return c;
+  return 0;
+}
+
 // The rest of `semroad run` once the world and the datasets are written: the scenario's first
 // mapping drive mapped (OUT/map.smap, OUT/mapping/), its box objects alone (OUT/map_objects.smap)
 // and, on its trajectory, the conventional point maps over the set cover's K (OUT/pointmaps/);
@@ -746,6 +809,7 @@ semroad::RunStages::Stage StageSince(const std::string& name,
 int MapAndLocalize(const semroad::sim::Scenario& scenario,
                    const std::string& out,
                    const std::vector<int>& keeps,
+                   int threads,
                    semroad::RunStages stages) {
   const auto mapping =
       std::find_if(scenario.drives.begin(), scenario.drives.end(),
@@ -763,25 +827,9 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       c != 0)
     return c;
   stages.stages.push_back(StageSince("semantic map of " + mapping->name, stage_start));
-  stage_start = std::chrono::steady_clock::now();
-  std::vector<semroad::RunDriveEntry> drives;
-  int k = 0, n = 0;
-  for (const auto& d : scenario.drives) n += d.role == semroad::sim::DriveRole::kLocalization;
-  for (const auto& d : scenario.drives) {
-    if (d.role != semroad::sim::DriveRole::kLocalization) continue;
-    std::cerr << "[localize " << ++k << "/" << n << "] " << d.name << "\n";
-    LocalizeFigures figures;
-    if (int c = LocalizeJob(out + "/datasets/" + d.name, map_path, "image",
-                            semroad::LocalizationRunOptions{}, out + "/localization/" + d.name,
-                            out + "/world/ground_truth", &figures);
-        c != 0)
-      return c;
-    drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
-  }
-  stages.stages.push_back(StageSince("localization on the semantic map", stage_start));
-  std::vector<semroad::RunMapRow> other_maps;
   // The paper's ablation: the same map of box objects alone (no lane splines, no dash corners).
-  stage_start = std::chrono::steady_clock::now();
+  const std::string objects_path = out + "/map_objects.smap";
+  semroad::RunMapRow objects_row{semroad::RunMapRow::Kind::kSemanticObjects, 0, 0, 0, {}};
   {
     auto full = semroad::ReadSemanticMap(map_path);
     if (!full.ok()) {
@@ -789,61 +837,120 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       return 1;
     }
     const semroad::SemanticMap objects = semroad::BoxObjectsOnly(full.value());
-    const std::string objects_path = out + "/map_objects.smap";
     semroad::MapSizes sizes;
     if (const auto s = semroad::WriteSemanticMap(objects, objects_path, &sizes); !s.ok()) {
       std::cerr << "semroad: " << s.error().message << "\n";
       return 1;
     }
-    semroad::RunMapRow row{
-        semroad::RunMapRow::Kind::kSemanticObjects, 0, sizes.total, objects.landmarks.size(), {}};
-    for (const auto& d : scenario.drives) {
-      if (d.role != semroad::sim::DriveRole::kLocalization) continue;
-      std::cerr << "[localize on box objects only] " << d.name << "\n";
-      LocalizeFigures figures;
-      if (int c = LocalizeJob(
-              out + "/datasets/" + d.name, objects_path, "image", semroad::LocalizationRunOptions{},
-              out + "/localization_objects/" + d.name, out + "/world/ground_truth", &figures);
-          c != 0)
-        return c;
-      row.drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
-    }
-    other_maps.push_back(std::move(row));
+    objects_row.bytes = sizes.total;
+    objects_row.points = objects.landmarks.size();
   }
-  stages.stages.push_back(StageSince("localization on the box objects only", stage_start));
   stage_start = std::chrono::steady_clock::now();
   std::vector<semroad::WrittenPointMap> written;
   if (!keeps.empty()) {
     std::cerr << "[point maps] " << mapping->name << "\n";
     if (int c =
             PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum", keeps,
-                        semroad::PointMapOptions{}, out + "/pointmaps", &written, nullptr);
+                        semroad::PointMapOptions{}, out + "/pointmaps", &written,
+                        &map.trajectories);
         c != 0)
       return c;
     stages.stages.push_back(StageSince("point maps of " + mapping->name, stage_start));
   }
-  stage_start = std::chrono::steady_clock::now();
-  for (const semroad::WrittenPointMap& w : written) {
-    semroad::RunMapRow p{
-        semroad::RunMapRow::Kind::kConventional, w.keep_per_keyframe, w.sizes.total, w.points, {}};
-    const std::string name = std::filesystem::path(w.path).stem().string();
-    for (const auto& d : scenario.drives) {
-      if (d.role != semroad::sim::DriveRole::kLocalization) continue;
-      std::cerr << "[localize on " << name << "] " << d.name << "\n";
-      LocalizeFigures figures;
-      if (int c = LocalizeJob(out + "/datasets/" + d.name, w.path, "image",
-                              semroad::LocalizationRunOptions{},
-                              out + "/baseline/" + name + "/" + d.name, "", &figures);
-          c != 0)
-        return c;
-      p.drives.push_back({d.name, std::move(figures.run), std::move(figures.errors)});
-    }
-    other_maps.push_back(std::move(p));
+
+  // Each drive's frames detected once per kind of map (the image detector for the semantic
+  // maps, point features for the point maps), then every drive on every map, `threads` at a
+  // time: each run is alone in its thread, so what it finds does not depend on the others.
+  std::vector<std::string> drive_names;
+  for (const auto& d : scenario.drives)
+    if (d.role == semroad::sim::DriveRole::kLocalization) drive_names.push_back(d.name);
+  const size_t n_drives = drive_names.size();
+  std::vector<semroad::RecordedDetections> semantic_detections(n_drives);
+  std::vector<semroad::RecordedDetections> point_detections(keeps.empty() ? 0 : n_drives);
+  std::vector<std::function<int(std::ostream&)>> recordings;
+  for (size_t i = 0; i < n_drives; ++i) {
+    const std::string dir = out + "/datasets/" + drive_names[i];
+    const auto record = [dir](bool points, semroad::RecordedDetections* into) {
+      return [dir, points, into](std::ostream& log) {
+        const auto dataset = semroad::ReadDataset(dir);
+        if (!dataset.ok()) {
+          log << "semroad: " << dataset.error().message << "\n";
+          return 1;
+        }
+        const std::unique_ptr<semroad::Detector> detector =
+            points ? std::make_unique<semroad::PointFeatureDetector>()
+                   : MakeDetector("image", dataset.value());
+        auto r = semroad::RecordDetections(dataset.value(), detector.get(), log);
+        if (!r.ok()) {
+          log << "semroad: " << r.error().message << "\n";
+          return 1;
+        }
+        *into = std::move(r.value());
+        log << dataset->frames.size() << " frames of " << dir << " with the "
+            << (points ? "point-feature" : "image") << " detector";
+        return 0;
+      };
+    };
+    recordings.push_back(record(false, &semantic_detections[i]));
+    if (!keeps.empty()) recordings.push_back(record(true, &point_detections[i]));
   }
-  if (!keeps.empty())
-    stages.stages.push_back(StageSince("localization on the point maps", stage_start));
-  const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,
-                                   map.splines,   map.distance_m, map.errors};
+  stage_start = std::chrono::steady_clock::now();
+  if (int c = RunJobs("detect", recordings, threads); c != 0) return c;
+  stages.stages.push_back(StageSince("detection on the localization drives", stage_start));
+
+  struct MapToLocalize {
+    std::string path, name, reports;  // reports: DIR/<drive>/ per drive
+    bool points;
+    std::vector<semroad::RunDriveEntry> drives;
+  };
+  std::vector<MapToLocalize> maps;
+  maps.push_back({map_path, "map", out + "/localization", false, {}});
+  maps.push_back({objects_path, "map_objects", out + "/localization_objects", false, {}});
+  for (const semroad::WrittenPointMap& w : written) {
+    const std::string name = std::filesystem::path(w.path).stem().string();
+    maps.push_back({w.path, name, out + "/baseline/" + name, true, {}});
+  }
+  std::vector<std::function<int(std::ostream&)>> runs;
+  for (MapToLocalize& m : maps) {
+    m.drives.resize(n_drives);
+    for (size_t i = 0; i < n_drives; ++i) {
+      const semroad::RecordedDetections* detections =
+          m.points ? &point_detections[i] : &semantic_detections[i];
+      const std::string dataset = out + "/datasets/" + drive_names[i];
+      const std::string report = m.reports + "/" + drive_names[i];
+      const std::string truth = m.points ? "" : out + "/world/ground_truth";
+      semroad::RunDriveEntry* entry = &m.drives[i];
+      entry->drive = drive_names[i];
+      runs.push_back([=, &m](std::ostream& log) {
+        LocalizeFigures figures;
+        if (int c = LocalizeJob(dataset, m.path, "image", semroad::LocalizationRunOptions{},
+                                report, truth, &figures, detections, &log);
+            c != 0)
+          return c;
+        entry->run = std::move(figures.run);
+        entry->errors = std::move(figures.errors);
+        log << entry->drive << " on " << m.name << ": " << TrackedLine(entry->run);
+        return 0;
+      });
+    }
+  }
+  stage_start = std::chrono::steady_clock::now();
+  if (int c = RunJobs("localize", runs, threads); c != 0) return c;
+  stages.stages.push_back(StageSince("localization: " + std::to_string(n_drives) +
+                                         " drives on " + std::to_string(maps.size()) + " maps, " +
+                                         std::to_string(threads) + " at a time",
+                                     stage_start));
+  std::vector<semroad::RunDriveEntry> drives = std::move(maps[0].drives);
+  std::vector<semroad::RunMapRow> other_maps;
+  objects_row.drives = std::move(maps[1].drives);
+  other_maps.push_back(std::move(objects_row));
+  for (size_t j = 0; j < written.size(); ++j) {
+    const semroad::WrittenPointMap& w = written[j];
+    other_maps.push_back({semroad::RunMapRow::Kind::kConventional, w.keep_per_keyframe,
+                          w.sizes.total, w.points, std::move(maps[2 + j].drives)});
+  }
+  const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,  map.splines,
+                                   map.distance_m, map.errors,    map.trajectories};
   if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, other_maps, stages, out);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
@@ -887,6 +994,11 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
     if (!k) return 2;
     keeps = *k;
   }
+  const auto threads = NumberOption(a.options, "threads", 2);
+  if (!threads || *threads < 1 || *threads != std::floor(*threads) || *threads > 64) {
+    if (threads) std::cerr << "semroad: --threads: expected a whole number from 1 to 64\n";
+    return 2;
+  }
   // The bounds are read first: a bad file is named before an hour of work, not after.
   std::optional<std::vector<semroad::Bound>> bounds;
   if (a.options.count("expect")) {
@@ -903,10 +1015,14 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
     return 1;
   }
   // What the datasets were simulated from: written last, so only a whole simulation has it.
-  std::string inputs = "scenario file " + a.path + "\n" + scenario_text.value();
+  // The files by name and content, not path: the same scenario reached another way is reused.
+  const auto name_of = [](const std::string& path) {
+    return std::filesystem::path(path).filename().string();
+  };
+  std::string inputs = "scenario file " + name_of(a.path) + "\n" + scenario_text.value();
   for (const std::string& shared : a.scenario.shared_from) {
     const auto text = semroad::ReadFile(shared);
-    inputs += "\nsections from " + shared + "\n" + (text.ok() ? text.value() : "");
+    inputs += "\nsections from " + name_of(shared) + "\n" + (text.ok() ? text.value() : "");
   }
   inputs += "\noptions";
   for (const auto& [key, value] : a.options)
@@ -938,7 +1054,7 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
     stages.stages.push_back(StageSince("world and datasets", start));
   }
   std::tie(stages.dataset_bytes, stages.frame_bytes) = DatasetBytes(a.out + "/datasets");
-  if (int c = MapAndLocalize(a.scenario, a.out, keeps, stages); c != 0) return c;
+  if (int c = MapAndLocalize(a.scenario, a.out, keeps, static_cast<int>(*threads), stages); c != 0) return c;
   if (keep == "no") {
     // The datasets without their frames are no longer what a rerun could reuse.
     std::filesystem::remove(inputs_path);
@@ -991,10 +1107,10 @@ int main(int argc, char** argv) {
               ? command == "run"
                     ? ReadScenarioArgs(argc, argv,
                                        {"drives", "max-seconds", "frames", "keep-frames",
-                                        "point-maps", "expect"},
+                                        "point-maps", "expect", "threads"},
                                        "DIR [--drives A,B] [--max-seconds S] [--frames png|none] "
                                        "[--keep-frames yes|no] [--point-maps K,...|none] "
-                                       "[--expect BOUNDS.yaml]",
+                                       "[--expect BOUNDS.yaml] [--threads N]",
                                        &code)
                     : ReadScenarioArgs(argc, argv, {"drives", "max-seconds", "frames"},
                                        "DIR [--drives A,B] [--max-seconds S] [--frames png|none]",

@@ -30,6 +30,22 @@ std::optional<SE3> TruthPoseAt(const std::vector<GroundTruthState>& truth, int64
                      static_cast<double>(t - a.t_ns) / static_cast<double>(it->t_ns - a.t_ns));
 }
 
+// The horizontal direction a camera looks in.
+Eigen::Vector2d Heading(const Eigen::Matrix3d& R_world_cam) {
+  return R_world_cam.col(2).head<2>().normalized();
+}
+
+bool OnMapAt(const MapObserver& o, const SE3& T_world_cam, const OnMapOptions& options) {
+  if ((o.p_world_cam - T_world_cam.translation()).head<2>().norm() > options.radius_m)
+    return false;
+  const double angle = o.rotvec_world_cam.norm();
+  const Eigen::Matrix3d R_observer =
+      angle > 0 ? Eigen::AngleAxisd(angle, o.rotvec_world_cam / angle).toRotationMatrix()
+                : Eigen::Matrix3d::Identity();
+  return Heading(R_observer).dot(Heading(T_world_cam.linear())) >=
+         std::cos(options.max_heading_deg * M_PI / 180.0);
+}
+
 double Seconds(const LocalizationRun& run, int64_t t) {
   return SecondsFromNs(t - run.frames.front().t_ns);
 }
@@ -179,12 +195,16 @@ ErrorStats RmseOf(const std::vector<double>& errors) {
 }
 
 Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
-                                                const LocalizationRun& run) {
+                                                const LocalizationRun& run,
+                                                const std::vector<MapObserver>* observers,
+                                                const OnMapOptions& on_map) {
   if (dataset.ground_truth.empty())
     return Error{dataset.dir + ": no ground truth (mav0/state_groundtruth_estimate0) to judge by"};
   LocalizationErrors out;
+  const SE3 T_imu_cam =
+      Inverse(dataset.imu_calibration.T_body_imu) * dataset.camera_calibration.T_body_cam;
   std::array<std::vector<double>, kNumLocalizerStates> by_state;
-  std::vector<double> after;
+  std::vector<double> after, after_on_map;
   bool locked = false, in_false_lock = false;
   for (const LocalizedFrame& f : run.frames) {
     double e = std::nan("");
@@ -193,6 +213,13 @@ Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
         e = (f.T_world_imu.translation() - truth->translation()).norm();
     }
     out.error_m.push_back(e);
+    if (observers != nullptr) {
+      const std::optional<SE3> truth = TruthPoseAt(dataset.ground_truth, f.t_ns);
+      out.on_map.push_back(truth && std::any_of(observers->begin(), observers->end(),
+                                                [&](const MapObserver& o) {
+                                                  return OnMapAt(o, *truth * T_imu_cam, on_map);
+                                                }));
+    }
     by_state[static_cast<int>(f.state)].push_back(e);
     const bool tight = f.state == LocalizerState::kTightTracking;
     if (tight && !locked) {
@@ -200,6 +227,7 @@ Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
       if (run.first_fix_ns >= 0) out.first_tight_s = SecondsFromNs(f.t_ns - run.first_fix_ns);
     }
     if (locked) after.push_back(e);
+    if (locked && !out.on_map.empty() && out.on_map.back()) after_on_map.push_back(e);
     const bool false_lock = tight && std::isfinite(e) && e > out.false_lock_m;
     out.false_lock_frames += false_lock;
     out.false_locks += false_lock && !in_false_lock;
@@ -211,6 +239,7 @@ Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
   }
   out.all = RmseOf(out.error_m);
   out.after_lock = RmseOf(after);
+  out.after_lock_on_map = RmseOf(after_on_map);
   return out;
 }
 

@@ -35,7 +35,11 @@ struct LocalizationErrors {
   std::array<ErrorStats, kNumLocalizerStates> by_state;
   ErrorStats all;                              // every frame with a pose
   ErrorStats after_lock;                       // from the first tight lock to the end
+  ErrorStats after_lock_on_map;                // of those, the frames on_map (with it)
   double first_tight_s = std::nan("");         // after the first GPS fix
+  // Per frame, whether the car drives where the mapping drive did: the true camera within
+  // `OnMapOptions` of one of the map's observers (empty when the map was not given).
+  std::vector<char> on_map;
   double false_lock_m = 1.0;                   // tight tracking this far off is a false lock
   int false_lock_frames = 0, false_locks = 0;  // frames, and runs of them
   // With the world's truth (JudgeAssociations), per state, the map point associations judged
@@ -48,8 +52,19 @@ struct LocalizationErrors {
   std::optional<std::array<Associations, kNumLocalizerStates>> associations;
 };
 
-/// Fails when the dataset has no ground truth.
-Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset, const LocalizationRun& run);
+/// Where the mapping drive drove: within `radius_m` of an observer, horizontally (the road's
+/// width about the mapped lane), heading within `max_heading_deg` of its (the same way).
+struct OnMapOptions {
+  double radius_m = 10.0;
+  double max_heading_deg = 45.0;
+};
+
+/// Fails when the dataset has no ground truth. With the map's observers (in the dataset's
+/// frame), marks the frames on the mapped roads (LocalizationErrors::on_map).
+Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
+                                                const LocalizationRun& run,
+                                                const std::vector<MapObserver>* observers = nullptr,
+                                                const OnMapOptions& on_map = {});
 
 /// Judges every map point association of the run against the world: right when, from the true
 /// camera pose, the landmark's true point (the world's keypoint of its class and index nearest

@@ -31,14 +31,28 @@ double Share(const LocalizationRun& run, LocalizerState s) {
 }
 
 // The share of the frames after the first fix that the localizer spent tracking the map.
-double TrackingShareAfterFix(const LocalizationRun& run) {
-  int after = 0, tracking = 0;
-  for (const LocalizedFrame& f : run.frames) {
-    if (run.first_fix_ns < 0 || f.t_ns < run.first_fix_ns) continue;
-    ++after;
+// The share of the drive's frames after its first GPS fix that tracked the map, counting only
+// those on the mapped roads where the evaluation knows them; none without such frames.
+std::optional<double> TrackingShare(const RunDriveEntry& drive) {
+  const LocalizationRun& run = drive.run;
+  const std::vector<char>* on_map =
+      drive.errors && drive.errors->on_map.size() == run.frames.size() ? &drive.errors->on_map
+                                                                         : nullptr;
+  int counted = 0, tracking = 0;
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    const LocalizedFrame& f = run.frames[i];
+    if (run.first_fix_ns < 0 || f.t_ns < run.first_fix_ns || (on_map && !(*on_map)[i])) continue;
+    ++counted;
     tracking += IsTracking(f.state);
   }
-  return after > 0 ? static_cast<double>(tracking) / after : 0.0;
+  if (counted == 0) return std::nullopt;
+  return static_cast<double>(tracking) / counted;
+}
+
+// Table II's error of a drive: from the first tight lock, on the mapped roads where known.
+const ErrorStats& TableError(const RunDriveEntry& drive) {
+  const LocalizationErrors& e = *drive.errors;
+  return e.on_map.empty() ? e.after_lock : e.after_lock_on_map;
 }
 
 // Table IV: what a frame of tight tracking associated, per kind, on average.
@@ -121,7 +135,7 @@ cv::Mat DrawPareto(const std::vector<ParetoPoint>& maps, const std::vector<std::
         cv::drawMarker(image, {x + 4 * static_cast<int>(d), failed_y}, p.colour,
                        cv::MARKER_TILTED_CROSS, 10, 2);
       } else {
-        cv::drawMarker(image, {x, y_of(drive.errors->after_lock.rmse_m)}, p.colour,
+        cv::drawMarker(image, {x, y_of(TableError(drive).rmse_m)}, p.colour,
                        kDriveMarkers[marker], 10, 2);
       }
     }
@@ -145,10 +159,10 @@ cv::Mat DrawPareto(const std::vector<ParetoPoint>& maps, const std::vector<std::
 }  // namespace
 
 bool LocalizationFailed(const RunDriveEntry& drive) {
-  if (!drive.errors) return false;
-  const LocalizationErrors& e = *drive.errors;
-  return TrackingShareAfterFix(drive.run) < 0.8 || !std::isfinite(e.after_lock.rmse_m) ||
-         e.after_lock.rmse_m > 5.0;
+  const std::optional<double> share = TrackingShare(drive);
+  if (!drive.errors || !share) return false;  // nothing to judge, or never on the map
+  const double rmse = TableError(drive).rmse_m;
+  return *share < 0.8 || !std::isfinite(rmse) || rmse > 5.0;
 }
 
 Status WriteRunReport(const std::string& scenario,
@@ -234,16 +248,18 @@ Status WriteRunReport(const std::string& scenario,
   // Table II: every map's size and its RMSE per drive, "failed" by LocalizationFailed.
   const auto table_cell = [](const RunDriveEntry& d) {
     if (!d.errors) return std::string("-");
-    return LocalizationFailed(d)
-               ? "failed (" + Cell("%.0f %%", 100.0 * TrackingShareAfterFix(d.run)) + " tracked)"
-               : Cell("%.3f m", d.errors->after_lock.rmse_m);
+    const std::optional<double> share = TrackingShare(d);
+    if (!share) return std::string("off the map");
+    return LocalizationFailed(d) ? "failed (" + Cell("%.0f %%", 100.0 * *share) + " tracked)"
+                                 : Cell("%.3f m", TableError(d).rmse_m);
   };
   const auto table_json = [](const RunDriveEntry& d) {
+    const std::optional<double> share = TrackingShare(d);
     nlohmann::json j = {{"drive", d.drive},
-                        {"tracking_share_after_fix", TrackingShareAfterFix(d.run)},
+                        {"tracking_share", share ? nlohmann::json(*share) : nlohmann::json()},
                         {"failed", LocalizationFailed(d)}};
     if (d.errors) {
-      j["rmse_after_lock_m"] = Number(d.errors->after_lock.rmse_m);
+      j["rmse_m"] = Number(TableError(d).rmse_m);
       j["first_tight_lock_s"] = Number(d.errors->first_tight_s);
       j["false_locks"] = d.errors->false_locks;
     }
@@ -286,9 +302,12 @@ Status WriteRunReport(const std::string& scenario,
     results["table_ii"].push_back(row);
   }
   table +=
-      "\n\nRMSE from the first tight lock. Failed: tracking the map for less than 80 % of the "
-      "drive after its first GPS fix, no tight lock, or more than 5 m RMSE. Box objects only: "
-      "the semantic map without its lane splines and dash corners (the paper's ablation; "
+      "\n\nOn the map: where the mapping drive drove (the true camera within 10 m of a map "
+      "observer, heading within 45 deg of its). RMSE from the first tight lock, of the frames on "
+      "the map. Failed: tracking the map for less than 80 % of the frames on it after the "
+      "drive's first GPS fix, no tight lock, or more than 5 m RMSE; off the map: no frame on it. "
+      "Box objects only: the semantic map without its lane splines and dash corners (the "
+      "paper's ablation; "
       "map_objects.smap, localization_objects/<drive>/). The conventional maps: about 500 GFTT "
       "corners a keyframe with BRISK descriptors (the paper's FREAK is not in "
       "Debian's OpenCV) projected to 10 floats, sparsified by set cover to K points a keyframe; "
@@ -348,6 +367,25 @@ Status WriteRunReport(const std::string& scenario,
     }
     if (Status s = WritePng(DrawPareto(pareto, names), dir + "/pareto.png"); !s.ok()) return s;
     md += table + "\n![map size against RMSE, every map and drive](pareto.png)\n";
+  }
+  // Table V: the mappings' keyframe trajectories against ground truth.
+  if (!map.trajectories.empty()) {
+    md +=
+        "\n## Table V: mapping trajectory against ground truth\n\n| mapping | RMSE | max | "
+        "keyframes |\n|---|---|---|---|\n";
+    for (const MappingTrajectoryError& t : map.trajectories) {
+      md += "| " + t.mapping + " | " + Cell("%.4f m", t.rmse_m) + " | " +
+               Cell("%.4f m", t.max_m) + " | " + std::to_string(t.keyframes) + " |\n";
+      results["table_v"].push_back({{"mapping", t.mapping},
+                                    {"rmse_m", t.rmse_m},
+                                    {"max_m", t.max_m},
+                                    {"keyframes", t.keyframes}});
+    }
+    md +=
+        "\nThe IMU's position at each keyframe of the mapping drive, no alignment. GNSS-inertial: "
+        "the fixes and the IMU alone; conventional: those poses adjusted with the point map's "
+        "corners (the semantic mapping's back end, classical points alone), the poses the point "
+        "maps are built on; semantic: the semantic map's.\n";
   }
   if (!stages.stages.empty()) {
     md += "\n## Stages\n\n| stage | wall time | peak memory so far |\n|---|---|---|\n";

@@ -13,11 +13,19 @@
 
 namespace semroad {
 
+/// A mapping's keyframe trajectory against ground truth (the paper's Table V).
+struct MappingTrajectoryError {
+  std::string mapping;  // "semantic", "conventional", "GNSS-inertial"
+  double rmse_m = 0.0, max_m = 0.0;
+  int keyframes = 0;
+};
+
 struct RunMapEntry {
   std::string drive;
   size_t bytes = 0, landmarks = 0, splines = 0;
   double distance_m = 0.0;
   std::optional<MapErrors> errors;  // against the world's ground truth
+  std::vector<MappingTrajectoryError> trajectories;  // Table V, where known
 };
 
 struct RunDriveEntry {
@@ -52,8 +60,9 @@ struct RunStages {
 };
 
 /// Localization fails on a drive (Table II's "failed") when the localizer tracks the map for less
-/// than 80 % of the drive after its first GPS fix, never locks tight, or is off by more than 5 m
-/// RMSE from its first tight lock.
+/// than 80 % of the drive's frames on the mapped roads (LocalizationErrors::on_map, where known)
+/// after its first GPS fix, never locks tight, or is off by more than 5 m RMSE from its first
+/// tight lock. A drive never on the map does not fail (Table II: "off the map").
 bool LocalizationFailed(const RunDriveEntry& drive);
 
 /// Writes DIR/report.md, DIR/results.json (the same from run to run) and DIR/timing.json (wall

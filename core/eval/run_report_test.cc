@@ -31,7 +31,7 @@ TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
   unjudged.drive = "unjudged";
   unjudged.errors->associations.reset();
   const std::string dir = ::testing::TempDir() + "/semroad_run_report_" + std::to_string(getpid());
-  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {judged, unjudged},
+  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {judged, unjudged},
                              {}, {}, dir)
                   .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
@@ -69,7 +69,7 @@ TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
   EXPECT_TRUE(LocalizationFailed(searching));
   const std::string dir = ::testing::TempDir() + "/semroad_table_ii_" + std::to_string(getpid());
   const RunMapRow points{RunMapRow::Kind::kConventional, 25, 5000, 400, {searching}};
-  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {tracked},
+  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {tracked},
                              {points}, {}, dir)
                   .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
@@ -81,6 +81,46 @@ TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
   ASSERT_EQ(results["table_ii"].size(), 2u);
   EXPECT_DOUBLE_EQ(results["table_ii"][1]["size_ratio"].get<double>(), 5.0);
   EXPECT_TRUE(results["table_ii"][1]["drives"][0]["failed"].get<bool>());
+  std::filesystem::remove_all(dir);
+}
+
+// A drive that leaves the mapped roads is judged on the frames on them: searching off the map is
+// no failure, and a drive never on it is "off the map".
+TEST(RunReportTest, OnlyFramesOnTheMappedRoadsCount) {
+  RunDriveEntry d{"loc", {}, LocalizationErrors{}};
+  d.run.first_fix_ns = 0;
+  for (int k = 0; k < 10; ++k) {
+    LocalizedFrame f;
+    f.t_ns = 100000000LL * k;
+    // Tight on the map for 6 frames, then 4 frames off it searching.
+    f.state = k < 6 ? LocalizerState::kTightTracking : LocalizerState::kLocalSearch;
+    d.run.frames.push_back(f);
+    d.run.perception_s.push_back(0.01);
+    d.errors->on_map.push_back(k < 6);
+  }
+  d.errors->after_lock.rmse_m = 3.0;  // GPS-inertial off the map
+  d.errors->after_lock_on_map.rmse_m = 0.05;
+  EXPECT_FALSE(LocalizationFailed(d));  // 100 % of the frames on the map; 60 % of them all
+  d.errors->on_map.assign(10, 1);
+  EXPECT_TRUE(LocalizationFailed(d));
+  d.errors->on_map.assign(10, 0);
+  EXPECT_FALSE(LocalizationFailed(d));
+  const std::string dir = ::testing::TempDir() + "/semroad_off_map_" + std::to_string(getpid());
+  const RunMapRow points{RunMapRow::Kind::kConventional, 25, 5000, 400, {d}};
+  ASSERT_TRUE(
+      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {d}, {points}, {}, dir)
+          .ok());
+  const std::string md = ReadFile(dir + "/report.md").value();
+  EXPECT_NE(md.find("| semantic (full) | 1.0 KB | 1.0 | off the map |"), std::string::npos) << md;
+  const nlohmann::json results = nlohmann::json::parse(ReadFile(dir + "/results.json").value());
+  EXPECT_TRUE(results["table_ii"][0]["drives"][0]["tracking_share"].is_null());
+  for (int k = 0; k < 10; ++k) d.errors->on_map[k] = k < 6;
+  ASSERT_TRUE(
+      WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {d}, {points}, {}, dir)
+          .ok());
+  // Table II's RMSE is the one on the map, whatever the GPS-inertial pose did off it.
+  EXPECT_NE(ReadFile(dir + "/report.md").value().find("| semantic (full) | 1.0 KB | 1.0 | 0.050 m |"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
@@ -104,7 +144,7 @@ TEST(RunReportTest, ResultsDoNotDependOnWallTimes) {
     RunStages stages;
     stages.stages.push_back({"map", run == 0 ? 10.0 : 30.0, 100.0});
     ASSERT_TRUE(
-        WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}}, {d}, {}, stages, dir)
+        WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {d}, {}, stages, dir)
             .ok());
     results[run] = ReadFile(dir + "/results.json").value();
     timing[run] = ReadFile(dir + "/timing.json").value();

@@ -1,6 +1,7 @@
 #include "core/localization/localization_run.h"
 
 #include <chrono>
+#include <functional>
 #include <future>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,11 +18,42 @@ bool SameOrigin(const GeodeticPosition& a, const GeodeticPosition& b) {
          a.altitude_m == b.altitude_m;
 }
 
+// The matcher of `map`, converted to the dataset's ENU frame when their origins differ.
+template <typename Matcher, typename Map>
+std::unique_ptr<LocalizationMap> InFrameOf(const Dataset& dataset,
+                                           const Map& map,
+                                           Map (*convert)(const Map&, const GeodeticPosition&),
+                                           const MatcherOptions& options) {
+  return std::make_unique<Matcher>(
+      SameOrigin(map.origin, dataset.origin) ? map : convert(map, dataset.origin),
+      dataset.camera_calibration.camera, options);
+}
+
+struct Detected {
+  Result<FrameDetections> detections;
+  double seconds = 0.0;
+};
+
+Detected DetectFrame(const Dataset& dataset, size_t i, Detector* detector) {
+  const auto begin = std::chrono::steady_clock::now();
+  const std::string path = dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
+  cv::Mat image;
+  if (detector->NeedsImage()) {
+    image = cv::imread(path, cv::IMREAD_COLOR);
+    if (image.empty()) return {Error{path + ": cannot read the frame"}, 0.0};
+  }
+  Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, image);
+  return {std::move(d),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()};
+}
+
+// `detect(i)` gives frame i's detections; it is called in order of i.
 Result<LocalizationRun> Run(const Dataset& dataset,
                             std::unique_ptr<LocalizationMap> map,
-                            Detector* detector,
+                            const std::function<Detected(size_t)>& detect,
                             const LocalizationRunOptions& options,
                             std::ostream& progress) {
+  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
   const auto start = std::chrono::steady_clock::now();
   LocalizationRun run;
   run.map_landmarks = map->landmark_count();
@@ -34,22 +66,6 @@ Result<LocalizationRun> Run(const Dataset& dataset,
   const int64_t t0 = dataset.frames.front().t_ns;
   run.drive_seconds = SecondsFromNs(dataset.frames.back().t_ns - t0);
 
-  struct Detected {
-    Result<FrameDetections> detections;
-    double seconds = 0.0;
-  };
-  const auto detect = [&](size_t i) -> Detected {
-    const auto begin = std::chrono::steady_clock::now();
-    const std::string path = dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
-    cv::Mat image;
-    if (detector->NeedsImage()) {
-      image = cv::imread(path, cv::IMREAD_COLOR);
-      if (image.empty()) return {Error{path + ": cannot read the frame"}, 0.0};
-    }
-    Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, image);
-    return {std::move(d),
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()};
-  };
   // The next frame is detected while this one is localized: the detector still sees the frames
   // one at a time and in order.
   std::future<Detected> next = std::async(std::launch::async, detect, 0);
@@ -84,31 +100,76 @@ Result<LocalizationRun> Run(const Dataset& dataset,
 
 }  // namespace
 
-Result<LocalizationRun> RunLocalization(const Dataset& dataset,
-                                        const SemanticMap& map,
-                                        Detector* detector,
-                                        const LocalizationRunOptions& options,
-                                        std::ostream& progress) {
-  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
-  return Run(dataset,
-             std::make_unique<MapMatcher>(
-                 SameOrigin(map.origin, dataset.origin) ? map : MapInFrameOf(map, dataset.origin),
-                 dataset.camera_calibration.camera, options.localizer.matcher),
-             detector, options, progress);
+Result<RecordedDetections> RecordDetections(const Dataset& dataset,
+                                            Detector* detector,
+                                            std::ostream& progress) {
+  RecordedDetections out;
+  // The next frame is read while this one is detected.
+  std::future<cv::Mat> next;
+  const auto read = [&](size_t i) {
+    return cv::imread(dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename,
+                      cv::IMREAD_COLOR);
+  };
+  const bool images = detector->NeedsImage();
+  if (images && !dataset.frames.empty()) next = std::async(std::launch::async, read, 0);
+  for (size_t i = 0; i < dataset.frames.size(); ++i) {
+    cv::Mat image;
+    if (images) {
+      image = next.get();
+      if (i + 1 < dataset.frames.size()) next = std::async(std::launch::async, read, i + 1);
+      if (image.empty())
+        return Error{dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename +
+                     ": cannot read the frame"};
+    }
+    const auto begin = std::chrono::steady_clock::now();
+    Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, image);
+    if (!d.ok()) return d.error();
+    out.seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+    out.frames.push_back(std::move(d).value());
+    if ((i + 1) % 100 == 0 || i + 1 == dataset.frames.size())
+      progress << "\r  detecting " << i + 1 << "/" << dataset.frames.size() << " frames"
+               << std::flush;
+  }
+  progress << "\n";
+  return out;
+}
+
+std::unique_ptr<LocalizationMap> MapForDataset(const Dataset& dataset,
+                                               const SemanticMap& map,
+                                               const MatcherOptions& options) {
+  return InFrameOf<MapMatcher>(dataset, map, MapInFrameOf, options);
+}
+
+std::unique_ptr<LocalizationMap> MapForDataset(const Dataset& dataset,
+                                               const PointMap& map,
+                                               const MatcherOptions& options) {
+  return InFrameOf<PointMapMatcher>(dataset, map, PointMapInFrameOf, options);
 }
 
 Result<LocalizationRun> RunLocalization(const Dataset& dataset,
-                                        const PointMap& map,
+                                        std::unique_ptr<LocalizationMap> map,
                                         Detector* detector,
                                         const LocalizationRunOptions& options,
                                         std::ostream& progress) {
-  if (dataset.frames.empty()) return Error{dataset.dir + ": the dataset has no camera frames"};
   return Run(
-      dataset,
-      std::make_unique<PointMapMatcher>(
-          SameOrigin(map.origin, dataset.origin) ? map : PointMapInFrameOf(map, dataset.origin),
-          dataset.camera_calibration.camera, options.localizer.matcher),
-      detector, options, progress);
+      dataset, std::move(map), [&](size_t i) { return DetectFrame(dataset, i, detector); },
+      options, progress);
+}
+
+Result<LocalizationRun> RunLocalization(const Dataset& dataset,
+                                        std::unique_ptr<LocalizationMap> map,
+                                        const RecordedDetections& detections,
+                                        const LocalizationRunOptions& options,
+                                        std::ostream& progress) {
+  if (detections.frames.size() != dataset.frames.size())
+    return Error{dataset.dir + ": " + std::to_string(detections.frames.size()) +
+                 " recorded detections for " + std::to_string(dataset.frames.size()) +
+                 " frames"};
+  return Run(
+      dataset, std::move(map),
+      [&](size_t i) { return Detected{detections.frames[i], detections.seconds[i]}; }, options,
+      progress);
 }
 
 }  // namespace semroad

@@ -4,6 +4,7 @@
 // the localizer, as a car would feed them. It returns what the localizer reported; judging it
 // against ground truth is core/eval/localization_eval.h's.
 
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "core/common/result.h"
 #include "core/io/dataset.h"
+#include "core/localization/localization_map.h"
 #include "core/localization/localizer.h"
 #include "core/map/semantic_map.h"
 #include "core/perception/detector.h"
@@ -33,17 +35,36 @@ struct LocalizationRun {
   int map_landmarks = 0, map_splines = 0, map_observers = 0;
 };
 
-/// Runs the localizer over the dataset on `map` (converted to the dataset's ENU frame when
-/// their origins differ). Fails on a dataset without frames, or when the IMU does not cover one.
+/// A drive's detections, made once and replayed into the localizer on several maps: a
+/// detector sees the frames one at a time and in order, whichever map they go to.
+struct RecordedDetections {
+  std::vector<FrameDetections> frames;  // one per camera frame of the dataset
+  std::vector<double> seconds;          // the detector's wall time of each
+};
+Result<RecordedDetections> RecordDetections(const Dataset& dataset,
+                                            Detector* detector,
+                                            std::ostream& progress);
+
+/// The localizer's view of a map, converted to the dataset's ENU frame when their origins
+/// differ. A point map needs point features (PointFeatureDetector).
+std::unique_ptr<LocalizationMap> MapForDataset(const Dataset& dataset,
+                                               const SemanticMap& map,
+                                               const MatcherOptions& options);
+std::unique_ptr<LocalizationMap> MapForDataset(const Dataset& dataset,
+                                               const PointMap& map,
+                                               const MatcherOptions& options);
+
+/// Runs the localizer over the dataset on `map`, detecting each frame as it comes. Fails on a
+/// dataset without frames, or when the IMU does not cover one.
 Result<LocalizationRun> RunLocalization(const Dataset& dataset,
-                                        const SemanticMap& map,
+                                        std::unique_ptr<LocalizationMap> map,
                                         Detector* detector,
                                         const LocalizationRunOptions& options,
                                         std::ostream& progress);
-/// On a conventional point map: `detector` must report point features (PointFeatureDetector).
+/// The same on detections recorded from the dataset (their wall time counted as perception).
 Result<LocalizationRun> RunLocalization(const Dataset& dataset,
-                                        const PointMap& map,
-                                        Detector* detector,
+                                        std::unique_ptr<LocalizationMap> map,
+                                        const RecordedDetections& detections,
                                         const LocalizationRunOptions& options,
                                         std::ostream& progress);
 

@@ -357,6 +357,8 @@ struct ErrorStats {
 // The keyframe trajectory (of the IMU) against the truth: over the drive, where RTK was float
 // and where it was not, and the worst mean over `window_s` (of ten keyframes at least: a car
 // waiting at a light takes none).
+}  // namespace
+
 nlohmann::json TrajectoryErrors(const Dataset& dataset,
                                 const std::vector<KeyframeState>& keyframes,
                                 double window_s) {
@@ -389,7 +391,6 @@ nlohmann::json TrajectoryErrors(const Dataset& dataset,
   return j;
 }
 
-}  // namespace
 
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,

@@ -6,6 +6,7 @@
 // adjust again.
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -112,6 +113,13 @@ std::vector<MapObserver> SelectObservers(const std::vector<KeyframeState>& keyfr
 SemanticMap BuildSemanticMap(const Dataset& dataset,
                              const MappingResult& result,
                              double observer_spacing_m);
+
+/// The keyframes' IMU positions against the dataset's ground truth at their times: rmse_m,
+/// max_m, keyframes, the same within and outside RTK float fixes, and the worst mean error over
+/// `window_s`; null without ground truth.
+nlohmann::json TrajectoryErrors(const Dataset& dataset,
+                                const std::vector<KeyframeState>& keyframes,
+                                double window_s = 10.0);
 
 /// Writes the report folder: trajectory.tum (keyframe camera poses, world ENU), landmarks.csv,
 /// report.json and summary.md; with ground truth in the dataset, the trajectory's errors

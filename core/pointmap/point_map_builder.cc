@@ -41,6 +41,8 @@ std::string PointMapOptions::Check() const {
   if (min_observations < 2) return "min_observations: expected >= 2";
   if (!(observer_spacing_m > 0.0)) return "observer_spacing_m: expected > 0";
   if (threads < 1) return "threads: expected >= 1";
+  if (const std::string b = bundle.Check(); !b.empty()) return "bundle: " + b;
+  if (!bundle.classical_points) return "bundle: classical_points must be on";
   return "";
 }
 
@@ -92,12 +94,26 @@ Result<std::vector<KeyframeState>> ReadKeyframeTrajectory(const std::string& pat
 }
 
 Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
-                                    const std::vector<KeyframeState>& keyframes,
+                                    const std::vector<KeyframeState>& mapping_keyframes,
                                     const PointMapOptions& options,
                                     std::ostream& progress) {
   SEMROAD_CHECK(options.Check().empty()) << options.Check();
   const auto start = std::chrono::steady_clock::now();
   PointMapBuild build;
+  std::vector<KeyframeState> keyframes = mapping_keyframes;
+  if (options.adjust) {
+    std::vector<int64_t> times;
+    for (const KeyframeState& k : mapping_keyframes) times.push_back(k.t_ns);
+    Result<std::vector<KeyframeState>> states =
+        InitialStatesFromGnss(dataset, times, options.gnss_inertial);
+    if (!states.ok()) return states.error();
+    if (Result<GnssInertialSummary> gi =
+            RefineGnssInertial(dataset, options.gnss_inertial, &states.value());
+        !gi.ok())
+      return gi.error();
+    keyframes = build.gnss_inertial = std::move(states.value());
+    build.stage_seconds.emplace_back("GNSS-inertial trajectory", Since(start));
+  }
   build.keyframes = static_cast<int>(keyframes.size());
   for (size_t k = 1; k < keyframes.size(); ++k)
     build.distance_m += (keyframes[k].p_world_cam - keyframes[k - 1].p_world_cam).norm();
@@ -175,6 +191,23 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
   for (const CornerTrack& t : tracks) landmarks.push_back(t.landmark);
   TriangulateLandmarks(keyframes, camera, options.triangulation, &landmarks, options.threads);
   build.stage_seconds.emplace_back("triangulate", Since(triangulate_start));
+  if (options.adjust) {
+    // The conventional mapping's adjustment: poses and corners together, with GNSS and IMU;
+    // then the corners again on the adjusted poses (observations beyond 2 px dropped anew).
+    const auto adjust_start = std::chrono::steady_clock::now();
+    for (SemanticLandmark& l : landmarks) l.semantic_class = SemanticClass::kRoad;  // no priors
+    std::vector<Eigen::Vector4d> ground_planes(keyframes.size(), Eigen::Vector4d(0, -1, 0, 1.5));
+    std::vector<VerticalPlane> no_poles;
+    Result<SemanticBundleSummary> adjusted = AdjustSemanticBundle(
+        dataset, options.bundle, &keyframes, &landmarks, nullptr, &ground_planes, &no_poles);
+    if (!adjusted.ok()) return adjusted.error();
+    build.adjustment = adjusted.value();
+    progress << "  point map: adjusted " << adjusted->keyframes << " keyframes with "
+             << adjusted->classical_points << " corners: " << adjusted->solve.report << "\n";
+    TriangulateLandmarks(keyframes, camera, options.triangulation, &landmarks, options.threads);
+    build.stage_seconds.emplace_back("adjust", Since(adjust_start));
+  }
+  build.keyframe_states = keyframes;
 
   // Descriptors of the observations the triangulation kept, the projection fitted on them.
   const auto describe_start = std::chrono::steady_clock::now();
@@ -293,7 +326,8 @@ std::string PointMapFileName(int keep_per_keyframe) {
                                : "points_all.pmap";
 }
 
-Result<std::vector<WrittenPointMap>> WritePointMaps(const PointMapBuild& build,
+Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
+                                                    const PointMapBuild& build,
                                                     const std::vector<int>& keeps,
                                                     const std::string& dir) {
   std::vector<WrittenPointMap> written;
@@ -343,6 +377,24 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const PointMapBuild& build,
                                 {"descriptors", w.sizes.descriptors},
                                 {"covisibility", w.sizes.covisibility}}}});
     written.push_back(std::move(w));
+  }
+  // The conventional mapping's trajectory against ground truth (the paper's Table V).
+  const nlohmann::json built_on = TrajectoryErrors(dataset, build.keyframe_states);
+  if (!built_on.is_null()) {
+    report["trajectory"] = built_on;
+    md += "\n| keyframe trajectory against ground truth | RMSE | max | keyframes |\n|---|---|---|---|\n";
+    const auto row = [&](const char* name, const nlohmann::json& e) {
+      std::snprintf(line, sizeof(line), "| %s | %.4f m | %.4f m | %d |\n", name,
+                    e["rmse_m"].get<double>(), e["max_m"].get<double>(), e["keyframes"].get<int>());
+      md += line;
+    };
+    if (!build.gnss_inertial.empty()) {
+      report["trajectory_gnss_inertial"] = TrajectoryErrors(dataset, build.gnss_inertial);
+      row("GNSS-inertial", report["trajectory_gnss_inertial"]);
+      row("adjusted with the corners (the map's)", built_on);
+    } else {
+      row("given (the map's)", built_on);
+    }
   }
   md +=
       "\nSet cover (Lynen et al. 2015): every keyframe keeps at least K of the points it saw, "

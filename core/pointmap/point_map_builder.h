@@ -45,12 +45,27 @@ struct PointMapOptions {
     return t;
   }();
   double observer_spacing_m = 5.0;  // as the semantic map's
-  int threads = 2;                  // triangulation; the map does not depend on it
+  // The conventional mapping: the keyframes' poses from GNSS and IMU alone, then adjusted
+  // together with the corners (the semantic mapping's back end with classical points alone);
+  // false builds on the given poses.
+  bool adjust = true;
+  GnssInertialOptions gnss_inertial;
+  SemanticBundleOptions bundle = [] {
+    SemanticBundleOptions b;
+    b.classical_points = true;
+    b.max_iterations = 5;  // as the mapping's adjustments: RTK has the poses to centimetres
+    return b;
+  }();
+  int threads = 2;  // triangulation; the map does not depend on it
   std::string Check() const;
 };
 
 struct PointMapBuild {
   PointMap map;  // every triangulated point
+  // The keyframes' poses the map was built on, and with `adjust` the GNSS-inertial ones the
+  // adjustment started from (else empty).
+  std::vector<KeyframeState> keyframe_states, gnss_inertial;
+  SemanticBundleSummary adjustment;
   // Per point of the map, the keyframes (indices into the trajectory) that saw it: what set
   // cover counts.
   std::vector<std::vector<int>> keyframes_of_point;
@@ -60,9 +75,10 @@ struct PointMapBuild {
   std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
-/// Builds the point map of `dataset` on the camera poses of its keyframes (`keyframes`: the
-/// mapping trajectory; each must be a frame of the dataset). Fails on a keyframe that is not a
-/// frame, or a frame that cannot be read.
+/// Builds the point map of `dataset` at its keyframes (`keyframes`: the mapping trajectory;
+/// each must be a frame of the dataset): on their poses, or with `adjust` on poses of its own
+/// (GNSS-inertial, then adjusted with the corners). Fails on a keyframe that is not a frame, or
+/// a frame that cannot be read.
 Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
                                     const std::vector<KeyframeState>& keyframes,
                                     const PointMapOptions& options,
@@ -88,8 +104,10 @@ struct WrittenPointMap {
 std::string PointMapFileName(int keep_per_keyframe);
 
 /// Writes one map per K of `keeps` (0: all) into `dir`, and dir/summary.md and dir/report.json:
-/// the build's counts and stage times, each map's points, bytes per section and KB per km.
-Result<std::vector<WrittenPointMap>> WritePointMaps(const PointMapBuild& build,
+/// the build's counts and stage times, each map's points, bytes per section and KB per km, and
+/// where `dataset` has ground truth, the keyframe trajectories' errors against it.
+Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
+                                                    const PointMapBuild& build,
                                                     const std::vector<int>& keeps,
                                                     const std::string& dir);
 
