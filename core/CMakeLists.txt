@@ -38,6 +38,7 @@ add_library(semroad_core
   localization/localization_run.cc
   localization/localization_map.cc
   localization/localizer.cc
+  localization/generalized_camera.cc
   localization/point_map_matcher.cc
   localization/map_matcher.cc
   localization/sliding_window.cc

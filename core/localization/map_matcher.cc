@@ -5,14 +5,11 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <opengv/absolute_pose/NoncentralAbsoluteAdapter.hpp>
-#include <opengv/absolute_pose/methods.hpp>
-#include <opengv/sac/Ransac.hpp>
-#include <opengv/sac_problems/absolute_pose/AbsolutePoseSacProblem.hpp>
 #include <set>
 
 #include "core/common/check.h"
 #include "core/geometry/hungarian.h"
+#include "core/localization/generalized_camera.h"
 
 namespace semroad {
 namespace {
@@ -119,7 +116,7 @@ std::vector<int> UnambiguousAssignment(const Eigen::MatrixXd& cost,
   return col_of;
 }
 
-using PoseProblem = opengv::sac_problems::absolute_pose::AbsolutePoseSacProblem;
+using PoseProblem = GeneralizedCamera::PoseProblem;
 
 // Minimal samples only from landmarks that do not repeat along the road (not dash corners),
 // each of another landmark and keypoint. Dash corners a dash period off fit the frames nearly
@@ -229,24 +226,13 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
       if (m.index == kClassicalPointIndex || !seen.insert(l).second) continue;
       by_kind[{static_cast<int>(m.semantic_class), m.index}].push_back(l);
     }
-  // The generalized camera: every view's camera in the frame of the newest (the viewpoint), and
-  // the map points relative to the newest's prior centre (conditioning).
-  const SE3 T_now_map = Inverse(views.back().T_map_cam);
-  const Eigen::Vector3d center = views.back().T_map_cam.translation();
-  opengv::translations_t offsets;
-  opengv::rotations_t rotations;
-  opengv::bearingVectors_t bearings;
-  opengv::points_t points;
-  std::vector<int> view_of;
+  GeneralizedCamera camera(views);
   struct Candidate {
     int view, keypoint, landmark;
   };
   std::vector<Candidate> candidates;
   std::vector<std::vector<Keypoint>> keypoints(views.size());
   for (size_t v = 0; v < views.size(); ++v) {
-    const SE3 T_now_view = T_now_map * views[v].T_map_cam;
-    offsets.push_back(T_now_view.translation());
-    rotations.push_back(T_now_view.linear());
     const SE3 T_view_map = Inverse(views[v].T_map_cam);
     keypoints[v] = KeypointsOf(*views[v].detections);
     for (size_t k = 0; k < keypoints[v].size(); ++k) {
@@ -266,9 +252,7 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
         near.resize(options_.search_candidates_per_keypoint);
       const Eigen::Vector3d ray = camera_.Unproject(kp.pixel).normalized();
       for (const auto& [d, l] : near) {
-        bearings.push_back(ray);
-        points.push_back(map_.landmarks[l].p_world - center);
-        view_of.push_back(static_cast<int>(v));
+        camera.Add(static_cast<int>(v), ray, map_.landmarks[l].p_world);
         candidates.push_back({static_cast<int>(v), static_cast<int>(k), l});
       }
     }
@@ -297,46 +281,34 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
                     std::to_string(keypoints_of_landmark.size()) + " landmarks of 4)";
     return result;
   }
-  opengv::absolute_pose::NoncentralAbsoluteAdapter adapter(bearings, view_of, points, offsets,
-                                                           rotations);
-  opengv::sac::Ransac<PoseProblem> ransac;
   // A fixed seed: the same frames give the same pose.
-  ransac.sac_model_ =
-      std::make_shared<DistinctiveSampling>(adapter, std::move(drawable), landmark_of, keypoint_of);
-  const double max_angle = options_.ransac_reprojection_px / camera_.fx;
-  ransac.threshold_ = 1.0 - std::cos(max_angle);
-  ransac.max_iterations_ = options_.ransac_iterations;
-  if (!ransac.computeModel()) {
+  const std::optional<opengv::transformation_t> found = camera.Ransac(
+      std::make_shared<DistinctiveSampling>(camera.adapter(), std::move(drawable), landmark_of,
+                                            keypoint_of),
+      options_.ransac_reprojection_px, camera_.fx, options_.ransac_iterations);
+  if (!found) {
     result.reason = "PnP-RANSAC found no pose";
     return result;
   }
-  // Each keypoint keeps its best candidate under the pose (viewpoint to map, opengv's
-  // convention), refined on those and counted again.
+  // Each keypoint keeps its best candidate under the pose, refined on those and counted again.
+  const double max_angle = options_.ransac_reprojection_px / camera_.fx;
   const auto best_per_keypoint = [&](const opengv::transformation_t& model) {
-    const Eigen::Matrix3d R = model.leftCols<3>();
-    const Eigen::Vector3d t = model.col(3);
     std::map<std::pair<int, int>, std::pair<double, int>> best;  // keypoint -> (angle, candidate)
     for (size_t i = 0; i < candidates.size(); ++i) {
-      const int v = candidates[i].view;
-      const Eigen::Vector3d p_view =
-          rotations[v].transpose() * (R.transpose() * (points[i] - t) - offsets[v]);
-      if (p_view.z() < options_.min_depth_m) continue;
-      const double angle = std::acos(std::clamp(p_view.normalized().dot(bearings[i]), -1.0, 1.0));
-      if (angle > max_angle) continue;
-      auto [it, inserted] =
-          best.try_emplace({v, candidates[i].keypoint}, angle, static_cast<int>(i));
-      if (!inserted && angle < it->second.first) it->second = {angle, static_cast<int>(i)};
+      const std::optional<double> angle = camera.Angle(model, i, options_.min_depth_m);
+      if (!angle || *angle > max_angle) continue;
+      auto [it, inserted] = best.try_emplace({candidates[i].view, candidates[i].keypoint}, *angle,
+                                             static_cast<int>(i));
+      if (!inserted && *angle < it->second.first) it->second = {*angle, static_cast<int>(i)};
     }
     std::vector<int> chosen;
     for (const auto& [k, v] : best) chosen.push_back(v.second);
     return chosen;
   };
-  opengv::transformation_t model = ransac.model_coefficients_;
+  opengv::transformation_t model = *found;
   std::vector<int> inliers = best_per_keypoint(model);
   if (static_cast<int>(inliers.size()) >= 4) {
-    adapter.sett(model.col(3));
-    adapter.setR(model.leftCols<3>());
-    model = opengv::absolute_pose::optimize_nonlinear(adapter, inliers);
+    model = camera.Refine(model, inliers);
     inliers = best_per_keypoint(model);
   }
   // A landmark seen in several frames is one inlier: the acceptance counts what the map holds.
@@ -349,8 +321,7 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
   }
   result.inliers = static_cast<int>(landmarks.size());
   result.entities = static_cast<int>(entities.size());
-  result.T_map_cam = MakeSE3(Eigen::Quaterniond(Eigen::Matrix3d(model.leftCols<3>())),
-                             Eigen::Vector3d(model.col(3)) + center);
+  result.T_map_cam = camera.NewestPose(model);
   if (result.inliers < options_.min_inliers || result.entities < options_.min_entities) {
     result.reason = "too few inliers (" + std::to_string(result.inliers) + " from " +
                     std::to_string(result.entities) + " entities; " +
@@ -364,7 +335,7 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
                     " needed: dashes repeat along the road)";
     return result;
   }
-  const double offset = (result.T_map_cam.translation() - center).norm();
+  const double offset = (result.T_map_cam.translation() - camera.prior_center()).norm();
   if (offset > options_.max_search_offset_m) {
     result.reason = "PnP pose " + std::to_string(static_cast<int>(offset)) + " m from the prior";
     return result;

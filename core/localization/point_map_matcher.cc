@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
-#include <opengv/absolute_pose/NoncentralAbsoluteAdapter.hpp>
-#include <opengv/absolute_pose/methods.hpp>
-#include <opengv/sac/Ransac.hpp>
-#include <opengv/sac_problems/absolute_pose/AbsolutePoseSacProblem.hpp>
 
 #include "core/common/check.h"
+#include "core/localization/generalized_camera.h"
 
 namespace semroad {
 namespace {
@@ -54,11 +51,11 @@ std::vector<PointDescriptor> PointMapMatcher::Describe(const FrameDetections& de
   return out;
 }
 
-std::vector<int> PointMapMatcher::MatchByDescriptor(const std::vector<PointDescriptor>& corners,
-                                                    const std::vector<Eigen::Vector2d>& pixels,
+std::vector<int> PointMapMatcher::MatchByDescriptor(const FrameDetections& detections,
                                                     const std::vector<Projected>& projected,
                                                     double gate_px,
                                                     int* ambiguous) const {
+  const std::vector<PointDescriptor> corners = Describe(detections);
   std::vector<Eigen::Vector2d> at;
   for (const Projected& p : projected) at.push_back(p.pixel);
   const PointGrid2d grid(std::move(at), gate_px);
@@ -69,7 +66,7 @@ std::vector<int> PointMapMatcher::MatchByDescriptor(const std::vector<PointDescr
   for (size_t i = 0; i < corners.size(); ++i) {
     float best = std::numeric_limits<float>::infinity(), second = best;
     int best_j = -1;
-    for (int j : grid.Within(pixels[i], gate_px)) {
+    for (int j : grid.Within(detections.points[i].pixel, gate_px)) {
       const float d = map_.points[projected[j].point].DistanceTo(corners[i]);
       if (d < best) {
         second = best;
@@ -113,36 +110,22 @@ LocalSearchResult PointMapMatcher::LocalSearch(const std::vector<SearchView>& vi
     seen.insert(seen.end(), points_of_observer_[o].begin(), points_of_observer_[o].end());
   std::sort(seen.begin(), seen.end());
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-  // Every view's corners matched from its own prior; one generalized camera over the views (as
-  // the window carries them) in the frame of the newest, the map about its prior centre.
-  const SE3 T_now_map = Inverse(views.back().T_map_cam);
-  const Eigen::Vector3d center = views.back().T_map_cam.translation();
-  opengv::translations_t offsets;
-  opengv::rotations_t rotations;
-  opengv::bearingVectors_t bearings;
-  opengv::points_t points;
-  std::vector<int> view_of;
+  // Every view's corners matched from its own prior, the views one generalized camera.
+  GeneralizedCamera camera(views);
   struct Candidate {
     int view, corner, point;
   };
   std::vector<Candidate> candidates;
   for (size_t v = 0; v < views.size(); ++v) {
-    const SE3 T_now_view = T_now_map * views[v].T_map_cam;
-    offsets.push_back(T_now_view.translation());
-    rotations.push_back(T_now_view.linear());
     const std::vector<PointFeatureDetection>& corners = views[v].detections->points;
-    std::vector<Eigen::Vector2d> pixels;
-    for (const PointFeatureDetection& c : corners) pixels.push_back(c.pixel);
     int ambiguous = 0;
-    const std::vector<int> match =
-        MatchByDescriptor(Describe(*views[v].detections), pixels,
-                          ProjectPoints(seen, views[v].T_map_cam, options_.search_gate_px),
-                          options_.search_gate_px, &ambiguous);
+    const std::vector<int> match = MatchByDescriptor(
+        *views[v].detections, ProjectPoints(seen, views[v].T_map_cam, options_.search_gate_px),
+        options_.search_gate_px, &ambiguous);
     for (size_t i = 0; i < match.size(); ++i) {
       if (match[i] < 0) continue;
-      bearings.push_back(camera_.Unproject(corners[i].pixel).normalized());
-      points.push_back(map_.points[match[i]].p_world - center);
-      view_of.push_back(static_cast<int>(v));
+      camera.Add(static_cast<int>(v), camera_.Unproject(corners[i].pixel).normalized(),
+                 map_.points[match[i]].p_world);
       candidates.push_back({static_cast<int>(v), static_cast<int>(i), match[i]});
     }
   }
@@ -152,41 +135,28 @@ LocalSearchResult PointMapMatcher::LocalSearch(const std::vector<SearchView>& vi
                     std::to_string(options_.min_point_inliers) + ")";
     return result;
   }
-  opengv::absolute_pose::NoncentralAbsoluteAdapter adapter(bearings, view_of, points, offsets,
-                                                           rotations);
-  using PoseProblem = opengv::sac_problems::absolute_pose::AbsolutePoseSacProblem;
-  opengv::sac::Ransac<PoseProblem> ransac;
   // A fixed seed: the same frames give the same pose.
-  ransac.sac_model_ =
-      std::make_shared<PoseProblem>(adapter, PoseProblem::GP3P, /*randomSeed=*/false);
-  const double max_angle = options_.ransac_reprojection_px / camera_.fx;
-  ransac.threshold_ = 1.0 - std::cos(max_angle);
-  ransac.max_iterations_ = options_.ransac_iterations;
-  if (!ransac.computeModel()) {
+  const std::optional<opengv::transformation_t> found = camera.Ransac(
+      std::make_shared<GeneralizedCamera::PoseProblem>(
+          camera.adapter(), GeneralizedCamera::PoseProblem::GP3P, /*randomSeed=*/false),
+      options_.ransac_reprojection_px, camera_.fx, options_.ransac_iterations);
+  if (!found) {
     result.reason = "PnP-RANSAC found no pose";
     return result;
   }
-  // The candidates within the threshold under a pose (viewpoint to map, opengv's convention).
+  const double max_angle = options_.ransac_reprojection_px / camera_.fx;
   const auto inliers_of = [&](const opengv::transformation_t& model) {
-    const Eigen::Matrix3d R = model.leftCols<3>();
-    const Eigen::Vector3d t = model.col(3);
     std::vector<int> out;
     for (size_t i = 0; i < candidates.size(); ++i) {
-      const int v = view_of[i];
-      const Eigen::Vector3d p_view =
-          rotations[v].transpose() * (R.transpose() * (points[i] - t) - offsets[v]);
-      if (p_view.z() < options_.min_depth_m) continue;
-      if (std::acos(std::clamp(p_view.normalized().dot(bearings[i]), -1.0, 1.0)) <= max_angle)
-        out.push_back(static_cast<int>(i));
+      const std::optional<double> angle = camera.Angle(model, i, options_.min_depth_m);
+      if (angle && *angle <= max_angle) out.push_back(static_cast<int>(i));
     }
     return out;
   };
-  opengv::transformation_t model = ransac.model_coefficients_;
+  opengv::transformation_t model = *found;
   std::vector<int> inliers = inliers_of(model);
   if (inliers.size() >= 4) {
-    adapter.sett(model.col(3));
-    adapter.setR(model.leftCols<3>());
-    model = opengv::absolute_pose::optimize_nonlinear(adapter, inliers);
+    model = camera.Refine(model, inliers);
     inliers = inliers_of(model);
   }
   // The acceptance counts the newest frame's inliers alone: windows and crosswalk stripes repeat,
@@ -199,15 +169,14 @@ LocalSearchResult PointMapMatcher::LocalSearch(const std::vector<SearchView>& vi
   std::sort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   result.inliers = result.entities = static_cast<int>(distinct.size());
-  result.T_map_cam = MakeSE3(Eigen::Quaterniond(Eigen::Matrix3d(model.leftCols<3>())),
-                             Eigen::Vector3d(model.col(3)) + center);
+  result.T_map_cam = camera.NewestPose(model);
   if (result.inliers < options_.min_point_inliers) {
     result.reason = "too few inliers (" + std::to_string(result.inliers) + " points of " +
                     std::to_string(result.candidates) + " matches; " +
                     std::to_string(options_.min_point_inliers) + " needed)";
     return result;
   }
-  const double offset = (result.T_map_cam.translation() - center).norm();
+  const double offset = (result.T_map_cam.translation() - camera.prior_center()).norm();
   if (offset > options_.max_search_offset_m) {
     result.reason = "PnP pose " + std::to_string(static_cast<int>(offset)) + " m from the prior";
     return result;
@@ -228,10 +197,7 @@ MapMatches PointMapMatcher::Track(const FrameDetections& detections,
   const std::vector<Projected> projected =
       ProjectPoints(point_grid_.Within(T_map_cam.translation().head<2>(), options_.max_range_m),
                     T_map_cam, gate_px);
-  std::vector<Eigen::Vector2d> pixels;
-  for (const PointFeatureDetection& c : detections.points) pixels.push_back(c.pixel);
-  const std::vector<int> match =
-      MatchByDescriptor(Describe(detections), pixels, projected, gate_px, &out.ambiguous);
+  const std::vector<int> match = MatchByDescriptor(detections, projected, gate_px, &out.ambiguous);
   for (size_t i = 0; i < match.size(); ++i)
     if (match[i] >= 0) AddPoint(match[i], detections.points[i], &out);
   return out;

@@ -44,8 +44,7 @@ class PointMapMatcher : public LocalizationMap {
                                        double margin_px) const;
   // For each corner, its match among `projected` within `gate_px`: the nearest descriptor
   // passing the ratio test, each map point to the corner that fits it best; -1 for none.
-  std::vector<int> MatchByDescriptor(const std::vector<PointDescriptor>& corners,
-                                     const std::vector<Eigen::Vector2d>& pixels,
+  std::vector<int> MatchByDescriptor(const FrameDetections& detections,
                                      const std::vector<Projected>& projected,
                                      double gate_px,
                                      int* ambiguous) const;
