@@ -406,10 +406,9 @@ Status WriteRunReport(const std::string& scenario,
         (stages.reused_datasets ? "; the world and datasets of an earlier run of this scenario "
                                   "were reused.\n"
                                 : ".\n");
-  results["datasets"] = {{"bytes", stages.dataset_bytes},
-                         {"frame_bytes", stages.frame_bytes},
-                         {"frames_kept", stages.frames_kept},
-                         {"reused", stages.reused_datasets}};
+  results["datasets"] = {{"bytes", stages.dataset_bytes}, {"frame_bytes", stages.frame_bytes}};
+  // How this run went about it, not what it found: a rerun on reused datasets finds the same.
+  timing["datasets"] = {{"frames_kept", stages.frames_kept}, {"reused", stages.reused_datasets}};
   if (Status s = WriteFileAtomic(dir + "/results.json", results.dump(2) + "\n"); !s.ok()) return s;
   if (Status s = WriteFileAtomic(dir + "/timing.json", timing.dump(2) + "\n"); !s.ok()) return s;
   return WriteFileAtomic(dir + "/report.md", md);
