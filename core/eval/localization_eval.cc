@@ -370,7 +370,8 @@ Status WriteLocalizationReport(const Dataset& dataset,
   stats["frames"] = n;
   stats["drive_s"] = run.drive_seconds;
   stats["wall_s"] = run.seconds;
-  stats["real_time_factor"] = run.drive_seconds / std::max(run.seconds, 1e-9);
+  stats["processing_s"] = run.ProcessingSeconds();
+  stats["real_time_factor"] = run.drive_seconds / std::max(run.ProcessingSeconds(), 1e-9);
   stats["map"] = {{"observers", run.map_observers},
                   {"landmarks", run.map_landmarks},
                   {"splines", run.map_splines}};
@@ -413,8 +414,9 @@ Status WriteLocalizationReport(const Dataset& dataset,
   // The paper's Tables III and IV for this drive.
   std::string md = "# Localization of " + dataset.dir + "\n\n";
   md += Format("%.0f", run.drive_seconds) + " s of driving, " + std::to_string(n) +
-        " frames, localized in " + Format("%.1f", run.seconds) + " s (" +
-        Format("%.1f", run.drive_seconds / std::max(run.seconds, 1e-9)) + "x real time).\n\n";
+        " frames, localized in " + Format("%.1f", run.ProcessingSeconds()) + " s of processing (" +
+        Format("%.1f", run.drive_seconds / std::max(run.ProcessingSeconds(), 1e-9)) +
+        "x real time on one core).\n\n";
   md +=
       "| state | frames | share | RMSE | max | poles | signs | ground signs | dash corners | "
       "lane samples | feature points |\n|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -203,12 +203,8 @@ Status WriteRunReport(const std::string& scenario,
       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunDriveEntry& d : drives) {
     const LocalizationRun& r = d.run;
-    double latency = 0.0;
-    for (size_t i = 0; i < r.frames.size(); ++i)
-      latency += r.perception_s[i] + r.frames[i].map_query_s + r.frames[i].local_search_s +
-                 r.frames[i].optimization_s;
-    latency /= std::max<size_t>(r.frames.size(), 1);
-    const double real_time = r.drive_seconds / std::max(r.seconds, 1e-9);
+    const double latency = r.ProcessingSeconds() / std::max<size_t>(r.frames.size(), 1);
+    const double real_time = r.drive_seconds / std::max(r.ProcessingSeconds(), 1e-9);
     nlohmann::json j = {{"drive", d.drive}, {"frames", r.frames.size()}};
     // Machine-dependent figures go to timing.json: results.json is the same from run to run.
     timing["drives"][d.drive] = {{"latency_mean_ms", 1e3 * latency},
@@ -318,8 +314,17 @@ Status WriteRunReport(const std::string& scenario,
       "georeferenced). A false lock: tight tracking more than 1 m off. Associations right: "
       "the map point associations of tight tracking whose landmark's true point projects from "
       "the true pose nearest the detection (summary.md per drive says how many were judged). "
-      "Per drive: "
+      "Mean latency: a frame's perception, map query, search and optimization, one after the "
+      "other; real time: the drive's duration over their sum (one core). Per drive: "
       "localization/<drive>/ (summary.md, states.csv, timeline.png, errors.png).\n";
+  // The pictures: where the map's errors lie, and per drive its states and errors.
+  if (map.errors) md += "\n![the map's errors on the top view](mapping/errors.png)\n";
+  for (const RunDriveEntry& d : drives) {
+    if (!d.errors) continue;
+    const std::string at = "localization/" + d.drive + "/";
+    md += "\n" + d.drive + ": ![" + d.drive + ": states and error along the drive](" + at +
+          "timeline.png) ![" + d.drive + ": error on the top view](" + at + "errors.png)\n";
+  }
   if (!other_maps.empty()) {
     // Tables III and IV of every map: the states' shares, and what tight tracking used.
     std::string states =

@@ -100,6 +100,14 @@ Result<LocalizationRun> Run(const Dataset& dataset,
 
 }  // namespace
 
+double LocalizationRun::ProcessingSeconds() const {
+  double sum = 0.0;
+  for (size_t i = 0; i < frames.size(); ++i)
+    sum += perception_s[i] + frames[i].map_query_s + frames[i].local_search_s +
+           frames[i].optimization_s;
+  return sum;
+}
+
 Result<RecordedDetections> RecordDetections(const Dataset& dataset,
                                             Detector* detector,
                                             std::ostream& progress) {
