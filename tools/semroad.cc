@@ -759,7 +759,7 @@ semroad::RunStages::Stage StageSince(const std::string& name,
           usage.ru_maxrss / 1024.0};  // kilobytes on Linux
 }
 
-// How much of a localization drive was tracked on the map, for the progress line.
+// How much of a localization drive the localizer tracked, for the progress line.
 std::string TrackedLine(const semroad::LocalizationRun& run) {
   size_t tracked = 0;
   for (const semroad::LocalizedFrame& f : run.frames) tracked += semroad::IsTracking(f.state);
