@@ -196,6 +196,7 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
     // then the corners again on the adjusted poses (observations beyond 2 px dropped anew).
     const auto adjust_start = std::chrono::steady_clock::now();
     for (SemanticLandmark& l : landmarks) l.semantic_class = SemanticClass::kRoad;  // no priors
+    // No corner is a ground point, so no plane takes part; the adjustment wants them all the same.
     std::vector<Eigen::Vector4d> ground_planes(keyframes.size(), Eigen::Vector4d(0, -1, 0, 1.5));
     std::vector<VerticalPlane> no_poles;
     Result<SemanticBundleSummary> adjusted = AdjustSemanticBundle(
