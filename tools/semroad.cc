@@ -525,10 +525,10 @@ int LocalizeJob(const std::string& dataset_dir,
   }
   progress << "localizing " << dataset->dir << " on " << map_path << " with the "
            << (point_map ? "point-feature" : detector) << " detector\n";
-  auto run = recorded ? semroad::RunLocalization(dataset.value(), std::move(map), *recorded,
-                                                 options, progress)
-                      : semroad::RunLocalization(dataset.value(), std::move(map), d.get(),
-                                                 options, progress);
+  auto run =
+      recorded
+          ? semroad::RunLocalization(dataset.value(), std::move(map), *recorded, options, progress)
+          : semroad::RunLocalization(dataset.value(), std::move(map), d.get(), options, progress);
   if (!run.ok()) return fail(run.error().message);
   std::optional<semroad::LocalizationErrors> errors;
   if (!dataset->ground_truth.empty()) {
@@ -765,8 +765,8 @@ std::string TrackedLine(const semroad::LocalizationRun& run) {
   for (const semroad::LocalizedFrame& f : run.frames) tracked += semroad::IsTracking(f.state);
   char line[96];
   std::snprintf(line, sizeof(line), "%.1f %% of %zu frames tracked (%.0f s)",
-                run.frames.empty() ? 0.0 : 100.0 * tracked / run.frames.size(),
-                run.frames.size(), run.seconds);
+                run.frames.empty() ? 0.0 : 100.0 * tracked / run.frames.size(), run.frames.size(),
+                run.seconds);
   return line;
 }
 
@@ -849,10 +849,9 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   std::vector<semroad::WrittenPointMap> written;
   if (!keeps.empty()) {
     std::cerr << "[point maps] " << mapping->name << "\n";
-    if (int c =
-            PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum", keeps,
-                        semroad::PointMapOptions{}, out + "/pointmaps", &written,
-                        &map.trajectories);
+    if (int c = PointMapJob(out + "/datasets/" + mapping->name, out + "/mapping/trajectory.tum",
+                            keeps, semroad::PointMapOptions{}, out + "/pointmaps", &written,
+                            &map.trajectories);
         c != 0)
       return c;
     stages.stages.push_back(StageSince("point maps of " + mapping->name, stage_start));
@@ -923,8 +922,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       entry->drive = drive_names[i];
       runs.push_back([=, &m](std::ostream& log) {
         LocalizeFigures figures;
-        if (int c = LocalizeJob(dataset, m.path, "image", semroad::LocalizationRunOptions{},
-                                report, truth, &figures, detections, &log);
+        if (int c = LocalizeJob(dataset, m.path, "image", semroad::LocalizationRunOptions{}, report,
+                                truth, &figures, detections, &log);
             c != 0)
           return c;
         entry->run = std::move(figures.run);
@@ -936,8 +935,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   }
   stage_start = std::chrono::steady_clock::now();
   if (int c = RunJobs("localize", runs, threads); c != 0) return c;
-  stages.stages.push_back(StageSince("localization: " + std::to_string(n_drives) +
-                                         " drives on " + std::to_string(maps.size()) + " maps, " +
+  stages.stages.push_back(StageSince("localization: " + std::to_string(n_drives) + " drives on " +
+                                         std::to_string(maps.size()) + " maps, " +
                                          std::to_string(threads) + " at a time",
                                      stage_start));
   std::vector<semroad::RunDriveEntry> drives = std::move(maps[0].drives);
@@ -949,8 +948,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     other_maps.push_back({semroad::RunMapRow::Kind::kConventional, w.keep_per_keyframe,
                           w.sizes.total, w.points, std::move(maps[2 + j].drives)});
   }
-  const semroad::RunMapEntry entry{mapping->name, map.bytes,      map.landmarks,  map.splines,
-                                   map.distance_m, map.errors,    map.trajectories};
+  const semroad::RunMapEntry entry{mapping->name,  map.bytes,  map.landmarks,   map.splines,
+                                   map.distance_m, map.errors, map.trajectories};
   if (const auto s = semroad::WriteRunReport(scenario.name, entry, drives, other_maps, stages, out);
       !s.ok()) {
     std::cerr << "semroad: " << s.error().message << "\n";
@@ -1054,7 +1053,8 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
     stages.stages.push_back(StageSince("world and datasets", start));
   }
   std::tie(stages.dataset_bytes, stages.frame_bytes) = DatasetBytes(a.out + "/datasets");
-  if (int c = MapAndLocalize(a.scenario, a.out, keeps, static_cast<int>(*threads), stages); c != 0) return c;
+  if (int c = MapAndLocalize(a.scenario, a.out, keeps, static_cast<int>(*threads), stages); c != 0)
+    return c;
   if (keep == "no") {
     // The datasets without their frames are no longer what a rerun could reuse.
     std::filesystem::remove(inputs_path);

@@ -36,8 +36,7 @@ Eigen::Vector2d Heading(const Eigen::Matrix3d& R_world_cam) {
 }
 
 bool OnMapAt(const MapObserver& o, const SE3& T_world_cam, const OnMapOptions& options) {
-  if ((o.p_world_cam - T_world_cam.translation()).head<2>().norm() > options.radius_m)
-    return false;
+  if ((o.p_world_cam - T_world_cam.translation()).head<2>().norm() > options.radius_m) return false;
   const double angle = o.rotvec_world_cam.norm();
   const Eigen::Matrix3d R_observer =
       angle > 0 ? Eigen::AngleAxisd(angle, o.rotvec_world_cam / angle).toRotationMatrix()
@@ -215,10 +214,10 @@ Result<LocalizationErrors> EvaluateLocalization(const Dataset& dataset,
     out.error_m.push_back(e);
     if (observers != nullptr) {
       const std::optional<SE3> truth = TruthPoseAt(dataset.ground_truth, f.t_ns);
-      out.on_map.push_back(truth && std::any_of(observers->begin(), observers->end(),
-                                                [&](const MapObserver& o) {
-                                                  return OnMapAt(o, *truth * T_imu_cam, on_map);
-                                                }));
+      out.on_map.push_back(
+          truth && std::any_of(observers->begin(), observers->end(), [&](const MapObserver& o) {
+            return OnMapAt(o, *truth * T_imu_cam, on_map);
+          }));
     }
     by_state[static_cast<int>(f.state)].push_back(e);
     const bool tight = f.state == LocalizerState::kTightTracking;

@@ -33,10 +33,10 @@ struct ErrorStats {
 struct LocalizationErrors {
   std::vector<double> error_m;  // per frame; NaN without a pose
   std::array<ErrorStats, kNumLocalizerStates> by_state;
-  ErrorStats all;                              // every frame with a pose
-  ErrorStats after_lock;                       // from the first tight lock to the end
-  ErrorStats after_lock_on_map;                // of those, the frames on_map (with it)
-  double first_tight_s = std::nan("");         // after the first GPS fix
+  ErrorStats all;                       // every frame with a pose
+  ErrorStats after_lock;                // from the first tight lock to the end
+  ErrorStats after_lock_on_map;         // of those, the frames on_map (with it)
+  double first_tight_s = std::nan("");  // after the first GPS fix
   // Per frame, whether the car drives where the mapping drive did: the true camera within
   // `OnMapOptions` of one of the map's observers (empty when the map was not given).
   std::vector<char> on_map;

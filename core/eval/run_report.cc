@@ -35,9 +35,9 @@ double Share(const LocalizationRun& run, LocalizerState s) {
 // those on the mapped roads where the evaluation knows them; none without such frames.
 std::optional<double> TrackingShare(const RunDriveEntry& drive) {
   const LocalizationRun& run = drive.run;
-  const std::vector<char>* on_map =
-      drive.errors && drive.errors->on_map.size() == run.frames.size() ? &drive.errors->on_map
-                                                                         : nullptr;
+  const std::vector<char>* on_map = drive.errors && drive.errors->on_map.size() == run.frames.size()
+                                        ? &drive.errors->on_map
+                                        : nullptr;
   int counted = 0, tracking = 0;
   for (size_t i = 0; i < run.frames.size(); ++i) {
     const LocalizedFrame& f = run.frames[i];
@@ -135,8 +135,8 @@ cv::Mat DrawPareto(const std::vector<ParetoPoint>& maps, const std::vector<std::
         cv::drawMarker(image, {x + 4 * static_cast<int>(d), failed_y}, p.colour,
                        cv::MARKER_TILTED_CROSS, 10, 2);
       } else {
-        cv::drawMarker(image, {x, y_of(TableError(drive).rmse_m)}, p.colour,
-                       kDriveMarkers[marker], 10, 2);
+        cv::drawMarker(image, {x, y_of(TableError(drive).rmse_m)}, p.colour, kDriveMarkers[marker],
+                       10, 2);
       }
     }
   }
@@ -379,8 +379,8 @@ Status WriteRunReport(const std::string& scenario,
         "\n## Table V: mapping trajectory against ground truth\n\n| mapping | RMSE | max | "
         "keyframes |\n|---|---|---|---|\n";
     for (const MappingTrajectoryError& t : map.trajectories) {
-      md += "| " + t.mapping + " | " + Cell("%.4f m", t.rmse_m) + " | " +
-               Cell("%.4f m", t.max_m) + " | " + std::to_string(t.keyframes) + " |\n";
+      md += "| " + t.mapping + " | " + Cell("%.4f m", t.rmse_m) + " | " + Cell("%.4f m", t.max_m) +
+            " | " + std::to_string(t.keyframes) + " |\n";
       results["table_v"].push_back({{"mapping", t.mapping},
                                     {"rmse_m", t.rmse_m},
                                     {"max_m", t.max_m},

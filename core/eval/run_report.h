@@ -24,7 +24,7 @@ struct RunMapEntry {
   std::string drive;
   size_t bytes = 0, landmarks = 0, splines = 0;
   double distance_m = 0.0;
-  std::optional<MapErrors> errors;  // against the world's ground truth
+  std::optional<MapErrors> errors;                   // against the world's ground truth
   std::vector<MappingTrajectoryError> trajectories;  // Table V, where known
 };
 

@@ -31,8 +31,8 @@ TEST(RunReportTest, ReportsTheShareOfRightAssociationsWhereJudged) {
   unjudged.drive = "unjudged";
   unjudged.errors->associations.reset();
   const std::string dir = ::testing::TempDir() + "/semroad_run_report_" + std::to_string(getpid());
-  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {judged, unjudged},
-                             {}, {}, dir)
+  ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}},
+                             {judged, unjudged}, {}, {}, dir)
                   .ok());
   const std::string md = ReadFile(dir + "/report.md").value();
   const auto row = [&](const std::string& drive) {
@@ -119,8 +119,9 @@ TEST(RunReportTest, OnlyFramesOnTheMappedRoadsCount) {
       WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {d}, {points}, {}, dir)
           .ok());
   // Table II's RMSE is the one on the map, whatever the GPS-inertial pose did off it.
-  EXPECT_NE(ReadFile(dir + "/report.md").value().find("| semantic (full) | 1.0 KB | 1.0 | 0.050 m |"),
-            std::string::npos);
+  EXPECT_NE(
+      ReadFile(dir + "/report.md").value().find("| semantic (full) | 1.0 KB | 1.0 | 0.050 m |"),
+      std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -20,7 +20,9 @@ GeneralizedCamera::GeneralizedCamera(const std::vector<SearchView>& views) {
   }
 }
 
-void GeneralizedCamera::Add(int view, const Eigen::Vector3d& bearing, const Eigen::Vector3d& p_map) {
+void GeneralizedCamera::Add(int view,
+                            const Eigen::Vector3d& bearing,
+                            const Eigen::Vector3d& p_map) {
   SEMROAD_CHECK(!adapter_) << "candidates added after the adapter was taken";
   bearings_.push_back(bearing);
   points_.push_back(p_map - center_);

@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 #include <memory>
-#include <optional>
 #include <opengv/absolute_pose/NoncentralAbsoluteAdapter.hpp>
 #include <opengv/sac_problems/absolute_pose/AbsolutePoseSacProblem.hpp>
+#include <optional>
 #include <vector>
 
 #include "core/geometry/se3.h"

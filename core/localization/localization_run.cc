@@ -161,8 +161,8 @@ Result<LocalizationRun> RunLocalization(const Dataset& dataset,
                                         const LocalizationRunOptions& options,
                                         std::ostream& progress) {
   return Run(
-      dataset, std::move(map), [&](size_t i) { return DetectFrame(dataset, i, detector); },
-      options, progress);
+      dataset, std::move(map), [&](size_t i) { return DetectFrame(dataset, i, detector); }, options,
+      progress);
 }
 
 Result<LocalizationRun> RunLocalization(const Dataset& dataset,
@@ -172,12 +172,13 @@ Result<LocalizationRun> RunLocalization(const Dataset& dataset,
                                         std::ostream& progress) {
   if (detections.frames.size() != dataset.frames.size())
     return Error{dataset.dir + ": " + std::to_string(detections.frames.size()) +
-                 " recorded detections for " + std::to_string(dataset.frames.size()) +
-                 " frames"};
+                 " recorded detections for " + std::to_string(dataset.frames.size()) + " frames"};
   return Run(
       dataset, std::move(map),
-      [&](size_t i) { return Detected{detections.frames[i], detections.seconds[i]}; }, options,
-      progress);
+      [&](size_t i) {
+        return Detected{detections.frames[i], detections.seconds[i]};
+      },
+      options, progress);
 }
 
 }  // namespace semroad

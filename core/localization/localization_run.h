@@ -30,8 +30,8 @@ struct LocalizationRun {
   std::vector<double> perception_s;    // per frame, the detector's wall time
   int64_t first_fix_ns = -1;           // the first GPS fix with a position (-1: none)
   int64_t restart_ns = -1;             // when the restart fault struck (-1: none)
-  double seconds = 0.0;  // wall time of the whole run (on recorded detections: without them)
-  double drive_seconds = 0.0;          // from the first to the last frame
+  double seconds = 0.0;        // wall time of the whole run (on recorded detections: without them)
+  double drive_seconds = 0.0;  // from the first to the last frame
   int map_landmarks = 0, map_splines = 0, map_observers = 0;
   /// The frames' latencies summed (perception, map query, search, optimization, one after the
   /// other): the time on one core, whether the detections were made live or recorded.

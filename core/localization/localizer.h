@@ -196,8 +196,8 @@ class Localizer {
   size_t next_fix_ = 0;                                     // the first not yet given to the window
   LocalizerState state_ = LocalizerState::kUninitialized;
   int stable_run_ = 0, unstable_run_ = 0;
-  int frames_to_search_ = 0;  // frames until the next local search (0: this one)
-  int failed_searches_ = 0;   // in a row, since the last tracked frame
+  int frames_to_search_ = 0;      // frames until the next local search (0: this one)
+  int failed_searches_ = 0;       // in a row, since the last tracked frame
   int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
   int settled_run_ = 0;           // frames in a row whose update moved the pose less than settled_m
 };

@@ -282,10 +282,10 @@ LocalSearchResult MapMatcher::LocalSearch(const std::vector<SearchView>& views,
     return result;
   }
   // A fixed seed: the same frames give the same pose.
-  const std::optional<opengv::transformation_t> found = camera.Ransac(
-      std::make_shared<DistinctiveSampling>(camera.adapter(), std::move(drawable), landmark_of,
-                                            keypoint_of),
-      options_.ransac_reprojection_px, camera_.fx, options_.ransac_iterations);
+  const std::optional<opengv::transformation_t> found =
+      camera.Ransac(std::make_shared<DistinctiveSampling>(camera.adapter(), std::move(drawable),
+                                                          landmark_of, keypoint_of),
+                    options_.ransac_reprojection_px, camera_.fx, options_.ransac_iterations);
   if (!found) {
     result.reason = "PnP-RANSAC found no pose";
     return result;

@@ -391,7 +391,6 @@ nlohmann::json TrajectoryErrors(const Dataset& dataset,
   return j;
 }
 
-
 Status WriteMappingReport(const Dataset& dataset,
                           const MappingResult& result,
                           const std::string& dir,

@@ -383,7 +383,9 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
   const nlohmann::json built_on = TrajectoryErrors(dataset, build.keyframe_states);
   if (!built_on.is_null()) {
     report["trajectory"] = built_on;
-    md += "\n| keyframe trajectory against ground truth | RMSE | max | keyframes |\n|---|---|---|---|\n";
+    md +=
+        "\n| keyframe trajectory against ground truth | RMSE | max | keyframes "
+        "|\n|---|---|---|---|\n";
     const auto row = [&](const char* name, const nlohmann::json& e) {
       std::snprintf(line, sizeof(line), "| %s | %.4f m | %.4f m | %d |\n", name,
                     e["rmse_m"].get<double>(), e["max_m"].get<double>(), e["keyframes"].get<int>());
