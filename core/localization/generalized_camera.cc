@@ -30,9 +30,7 @@ void GeneralizedCamera::Add(int view,
 }
 
 opengv::absolute_pose::NoncentralAbsoluteAdapter& GeneralizedCamera::adapter() {
-  if (!adapter_)
-    adapter_ = std::make_unique<opengv::absolute_pose::NoncentralAbsoluteAdapter>(
-        bearings_, view_of_, points_, offsets_, rotations_);
+  if (!adapter_) adapter_.emplace(bearings_, view_of_, points_, offsets_, rotations_);
   return *adapter_;
 }
 

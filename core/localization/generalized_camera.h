@@ -58,7 +58,9 @@ class GeneralizedCamera {
   opengv::bearingVectors_t bearings_;
   opengv::points_t points_;
   std::vector<int> view_of_;
-  std::unique_ptr<opengv::absolute_pose::NoncentralAbsoluteAdapter> adapter_;
+  // In place: opengv's adapter comes with Eigen's aligned operator new in some builds and not
+  // in others, and a heap one is freed by the wrong deallocator (ASan's alloc-dealloc-mismatch).
+  std::optional<opengv::absolute_pose::NoncentralAbsoluteAdapter> adapter_;
 };
 
 }  // namespace semroad
