@@ -16,6 +16,7 @@
 #include "core/common/file_io.h"
 #include "core/eval/localization_eval.h"
 #include "core/eval/perception_eval.h"
+#include "core/geometry/geodesy.h"
 #include "core/localization/localizer.h"
 #include "sim/oracle/oracle_detector.h"
 #include "sim/oracle/oracle_map.h"
@@ -268,6 +269,38 @@ TEST(LocalizationTest, StatesChangeForTheirReasons) {
     EXPECT_EQ(drifted->state, LocalizerState::kUninitialized);
     // Tight until then: the fixes were taken, not refused.
     EXPECT_EQ(std::prev(drifted)->state, LocalizerState::kTightTracking);
+  }
+  {
+    // Every fix 8 m further ahead along the road than the receiver has it (its own error here
+    // is 2-3 m behind: 5-6 m ahead, under 3 sigma of its spread, so each fix passes the gate and
+    // the one-fix check) while the map holds the pose: the mean of the fixes over the
+    // window (4 s here, 60 s by default, to fit the 12 s drive) lies beyond 2 sigma of its own
+    // spread, ahead of the pose, and the window starts again from the GPS. So a pose locked a
+    // dash period off is caught, with the fixes the only judge of which is off.
+    Dataset ahead = d;
+    const LocalEnu enu(d.origin);
+    const Eigen::Vector3d v =
+        std::lower_bound(d.ground_truth.begin(), d.ground_truth.end(), w.times_ns[60],
+                         [](const GroundTruthState& s, int64_t t) { return s.t_ns < t; })
+            ->v_world_imu;
+    const Eigen::Vector3d shift = 8.0 * Eigen::Vector3d(v.x(), v.y(), 0.0).normalized();
+    for (GnssMeasurement& m : ahead.gnss)
+      m.position = enu.ToGeodetic(enu.ToEnu(m.position) + shift);
+    LocalizerOptions options;
+    options.gps_mean_window_s = 4.0;
+    options.gps_mean_restart_sigma = 2.0;
+    Localizer localizer(w.map.map, ahead, options);
+    const auto frames = Replay(&localizer, ahead, Oracle, 0, 110);
+    const auto off = std::find_if(frames.begin(), frames.end(), [](const LocalizedFrame& f) {
+      return f.reason.find("m ahead of the pose along the road") != std::string::npos;
+    });
+    ASSERT_NE(off, frames.end());
+    EXPECT_EQ(off->state, LocalizerState::kUninitialized);
+    EXPECT_EQ(std::prev(off)->state, LocalizerState::kTightTracking);
+    // Not before a window of fixes was in.
+    const auto first_tracked = std::find_if(
+        frames.begin(), frames.end(), [](const LocalizedFrame& f) { return IsTracking(f.state); });
+    EXPECT_GE(SecondsFromNs(off->t_ns - first_tracked->t_ns), options.gps_mean_window_s - 2.0);
   }
   {
     // Nothing to find (the camera dark): a search on every frame until a pool of them has been

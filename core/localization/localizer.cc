@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/common/check.h"
@@ -17,6 +18,12 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 // IMU samples older than this behind the newest are dropped (the window needs the last frame
 // interval; a camera dropout of a few seconds still finds its samples).
 constexpr double kImuKeepS = 10.0;
+
+// The spread of a window_s mean of a first-order Gauss-Markov process over its own spread.
+double GaussMarkovMeanSpread(double window_s, double tau_s) {
+  const double x = window_s / tau_s;
+  return std::sqrt(2.0 / x * (1.0 - (1.0 - std::exp(-x)) / x));
+}
 
 }  // namespace
 
@@ -55,6 +62,8 @@ std::string LocalizerOptions::Check() const {
   if (!(gps_start_min_distance_m > 0.0 && gps_start_max_s > 0.0)) return "GPS start settings";
   if (!(max_fix_age_s > 0.0 && max_fix_lag_s > 0.0 && gps_restart_after_gated_s > 0.0))
     return "GPS ages must be > 0";
+  if (!(gps_mean_window_s > 0.0 && gps_mean_restart_sigma > 0.0))
+    return "gps_mean_window_s and gps_mean_restart_sigma must be > 0";
   return "";
 }
 
@@ -96,6 +105,7 @@ void Localizer::Restart() {
   last_tracked_ns_ = -1;
   stable_run_ = unstable_run_ = settled_run_ = frames_to_search_ = failed_searches_ = 0;
   next_fix_ = fixes_.size();
+  along_residuals_.clear();
 }
 
 double Localizer::SigmasFromFix(const WindowEstimate& e,
@@ -113,6 +123,35 @@ bool Localizer::FarFromNewFix(int64_t t_ns) const {
   const Result<WindowEstimate> predicted = window_.Predict(imu_, t_ns);
   if (!predicted.ok()) return false;
   return SigmasFromFix(*predicted, fix.p_world, fix.covariance_m2) > options_.gps_restart_sigma;
+}
+
+std::optional<std::pair<double, double>> Localizer::AlongRoadResidual(
+    const WindowEstimate& e,
+    int64_t t_ns,
+    const Eigen::Vector3d& p_world_fix,
+    const Eigen::Matrix3d& covariance_m2) {
+  // In the map's frame, not through T_M: T_M absorbs the receiver's slow error, and with it
+  // some of an offset pose's. The map is georeferenced, so the fixes' mean belongs there.
+  const Eigen::Vector3d velocity = e.motion.head<3>();
+  if (velocity.head<2>().norm() < options_.backward_speed_mps) return std::nullopt;
+  const Eigen::Vector3d u = Eigen::Vector3d(velocity.x(), velocity.y(), 0.0).normalized();
+  const Eigen::Vector3d antenna = e.T_map_cam * T_cam_body_ * T_body_antenna_.translation();
+  along_residuals_.push_back({t_ns, u.dot(p_world_fix - antenna), u.dot(covariance_m2 * u)});
+  const int64_t window_ns = static_cast<int64_t>(options_.gps_mean_window_s * 1e9);
+  while (along_residuals_.front().t_ns < t_ns - window_ns) along_residuals_.pop_front();
+  // Full once its first fix is about a window old (the receiver's 1 Hz leaves a second's gap).
+  if (along_residuals_.front().t_ns > t_ns - window_ns + static_cast<int64_t>(2e9))
+    return std::nullopt;
+  double sum = 0.0, variance = 0.0;
+  for (const AlongResidual& r : along_residuals_) {
+    sum += r.m;
+    variance += r.variance_m2;
+  }
+  const double n = static_cast<double>(along_residuals_.size());
+  const double mean = sum / n;
+  const double spread = std::sqrt(variance / n) * GaussMarkovMeanSpread(options_.gps_mean_window_s,
+                                                                        options_.window.gps_tau_s);
+  return std::make_pair(std::abs(mean) / spread, mean);
 }
 
 std::optional<Eigen::Vector3d> Localizer::RoadHeading(const Eigen::Vector3d& p_world,
@@ -329,6 +368,7 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
         // The velocity turns with the pose the search found.
         motion.head<3>() = search.T_map_cam.linear() * predicted->T_map_cam.linear().transpose() *
                            predicted->motion.head<3>();
+        along_residuals_.clear();  // a new lock is judged by its own fixes
         window_.Reset(t_ns, search.T_map_cam, motion,
                       Eigen::Vector3d::Constant(options_.search_rotation_sigma_rad),
                       Eigen::Vector3d::Constant(options_.search_position_sigma_m), motion_sigma);
@@ -399,16 +439,25 @@ Result<LocalizedFrame> Localizer::ProcessFrame(int64_t t_ns, const FrameDetectio
     // pose drifting along the road a metre a second passes it. Its distance from the fix does
     // not: beyond the receiver's own spread the pose, not the fix, is off.
     const EnuFix& fix = fixes.back();
-    const double sigmas =
-        SigmasFromFix(now,
-                      fix.p_world + (now.T_world_map.linear() * now.motion.head<3>()) *
-                                        SecondsFromNs(t_ns - fix.t_ns),
-                      fix.covariance_m2);
+    const Eigen::Vector3d p_fix = fix.p_world + (now.T_world_map.linear() * now.motion.head<3>()) *
+                                                    SecondsFromNs(t_ns - fix.t_ns);
+    const double sigmas = SigmasFromFix(now, p_fix, fix.covariance_m2);
+    const auto along = AlongRoadResidual(now, t_ns, p_fix, fix.covariance_m2);
+    std::string reason;
     if (sigmas > options_.gps_restart_sigma) {
+      reason = "lost: a fix the gate accepted lies " + std::to_string(static_cast<int>(sigmas)) +
+               " sigma from the pose (drifted)";
+    } else if (along && along->first > options_.gps_mean_restart_sigma) {
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "lost: the fixes of the last %.0f s lie %.1f m %s the pose along the road "
+                    "(%.1f sigma of their mean)",
+                    options_.gps_mean_window_s, std::abs(along->second),
+                    along->second < 0.0 ? "behind" : "ahead of", along->first);
+      reason = text;
+    }
+    if (!reason.empty()) {
       // Nothing of the drifted pose is worth reacquiring by projection: start over from the GPS.
-      const std::string reason = "lost: a fix the gate accepted lies " +
-                                 std::to_string(static_cast<int>(sigmas)) +
-                                 " sigma from the pose (drifted)";
       last_tracked_ns_ = -1;
       if (StartFromGps(t_ns)) {
         SetState(LocalizerState::kUninitialized, reason + "; restarted from the GPS", &out);

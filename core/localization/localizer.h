@@ -99,6 +99,11 @@ struct LocalizerOptions {
   // pose a lost track left metres off would stay there), it is believed again.
   double gps_restart_after_gated_s = 5.0;
   double gps_restart_sigma = 4.0;
+  // A lock a dash period off along the road passes every single fix (2 m sigma) but not their
+  // mean over a minute of tracking: the receiver's error wanders, but not metres one way for a
+  // minute. Beyond this many sigmas of that mean (its Gauss-Markov spread), the pose is off.
+  double gps_mean_window_s = 60.0;
+  double gps_mean_restart_sigma = 3.5;
   // The start's uncertainty: from GPS (tilt, yaw; velocity) and from a local search.
   double gps_start_tilt_sigma_rad = 0.03, gps_start_yaw_sigma_rad = 0.1;
   double map_heading_sigma_rad = 0.05;  // a lane change or a curve between observers
@@ -168,6 +173,12 @@ class Localizer {
                        const Eigen::Matrix3d& covariance_m2) const;
   /// The newest fix, not yet weighed, lies gps_restart_sigma from the predicted antenna.
   bool FarFromNewFix(int64_t t_ns) const;
+  /// Adds a tracked frame's fix residual along the road; the mean residual's sigmas once
+  /// gps_mean_window_s of them are in, with the mean in metres.
+  std::optional<std::pair<double, double>> AlongRoadResidual(const WindowEstimate& e,
+                                                             int64_t t_ns,
+                                                             const Eigen::Vector3d& p_world_fix,
+                                                             const Eigen::Matrix3d& covariance_m2);
   /// The road's heading at a GPS fix from the map's nearest observer heading within
   /// max_angle_rad of `track`.
   std::optional<Eigen::Vector3d> RoadHeading(const Eigen::Vector3d& p_world,
@@ -200,6 +211,11 @@ class Localizer {
   int failed_searches_ = 0;       // in a row, since the last tracked frame
   int64_t last_tracked_ns_ = -1;  // the last frame in tracking (-1: none since the start)
   int settled_run_ = 0;           // frames in a row whose update moved the pose less than settled_m
+  struct AlongResidual {
+    int64_t t_ns;
+    double m, variance_m2;
+  };
+  std::deque<AlongResidual> along_residuals_;  // the fixes' since the track began
 };
 
 }  // namespace semroad
