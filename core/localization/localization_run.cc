@@ -34,17 +34,26 @@ struct Detected {
   double seconds = 0.0;
 };
 
+// Frame i's image; an empty one for a detector that needs none.
+Result<cv::Mat> ReadFrame(const Dataset& dataset, size_t i, const Detector& detector) {
+  if (!detector.NeedsImage()) return cv::Mat();
+  const std::string path = dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  if (image.empty()) return Error{path + ": cannot read the frame"};
+  return image;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point begin) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+
+// Frame i read and detected, timed together (the live path's perception).
 Detected DetectFrame(const Dataset& dataset, size_t i, Detector* detector) {
   const auto begin = std::chrono::steady_clock::now();
-  const std::string path = dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename;
-  cv::Mat image;
-  if (detector->NeedsImage()) {
-    image = cv::imread(path, cv::IMREAD_COLOR);
-    if (image.empty()) return {Error{path + ": cannot read the frame"}, 0.0};
-  }
-  Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, image);
-  return {std::move(d),
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()};
+  Result<cv::Mat> image = ReadFrame(dataset, i, *detector);
+  if (!image.ok()) return {image.error(), 0.0};
+  Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, *image);
+  return {std::move(d), SecondsSince(begin)};
 }
 
 // `detect(i)` gives frame i's detections; it is called in order of i.
@@ -94,7 +103,7 @@ Result<LocalizationRun> Run(const Dataset& dataset,
     }
   }
   progress << "\n";
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.seconds = SecondsSince(start);
   return run;
 }
 
@@ -112,28 +121,18 @@ Result<RecordedDetections> RecordDetections(const Dataset& dataset,
                                             Detector* detector,
                                             std::ostream& progress) {
   RecordedDetections out;
-  // The next frame is read while this one is detected.
-  std::future<cv::Mat> next;
-  const auto read = [&](size_t i) {
-    return cv::imread(dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename,
-                      cv::IMREAD_COLOR);
-  };
-  const bool images = detector->NeedsImage();
-  if (images && !dataset.frames.empty()) next = std::async(std::launch::async, read, 0);
+  // The next frame is read while this one is detected; the detection alone is timed.
+  const auto read = [&](size_t i) { return ReadFrame(dataset, i, *detector); };
+  std::future<Result<cv::Mat>> next;
+  if (!dataset.frames.empty()) next = std::async(std::launch::async, read, 0);
   for (size_t i = 0; i < dataset.frames.size(); ++i) {
-    cv::Mat image;
-    if (images) {
-      image = next.get();
-      if (i + 1 < dataset.frames.size()) next = std::async(std::launch::async, read, i + 1);
-      if (image.empty())
-        return Error{dataset.dir + "/mav0/cam0/data/" + dataset.frames[i].filename +
-                     ": cannot read the frame"};
-    }
+    Result<cv::Mat> image = next.get();
+    if (i + 1 < dataset.frames.size()) next = std::async(std::launch::async, read, i + 1);
+    if (!image.ok()) return image.error();
     const auto begin = std::chrono::steady_clock::now();
-    Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, image);
+    Result<FrameDetections> d = detector->Detect(dataset.frames[i].t_ns, *image);
     if (!d.ok()) return d.error();
-    out.seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+    out.seconds.push_back(SecondsSince(begin));
     out.frames.push_back(std::move(d).value());
     if ((i + 1) % 100 == 0 || i + 1 == dataset.frames.size())
       progress << "\r  detecting " << i + 1 << "/" << dataset.frames.size() << " frames"
