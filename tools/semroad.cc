@@ -336,8 +336,6 @@ std::optional<semroad::MappingTrajectoryError> TrajectoryRow(
                                          e["max_m"].get<double>(), e["keyframes"].get<int>()};
 }
 
-// `semroad map` after its options: the map file, and with `report` its report (judged against
-// the world's ground truth in `truth`, if given).
 // The world's truth from `dir`, when one is given; false after reporting an unreadable one.
 bool ReadTruth(const std::string& dir, std::optional<semroad::WorldTruth>* truth) {
   if (dir.empty()) return true;
@@ -350,6 +348,8 @@ bool ReadTruth(const std::string& dir, std::optional<semroad::WorldTruth>* truth
   return true;
 }
 
+// `semroad map` after its options: the map file, and with `report` its report (judged against
+// the world's ground truth in `truth_dir`, if given).
 int MapJob(const std::string& dataset_dir,
            const std::string& detector,
            const semroad::MappingOptions& options,
@@ -479,15 +479,16 @@ struct LocalizeFigures {
   std::optional<semroad::LocalizationErrors> errors;
 };
 
-// `semroad localize` after its options. With `recorded`, the detections of the dataset's
-// frames come from there; with `log`, the progress, the summary and any error go there (a job
-// of many running together), else to the terminal.
+// `semroad localize` after its options; with `truth` (the world's), a semantic map's
+// associations are judged. With `recorded`, the detections of the dataset's frames come from
+// there; with `log`, the progress, the summary and any error go there (a job of many running
+// together), else to the terminal.
 int LocalizeJob(const std::string& dataset_dir,
                 const std::string& map_path,
                 const std::string& detector,
                 const semroad::LocalizationRunOptions& options,
                 const std::string& out,
-                const std::string& truth_dir,
+                const semroad::WorldTruth* truth,
                 LocalizeFigures* figures,
                 const semroad::RecordedDetections* recorded = nullptr,
                 std::ostream* log = nullptr) {
@@ -497,8 +498,6 @@ int LocalizeJob(const std::string& dataset_dir,
     progress << "semroad: " << message << "\n";
     return 1;
   };
-  std::optional<semroad::WorldTruth> truth;
-  if (!ReadTruth(truth_dir, &truth)) return 1;
   const auto bytes = semroad::ReadFile(map_path);
   if (!bytes.ok()) return fail(bytes.error().message);
   const bool point_map = semroad::IsPointMapFile(bytes.value());
@@ -574,9 +573,10 @@ int Localize(int argc, char** argv) {
   }
   const std::optional<std::string> detector = DetectorName(*args);
   if (!detector) return 2;
+  std::optional<semroad::WorldTruth> truth;
+  if (!ReadTruth(args->options.count("truth") ? args->options.at("truth") : "", &truth)) return 1;
   return LocalizeJob(args->positional[0], args->options.at("map"), *detector, options,
-                     args->options.at("out"),
-                     args->options.count("truth") ? args->options.at("truth") : "", nullptr);
+                     args->options.at("out"), truth ? &*truth : nullptr, nullptr);
 }
 
 // `--keep 10,25,all`: the set cover's K per map, 0 for all; empty after reporting a bad list.
@@ -903,6 +903,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     std::vector<semroad::RunDriveEntry> drives;
   };
   std::vector<MapToLocalize> maps;
+  std::optional<semroad::WorldTruth> world_truth;  // read once for every run on a semantic map
+  if (!ReadTruth(out + "/world/ground_truth", &world_truth)) return 1;
   maps.push_back({map_path, "map", out + "/localization", false, {}});
   maps.push_back({objects_path, "map_objects", out + "/localization_objects", false, {}});
   for (const semroad::WrittenPointMap& w : written) {
@@ -917,7 +919,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
           m.points ? &point_detections[i] : &semantic_detections[i];
       const std::string dataset = out + "/datasets/" + drive_names[i];
       const std::string report = m.reports + "/" + drive_names[i];
-      const std::string truth = m.points ? "" : out + "/world/ground_truth";
+      const semroad::WorldTruth* truth = m.points ? nullptr : &*world_truth;
       semroad::RunDriveEntry* entry = &m.drives[i];
       entry->drive = drive_names[i];
       runs.push_back([=, &m](std::ostream& log) {
