@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/common/file_io.h"
+#include "tests/test_support.h"
 
 namespace semroad {
 namespace {
@@ -65,6 +66,26 @@ TEST(BoundsTest, AMalformedBoundsFileIsRefusedWithItsLine) {
   EXPECT_NE(error("- a\n").find("expected a mapping of figures to bounds"), std::string::npos);
   EXPECT_NE(ReadBounds("/nonexistent/b.yaml").error().message.find("/nonexistent/b.yaml"),
             std::string::npos);
+}
+
+// Every scenario's shipped bounds read back, each beside the scenario it bounds: a typo in one
+// would otherwise surface only in a run of that scenario, an hour later for long_route.
+TEST(BoundsTest, EveryShippedBoundsFileReadsBack) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::SourcePath("scenarios"))) {
+    const std::string name = entry.path().filename().string();
+    const std::string suffix = ".bounds.yaml";
+    if (name.size() <= suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    ++files;
+    const auto bounds = ReadBounds(entry.path().string());
+    ASSERT_TRUE(bounds.ok()) << bounds.error().message;
+    EXPECT_FALSE(bounds->empty()) << name;
+    const std::string scenario = name.substr(0, name.size() - suffix.size()) + ".yaml";
+    EXPECT_TRUE(std::filesystem::exists(entry.path().parent_path() / scenario)) << name;
+  }
+  EXPECT_GE(files, 6);
 }
 
 }  // namespace
