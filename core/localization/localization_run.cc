@@ -5,6 +5,7 @@
 #include <future>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/common/clock.h"
 #include "core/estimation/gnss_track.h"
 #include "core/localization/map_matcher.h"
 #include "core/localization/point_map_matcher.h"
@@ -41,10 +42,6 @@ Result<cv::Mat> ReadFrame(const Dataset& dataset, size_t i, const Detector& dete
   cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
   if (image.empty()) return Error{path + ": cannot read the frame"};
   return image;
-}
-
-double SecondsSince(std::chrono::steady_clock::time_point begin) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
 
 // Frame i read and detected, timed together (the live path's perception).

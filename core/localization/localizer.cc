@@ -7,13 +7,10 @@
 #include <limits>
 
 #include "core/common/check.h"
+#include "core/common/clock.h"
 
 namespace semroad {
 namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // IMU samples older than this behind the newest are dropped (the window needs the last frame
 // interval; a camera dropout of a few seconds still finds its samples).

@@ -215,7 +215,7 @@ class Localizer {
     int64_t t_ns;
     double m, variance_m2;
   };
-  std::deque<AlongResidual> along_residuals_;  // the fixes' since the track began
+  std::deque<AlongResidual> along_residuals_;  // this lock's fixes, its last gps_mean_window_s
 };
 
 }  // namespace semroad
