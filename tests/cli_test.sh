@@ -113,10 +113,10 @@ grep -q "truncated.smap: truncated" "$work/loc.err" || { cat "$work/loc.err"; fa
 # localization on one (the point features as detector); a trajectory of another drive is refused.
 for run in a b; do
   "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/map_a/trajectory.tum" \
-    --out "$work/points_$run" --keep 10,all > "$work/points_$run.log" 2>&1 \
+    --out "$work/points_$run" --keep 10,all,all:binary > "$work/points_$run.log" 2>&1 \
     || { cat "$work/points_$run.log"; fail "point-map"; }
 done
-for f in points_k10.pmap points_all.pmap summary.md report.json; do
+for f in points_k10.pmap points_all.pmap points_all_binary.pmap summary.md report.json; do
   [ -s "$work/points_a/$f" ] || fail "point-map: $f missing"
 done
 cmp -s "$work/points_a/points_all.pmap" "$work/points_b/points_all.pmap" || fail "two point maps differ"
@@ -135,6 +135,11 @@ if "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/map_a/tr
   fail "point-map with a bad --keep accepted"
 fi
 grep -q "expected whole numbers" "$work/keep.err" || { cat "$work/keep.err"; fail "--keep error message"; }
+if "$semroad" point-map "$work/map_data/map_summer" --trajectory "$work/map_a/trajectory.tum" --out "$work/points_none" \
+  --keep all:bits 2> "$work/keep.err"; then
+  fail "point-map with an unknown descriptor kind accepted"
+fi
+grep -q "expected ':binary'" "$work/keep.err" || { cat "$work/keep.err"; fail "--keep kind error message"; }
 # semroad run refuses bad bounds and options before it starts (the run itself is CI's
 # ci_short step).
 if "$semroad" run "$src/scenarios/ci_short.yaml" --out "$work/run_none" --expect "$work/nowhere.yaml" \

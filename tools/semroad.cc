@@ -92,14 +92,15 @@ usage:
                                           the ground signs and road corners each keyframe sees;
                                           RTK float fixes are weighed as one wandering error per
                                           episode (default), each alone, or left out
-  semroad point-map DATASET_DIR --trajectory TUM --out DIR [--keep 10,25,50,100,200,all]
-                    [--threads N]
+  semroad point-map DATASET_DIR --trajectory TUM --out DIR
+                    [--keep 10,25,50,100,200,all,all:binary] [--threads N]
                                           the conventional baseline: GFTT corners with BRISK
-                                          descriptors (PCA to 10 floats) tracked over the
-                                          keyframes of a mapping trajectory (a map report's
-                                          trajectory.tum), triangulated, and sparsified by set
-                                          cover to K points a keyframe: DIR/points_k<K>.pmap,
-                                          points_all.pmap, summary.md, report.json
+                                          descriptors (projected to 10 floats, or with K:binary
+                                          their 512 bits) tracked over the keyframes of a
+                                          mapping trajectory (a map report's trajectory.tum),
+                                          triangulated, and sparsified by set cover to K points
+                                          a keyframe: DIR/points_k<K>.pmap, points_all.pmap,
+                                          points_all_binary.pmap, summary.md, report.json
   semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle|oracle-exact]
                    [--restart-at S] [--truth WORLD_DIR/ground_truth]
                                           online localization of a drive on a map (Sec. II-I),
@@ -579,23 +580,37 @@ int Localize(int argc, char** argv) {
                      args->options.at("out"), truth ? &*truth : nullptr, nullptr);
 }
 
-// `--keep 10,25,all`: the set cover's K per map, 0 for all; empty after reporting a bad list.
-std::optional<std::vector<int>> KeepList(const std::string& text) {
-  std::vector<int> keeps;
+// `--keep 10,25,all,all:binary`: the set cover's K per map (0 for all), a ":binary" map keeping
+// BRISK's bits instead of the projection; empty after reporting a bad list.
+std::optional<std::vector<semroad::PointMapVariant>> KeepList(const std::string& text) {
+  std::vector<semroad::PointMapVariant> keeps;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
+    semroad::PointMapVariant v;
+    std::string k_text = item;
+    if (const size_t colon = item.find(':'); colon != std::string::npos) {
+      if (item.substr(colon + 1) != "binary") {
+        std::cerr << "semroad: --keep: '" << item
+                  << "': expected ':binary' after K, or K alone for projected descriptors\n";
+        return std::nullopt;
+      }
+      v.descriptors = semroad::PointDescriptorKind::kBinary;
+      k_text = item.substr(0, colon);
+    }
     char* end = nullptr;
-    const long k = std::strtol(item.c_str(), &end, 10);
-    if (item == "all") {
-      keeps.push_back(0);
-    } else if (!item.empty() && *end == '\0' && k >= 1 && k <= 100000) {
-      keeps.push_back(static_cast<int>(k));
+    const long k = std::strtol(k_text.c_str(), &end, 10);
+    if (k_text == "all") {
+      v.keep_per_keyframe = 0;
+    } else if (!k_text.empty() && *end == '\0' && k >= 1 && k <= 100000) {
+      v.keep_per_keyframe = static_cast<int>(k);
     } else {
-      std::cerr << "semroad: --keep: expected whole numbers from 1 to 100000 or 'all', got '"
+      std::cerr << "semroad: --keep: expected whole numbers from 1 to 100000 or 'all' (each "
+                   "optionally followed by ':binary'), got '"
                 << item << "'\n";
       return std::nullopt;
     }
+    keeps.push_back(v);
   }
   if (keeps.empty()) {
     std::cerr << "semroad: --keep: expected at least one K\n";
@@ -604,12 +619,12 @@ std::optional<std::vector<int>> KeepList(const std::string& text) {
   return keeps;
 }
 
-const char* const kDefaultKeeps = "10,25,50,100,200,all";
+const char* const kDefaultKeeps = "10,25,50,100,200,all,all:binary";
 
 // `semroad point-map` after its options: the maps in `out`, their sizes in `written`.
 int PointMapJob(const std::string& dataset_dir,
                 const std::string& trajectory,
-                const std::vector<int>& keeps,
+                const std::vector<semroad::PointMapVariant>& keeps,
                 const semroad::PointMapOptions& options,
                 const std::string& out,
                 std::vector<semroad::WrittenPointMap>* written,
@@ -656,7 +671,7 @@ int PointMap(int argc, char** argv) {
   if (!args || args->positional.size() != 1 || !args->options.count("trajectory") ||
       !args->options.count("out")) {
     std::cerr << "usage: semroad point-map DATASET_DIR --trajectory TUM --out DIR "
-                 "[--keep 10,25,50,100,200,all] [--threads N]\n";
+                 "[--keep 10,25,50,100,200,all,all:binary] [--threads N]\n";
     return 2;
   }
   const auto keeps =
@@ -808,7 +823,7 @@ int RunJobs(const std::string& what,
 // (OUT/report.md, results.json).
 int MapAndLocalize(const semroad::sim::Scenario& scenario,
                    const std::string& out,
-                   const std::vector<int>& keeps,
+                   const std::vector<semroad::PointMapVariant>& keeps,
                    int threads,
                    semroad::RunStages stages) {
   const auto mapping =
@@ -829,7 +844,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   stages.stages.push_back(StageSince("semantic map of " + mapping->name, stage_start));
   // The paper's ablation: the same map of box objects alone (no lane splines, no dash corners).
   const std::string objects_path = out + "/map_objects.smap";
-  semroad::RunMapRow objects_row{semroad::RunMapRow::Kind::kSemanticObjects, 0, 0, 0, {}};
+  semroad::RunMapRow objects_row{semroad::RunMapRow::Kind::kSemanticObjects, 0, false, 0, 0, {}};
   {
     auto full = semroad::ReadSemanticMap(map_path);
     if (!full.ok()) {
@@ -947,7 +962,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   other_maps.push_back(std::move(objects_row));
   for (size_t j = 0; j < written.size(); ++j) {
     const semroad::WrittenPointMap& w = written[j];
-    other_maps.push_back({semroad::RunMapRow::Kind::kConventional, w.keep_per_keyframe,
+    other_maps.push_back({semroad::RunMapRow::Kind::kConventional, w.variant.keep_per_keyframe,
+                          w.variant.descriptors == semroad::PointDescriptorKind::kBinary,
                           w.sizes.total, w.points, std::move(maps[2 + j].drives)});
   }
   const semroad::RunMapEntry entry{mapping->name,  map.bytes,  map.landmarks,   map.splines,
@@ -989,7 +1005,7 @@ int Run(const ScenarioArgs& a, const semroad::sim::SimulateOptions& simulate) {
   }
   const std::string point_maps =
       a.options.count("point-maps") ? a.options.at("point-maps") : kDefaultKeeps;
-  std::vector<int> keeps;
+  std::vector<semroad::PointMapVariant> keeps;
   if (point_maps != "none") {
     const auto k = KeepList(point_maps);
     if (!k) return 2;

@@ -72,8 +72,9 @@ std::array<double, kPointKinds> MeanUsedInTight(const LocalizationRun& run) {
 // A map of Table II in a few words.
 std::string ShortName(const RunMapRow& row) {
   if (row.kind == RunMapRow::Kind::kSemanticObjects) return "box objects only";
-  return row.keep_per_keyframe > 0 ? "points, K = " + std::to_string(row.keep_per_keyframe)
-                                   : "points, all";
+  return (row.keep_per_keyframe > 0 ? "points, K = " + std::to_string(row.keep_per_keyframe)
+                                    : std::string("points, all")) +
+         (row.binary_descriptors ? ", bits" : "");
 }
 
 // A drive's marker in the size/accuracy plot.
@@ -278,11 +279,13 @@ Status WriteRunReport(const std::string& scenario,
   results["table_ii"].push_back(semantic_row);
   for (const RunMapRow& p : other_maps) {
     const bool objects = p.kind == RunMapRow::Kind::kSemanticObjects;
+    const std::string bits = p.binary_descriptors ? ", 512-bit descriptors" : "";
     const std::string name =
         objects ? "semantic, box objects only (" + std::to_string(p.points) + " landmarks)"
-        : p.keep_per_keyframe > 0 ? "conventional, K = " + std::to_string(p.keep_per_keyframe) +
-                                        " (" + std::to_string(p.points) + " points)"
-                                  : "conventional, all points (" + std::to_string(p.points) + ")";
+        : p.keep_per_keyframe > 0
+            ? "conventional, K = " + std::to_string(p.keep_per_keyframe) + bits + " (" +
+                  std::to_string(p.points) + " points)"
+            : "conventional, all points" + bits + " (" + std::to_string(p.points) + ")";
     const double ratio = static_cast<double>(p.bytes) / std::max<size_t>(map.bytes, 1);
     table += "\n| " + name + " | " + Cell("%.1f KB", p.bytes / 1024.0) + " | " +
              Cell("%.2f", ratio) + " |";
@@ -290,7 +293,10 @@ Status WriteRunReport(const std::string& scenario,
                           {"points", p.points},
                           {"bytes", p.bytes},
                           {"size_ratio", ratio}};
-    if (!objects) row["keep_per_keyframe"] = p.keep_per_keyframe;
+    if (!objects) {
+      row["keep_per_keyframe"] = p.keep_per_keyframe;
+      row["descriptors"] = p.binary_descriptors ? "binary" : "projected";
+    }
     for (const RunDriveEntry& d : p.drives) {
       table += " " + table_cell(d) + " |";
       row["drives"].push_back(table_json(d));
@@ -306,7 +312,8 @@ Status WriteRunReport(const std::string& scenario,
       "paper's ablation; "
       "map_objects.smap, localization_objects/<drive>/). The conventional maps: about 500 GFTT "
       "corners a keyframe with BRISK descriptors (the paper's FREAK is not in "
-      "Debian's OpenCV) projected to 10 floats, sparsified by set cover to K points a keyframe; "
+      "Debian's OpenCV) projected to 10 floats (the 512-bit ones: BRISK's bits as they are, "
+      "matched by Hamming distance), sparsified by set cover to K points a keyframe; "
       "localized by the same localizer (pointmaps/summary.md; baseline/<map>/<drive>/).\n";
   md +=
       "\nFirst tight lock: after the drive's first GPS fix. RMSE and max from it: every frame "

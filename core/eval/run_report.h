@@ -40,7 +40,8 @@ struct RunDriveEntry {
 struct RunMapRow {
   enum class Kind { kSemanticObjects, kConventional };
   Kind kind = Kind::kConventional;
-  int keep_per_keyframe = 0;  // conventional: the set cover's K; 0: every point
+  int keep_per_keyframe = 0;        // conventional: the set cover's K; 0: every point
+  bool binary_descriptors = false;  // conventional: BRISK's bits, not the 10-float projection
   size_t bytes = 0, points = 0;
   std::vector<RunDriveEntry> drives;  // in the order of the semantic map's
 };

@@ -68,7 +68,7 @@ TEST(RunReportTest, TableTwoComparesSizesAndFailsADriveThatDoesNotTrack) {
   EXPECT_FALSE(LocalizationFailed(tracked));
   EXPECT_TRUE(LocalizationFailed(searching));
   const std::string dir = ::testing::TempDir() + "/semroad_table_ii_" + std::to_string(getpid());
-  const RunMapRow points{RunMapRow::Kind::kConventional, 25, 5000, 400, {searching}};
+  const RunMapRow points{RunMapRow::Kind::kConventional, 25, false, 5000, 400, {searching}};
   ASSERT_TRUE(WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {tracked},
                              {points}, {}, dir)
                   .ok());
@@ -106,7 +106,7 @@ TEST(RunReportTest, OnlyFramesOnTheMappedRoadsCount) {
   d.errors->on_map.assign(10, 0);
   EXPECT_FALSE(LocalizationFailed(d));
   const std::string dir = ::testing::TempDir() + "/semroad_off_map_" + std::to_string(getpid());
-  const RunMapRow points{RunMapRow::Kind::kConventional, 25, 5000, 400, {d}};
+  const RunMapRow points{RunMapRow::Kind::kConventional, 25, false, 5000, 400, {d}};
   ASSERT_TRUE(
       WriteRunReport("test", RunMapEntry{"map", 1000, 10, 2, 100.0, {}, {}}, {d}, {points}, {}, dir)
           .ok());

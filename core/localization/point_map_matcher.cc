@@ -44,10 +44,16 @@ std::vector<PointMapMatcher::Projected> PointMapMatcher::ProjectPoints(
   return out;
 }
 
-std::vector<PointDescriptor> PointMapMatcher::Describe(const FrameDetections& detections) const {
-  std::vector<PointDescriptor> out;
-  for (const PointFeatureDetection& p : detections.points)
-    out.push_back(map_.projection.Project(p.descriptor));
+std::vector<CornerDescriptor> PointMapMatcher::Describe(const FrameDetections& detections) const {
+  std::vector<CornerDescriptor> out(detections.points.size());
+  const bool binary = map_.descriptor_kind == PointDescriptorKind::kBinary;
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (binary) {
+      out[i].bits = detections.points[i].descriptor;
+    } else {
+      out[i].projected = map_.projection.Project(detections.points[i].descriptor);
+    }
+  }
   return out;
 }
 
@@ -55,7 +61,7 @@ std::vector<int> PointMapMatcher::MatchByDescriptor(const FrameDetections& detec
                                                     const std::vector<Projected>& projected,
                                                     double gate_px,
                                                     int* ambiguous) const {
-  const std::vector<PointDescriptor> corners = Describe(detections);
+  const std::vector<CornerDescriptor> corners = Describe(detections);
   std::vector<Eigen::Vector2d> at;
   for (const Projected& p : projected) at.push_back(p.pixel);
   const PointGrid2d grid(std::move(at), gate_px);

@@ -1,7 +1,8 @@
 #pragma once
 
 // The localizer's queries of a conventional point map (the paper's baseline, Sec. III): a frame's
-// GFTT corners (FrameDetections::points) matched to the map's points by their PCA descriptors,
+// GFTT corners (FrameDetections::points) matched to the map's points by their descriptors (the
+// map's 10-float projection of BRISK, or BRISK's bits),
 // generalized PnP-RANSAC (opengv, as the semantic search) over the last frames for the local
 // search, and while tracking, each corner's nearest descriptor among the map points projected
 // within the gate.
@@ -48,7 +49,7 @@ class PointMapMatcher : public LocalizationMap {
                                      const std::vector<Projected>& projected,
                                      double gate_px,
                                      int* ambiguous) const;
-  std::vector<PointDescriptor> Describe(const FrameDetections& detections) const;
+  std::vector<CornerDescriptor> Describe(const FrameDetections& detections) const;
   void AddPoint(int point, const PointFeatureDetection& corner, MapMatches* out) const;
 
   PointMap map_;

@@ -96,9 +96,16 @@ float DescriptorDistance(const PointDescriptor& a, const PointDescriptor& b) {
   return std::sqrt(s);
 }
 
-float MapPoint::DistanceTo(const PointDescriptor& d) const {
+const char* ToString(PointDescriptorKind kind) {
+  return kind == PointDescriptorKind::kBinary ? "binary" : "projected";
+}
+
+float MapPoint::DistanceTo(const CornerDescriptor& d) const {
   float best = std::numeric_limits<float>::infinity();
-  for (const PointDescriptor& own : descriptors) best = std::min(best, DescriptorDistance(own, d));
+  for (const PointDescriptor& own : descriptors)
+    best = std::min(best, DescriptorDistance(own, d.projected));
+  for (const BriskDescriptor& own : binary)
+    best = std::min(best, static_cast<float>(HammingDistance(own, d.bits)));
   return best;
 }
 
@@ -111,10 +118,12 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
   PutVarint(map.points.size(), &header);
   PutVarint(kPointDescriptorDims, &header);
   PutVarint(kDescriptorBits, &header);
+  const bool binary = map.descriptor_kind == PointDescriptorKind::kBinary;
+  PutFixed(static_cast<uint8_t>(map.descriptor_kind), &header);
 
-  for (int i = 0; i < kDescriptorBits; ++i)
+  for (int i = 0; i < kDescriptorBits && !binary; ++i)
     PutFixed(static_cast<uint8_t>(std::lround(map.projection.mean[i] / kMeanUnit)), &projection);
-  for (int k = 0; k < kPointDescriptorDims; ++k) {
+  for (int k = 0; k < kPointDescriptorDims && !binary; ++k) {
     const float scale = std::max(map.projection.basis.row(k).cwiseAbs().maxCoeff(), 1e-30f);
     PutFixed(scale, &projection);
     for (int i = 0; i < kDescriptorBits; ++i)
@@ -126,10 +135,12 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
   int previous_first = 0;
   for (const MapPoint& point : map.points) {
     PutDelta(point.p_world, kPositionUnitM, &p, &points);
-    SEMROAD_CHECK(point.descriptors.size() == point.observers.size())
-        << "a map point needs a descriptor per observer";
+    SEMROAD_CHECK((binary ? point.binary.size() : point.descriptors.size()) ==
+                  point.observers.size())
+        << "a map point needs a " << ToString(map.descriptor_kind) << " descriptor per observer";
     for (const PointDescriptor& d : point.descriptors)
       for (float v : d) PutFixed(v, &descriptors);
+    for (const BriskDescriptor& d : point.binary) descriptors.append(d.begin(), d.end());
     PutObserverRuns(point.observers, &previous_first, &covisibility);
   }
   std::vector<size_t> stored;
@@ -155,7 +166,7 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
 
 Result<PointMap> DecodePointMap(const std::string& bytes, const std::string& source) {
   const auto fail = [&](const std::string& why) { return Error{source + ": " + why}; };
-  Result<MapFile> file = DecodeMapFile(bytes, source, kMagic, "semroad point map", kPointMapVersion,
+  Result<MapFile> file = DecodeMapFile(bytes, source, kMagic, "semroad point map", 1,
                                        kPointMapVersion, {"OBSV", "PROJ", "PNTS", "COVS"});
   if (!file.ok()) return file.error();
   for (const char* tag : {"HEAD", "OBSV", "PROJ", "PNTS", "DESC", "COVS"})
@@ -167,8 +178,17 @@ Result<PointMap> DecodePointMap(const std::string& bytes, const std::string& sou
   uint64_t n_observers = 0, n_points = 0, dims = 0, bits = 0;
   if (!head.Fixed(&map.origin.latitude_deg) || !head.Fixed(&map.origin.longitude_deg) ||
       !head.Fixed(&map.origin.altitude_m) || !head.Varint(&n_observers) ||
-      !head.Varint(&n_points) || !head.Varint(&dims) || !head.Varint(&bits) || !head.Done())
+      !head.Varint(&n_points) || !head.Varint(&dims) || !head.Varint(&bits))
     return fail("HEAD section malformed");
+  uint8_t kind = 0;  // version 1: projected
+  if (file->version >= 2 && !head.Fixed(&kind)) return fail("HEAD section: no descriptor kind");
+  if (!head.Done()) return fail("HEAD section malformed");
+  if (kind > static_cast<uint8_t>(PointDescriptorKind::kBinary))
+    return fail("HEAD section: descriptor kind " + std::to_string(kind) +
+                ", expected 0 (projected) or 1 (binary)");
+  map.descriptor_kind = static_cast<PointDescriptorKind>(kind);
+  const bool binary = map.descriptor_kind == PointDescriptorKind::kBinary;
+  const size_t descriptor_bytes = binary ? sizeof(BriskDescriptor) : sizeof(PointDescriptor);
   if (dims != kPointDescriptorDims || bits != kDescriptorBits)
     return fail("HEAD section: descriptors of " + std::to_string(dims) + " dimensions from " +
                 std::to_string(bits) + " bits, this reader knows " +
@@ -176,21 +196,21 @@ Result<PointMap> DecodePointMap(const std::string& bytes, const std::string& sou
   // Every entry takes at least a byte per number: counts beyond the sections are lies.
   if (n_observers > payload.at("OBSV").size() || n_points > payload.at("PNTS").size())
     return fail("HEAD section: counts larger than their sections");
-  if (payload.at("DESC").size() < n_points * sizeof(PointDescriptor))
+  if (payload.at("DESC").size() < n_points * descriptor_bytes)
     return fail("DESC section: " + std::to_string(payload.at("DESC").size()) + " bytes, " +
                 std::to_string(n_points) + " points need at least " +
-                std::to_string(n_points * sizeof(PointDescriptor)));
+                std::to_string(n_points * descriptor_bytes));
   if (const std::string e = DecodeObservers(payload.at("OBSV"), n_observers, &map.observers);
       !e.empty())
     return fail(e);
 
   ByteReader proj(payload.at("PROJ"));
-  for (int i = 0; i < kDescriptorBits; ++i) {
+  for (int i = 0; i < kDescriptorBits && !binary; ++i) {
     uint8_t q = 0;
     if (!proj.Fixed(&q)) return fail("PROJ section truncated in the mean");
     map.projection.mean[i] = static_cast<float>(q) * kMeanUnit;
   }
-  for (int k = 0; k < kPointDescriptorDims; ++k) {
+  for (int k = 0; k < kPointDescriptorDims && !binary; ++k) {
     float scale = 0.0f;
     if (!proj.Fixed(&scale) || !std::isfinite(scale) || !(scale > 0.0f))
       return fail("PROJ section: axis " + std::to_string(k) + " has no valid scale");
@@ -213,9 +233,15 @@ Result<PointMap> DecodePointMap(const std::string& bytes, const std::string& sou
     if (!covs.ObserverRuns(n_observers, &previous_first, &point.observers) ||
         point.observers.empty())
       return fail("COVS section malformed at point " + std::to_string(i));
-    if (desc.left() < point.observers.size() * sizeof(PointDescriptor))
+    if (desc.left() < point.observers.size() * descriptor_bytes)
       return fail("DESC section: too short for point " + std::to_string(i) + "'s " +
                   std::to_string(point.observers.size()) + " descriptors");
+    if (binary) {
+      point.binary.resize(point.observers.size());
+      for (BriskDescriptor& d : point.binary)
+        for (uint8_t& byte : d) desc.Fixed(&byte);
+      continue;
+    }
     point.descriptors.resize(point.observers.size());
     for (PointDescriptor& d : point.descriptors) {
       for (float& v : d) {

@@ -32,6 +32,16 @@ struct CornerTrack {
   std::vector<std::pair<int, BriskDescriptor>> descriptors;  // (keyframe, descriptor)
 };
 
+BriskDescriptor MajorityBits(const std::vector<BriskDescriptor>& descriptors) {
+  BriskDescriptor out{};
+  for (int i = 0; i < kDescriptorBits; ++i) {
+    size_t set = 0;
+    for (const BriskDescriptor& d : descriptors) set += (d[i / 8] >> (i % 8)) & 1;
+    if (2 * set >= descriptors.size()) out[i / 8] |= static_cast<uint8_t>(1u << (i % 8));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string PointMapOptions::Check() const {
@@ -269,6 +279,10 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
       }
       ++count;
     }
+    // The binary descriptors alike, each bit the majority of the observations' (ties set).
+    std::map<int, std::vector<BriskDescriptor>> bits_of;
+    for (const auto& [k, d] : described_of[i]) bits_of[observer_of[k]].push_back(d);
+    const BriskDescriptor overall_bits = MajorityBits(descriptors_of[i]);
     for (int o : b.point.observers) {
       const auto it = sums.find(o);
       PointDescriptor d = overall;
@@ -276,6 +290,8 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
         for (int j = 0; j < kPointDescriptorDims; ++j)
           d[j] = it->second.first[j] / static_cast<float>(it->second.second);
       b.point.descriptors.push_back(d);
+      const auto bits = bits_of.find(o);
+      b.point.binary.push_back(bits == bits_of.end() ? overall_bits : MajorityBits(bits->second));
     }
     built.push_back(std::move(b));
   }
@@ -314,22 +330,35 @@ std::vector<int> SetCover(const std::vector<std::vector<int>>& keyframes_of_poin
   return kept;
 }
 
-PointMap SparsifyPointMap(const PointMapBuild& build, int keep_per_keyframe) {
+PointMap SparsifyPointMap(const PointMapBuild& build, const PointMapVariant& variant) {
   PointMap out = build.map;
+  out.descriptor_kind = variant.descriptors;
+  const bool binary = variant.descriptors == PointDescriptorKind::kBinary;
+  if (binary) out.projection = DescriptorProjection{};
   out.points.clear();
-  for (int p : SetCover(build.keyframes_of_point, build.keyframes, keep_per_keyframe))
+  for (int p : SetCover(build.keyframes_of_point, build.keyframes, variant.keep_per_keyframe)) {
     out.points.push_back(build.map.points[p]);
+    if (binary) {
+      out.points.back().descriptors.clear();
+    } else {
+      out.points.back().binary.clear();
+    }
+  }
   return out;
 }
 
-std::string PointMapFileName(int keep_per_keyframe) {
-  return keep_per_keyframe > 0 ? "points_k" + std::to_string(keep_per_keyframe) + ".pmap"
-                               : "points_all.pmap";
+std::string PointMapVariant::Name() const {
+  return (keep_per_keyframe > 0 ? "k" + std::to_string(keep_per_keyframe) : std::string("all")) +
+         (descriptors == PointDescriptorKind::kBinary ? "_binary" : "");
+}
+
+std::string PointMapFileName(const PointMapVariant& variant) {
+  return "points_" + variant.Name() + ".pmap";
 }
 
 Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
                                                     const PointMapBuild& build,
-                                                    const std::vector<int>& keeps,
+                                                    const std::vector<PointMapVariant>& variants,
                                                     const std::string& dir) {
   std::vector<WrittenPointMap> written;
   const double km = std::max(build.distance_m, 1.0) / 1000.0;
@@ -351,22 +380,25 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
                 build.described, build.triangulated, build.seconds);
   md += line;
   md +=
-      "| keep per keyframe | points | bytes | KB per km | descriptors | positions | "
-      "covisibility | descriptor projection |\n|---|---|---|---|---|---|---|---|\n";
-  for (int keep : keeps) {
+      "| keep per keyframe | descriptors | points | bytes | KB per km | descriptors | positions | "
+      "covisibility | descriptor projection |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const PointMapVariant& variant : variants) {
     WrittenPointMap w;
-    w.keep_per_keyframe = std::max(keep, 0);
-    w.path = dir + "/" + PointMapFileName(w.keep_per_keyframe);
-    const PointMap map = SparsifyPointMap(build, w.keep_per_keyframe);
+    w.variant = variant;
+    w.variant.keep_per_keyframe = std::max(variant.keep_per_keyframe, 0);
+    w.path = dir + "/" + PointMapFileName(w.variant);
+    const PointMap map = SparsifyPointMap(build, w.variant);
     w.points = map.points.size();
     if (Status s = WritePointMap(map, w.path, &w.sizes); !s.ok()) return s.error();
-    std::snprintf(line, sizeof(line), "| %s | %zu | %zu | %.1f | %zu | %zu | %zu | %zu |\n",
-                  w.keep_per_keyframe > 0 ? std::to_string(w.keep_per_keyframe).c_str() : "all",
+    const int k = w.variant.keep_per_keyframe;
+    std::snprintf(line, sizeof(line), "| %s | %s | %zu | %zu | %.1f | %zu | %zu | %zu | %zu |\n",
+                  k > 0 ? std::to_string(k).c_str() : "all", ToString(w.variant.descriptors),
                   w.points, w.sizes.total, w.sizes.total / 1024.0 / km, w.sizes.descriptors,
                   w.sizes.points, w.sizes.covisibility, w.sizes.projection);
     md += line;
-    report["maps"].push_back({{"keep_per_keyframe", w.keep_per_keyframe},
-                              {"file", PointMapFileName(w.keep_per_keyframe)},
+    report["maps"].push_back({{"keep_per_keyframe", k},
+                              {"descriptors", ToString(w.variant.descriptors)},
+                              {"file", PointMapFileName(w.variant)},
                               {"points", w.points},
                               {"bytes", w.sizes.total},
                               {"kb_per_km", w.sizes.total / 1024.0 / km},
@@ -403,8 +435,8 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
       "\nSet cover (Lynen et al. 2015): every keyframe keeps at least K of the points it saw, "
       "points seen by more keyframes first. Descriptors: BRISK (the paper's FREAK is not in "
       "Debian's OpenCV) projected to 10 floats (40 bytes) by discriminant axes fitted on the "
-      "drive, "
-      "one per observer that saw the point.\n";
+      "drive, or in the binary maps its 512 bits as they are (64 bytes, the majority of each "
+      "bit), one per observer that saw the point.\n";
   if (Status s = WriteFileAtomic(dir + "/summary.md", md); !s.ok()) return s.error();
   if (Status s = WriteFileAtomic(dir + "/report.json", report.dump(2) + "\n"); !s.ok())
     return s.error();

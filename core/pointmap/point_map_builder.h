@@ -90,25 +90,31 @@ Result<PointMapBuild> BuildPointMap(const Dataset& dataset,
 std::vector<int> SetCover(const std::vector<std::vector<int>>& keyframes_of_point,
                           int keyframes,
                           int keep_per_keyframe);
-/// The map of the points SetCover keeps.
-PointMap SparsifyPointMap(const PointMapBuild& build, int keep_per_keyframe);
+/// One map of a build: the points set cover keeps for K (0: every point), with descriptors of
+/// one kind.
+struct PointMapVariant {
+  int keep_per_keyframe = 0;
+  PointDescriptorKind descriptors = PointDescriptorKind::kProjected;
+  std::string Name() const;  // "k25", "all", "all_binary"
+};
+PointMap SparsifyPointMap(const PointMapBuild& build, const PointMapVariant& variant);
 
 /// One sparsified map as written.
 struct WrittenPointMap {
-  int keep_per_keyframe = 0;  // 0: every point
+  PointMapVariant variant;
   std::string path;
   size_t points = 0;
   PointMapSizes sizes;
 };
-/// The file name of the map that keeps K points a keyframe: points_k25.pmap, points_all.pmap.
-std::string PointMapFileName(int keep_per_keyframe);
+/// The file name of a variant: points_k25.pmap, points_all.pmap, points_all_binary.pmap.
+std::string PointMapFileName(const PointMapVariant& variant);
 
-/// Writes one map per K of `keeps` (0: all) into `dir`, and dir/summary.md and dir/report.json:
+/// Writes one map per variant into `dir`, and dir/summary.md and dir/report.json:
 /// the build's counts and stage times, each map's points, bytes per section and KB per km, and
 /// where `dataset` has ground truth, the keyframe trajectories' errors against it.
 Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
                                                     const PointMapBuild& build,
-                                                    const std::vector<int>& keeps,
+                                                    const std::vector<PointMapVariant>& variants,
                                                     const std::string& dir);
 
 /// Camera poses of a TUM trajectory (`t x y z qx qy qz qw`, as the mapping report writes), with

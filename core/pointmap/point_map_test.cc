@@ -98,6 +98,58 @@ TEST(PointMapTest, RoundTripKeepsPositionsToACentimetreAndDescriptorsExactly) {
   EXPECT_EQ(sizes.descriptors, descriptors * 40 + 8);
 }
 
+TEST(PointMapTest, BinaryDescriptorsRoundTripBitForBit) {
+  PointMap map = RandomMap(9);
+  map.descriptor_kind = PointDescriptorKind::kBinary;
+  Random random(4);
+  size_t descriptors = 0;
+  for (MapPoint& p : map.points) {
+    p.descriptors.clear();
+    for (size_t k = 0; k < p.observers.size(); ++k) p.binary.push_back(RandomDescriptor(&random));
+    descriptors += p.binary.size();
+  }
+  PointMapSizes sizes;
+  const std::string bytes = EncodePointMap(map, &sizes);
+  const Result<PointMap> back = DecodePointMap(bytes, "bits.pmap");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->descriptor_kind, PointDescriptorKind::kBinary);
+  ASSERT_EQ(back->points.size(), map.points.size());
+  for (size_t i = 0; i < map.points.size(); ++i) {
+    EXPECT_EQ(back->points[i].binary, map.points[i].binary);
+    EXPECT_TRUE(back->points[i].descriptors.empty());
+  }
+  EXPECT_EQ(EncodePointMap(back.value()), bytes);
+  // 64 bytes a descriptor (and the section's framing); no projection to store.
+  EXPECT_EQ(sizes.descriptors, descriptors * 64 + 8);
+  EXPECT_LT(sizes.projection, 32u);
+  // A point's distance to a corner is the Hamming distance to the nearest of its descriptors.
+  CornerDescriptor corner;
+  corner.bits = map.points[0].binary[0];
+  corner.bits[0] ^= 0x0f;
+  EXPECT_EQ(back->points[0].DistanceTo(corner), 4.0f);
+}
+
+TEST(PointMapTest, ReadsVersionOneFilesAsProjectedDescriptors) {
+  // A version 1 file: the same sections, HEAD without the descriptor kind.
+  const PointMap map = RandomMap(10);
+  const std::string v2 = EncodePointMap(map);
+  const Result<MapFile> file = DecodeMapFile(v2, "v2.pmap", "SRPT", "semroad point map", 2, 2,
+                                             {"OBSV", "PROJ", "PNTS", "COVS"});
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  std::string head = file->sections.at("HEAD");
+  head.pop_back();
+  std::vector<MapSection> sections;
+  for (const char* tag : {"HEAD", "OBSV", "PROJ", "PNTS", "DESC", "COVS"}) {
+    const std::string t = tag;
+    sections.push_back(
+        {tag, t == "HEAD" ? head : file->sections.at(t), t != "HEAD" && t != "DESC"});
+  }
+  const Result<PointMap> v1 = DecodePointMap(EncodeMapFile("SRPT", 1, sections), "v1.pmap");
+  ASSERT_TRUE(v1.ok()) << v1.error().message;
+  EXPECT_EQ(v1->descriptor_kind, PointDescriptorKind::kProjected);
+  EXPECT_EQ(EncodePointMap(v1.value()), v2);
+}
+
 TEST(PointMapTest, RefusesForeignCorruptAndTruncatedFiles) {
   const std::string bytes = EncodePointMap(RandomMap(8));
   const auto error = [](const std::string& b) {
