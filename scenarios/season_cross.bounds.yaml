@@ -19,3 +19,4 @@ table_ii.0.drives.1.failed: {max: 0}
 table_ii.0.drives.2.failed: {max: 0}
 table_ii.0.drives.3.failed: {max: 0}
 table_ii.7.drives.0.false_locks: {max: 0}                    # the unsparsified point map
+table_ii.8.drives.0.false_locks: {max: 0}                    # the 512-bit point map: never locks in winter

@@ -16,3 +16,4 @@ table_ii.0.drives.0.failed: {max: 0}                        # the semantic map l
 table_ii.0.drives.1.rmse_m: {max: 0.5}                      # loc_turns on the map: 0.368 m
 table_ii.7.drives.0.false_locks: {max: 0}                   # the unsparsified point map
 table_v.2.rmse_m: {max: 0.02}                               # conventional mapping: 0.0129 m
+table_ii.8.drives.1.false_locks: {max: 0}                   # the 512-bit point map on loc_turns (66 % tracked)
