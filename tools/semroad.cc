@@ -916,18 +916,41 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     std::string path, name, reports;  // reports: DIR/<drive>/ per drive
     bool points;
     std::vector<semroad::RunDriveEntry> drives;
+    int same_as = -1;  // the index of an earlier map with the same bytes, localized for both
   };
   std::vector<MapToLocalize> maps;
   std::optional<semroad::WorldTruth> world_truth;  // read once for every run on a semantic map
   if (!ReadTruth(out + "/world/ground_truth", &world_truth)) return 1;
   maps.push_back({map_path, "map", out + "/localization", false, {}});
   maps.push_back({objects_path, "map_objects", out + "/localization_objects", false, {}});
+  // A K that keeps every point it could (town_loop's 200) writes the map of a larger one: the
+  // same bytes, the same runs (the localizer is deterministic), localized once, as the larger.
+  std::vector<std::string> point_map_bytes;
   for (const semroad::WrittenPointMap& w : written) {
     const std::string name = std::filesystem::path(w.path).stem().string();
     maps.push_back({w.path, name, out + "/baseline/" + name, true, {}});
+    auto bytes = semroad::ReadFile(w.path);
+    if (!bytes.ok()) {
+      std::cerr << "semroad: " << bytes.error().message << "\n";
+      return 1;
+    }
+    point_map_bytes.push_back(std::move(bytes.value()));
+  }
+  int distinct_maps = static_cast<int>(maps.size());
+  for (size_t j = 0; j < written.size(); ++j) {
+    for (size_t i = written.size() - 1; i > j; --i) {
+      if (point_map_bytes[i] != point_map_bytes[j]) continue;
+      MapToLocalize& m = maps[2 + j];
+      m.same_as = static_cast<int>(2 + i);
+      --distinct_maps;
+      std::cerr << "[localize] " << m.name << " holds the same points as " << maps[2 + i].name
+                << ": its runs are that map's (" << maps[2 + i].reports << ")\n";
+      break;
+    }
   }
   std::vector<std::function<int(std::ostream&)>> runs;
   for (MapToLocalize& m : maps) {
+    if (m.same_as >= 0) continue;
     m.drives.resize(n_drives);
     for (size_t i = 0; i < n_drives; ++i) {
       const semroad::RecordedDetections* detections =
@@ -953,9 +976,11 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   stage_start = std::chrono::steady_clock::now();
   if (int c = RunJobs("localize", runs, threads); c != 0) return c;
   stages.stages.push_back(StageSince("localization: " + std::to_string(n_drives) + " drives on " +
-                                         std::to_string(maps.size()) + " maps, " +
+                                         std::to_string(distinct_maps) + " maps, " +
                                          std::to_string(threads) + " at a time",
                                      stage_start));
+  for (MapToLocalize& m : maps)
+    if (m.same_as >= 0) m.drives = maps[m.same_as].drives;
   std::vector<semroad::RunDriveEntry> drives = std::move(maps[0].drives);
   std::vector<semroad::RunMapRow> other_maps;
   objects_row.drives = std::move(maps[1].drives);
