@@ -943,6 +943,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       MapToLocalize& m = maps[2 + j];
       m.same_as = static_cast<int>(2 + i);
       --distinct_maps;
+      std::error_code ignored;  // an earlier run's reports of it would be stale
+      std::filesystem::remove_all(m.reports, ignored);
       std::cerr << "[localize] " << m.name << " holds the same points as " << maps[2 + i].name
                 << ": its runs are that map's (" << maps[2 + i].reports << ")\n";
       break;
