@@ -138,9 +138,12 @@ std::string EncodePointMap(const PointMap& map, PointMapSizes* sizes) {
     SEMROAD_CHECK((binary ? point.binary.size() : point.descriptors.size()) ==
                   point.observers.size())
         << "a map point needs a " << ToString(map.descriptor_kind) << " descriptor per observer";
-    for (const PointDescriptor& d : point.descriptors)
-      for (float v : d) PutFixed(v, &descriptors);
-    for (const BriskDescriptor& d : point.binary) descriptors.append(d.begin(), d.end());
+    if (binary) {
+      for (const BriskDescriptor& d : point.binary) descriptors.append(d.begin(), d.end());
+    } else {
+      for (const PointDescriptor& d : point.descriptors)
+        for (float v : d) PutFixed(v, &descriptors);
+    }
     PutObserverRuns(point.observers, &previous_first, &covisibility);
   }
   std::vector<size_t> stored;
