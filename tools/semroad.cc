@@ -916,7 +916,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
     std::string path, name, reports;  // reports: DIR/<drive>/ per drive
     bool points;
     std::vector<semroad::RunDriveEntry> drives;
-    int same_as = -1;  // the index of an earlier map with the same bytes, localized for both
+    int same_as = -1;  // the index of a later map with the same bytes, whose runs it shares
   };
   std::vector<MapToLocalize> maps;
   std::optional<semroad::WorldTruth> world_truth;  // read once for every run on a semantic map
