@@ -90,6 +90,16 @@ DescriptorProjection DescriptorProjection::Fit(
   return out;
 }
 
+BriskDescriptor MajorityBits(const std::vector<BriskDescriptor>& descriptors) {
+  Eigen::VectorXf set = Eigen::VectorXf::Zero(kDescriptorBits);
+  for (const BriskDescriptor& d : descriptors) set += Bits(d);
+  BriskDescriptor out{};
+  for (int i = 0; i < kDescriptorBits; ++i)
+    if (2.0f * set[i] >= static_cast<float>(descriptors.size()))
+      out[i / 8] |= static_cast<uint8_t>(1u << (i % 8));
+  return out;
+}
+
 float DescriptorDistance(const PointDescriptor& a, const PointDescriptor& b) {
   float s = 0.0f;
   for (int i = 0; i < kPointDescriptorDims; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);

@@ -55,6 +55,10 @@ struct DescriptorProjection {
 
 float DescriptorDistance(const PointDescriptor& a, const PointDescriptor& b);  // Euclidean
 
+/// Each bit set where at least half of `descriptors` set it: a binary map's descriptor of the
+/// observations an observer stands for.
+BriskDescriptor MajorityBits(const std::vector<BriskDescriptor>& descriptors);
+
 /// A frame's corner as a map of either kind compares it.
 struct CornerDescriptor {
   PointDescriptor projected{};

@@ -32,16 +32,6 @@ struct CornerTrack {
   std::vector<std::pair<int, BriskDescriptor>> descriptors;  // (keyframe, descriptor)
 };
 
-BriskDescriptor MajorityBits(const std::vector<BriskDescriptor>& descriptors) {
-  BriskDescriptor out{};
-  for (int i = 0; i < kDescriptorBits; ++i) {
-    size_t set = 0;
-    for (const BriskDescriptor& d : descriptors) set += (d[i / 8] >> (i % 8)) & 1;
-    if (2 * set >= descriptors.size()) out[i / 8] |= static_cast<uint8_t>(1u << (i % 8));
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string PointMapOptions::Check() const {
@@ -380,7 +370,7 @@ Result<std::vector<WrittenPointMap>> WritePointMaps(const Dataset& dataset,
                 build.described, build.triangulated, build.seconds);
   md += line;
   md +=
-      "| keep per keyframe | descriptors | points | bytes | KB per km | descriptors | positions | "
+      "| keep per keyframe | kind | points | bytes | KB per km | descriptors | positions | "
       "covisibility | descriptor projection |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const PointMapVariant& variant : variants) {
     WrittenPointMap w;

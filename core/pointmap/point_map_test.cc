@@ -129,6 +129,17 @@ TEST(PointMapTest, BinaryDescriptorsRoundTripBitForBit) {
   EXPECT_EQ(back->points[0].DistanceTo(corner), 4.0f);
 }
 
+TEST(PointMapTest, MajorityBitsKeepWhatMostObservationsSay) {
+  // Five observations of one corner, each with 10 % of its bits flipped: the majority is the
+  // corner's own descriptor but for the bits three of five flipped (about 0.9 % of them).
+  Random random(12);
+  const BriskDescriptor base = RandomDescriptor(&random);
+  std::vector<BriskDescriptor> seen;
+  for (int k = 0; k < 5; ++k) seen.push_back(Noisy(base, 0.1, &random));
+  EXPECT_LE(HammingDistance(MajorityBits(seen), base), 15);
+  EXPECT_EQ(MajorityBits({base}), base);
+}
+
 TEST(PointMapTest, ReadsVersionOneFilesAsProjectedDescriptors) {
   // A version 1 file: the same sections, HEAD without the descriptor kind.
   const PointMap map = RandomMap(10);
