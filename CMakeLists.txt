@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SEMROAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SEMROAD_BUILD_TESTS "Build the tests" ON)
 option(SEMROAD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SEMROAD_WITH_TORCH "Build the learned detector (libtorch)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(SEMROAD_SANITIZE)
@@ -33,6 +34,9 @@ find_package(embree 3 REQUIRED)
 find_package(opengv REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(SEMROAD_WITH_TORCH)
+  find_package(Torch REQUIRED)
+endif()
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 # Debian's tinygltf is a shared library whose header includes <stb_image.h> from /usr/include/stb.

@@ -67,6 +67,9 @@ add_library(semroad_core
   tracking/frame_tracker.cc
   tracking/ground_reprojection.cc
   perception/lane_detector.cc
+  perception/learned/head_decoder.cc
+  perception/learned/head_targets.cc
+  perception/learned/training_sample.cc
   perception/point_features.cc
   pointmap/point_map.cc
   pointmap/point_map_builder.cc
@@ -75,6 +78,19 @@ target_include_directories(semroad_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(semroad_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(semroad_core PUBLIC Threads::Threads Eigen3::Eigen Ceres::ceres tinygltf_imported opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_video opencv_calib3d PRIVATE opengv ${GeographicLib_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 semroad_precompile_headers(semroad_core)
+
+# The learned detector's network, inference and training (libtorch); its heads' layout, targets,
+# decoding and augmentation are in semroad_core, without torch.
+if(SEMROAD_WITH_TORCH)
+  add_library(semroad_learned
+    perception/learned/detection_net.cc
+    perception/learned/learned_detector.cc
+    perception/learned/trainer.cc
+  )
+  target_link_libraries(semroad_learned PUBLIC semroad_core ${TORCH_LIBRARIES})
+  target_compile_definitions(semroad_learned PRIVATE SEMROAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(semroad_learned PUBLIC SEMROAD_WITH_TORCH)
+endif()
 
 if(SEMROAD_BUILD_TESTS)
   add_executable(semroad_core_test

@@ -25,3 +25,10 @@ add_executable(semroad_stage_test
 target_link_libraries(semroad_stage_test PRIVATE semroad_sim semroad_test_support GTest::gtest_main)
 semroad_precompile_headers(semroad_stage_test <gtest/gtest.h>)
 gtest_discover_tests(semroad_stage_test DISCOVERY_TIMEOUT 60)
+
+# The learned detector (libtorch): the shipped model, training, the model file's errors.
+if(SEMROAD_WITH_TORCH)
+  add_executable(semroad_learned_test learned_detector_test.cc)
+  target_link_libraries(semroad_learned_test PRIVATE semroad_sim semroad_learned semroad_test_support GTest::gtest_main)
+  gtest_discover_tests(semroad_learned_test DISCOVERY_TIMEOUT 60)
+endif()

@@ -46,6 +46,21 @@ done
 grep -q '"lane_samples"' "$work/eval/results.json" || fail "eval-perception: results.json without lane samples"
 "$semroad" eval-perception "$work/frames_a" --detector image --out "$work/eval_image" > "$work/eval_image.log" 2>&1 \
   || { cat "$work/eval_image.log"; fail "eval-perception with the image detector"; }
+# The learned detector: the shipped model, or, in a build without libtorch, a clear refusal; a
+# model file that is not one is refused by name.
+if "$semroad" eval-perception "$work/frames_a" --detector learned --out "$work/eval_learned" \
+    > "$work/eval_learned.log" 2>&1; then
+  grep -q '"lane_samples"' "$work/eval_learned/results.json" || fail "learned: results.json"
+  echo "not a model" > "$work/bad.pt"
+  if "$semroad" eval-perception "$work/frames_a" --detector learned --model "$work/bad.pt" \
+      --out "$work/eval_bad" 2> "$work/bad.err"; then
+    fail "eval-perception with a corrupt model accepted"
+  fi
+  grep -q "bad.pt: not a readable model" "$work/bad.err" || { cat "$work/bad.err"; fail "corrupt model message"; }
+else
+  grep -q "built without libtorch" "$work/eval_learned.log" \
+    || { cat "$work/eval_learned.log"; fail "eval-perception with the learned detector"; }
+fi
 if "$semroad" eval-perception "$work/sim_a" --detector oracle --out "$work/eval_none" 2> "$work/eval.err"; then
   fail "eval-perception without labels accepted"
 fi

@@ -13,6 +13,8 @@
 #include "core/perception/ground_sign_detector.h"
 #include "core/perception/image_detector.h"
 #include "core/perception/lane_detector.h"
+#include "core/perception/learned/head_decoder.h"
+#include "core/perception/learned/training_sample.h"
 #include "core/perception/point_features.h"
 #include "core/perception/pole_detector.h"
 #include "sim/render/camera_sensor.h"
@@ -596,6 +598,44 @@ TEST(PointFeaturesTest, GfttBriskAndKltFollowTheTrueMotion) {
   EXPECT_GT(within_1px, 0.5);
   EXPECT_GT(checked, 40);
   EXPECT_GT(static_cast<double>(correct) / checked, 0.25);
+}
+
+// The learned detector's heads hold what the labels say: a frame's training targets, decoded as
+// if the network had output them exactly, are the labels again. What the heads cannot hold shows
+// here, not as a network that fails to learn it.
+TEST(LearnedHeadsTest, DecodedTargetsAreTheLabels) {
+  std::vector<double> times;
+  for (double t = 3.0; t < 60.0; t += 4.0) times.push_back(t);
+  PerceptionEvaluator evaluator;
+  ForEachFrame("scenarios/town_loop.yaml", "loc_turns", times,
+               [&](const Scenario&, const RenderedFrame& frame) {
+                 const int w = frame.image.cols, h = frame.image.rows;
+                 const learned::HeadMaps maps = learned::EncodeTargets(
+                     frame.labels, learned::PaddedSize(w), learned::PaddedSize(h));
+                 evaluator.Add(frame.labels, learned::DecodeHeads(maps, w, h));
+               });
+  for (int g = 0; g < kPerceptionGroups; ++g) {
+    const GroupStats& s = evaluator.overall()[g];
+    std::printf("%s: precision %.3f recall %.3f median %.3f px (%ld labels)\n",
+                PerceptionGroupName(static_cast<PerceptionGroup>(g)), s.precision(), s.recall(),
+                s.median_error_px(), static_cast<long>(s.true_positives + s.false_negatives));
+  }
+  // Objects: exact (measured 100 %). Lanes and corners: the ceiling of a quarter-resolution
+  // layout (measured 81 % and 74 % recall on these frames, so the 90 % is out of reach
+  // for them): a contour is found where it crosses rows of cells, and a far dash, or a near one
+  // seen across, crosses one row or none between its ends; the same end's corners of two far
+  // dashes fall a cell apart, where one peak hides the other. What is found is found exactly
+  // (precision 100 %, errors 0).
+  for (int g = 0; g < kPerceptionGroups; ++g) {
+    const GroupStats& s = evaluator.overall()[g];
+    const auto group = static_cast<PerceptionGroup>(g);
+    SCOPED_TRACE(PerceptionGroupName(group));
+    const bool lanes = group == PerceptionGroup::kLaneSamples || group == PerceptionGroup::kLaneCorners;
+    EXPECT_GT(s.true_positives + s.false_negatives, 10);
+    EXPECT_GT(s.precision(), 0.98);
+    EXPECT_GT(s.recall(), lanes ? 0.7 : 0.98);
+    EXPECT_LT(s.median_error_px(), 0.1);
+  }
 }
 
 }  // namespace

@@ -1,2 +1,5 @@
 add_executable(semroad semroad.cc)
 target_link_libraries(semroad PRIVATE semroad_sim nlohmann_json::nlohmann_json)
+if(SEMROAD_WITH_TORCH)
+  target_link_libraries(semroad PRIVATE semroad_learned)
+endif()

@@ -10,6 +10,7 @@ packages=(
   libtinygltf-dev libstb-dev
   libgeographiclib-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
+  libtorch-dev
   nodejs npm jq
 )
 

@@ -34,6 +34,10 @@
 #include "core/mapping/plane_eval.h"
 #include "core/mapping/reidentification_eval.h"
 #include "core/perception/image_detector.h"
+#ifdef SEMROAD_WITH_TORCH
+#include "core/perception/learned/learned_detector.h"
+#include "core/perception/learned/trainer.h"
+#endif
 #include "core/perception/point_features.h"
 #include "core/pointmap/point_map_builder.h"
 #include "sim/assets/scene_assets.h"
@@ -72,12 +76,14 @@ usage:
                                           when a figure of results.json is out of its bound
                                           (DIR/junit.xml: a test case per bound); N localizations
                                           at a time (2)
-  semroad eval-perception DATASET_DIR [--detector image|oracle|oracle-exact] --out DIR
+  semroad eval-perception DATASET_DIR [--detector image|learned|oracle|oracle-exact]
+                          [--model MODEL.pt] --out DIR
                                           perception quality against the labels (the paper's
                                           Table I, per appearance preset, error histograms,
                                           results.json); DATASET_DIR is a dataset or a folder of
                                           them
-  semroad map DATASET_DIR --out MAP.smap [--report DIR] [--detector image|oracle|oracle-exact]
+  semroad map DATASET_DIR --out MAP.smap [--report DIR]
+              [--detector image|learned|oracle|oracle-exact] [--model MODEL.pt]
               [--truth WORLD_DIR/ground_truth] [--threads N]
               [--ground-init extrinsics|observations]
               [--float-fixes correlated|independent|ignore]
@@ -101,7 +107,8 @@ usage:
                                           triangulated, and sparsified by set cover to K points
                                           a keyframe: DIR/points_k<K>.pmap, points_all.pmap,
                                           points_all_binary.pmap, summary.md, report.json
-  semroad localize DATASET_DIR --map MAP.smap --out DIR [--detector image|oracle|oracle-exact]
+  semroad localize DATASET_DIR --map MAP.smap --out DIR
+                   [--detector image|learned|oracle|oracle-exact] [--model MODEL.pt]
                    [--restart-at S] [--truth WORLD_DIR/ground_truth]
                                           online localization of a drive on a map (Sec. II-I),
                                           semantic (.smap) or conventional (.pmap, with its
@@ -112,6 +119,15 @@ usage:
                                           and errors.png; with the world's, the share of map point
                                           associations of the right landmark per state;
                                           --restart-at forgets every state S s in
+  semroad train-detector --data DIR[,DIR...] --out MODEL.pt [--iterations N] [--batch N]
+                         [--seed N] [--threads N] [--frame-stride N] [--learning-rate X]
+                                          train the learned detector on simulated datasets
+                                          (their frames and labels; models/training/README.md);
+                                          MODEL.pt.checkpoint resumes an interrupted run,
+                                          MODEL.pt.latest is the model at the last checkpoint,
+                                          MODEL.pt.loss.csv and .loss.png the loss per head; the
+                                          learned detector (--detector learned) uses --model or
+                                          models/detector.pt
   semroad view MAP.smap --out DIR         the map for people: DIR/topview.png (observers, lane
                                           splines, landmarks coloured by class)
   semroad dataset-info DIR                read a dataset (the folder holding mav0/) and summarize it
@@ -293,20 +309,53 @@ int DatasetInfo(int argc, char** argv) {
   return 0;
 }
 
-// The detector a subcommand asked for, or empty after reporting a bad --detector.
-std::optional<std::string> DetectorName(const Args& args) {
-  const std::string detector =
-      args.options.count("detector") ? args.options.at("detector") : "image";
-  if (detector != "oracle" && detector != "oracle-exact" && detector != "image") {
-    std::cerr << "semroad: --detector: expected image, oracle or oracle-exact, got '" << detector
-              << "'\n";
-    return std::nullopt;
-  }
-  return detector;
+// The learned detector's model: --model, or the one semroad ships.
+std::string ModelPath(const Args& args) {
+#ifdef SEMROAD_WITH_TORCH
+  return args.options.count("model") ? args.options.at("model")
+                                     : semroad::learned::DefaultModelPath();
+#else
+  return args.options.count("model") ? args.options.at("model") : "";
+#endif
 }
 
-std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
+// A detector by name, with the learned detector's model file.
+struct DetectorChoice {
+  std::string name;
+  std::string model;
+};
+
+// The detector a subcommand asked for, or empty after reporting a bad --detector (or a model
+// the learned detector cannot load).
+std::optional<DetectorChoice> ChosenDetector(const Args& args) {
+  const std::string detector =
+      args.options.count("detector") ? args.options.at("detector") : "image";
+  if (detector != "oracle" && detector != "oracle-exact" && detector != "image" &&
+      detector != "learned") {
+    std::cerr << "semroad: --detector: expected learned, image, oracle or oracle-exact, got '"
+              << detector << "'\n";
+    return std::nullopt;
+  }
+  if (detector == "learned") {
+#ifdef SEMROAD_WITH_TORCH
+    const auto model = semroad::learned::LoadModel(ModelPath(args));
+    if (!model.ok()) {
+      std::cerr << "semroad: --detector learned: " << model.error().message << "\n";
+      return std::nullopt;
+    }
+#else
+    std::cerr << "semroad: --detector learned: this semroad was built without libtorch "
+                 "(SEMROAD_WITH_TORCH=OFF); the learned detector is absent\n";
+    return std::nullopt;
+#endif
+  }
+  return DetectorChoice{detector, ModelPath(args)};
+}
+
+// ChosenDetector checked that the learned detector's model loads.
+std::unique_ptr<semroad::Detector> MakeDetector(const DetectorChoice& choice,
                                                 const semroad::Dataset& dataset) {
+  const std::string& name = choice.name;
   if (name == "oracle") {
     return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
                                                           semroad::sim::OracleOptions{});
@@ -315,8 +364,64 @@ std::unique_ptr<semroad::Detector> MakeDetector(const std::string& name,
     return std::make_unique<semroad::sim::OracleDetector>(dataset.dir,
                                                           semroad::sim::NearlyExactOracleOptions());
   }
+#ifdef SEMROAD_WITH_TORCH
+  if (name == "learned") {
+    auto learned = semroad::learned::LearnedDetector::Create(choice.model);
+    SEMROAD_CHECK(learned.ok()) << learned.error().message;
+    return std::move(learned.value());
+  }
+#endif
   return std::make_unique<semroad::ImageDetector>(dataset.camera_calibration);
 }
+
+#ifdef SEMROAD_WITH_TORCH
+int TrainDetector(int argc, char** argv) {
+  const auto args = ParseArgs(argc, argv, 2,
+                              {"data", "out", "iterations", "batch", "seed", "threads",
+                               "frame-stride", "learning-rate"});
+  if (!args || !args->positional.empty() || !args->options.count("data") ||
+      !args->options.count("out")) {
+    std::cerr << "usage: semroad train-detector --data DIR[,DIR...] --out MODEL.pt "
+                 "[--iterations N] [--batch N] [--seed N] [--threads N] [--frame-stride N] "
+                 "[--learning-rate X]\n";
+    return 2;
+  }
+  semroad::learned::TrainOptions options;
+  std::stringstream dirs(args->options.at("data"));
+  for (std::string d; std::getline(dirs, d, ',');)
+    if (!d.empty()) options.data.push_back(d);
+  options.out = args->options.at("out");
+  const std::pair<const char*, int*> integers[] = {{"iterations", &options.iterations},
+                                                   {"batch", &options.batch},
+                                                   {"threads", &options.threads},
+                                                   {"frame-stride", &options.frame_stride}};
+  for (const auto& [key, value] : integers) {
+    const auto v = NumberOption(args->options, key, *value);
+    if (!v || *v < 1 || *v != std::floor(*v) || *v > 1e7) {
+      if (v) std::cerr << "semroad: --" << key << ": expected a whole number from 1 to 10^7\n";
+      return 2;
+    }
+    *value = static_cast<int>(*v);
+  }
+  const auto seed = NumberOption(args->options, "seed", 1);
+  const auto rate = NumberOption(args->options, "learning-rate", options.learning_rate);
+  if (!seed || *seed < 0 || *seed != std::floor(*seed) || !rate) {
+    if (seed && rate) std::cerr << "semroad: --seed: expected a whole number >= 0\n";
+    return 2;
+  }
+  options.seed = static_cast<uint64_t>(*seed);
+  options.learning_rate = *rate;
+  const auto summary = semroad::learned::TrainDetector(options, std::cout);
+  if (!summary.ok()) {
+    std::cerr << "semroad: " << summary.error().message << "\n";
+    return 1;
+  }
+  std::printf("wrote %s (%s.loss.csv, %s.loss.png); loss %.4f -> %.4f over %d iterations\n",
+              options.out.c_str(), options.out.c_str(), options.out.c_str(),
+              summary->first.total, summary->last.total, summary->iterations_run);
+  return 0;
+}
+#endif
 
 // What the main job reports of a map.
 struct MapFigures {
@@ -352,7 +457,7 @@ bool ReadTruth(const std::string& dir, std::optional<semroad::WorldTruth>* truth
 // `semroad map` after its options: the map file, and with `report` its report (judged against
 // the world's ground truth in `truth_dir`, if given).
 int MapJob(const std::string& dataset_dir,
-           const std::string& detector,
+           const DetectorChoice& detector,
            const semroad::MappingOptions& options,
            const std::string& out,
            const std::string& report,
@@ -366,7 +471,7 @@ int MapJob(const std::string& dataset_dir,
     return 1;
   }
   std::unique_ptr<semroad::Detector> d = MakeDetector(detector, dataset.value());
-  std::cerr << "mapping " << dataset->dir << " with the " << detector << " detector\n";
+  std::cerr << "mapping " << dataset->dir << " with the " << detector.name << " detector\n";
   const auto result = semroad::RunMapping(dataset.value(), d.get(), options, std::cerr);
   if (!result.ok()) {
     std::cerr << "semroad: " << result.error().message << "\n";
@@ -431,11 +536,13 @@ int MapJob(const std::string& dataset_dir,
 int Map(int argc, char** argv) {
   const auto args =
       ParseArgs(argc, argv, 2,
-                {"detector", "report", "out", "truth", "threads", "ground-init", "float-fixes"});
+                {"detector", "model", "report", "out", "truth", "threads", "ground-init",
+                 "float-fixes"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr
         << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
-           "[--detector image|oracle|oracle-exact] [--truth WORLD_DIR/ground_truth] [--threads N] "
+           "[--detector image|learned|oracle|oracle-exact] [--model MODEL.pt] "
+           "[--truth WORLD_DIR/ground_truth] [--threads N] "
            "[--ground-init extrinsics|observations] "
            "[--float-fixes correlated|independent|ignore]\n";
     return 2;
@@ -467,7 +574,7 @@ int Map(int argc, char** argv) {
     return 2;
   }
   options.threads = static_cast<int>(*threads);
-  const std::optional<std::string> detector = DetectorName(*args);
+  const std::optional<DetectorChoice> detector = ChosenDetector(*args);
   if (!detector) return 2;
   return MapJob(args->positional[0], *detector, options, args->options.at("out"),
                 args->options.count("report") ? args->options.at("report") : "",
@@ -486,7 +593,7 @@ struct LocalizeFigures {
 // together), else to the terminal.
 int LocalizeJob(const std::string& dataset_dir,
                 const std::string& map_path,
-                const std::string& detector,
+                const DetectorChoice& detector,
                 const semroad::LocalizationRunOptions& options,
                 const std::string& out,
                 const semroad::WorldTruth* truth,
@@ -524,7 +631,7 @@ int LocalizeJob(const std::string& dataset_dir,
                   : MakeDetector(detector, dataset.value());
   }
   progress << "localizing " << dataset->dir << " on " << map_path << " with the "
-           << (point_map ? "point-feature" : detector) << " detector\n";
+           << (point_map ? "point-feature" : detector.name) << " detector\n";
   auto run =
       recorded
           ? semroad::RunLocalization(dataset.value(), std::move(map), *recorded, options, progress)
@@ -555,11 +662,13 @@ int LocalizeJob(const std::string& dataset_dir,
 }
 
 int Localize(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"map", "out", "detector", "restart-at", "truth"});
+  const auto args =
+      ParseArgs(argc, argv, 2, {"map", "out", "detector", "model", "restart-at", "truth"});
   if (!args || args->positional.size() != 1 || !args->options.count("map") ||
       !args->options.count("out")) {
     std::cerr << "usage: semroad localize DATASET_DIR --map MAP.smap --out DIR "
-                 "[--detector image|oracle|oracle-exact] [--restart-at S] "
+                 "[--detector image|learned|oracle|oracle-exact] [--model MODEL.pt] "
+                 "[--restart-at S] "
                  "[--truth WORLD_DIR/ground_truth]\n";
     return 2;
   }
@@ -572,7 +681,7 @@ int Localize(int argc, char** argv) {
     }
     options.restart_at_s = *at;
   }
-  const std::optional<std::string> detector = DetectorName(*args);
+  const std::optional<DetectorChoice> detector = ChosenDetector(*args);
   if (!detector) return 2;
   std::optional<semroad::WorldTruth> truth;
   if (!ReadTruth(args->options.count("truth") ? args->options.at("truth") : "", &truth)) return 1;
@@ -724,21 +833,20 @@ int View(int argc, char** argv) {
 }
 
 int EvalPerception(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2, {"detector", "out"});
+  const auto args = ParseArgs(argc, argv, 2, {"detector", "model", "out"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
     std::cerr << "usage: semroad eval-perception DATASET_DIR [--detector "
-                 "image|oracle|oracle-exact] --out DIR\n";
+                 "image|learned|oracle|oracle-exact] [--model MODEL.pt] --out DIR\n";
     return 2;
   }
-  const std::optional<std::string> name = DetectorName(*args);
-  if (!name) return 2;
-  const std::string& detector = *name;
+  const std::optional<DetectorChoice> detector = ChosenDetector(*args);
+  if (!detector) return 2;
   const auto make = [&](const semroad::Dataset& dataset) {
-    return MakeDetector(detector, dataset);
+    return MakeDetector(*detector, dataset);
   };
   const std::string out = args->options.at("out");
   const auto summary =
-      semroad::RunPerceptionEval(args->positional[0], detector, make, {}, out, std::cerr);
+      semroad::RunPerceptionEval(args->positional[0], detector->name, make, {}, out, std::cerr);
   if (!summary.ok()) {
     std::cerr << "semroad: " << summary.error().message << "\n";
     return 1;
@@ -837,7 +945,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
   std::cerr << "[map] " << mapping->name << "\n";
   MapFigures map;
   auto stage_start = std::chrono::steady_clock::now();
-  if (int c = MapJob(out + "/datasets/" + mapping->name, "image", semroad::MappingOptions{},
+  if (int c = MapJob(out + "/datasets/" + mapping->name, {"image", ""}, semroad::MappingOptions{},
                      map_path, out + "/mapping", out + "/world/ground_truth", &map);
       c != 0)
     return c;
@@ -893,7 +1001,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
         }
         const std::unique_ptr<semroad::Detector> detector =
             points ? std::make_unique<semroad::PointFeatureDetector>()
-                   : MakeDetector("image", dataset.value());
+                   : MakeDetector({"image", ""}, dataset.value());
         auto r = semroad::RecordDetections(dataset.value(), detector.get(), log);
         if (!r.ok()) {
           log << "semroad: " << r.error().message << "\n";
@@ -964,7 +1072,7 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       entry->drive = drive_names[i];
       runs.push_back([=, &m](std::ostream& log) {
         LocalizeFigures figures;
-        if (int c = LocalizeJob(dataset, m.path, "image", semroad::LocalizationRunOptions{}, report,
+        if (int c = LocalizeJob(dataset, m.path, {"image", ""}, semroad::LocalizationRunOptions{}, report,
                                 truth, &figures, detections, &log);
             c != 0)
           return c;
@@ -1204,6 +1312,15 @@ int main(int argc, char** argv) {
     if (command == "scenes") return Scenes(argc, argv);
     if (command == "dataset-info") return DatasetInfo(argc, argv);
     if (command == "eval-perception") return EvalPerception(argc, argv);
+    if (command == "train-detector") {
+#ifdef SEMROAD_WITH_TORCH
+      return TrainDetector(argc, argv);
+#else
+      std::cerr << "semroad: train-detector: this semroad was built without libtorch "
+                   "(SEMROAD_WITH_TORCH=OFF)\n";
+      return 1;
+#endif
+    }
     if (command == "map") return Map(argc, argv);
     if (command == "localize") return Localize(argc, argv);
     if (command == "point-map") return PointMap(argc, argv);

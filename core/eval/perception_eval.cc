@@ -600,19 +600,9 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
     const PerceptionEvalOptions& options,
     const std::string& out_dir,
     std::ostream& progress) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> datasets;
-  std::error_code ec;
-  if (fs::is_directory(dataset_dir + "/mav0", ec)) {
-    datasets.push_back(dataset_dir);
-  } else if (fs::is_directory(dataset_dir, ec)) {
-    for (const auto& entry : fs::directory_iterator(dataset_dir, ec)) {
-      if (fs::is_directory(entry.path() / "mav0")) datasets.push_back(entry.path().string());
-    }
-    std::sort(datasets.begin(), datasets.end());
-  }
-  if (datasets.empty())
-    return Error{dataset_dir + ": no dataset (a folder holding mav0/) here or below"};
+  Result<std::vector<std::string>> found = DatasetsUnder(dataset_dir);
+  if (!found.ok()) return found.error();
+  const std::vector<std::string>& datasets = found.value();
   PerceptionEvaluator evaluator(options);
   TrackingEvaluator tracking(options);
   PerceptionEvalSummary summary;
@@ -668,7 +658,8 @@ Result<PerceptionEvalSummary> RunPerceptionEval(
     summary.datasets += 1;
   }
   summary.frames = evaluator.frames();
-  fs::create_directories(out_dir, ec);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
   if (ec) return Error{out_dir + ": cannot create folder: " + ec.message()};
   if (Status s = WriteFileAtomic(out_dir + "/results.json",
                                  PerceptionResultsJson(evaluator, &tracking, detector_name));

@@ -296,4 +296,20 @@ Result<Dataset> ReadDataset(const std::string& dir) {
   return d;
 }
 
+Result<std::vector<std::string>> DatasetsUnder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> datasets;
+  std::error_code ec;
+  if (fs::is_directory(dir + "/mav0", ec)) {
+    datasets.push_back(dir);
+  } else if (fs::is_directory(dir, ec)) {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      if (fs::is_directory(entry.path() / "mav0")) datasets.push_back(entry.path().string());
+    }
+    std::sort(datasets.begin(), datasets.end());
+  }
+  if (datasets.empty()) return Error{dir + ": no dataset (a folder holding mav0/) here or below"};
+  return datasets;
+}
+
 }  // namespace semroad

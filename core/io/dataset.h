@@ -94,4 +94,8 @@ struct Dataset {
 /// not increase, a truncated line.
 Result<Dataset> ReadDataset(const std::string& dir);
 
+/// The datasets at `dir`: the folder itself if it holds mav0/, else its subfolders that do
+/// (sorted); an error naming `dir` when there are none.
+Result<std::vector<std::string>> DatasetsUnder(const std::string& dir);
+
 }  // namespace semroad

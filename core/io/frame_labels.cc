@@ -47,6 +47,15 @@ std::vector<std::vector<KeypointLabel>> VisibleRuns(const LaneLabel& lane,
   return runs;
 }
 
+bool ContourRecedes(const LaneLabel& lane) {
+  double receding = 0.0;
+  for (size_t i = 1; i < lane.samples.size(); ++i) {
+    const KeypointLabel &a = lane.samples[i - 1], &b = lane.samples[i];
+    if (a.depth_m > 0.0 && b.depth_m > 0.0) receding += b.depth_m - a.depth_m;
+  }
+  return receding >= 0.0;
+}
+
 std::string LabelsToJson(const FrameLabels& labels) {
   json j;
   j["format"] = "semroad-labels";

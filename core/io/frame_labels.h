@@ -85,6 +85,10 @@ std::vector<std::vector<KeypointLabel>> VisibleRuns(
     int min_samples,
     double max_depth_m = std::numeric_limits<double>::infinity());
 
+/// Whether the camera looks along the contour's +s (its samples recede): then the +l contour is
+/// the left edge in the image (LaneDetection::left_edge).
+bool ContourRecedes(const LaneLabel& lane);
+
 /// The JSON text above (compact, pixel coordinates to 1/1000 px).
 std::string LabelsToJson(const FrameLabels& labels);
 /// Reads it back; errors name `source` and the field.

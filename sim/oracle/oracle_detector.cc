@@ -42,17 +42,6 @@ bool FalsePositive(double precision, Random& random) {
   return random.Bernoulli((1.0 - precision) / precision);
 }
 
-// Whether the camera looks along the contour's +s (its samples recede): then the +l contour is
-// the left edge in the image.
-bool AlongTheCamera(const LaneLabel& lane) {
-  double receding = 0.0;
-  for (size_t i = 1; i < lane.samples.size(); ++i) {
-    const KeypointLabel &a = lane.samples[i - 1], &b = lane.samples[i];
-    if (a.depth_m > 0.0 && b.depth_m > 0.0) receding += b.depth_m - a.depth_m;
-  }
-  return receding >= 0.0;
-}
-
 }  // namespace
 
 std::string OracleOptions::Check() const {
@@ -147,7 +136,7 @@ FrameDetections OracleDetector::FromLabels(const FrameLabels& labels) const {
       LaneDetection d;
       d.lane_id = static_cast<int>(out.lanes.size());
       d.semantic_class = l.semantic_class;
-      d.left_edge = l.left == AlongTheCamera(l);
+      d.left_edge = l.left == ContourRecedes(l);
       d.sigma_px = ls.sigma_px * kMedianPerSigma;
       for (const KeypointLabel& sample : run) {
         const Eigen::Vector2d& p = sample.pixel;

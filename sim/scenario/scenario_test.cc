@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <set>
+#include <tuple>
+
 #include "tests/test_support.h"
 
 namespace semroad::sim {
@@ -23,6 +27,29 @@ TEST(Scenario, ShippedScenariosLoad) {
     }
     EXPECT_TRUE(mapping && localization);
   }
+}
+
+// The learned detector is judged on the scenarios' worlds: it must never have trained on one.
+TEST(Scenario, TrainingWorldsAreNoScenariosWorlds) {
+  namespace fs = std::filesystem;
+  std::set<uint64_t> scenario_seeds, training_seeds;
+  int scenarios = 0, training = 0;
+  for (const auto& [folder, seeds, count] :
+       {std::tuple{"scenarios", &scenario_seeds, &scenarios},
+        std::tuple{"models/training", &training_seeds, &training}}) {
+    for (const auto& entry : fs::directory_iterator(testing::SourcePath(folder))) {
+      const std::string path = entry.path().string();
+      if (entry.path().extension() != ".yaml" || path.find(".bounds.") != std::string::npos)
+        continue;
+      const Result<Scenario> s = LoadScenario(path);
+      ASSERT_TRUE(s.ok()) << s.error().message;
+      seeds->insert(s->world.seed);
+      ++*count;
+    }
+  }
+  EXPECT_GE(scenarios, 10);
+  EXPECT_GE(training, 4);
+  for (uint64_t seed : training_seeds) EXPECT_EQ(scenario_seeds.count(seed), 0u) << seed;
 }
 
 // A small valid scenario; each error case below edits one line of it.
