@@ -8,6 +8,7 @@
 
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
+#include "core/perception/learned/detection_net.h"
 #include "core/perception/learned/learned_detector.h"
 #include "core/perception/learned/trainer.h"
 #include "sim/scenario/frame_maker.h"
@@ -155,6 +156,7 @@ TEST(LearnedDetectorTest, AMissingOrCorruptModelIsRefusedByName) {
   ASSERT_FALSE(o.ok());
   EXPECT_NE(o.error().message.find("semroad.format"), std::string::npos) << o.error().message;
 }
+
 
 }  // namespace
 }  // namespace semroad::sim

@@ -338,7 +338,7 @@ std::optional<DetectorChoice> ChosenDetector(const Args& args) {
   }
   if (detector == "learned") {
 #ifdef SEMROAD_WITH_TORCH
-    const auto model = semroad::learned::LoadModel(ModelPath(args));
+    const auto model = semroad::learned::CheckModel(ModelPath(args));
     if (!model.ok()) {
       std::cerr << "semroad: --detector learned: " << model.error().message << "\n";
       return std::nullopt;

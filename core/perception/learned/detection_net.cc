@@ -1,5 +1,7 @@
 #include "core/perception/learned/detection_net.h"
 
+#include <filesystem>
+
 #include "core/perception/learned/head_layout.h"
 
 namespace semroad::learned {
@@ -65,6 +67,90 @@ torch::Tensor DetectionNetImpl::forward(torch::Tensor x) {
   for (int i = 2; i >= 0; --i)
     p = smooth_[i]->forward(lateral_[i]->forward(features[i]) + UpsampleTo(p, features[i]));
   return torch::cat({heat_->forward(p), regression_->forward(p)}, 1);
+}
+
+// The model file's layout: bump when what it holds changes.
+constexpr int64_t kModelFormat = 1;
+
+Status SaveModel(DetectionNet& net, const ModelInfo& info, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  try {
+    torch::serialize::OutputArchive archive;
+    net->save(archive);
+    const DetectionNetOptions& o = info.net;
+    archive.write("semroad.format", torch::tensor({kModelFormat}));
+    archive.write("semroad.architecture",
+                  torch::tensor({int64_t{o.stem}, int64_t{o.stages[0]}, int64_t{o.stages[1]},
+                                 int64_t{o.stages[2]}, int64_t{o.stages[3]}, int64_t{o.decoder},
+                                 int64_t{kOutputChannels}}));
+    archive.write("semroad.frame", torch::tensor({int64_t{info.frame_width}, int64_t{info.frame_height}}));
+    archive.save_to(tmp);
+  } catch (const c10::Error& e) {
+    return Error{tmp + ": cannot write the model: " + e.what_without_backtrace()};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Error{path + ": cannot rename " + tmp + " to it: " + ec.message()};
+  return OkStatus();
+}
+
+Result<std::pair<DetectionNet, ModelInfo>> LoadModel(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return Error{path + ": no model file (train one with semroad train-detector)"};
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path);
+    torch::Tensor format, arch, frame;
+    if (!archive.try_read("semroad.format", format) || format.numel() != 1 ||
+        format.item<int64_t>() != kModelFormat)
+      return Error{path + ": semroad.format: expected a semroad detector model of format " +
+                   std::to_string(kModelFormat)};
+    if (!archive.try_read("semroad.architecture", arch) || arch.numel() != 7 ||
+        !archive.try_read("semroad.frame", frame) || frame.numel() != 2)
+      return Error{path + ": semroad.architecture or semroad.frame: missing or malformed"};
+    const auto a = arch.to(torch::kInt64);
+    ModelInfo info;
+    info.net.stem = a[0].item<int>();
+    for (int i = 0; i < 4; ++i) info.net.stages[i] = a[1 + i].item<int>();
+    info.net.decoder = a[5].item<int>();
+    if (a[6].item<int64_t>() != kOutputChannels)
+      return Error{path + ": semroad.architecture: the model has " +
+                   std::to_string(a[6].item<int64_t>()) + " output channels, this build's heads " +
+                   std::to_string(kOutputChannels) + " (retrain it)"};
+    for (int c : {info.net.stem, info.net.stages[0], info.net.stages[1], info.net.stages[2],
+                  info.net.stages[3], info.net.decoder})
+      if (c < 1 || c > 1024)
+        return Error{path + ": semroad.architecture: expected 1 to 1024 channels, got " + std::to_string(c)};
+    info.frame_width = frame[0].item<int>();
+    info.frame_height = frame[1].item<int>();
+    if (info.frame_width < kInputMultiple || info.frame_height < kInputMultiple ||
+        info.frame_width > 8192 || info.frame_height > 8192)
+      return Error{path + ": semroad.frame: expected 32 to 8192 pixels a side"};
+    DetectionNet net(info.net);
+    net->load(archive);
+    net->eval();
+    return std::make_pair(net, info);
+  } catch (const c10::Error& e) {
+    return Error{path + ": not a readable model: " + e.what_without_backtrace()};
+  }
+}
+
+std::vector<HeadMaps> ToHeadMaps(const torch::Tensor& output) {
+  const torch::Tensor heat = torch::sigmoid(output.slice(1, 0, kHeatChannels)).contiguous();
+  const torch::Tensor regression = output.slice(1, kHeatChannels).contiguous();
+  std::vector<HeadMaps> maps;
+  for (int64_t n = 0; n < output.size(0); ++n) {
+    HeadMaps m;
+    m.height = static_cast<int>(output.size(2));
+    m.width = static_cast<int>(output.size(3));
+    const float* h = heat[n].data_ptr<float>();
+    const float* r = regression[n].data_ptr<float>();
+    m.heat.assign(h, h + heat[n].numel());
+    m.regression.assign(r, r + regression[n].numel());
+    maps.push_back(std::move(m));
+  }
+  return maps;
 }
 
 }  // namespace semroad::learned

@@ -6,13 +6,11 @@
 
 #include <torch/torch.h>
 
-namespace semroad::learned {
+#include "core/common/result.h"
+#include "core/perception/learned/head_targets.h"
+#include "core/perception/learned/model_file.h"
 
-struct DetectionNetOptions {
-  int stem = 8;
-  std::array<int, 4> stages = {16, 32, 64, 96};  // at 1/4, 1/8, 1/16, 1/32
-  int decoder = 24;                              // channels of the decoder and heads
-};
+namespace semroad::learned {
 
 /// nn::Sequential with a plain forward, so that one can hold another.
 class StackImpl : public torch::nn::SequentialImpl {
@@ -39,5 +37,14 @@ class DetectionNetImpl : public torch::nn::Module {
   Stack heat_{nullptr}, regression_{nullptr};
 };
 TORCH_MODULE(DetectionNet);
+
+/// A model file: libtorch's archive of the weights with the architecture and frame size beside
+/// them. Written whole or not at all (a temporary file, then a rename).
+Status SaveModel(DetectionNet& net, const ModelInfo& info, const std::string& path);
+/// Errors name the file and what is wrong with it (missing, not a model, another architecture).
+Result<std::pair<DetectionNet, ModelInfo>> LoadModel(const std::string& path);
+
+/// The network's output for a batch, as maps (heat after the sigmoid), one per image.
+std::vector<HeadMaps> ToHeadMaps(const torch::Tensor& output);
 
 }  // namespace semroad::learned

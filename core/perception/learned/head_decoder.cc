@@ -82,6 +82,18 @@ void DecodeObjects(const HeadMaps& maps,
   std::stable_sort(peaks.begin(), peaks.end(),
                    [](const auto& a, const auto& b) { return a.first.score > b.first.score; });
   if (static_cast<int>(peaks.size()) > options.max_objects) peaks.resize(options.max_objects);
+  // A tall pole's centre is uncertain along it: its heatmap may peak more than once. Of boxes of
+  // one class that overlap, the surest is kept.
+  const auto overlaps = [&](const ObjectDetection& a, const ObjectDetection& b) {
+    const double m = options.box_margin_px;
+    const double iw = std::min(a.box[2], b.box[2]) - std::max(a.box[0], b.box[0]) + 2 * m;
+    const double ih = std::min(a.box[3], b.box[3]) - std::max(a.box[1], b.box[1]) + 2 * m;
+    if (iw <= 0 || ih <= 0) return false;
+    const auto area = [&](const ObjectDetection& o) {
+      return (o.box[2] - o.box[0] + 2 * m) * (o.box[3] - o.box[1] + 2 * m);
+    };
+    return iw * ih / (area(a) + area(b) - iw * ih) > options.max_box_overlap;
+  };
   for (const auto& [p, channel] : peaks) {
     ObjectDetection d;
     d.semantic_class = kObjectClasses[channel];
@@ -95,6 +107,10 @@ void DecodeObjects(const HeadMaps& maps,
     d.box = {std::max(0.0, centre.x() - 0.5 * (w - 1.0)), std::max(0.0, centre.y() - 0.5 * (h - 1.0)),
              std::min(width - 1.0, centre.x() + 0.5 * (w - 1.0)),
              std::min(height - 1.0, centre.y() + 0.5 * (h - 1.0))};
+    if (std::any_of(out->objects.begin(), out->objects.end(), [&](const ObjectDetection& o) {
+          return o.semantic_class == d.semantic_class && overlaps(o, d);
+        }))
+      continue;
     const double extent = std::max(w, h);
     const double radius = options.keypoint_search_cells + 0.1 * extent / kOutputStride;
     for (int slot = 0; slot < KeypointSlotsOf(d.semantic_class); ++slot) {

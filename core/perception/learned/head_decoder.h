@@ -20,6 +20,8 @@ struct DecodeOptions {
   double corner_threshold = 0.35;
   double corner_pair_max_px = 40.0;  // the two corners of a dash end lie this close at most
   int max_objects = 64;
+  double max_box_overlap = 0.3;  // IoU of boxes grown by box_margin_px, within a class
+  double box_margin_px = 3.0;
   // Reported sigmas (Eq. 5, 6): the paper's median pixel errors (Table I).
   double object_sigma_px = 1.5;
   double lane_sigma_px = 0.524;

@@ -11,8 +11,8 @@
 
 #include "core/common/file_io.h"
 #include "core/io/dataset.h"
+#include "core/perception/learned/detection_net.h"
 #include "core/perception/learned/head_layout.h"
-#include "core/perception/learned/learned_detector.h"
 #include "core/plot/png.h"
 
 namespace semroad::learned {
@@ -229,26 +229,7 @@ std::string CsvLine(int iteration, const LossTerms& t) {
   return s.str();
 }
 
-}  // namespace
-
-const char* LossTerms::Name(int i) {
-  static const char* kNames[kCount] = {"objects",        "keypoints",   "lanes",
-                                       "corners",        "box_size",    "centre_offset",
-                                       "keypoint_from_centre", "keypoint_offset", "lane_offset",
-                                       "corner_offset"};
-  return kNames[i];
-}
-
-std::string TrainOptions::Check() const {
-  if (data.empty()) return "--data: expected at least one dataset folder";
-  if (out.empty()) return "--out: expected the model file to write";
-  if (iterations < 1 || batch < 1 || threads < 1 || checkpoint_every < 1 || log_every < 1 ||
-      frame_stride < 1 || warmup < 0)
-    return "iterations, batch, threads, intervals and frame stride: expected >= 1";
-  if (!(learning_rate > 0.0 && learning_rate < 1.0)) return "learning rate: expected in (0, 1)";
-  return augment.Check();
-}
-
+// The loss of the network's output for a batch of targets, with its terms.
 torch::Tensor DetectionLoss(const torch::Tensor& output,
                             const torch::Tensor& heat_target,
                             const torch::Tensor& regression_target,
@@ -285,6 +266,26 @@ torch::Tensor DetectionLoss(const torch::Tensor& output,
   }
   if (terms) terms->total = total.item<double>();
   return total;
+}
+
+}  // namespace
+
+const char* LossTerms::Name(int i) {
+  static const char* kNames[kCount] = {"objects",        "keypoints",   "lanes",
+                                       "corners",        "box_size",    "centre_offset",
+                                       "keypoint_from_centre", "keypoint_offset", "lane_offset",
+                                       "corner_offset"};
+  return kNames[i];
+}
+
+std::string TrainOptions::Check() const {
+  if (data.empty()) return "--data: expected at least one dataset folder";
+  if (out.empty()) return "--out: expected the model file to write";
+  if (iterations < 1 || batch < 1 || threads < 1 || checkpoint_every < 1 || log_every < 1 ||
+      frame_stride < 1 || warmup < 0)
+    return "iterations, batch, threads, intervals and frame stride: expected >= 1";
+  if (!(learning_rate > 0.0 && learning_rate < 1.0)) return "learning rate: expected in (0, 1)";
+  return augment.Check();
 }
 
 Result<TrainSummary> TrainDetector(const TrainOptions& options, std::ostream& progress) {

@@ -4,12 +4,13 @@
 // `semroad train-detector`. Deterministic for a seed and thread count, resumable from the
 // checkpoint it writes beside the model.
 
+#include <array>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "core/common/result.h"
-#include "core/perception/learned/detection_net.h"
+#include "core/perception/learned/model_file.h"
 #include "core/perception/learned/training_sample.h"
 
 namespace semroad::learned {
@@ -47,13 +48,6 @@ struct LossTerms {
   std::array<double, kCount> terms{};
   double total = 0.0;
 };
-
-/// The loss of the network's output for a batch of targets.
-torch::Tensor DetectionLoss(const torch::Tensor& output,
-                            const torch::Tensor& heat_target,
-                            const torch::Tensor& regression_target,
-                            const torch::Tensor& regression_weight,
-                            LossTerms* terms);
 
 struct TrainSummary {
   int frames = 0;
