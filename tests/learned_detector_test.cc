@@ -64,13 +64,21 @@ TEST(LearnedDetectorTest, TheShippedModelDetectsOnAWorldItNeverSaw) {
                                              s.asked_by_distance[2] + s.asked_by_distance[3]),
                 s.median_error_px());
   }
-  // Floors well under what the shipped model measured on these frames (printed above; the full
-  // evaluation is in docs/learned_detector.md), so that a model that stopped working, a broken
-  // decoder or a changed head layout shows; not the targets.
+  // Floors under what the shipped model measured on these frames (poles 69 % precision, 29 %
+  // recall; lane samples 90 % and 73 %, 0.18 px; corners 84 % and 42 %; signs and ground signs
+  // none: docs/learned_detector.md), so that a model that stopped working, a broken decoder or a
+  // changed head layout shows. Not the targets, which this model misses.
   const auto& all = evaluator.overall();
-  EXPECT_GT(all[static_cast<int>(PerceptionGroup::kLaneSamples)].recall(), 0.4);
-  EXPECT_GT(all[static_cast<int>(PerceptionGroup::kLaneSamples)].precision(), 0.7);
-  EXPECT_LT(all[static_cast<int>(PerceptionGroup::kLaneSamples)].median_error_px(), 1.5);
+  const auto& poles = all[static_cast<int>(PerceptionGroup::kPoles)];
+  const auto& lanes = all[static_cast<int>(PerceptionGroup::kLaneSamples)];
+  const auto& corners = all[static_cast<int>(PerceptionGroup::kLaneCorners)];
+  EXPECT_GT(poles.recall(), 0.15);
+  EXPECT_GT(poles.precision(), 0.45);
+  EXPECT_GT(lanes.recall(), 0.55);
+  EXPECT_GT(lanes.precision(), 0.8);
+  EXPECT_LT(lanes.median_error_px(), 0.4);
+  EXPECT_GT(corners.recall(), 0.25);
+  EXPECT_GT(corners.precision(), 0.65);
 }
 
 // A few iterations on a simulated dataset lower the loss, and a run stopped and resumed from its
