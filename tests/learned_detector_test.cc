@@ -1,6 +1,8 @@
 // The learned detector (libtorch): the shipped model on rendered frames, training on a simulated
 // dataset, and the model file's errors. Built only with SEMROAD_WITH_TORCH.
 
+#include "core/perception/learned/learned_detector.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 #include "core/common/file_io.h"
 #include "core/eval/perception_eval.h"
 #include "core/perception/learned/detection_net.h"
-#include "core/perception/learned/learned_detector.h"
 #include "core/perception/learned/trainer.h"
 #include "sim/scenario/frame_maker.h"
 #include "sim/scenario/simulate_job.h"
@@ -164,7 +165,6 @@ TEST(LearnedDetectorTest, AMissingOrCorruptModelIsRefusedByName) {
   ASSERT_FALSE(o.ok());
   EXPECT_NE(o.error().message.find("semroad.format"), std::string::npos) << o.error().message;
 }
-
 
 }  // namespace
 }  // namespace semroad::sim

@@ -81,7 +81,8 @@ void BM_DetectLearnedAndTrack(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const cv::Mat& image = f.images[i++ % f.images.size()];
-    benchmark::DoNotOptimize(tracker.Track(image, detector->Detect(0, image).value(), SE3::Identity()));
+    benchmark::DoNotOptimize(
+        tracker.Track(image, detector->Detect(0, image).value(), SE3::Identity()));
   }
 }
 BENCHMARK(BM_DetectLearnedAndTrack)->Unit(benchmark::kMillisecond);

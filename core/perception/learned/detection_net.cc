@@ -10,9 +10,8 @@ namespace {
 namespace nn = torch::nn;
 
 Stack ConvBnRelu(int in, int out, int stride) {
-  return Stack(
-      nn::Conv2d(nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)),
-      nn::BatchNorm2d(out), nn::ReLU(nn::ReLUOptions().inplace(true)));
+  return Stack(nn::Conv2d(nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)),
+               nn::BatchNorm2d(out), nn::ReLU(nn::ReLUOptions().inplace(true)));
 }
 
 // A depthwise 3x3 then a pointwise 1x1 convolution: most of a 3x3's reach for a ninth of its cost.
@@ -33,10 +32,9 @@ Stack Head(int channels, int outputs, double bias) {
 }
 
 torch::Tensor UpsampleTo(const torch::Tensor& x, const torch::Tensor& like) {
-  return nn::functional::interpolate(
-      x, nn::functional::InterpolateFuncOptions()
-             .size(std::vector<int64_t>{like.size(2), like.size(3)})
-             .mode(torch::kNearest));
+  return nn::functional::interpolate(x, nn::functional::InterpolateFuncOptions()
+                                            .size(std::vector<int64_t>{like.size(2), like.size(3)})
+                                            .mode(torch::kNearest));
 }
 
 }  // namespace
@@ -46,8 +44,8 @@ DetectionNetImpl::DetectionNetImpl(const DetectionNetOptions& options) : options
   int in = options.stem;
   for (int i = 0; i < 4; ++i) {
     const int out = options.stages[i];
-    stages_[i] = register_module("stage" + std::to_string(i),
-                                 Stack(ConvBnRelu(in, out, 2), Separable(out)));
+    stages_[i] =
+        register_module("stage" + std::to_string(i), Stack(ConvBnRelu(in, out, 2), Separable(out)));
     lateral_[i] = register_module("lateral" + std::to_string(i),
                                   nn::Conv2d(nn::Conv2dOptions(out, options.decoder, 1)));
     in = out;
@@ -83,7 +81,8 @@ Status SaveModel(DetectionNet& net, const ModelInfo& info, const std::string& pa
                   torch::tensor({int64_t{o.stem}, int64_t{o.stages[0]}, int64_t{o.stages[1]},
                                  int64_t{o.stages[2]}, int64_t{o.stages[3]}, int64_t{o.decoder},
                                  int64_t{kOutputChannels}}));
-    archive.write("semroad.frame", torch::tensor({int64_t{info.frame_width}, int64_t{info.frame_height}}));
+    archive.write("semroad.frame",
+                  torch::tensor({int64_t{info.frame_width}, int64_t{info.frame_height}}));
     archive.save_to(tmp);
   } catch (const c10::Error& e) {
     return Error{tmp + ": cannot write the model: " + e.what_without_backtrace()};
@@ -121,7 +120,8 @@ Result<std::pair<DetectionNet, ModelInfo>> LoadModel(const std::string& path) {
     for (int c : {info.net.stem, info.net.stages[0], info.net.stages[1], info.net.stages[2],
                   info.net.stages[3], info.net.decoder})
       if (c < 1 || c > 1024)
-        return Error{path + ": semroad.architecture: expected 1 to 1024 channels, got " + std::to_string(c)};
+        return Error{path + ": semroad.architecture: expected 1 to 1024 channels, got " +
+                     std::to_string(c)};
     info.frame_width = frame[0].item<int>();
     info.frame_height = frame[1].item<int>();
     if (info.frame_width < kInputMultiple || info.frame_height < kInputMultiple ||

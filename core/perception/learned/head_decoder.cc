@@ -46,12 +46,8 @@ bool InImage(const Eigen::Vector2d& p, int width, int height) {
 
 // The strongest peak of a keypoint slot within `radius` cells of (cx, cy), if any reaches the
 // threshold.
-std::optional<Eigen::Vector2d> KeypointNear(const HeadMaps& maps,
-                                            int slot,
-                                            double cx,
-                                            double cy,
-                                            double radius,
-                                            double threshold) {
+std::optional<Eigen::Vector2d> KeypointNear(
+    const HeadMaps& maps, int slot, double cx, double cy, double radius, double threshold) {
   const int channel = kKeypointHeat + slot;
   float best = static_cast<float>(threshold);
   std::optional<Eigen::Vector2d> found;
@@ -104,7 +100,8 @@ void DecodeObjects(const HeadMaps& maps,
     if (!InImage(centre, width, height)) continue;
     const double w = kOutputStride * std::exp(maps.Regression(kBoxSize, p.y, p.x));
     const double h = kOutputStride * std::exp(maps.Regression(kBoxSize + 1, p.y, p.x));
-    d.box = {std::max(0.0, centre.x() - 0.5 * (w - 1.0)), std::max(0.0, centre.y() - 0.5 * (h - 1.0)),
+    d.box = {std::max(0.0, centre.x() - 0.5 * (w - 1.0)),
+             std::max(0.0, centre.y() - 0.5 * (h - 1.0)),
              std::min(width - 1.0, centre.x() + 0.5 * (w - 1.0)),
              std::min(height - 1.0, centre.y() + 0.5 * (h - 1.0))};
     if (std::any_of(out->objects.begin(), out->objects.end(), [&](const ObjectDetection& o) {
@@ -114,7 +111,8 @@ void DecodeObjects(const HeadMaps& maps,
     const double extent = std::max(w, h);
     const double radius = options.keypoint_search_cells + 0.1 * extent / kOutputStride;
     for (int slot = 0; slot < KeypointSlotsOf(d.semantic_class); ++slot) {
-      const double ku = centre.x() + extent * maps.Regression(kKeypointFromCentre + 2 * slot, p.y, p.x);
+      const double ku =
+          centre.x() + extent * maps.Regression(kKeypointFromCentre + 2 * slot, p.y, p.x);
       const double kv =
           centre.y() + extent * maps.Regression(kKeypointFromCentre + 2 * slot + 1, p.y, p.x);
       const std::optional<Eigen::Vector2d> k =
@@ -233,8 +231,9 @@ void DecodeCorners(const HeadMaps& maps,
     for (int side = 0; side < 2; ++side) {
       const int c = CornerChannel(near_end, side == 0);
       for (const Peak& p : Peaks(maps, kCornerHeat + c, options.corner_threshold)) {
-        const Eigen::Vector2d px(PixelOf(p.x + maps.Regression(kCornerOffset + 2 * c, p.y, p.x)),
-                                 PixelOf(p.y + maps.Regression(kCornerOffset + 2 * c + 1, p.y, p.x)));
+        const Eigen::Vector2d px(
+            PixelOf(p.x + maps.Regression(kCornerOffset + 2 * c, p.y, p.x)),
+            PixelOf(p.y + maps.Regression(kCornerOffset + 2 * c + 1, p.y, p.x)));
         if (InImage(px, width, height)) corners[side].push_back(px);
       }
     }
@@ -252,16 +251,18 @@ void DecodeCorners(const HeadMaps& maps,
         candidates.push_back({d.norm(), static_cast<int>(a), static_cast<int>(b)});
       }
     }
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
     std::vector<bool> left_used(corners[0].size(), false), right_used(corners[1].size(), false);
     for (const Candidate& c : candidates) {
       if (left_used[c.left] || right_used[c.right]) continue;
       left_used[c.left] = right_used[c.right] = true;
       LaneCornerPair pair;
       const int left_index = near_end ? 0 : 1;
-      pair.corners = {KeypointDetection{left_index, corners[0][c.left], options.corner_sigma_px},
-                      KeypointDetection{1 - left_index, corners[1][c.right], options.corner_sigma_px}};
+      pair.corners = {
+          KeypointDetection{left_index, corners[0][c.left], options.corner_sigma_px},
+          KeypointDetection{1 - left_index, corners[1][c.right], options.corner_sigma_px}};
       pair.lane_id = lane_near(0.5 * (corners[0][c.left] + corners[1][c.right]));
       out->corner_pairs.push_back(pair);
     }

@@ -21,24 +21,24 @@ inline constexpr int kInputMultiple = 32;
 
 // The classes with a centre heatmap: pole objects and ground signs, in channel order.
 inline constexpr std::array<SemanticClass, 9> kObjectClasses = {
-    SemanticClass::kStreetLamp, SemanticClass::kSignPole,      SemanticClass::kTrafficLight,
-    SemanticClass::kArrowStraight, SemanticClass::kArrowLeft,  SemanticClass::kArrowRight,
-    SemanticClass::kDiamond,    SemanticClass::kStopLine,      SemanticClass::kCrosswalk};
+    SemanticClass::kStreetLamp,    SemanticClass::kSignPole,  SemanticClass::kTrafficLight,
+    SemanticClass::kArrowStraight, SemanticClass::kArrowLeft, SemanticClass::kArrowRight,
+    SemanticClass::kDiamond,       SemanticClass::kStopLine,  SemanticClass::kCrosswalk};
 inline constexpr int kObjectChannels = static_cast<int>(kObjectClasses.size());
 // Keypoint slots: a keypoint's index within its class (sim/world/keypoints.h); the most any class
 // has is a sign pole's 3 + 8 (an octagon's outline).
 inline constexpr int kKeypointSlots = 11;
 
 // Heatmap channels.
-inline constexpr int kObjectHeat = 0;                                 // one per kObjectClasses
-inline constexpr int kKeypointHeat = kObjectHeat + kObjectChannels;   // one per slot
-inline constexpr int kLaneHeat = kKeypointHeat + kKeypointSlots;      // see LaneChannel
-inline constexpr int kCornerHeat = kLaneHeat + 4;                     // see CornerChannel
+inline constexpr int kObjectHeat = 0;                                // one per kObjectClasses
+inline constexpr int kKeypointHeat = kObjectHeat + kObjectChannels;  // one per slot
+inline constexpr int kLaneHeat = kKeypointHeat + kKeypointSlots;     // see LaneChannel
+inline constexpr int kCornerHeat = kLaneHeat + 4;                    // see CornerChannel
 inline constexpr int kHeatChannels = kCornerHeat + 4;
 
 // Regression channels (after the heatmaps in the network's output).
-inline constexpr int kBoxSize = 0;           // log(width / stride), log(height / stride)
-inline constexpr int kCentreOffset = 2;      // x, y
+inline constexpr int kBoxSize = 0;             // log(width / stride), log(height / stride)
+inline constexpr int kCentreOffset = 2;        // x, y
 inline constexpr int kKeypointFromCentre = 4;  // per slot x, y: (keypoint - centre) / box extent
 inline constexpr int kKeypointOffset = kKeypointFromCentre + 2 * kKeypointSlots;  // x, y
 inline constexpr int kLaneOffset = kKeypointOffset + 2;  // per lane channel: u where it crosses
@@ -68,13 +68,19 @@ inline int ObjectChannel(SemanticClass c) {
 // How many keypoint slots a class uses (sim/world/keypoints.h).
 inline int KeypointSlotsOf(SemanticClass c) {
   switch (c) {
-    case SemanticClass::kStreetLamp: return 3;
-    case SemanticClass::kSignPole: return 11;
-    case SemanticClass::kTrafficLight: return 7;
-    case SemanticClass::kArrowStraight: return 7;
+    case SemanticClass::kStreetLamp:
+      return 3;
+    case SemanticClass::kSignPole:
+      return 11;
+    case SemanticClass::kTrafficLight:
+      return 7;
+    case SemanticClass::kArrowStraight:
+      return 7;
     case SemanticClass::kArrowLeft:
-    case SemanticClass::kArrowRight: return 9;
-    default: return 4;
+    case SemanticClass::kArrowRight:
+      return 9;
+    default:
+      return 4;
   }
 }
 

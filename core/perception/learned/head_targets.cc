@@ -66,9 +66,8 @@ void EncodeObject(const ObjectLabel& o, const TargetOptions& options, HeadMaps* 
 // A contour is found where it crosses each row of cells: a peak along the row at the crossing,
 // with the crossing's sub-cell offset.
 void EncodeLane(const LaneLabel& lane, const TargetOptions& options, HeadMaps* maps) {
-  const int channel =
-      kLaneHeat + LaneChannel(lane.semantic_class == SemanticClass::kLaneDashed,
-                              lane.left == ContourRecedes(lane));
+  const int channel = kLaneHeat + LaneChannel(lane.semantic_class == SemanticClass::kLaneDashed,
+                                              lane.left == ContourRecedes(lane));
   const double sigma = options.lane_sigma_cells;
   const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
   for (const auto& run : VisibleRuns(lane, options.min_lane_samples, options.max_lane_depth_m)) {
@@ -85,10 +84,10 @@ void EncodeLane(const LaneLabel& lane, const TargetOptions& options, HeadMaps* m
         if (!Inside(*maps, ix, y)) continue;
         for (int xx = std::max(0, ix - r); xx <= std::min(maps->width - 1, ix + r); ++xx) {
           float& h = maps->Heat(channel, y, xx);
-          h = std::max(h, static_cast<float>(std::exp(-(xx - ix) * (xx - ix) / (2 * sigma * sigma))));
+          h = std::max(h,
+                       static_cast<float>(std::exp(-(xx - ix) * (xx - ix) / (2 * sigma * sigma))));
         }
-        maps->SetRegression(kLaneOffset + (channel - kLaneHeat), y, ix,
-                            static_cast<float>(x - ix));
+        maps->SetRegression(kLaneOffset + (channel - kLaneHeat), y, ix, static_cast<float>(x - ix));
       }
     }
   }
@@ -98,11 +97,11 @@ void EncodeCorners(const FrameLabels& labels, const TargetOptions& options, Head
   for (const CornerLabel& a : labels.corners) {
     if (!a.point.visible || a.point.depth_m > options.max_lane_depth_m) continue;
     const int partner = a.corner ^ 1;  // 0-1 and 2-3 share an end
-    const auto b = std::find_if(labels.corners.begin(), labels.corners.end(),
-                                [&](const CornerLabel& c) {
-                                  return c.lane_id == a.lane_id && c.dash == a.dash &&
-                                         c.corner == partner && c.point.visible;
-                                });
+    const auto b =
+        std::find_if(labels.corners.begin(), labels.corners.end(), [&](const CornerLabel& c) {
+          return c.lane_id == a.lane_id && c.dash == a.dash && c.corner == partner &&
+                 c.point.visible;
+        });
     if (b == labels.corners.end()) continue;
     const bool left = a.point.pixel.x() <= b->point.pixel.x();
     const bool near_end = DashCornerIndex(left ? a.corner : b->corner) == 0;

@@ -11,7 +11,7 @@ namespace semroad::learned {
 
 /// Maps of one frame, channel-major (channel, row, column), at the output's resolution.
 struct HeadMaps {
-  int width = 0, height = 0;  // cells
+  int width = 0, height = 0;      // cells
   std::vector<float> heat;        // kHeatChannels maps, in [0, 1]
   std::vector<float> regression;  // kRegressionChannels maps
   // Training only: which regression cells carry a target (1) or none (0).
@@ -19,7 +19,9 @@ struct HeadMaps {
 
   HeadMaps() = default;
   HeadMaps(int width, int height);
-  float& Heat(int c, int y, int x) { return heat[(static_cast<size_t>(c) * height + y) * width + x]; }
+  float& Heat(int c, int y, int x) {
+    return heat[(static_cast<size_t>(c) * height + y) * width + x];
+  }
   float Heat(int c, int y, int x) const {
     return heat[(static_cast<size_t>(c) * height + y) * width + x];
   }

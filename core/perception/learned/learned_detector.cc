@@ -32,8 +32,8 @@ Result<std::unique_ptr<LearnedDetector>> LearnedDetector::Create(const std::stri
   if (std::string e = decode.Check(); !e.empty()) return Error{"decode options: " + e};
   Result<std::pair<DetectionNet, ModelInfo>> model = LoadModel(model_path);
   if (!model.ok()) return model.error();
-  return std::unique_ptr<LearnedDetector>(new LearnedDetector(
-      std::make_unique<Network>(Network{model->first}), model->second, decode));
+  return std::unique_ptr<LearnedDetector>(
+      new LearnedDetector(std::make_unique<Network>(Network{model->first}), model->second, decode));
 }
 
 HeadMaps LearnedDetector::Heads(const cv::Mat& image_bgr) {

@@ -19,13 +19,14 @@ namespace semroad::learned {
 namespace {
 
 // Channel ranges of the loss terms: heatmaps, then regressions.
-constexpr std::array<std::pair<int, int>, 4> kHeatGroups = {
-    std::pair{kObjectHeat, kKeypointHeat}, {kKeypointHeat, kLaneHeat}, {kLaneHeat, kCornerHeat},
-    {kCornerHeat, kHeatChannels}};
+constexpr std::array<std::pair<int, int>, 4> kHeatGroups = {std::pair{kObjectHeat, kKeypointHeat},
+                                                            {kKeypointHeat, kLaneHeat},
+                                                            {kLaneHeat, kCornerHeat},
+                                                            {kCornerHeat, kHeatChannels}};
 constexpr std::array<std::pair<int, int>, 6> kRegressionGroups = {
-    std::pair{kBoxSize, kCentreOffset}, {kCentreOffset, kKeypointFromCentre},
+    std::pair{kBoxSize, kCentreOffset},     {kCentreOffset, kKeypointFromCentre},
     {kKeypointFromCentre, kKeypointOffset}, {kKeypointOffset, kLaneOffset},
-    {kLaneOffset, kCornerOffset}, {kCornerOffset, kRegressionChannels}};
+    {kLaneOffset, kCornerOffset},           {kCornerOffset, kRegressionChannels}};
 
 struct Frame {
   cv::Mat image;
@@ -77,8 +78,11 @@ torch::Tensor ToTensor(const std::vector<float>& v, int channels, int height, in
 struct Batch {
   torch::Tensor input, heat, regression, weight;
 };
-Batch MakeBatch(const std::vector<Frame>& frames, const TrainOptions& options, int iteration,
-                std::vector<int>* order, int* order_epoch) {
+Batch MakeBatch(const std::vector<Frame>& frames,
+                const TrainOptions& options,
+                int iteration,
+                std::vector<int>* order,
+                int* order_epoch) {
   std::vector<torch::Tensor> inputs, heats, regressions, weights;
   const int n = static_cast<int>(frames.size());
   for (int j = 0; j < options.batch; ++j) {
@@ -95,9 +99,10 @@ Batch MakeBatch(const std::vector<Frame>& frames, const TrainOptions& options, i
     Random random(MixSeed(options.seed, static_cast<uint64_t>(k)));
     const TrainingSample s =
         MakeTrainingSample(f.image, f.labels, options.augment, options.targets, random);
-    inputs.push_back(torch::from_blob(s.input.data, {s.input.rows, s.input.cols, 3}, torch::kFloat32)
-                         .permute({2, 0, 1})
-                         .clone());
+    inputs.push_back(
+        torch::from_blob(s.input.data, {s.input.rows, s.input.cols, 3}, torch::kFloat32)
+            .permute({2, 0, 1})
+            .clone());
     const HeadMaps& t = s.targets;
     heats.push_back(ToTensor(t.heat, kHeatChannels, t.height, t.width));
     regressions.push_back(ToTensor(t.regression, kRegressionChannels, t.height, t.width));
@@ -120,8 +125,12 @@ torch::Tensor RunKey(const TrainOptions& o, int frames) {
                         static_cast<int64_t>(o.learning_rate * 1e9), int64_t{o.frame_stride}});
 }
 
-Status SaveCheckpoint(DetectionNet& net, torch::optim::Adam& optimizer, const TrainOptions& o,
-                      int frames, int iteration, const std::string& path) {
+Status SaveCheckpoint(DetectionNet& net,
+                      torch::optim::Adam& optimizer,
+                      const TrainOptions& o,
+                      int frames,
+                      int iteration,
+                      const std::string& path) {
   const std::string tmp = path + ".tmp";
   try {
     torch::serialize::OutputArchive archive, model, adam;
@@ -142,8 +151,12 @@ Status SaveCheckpoint(DetectionNet& net, torch::optim::Adam& optimizer, const Tr
 }
 
 // The iteration to go on from: the checkpoint's, or 0 without one (or with one of another run).
-Result<int> LoadCheckpoint(DetectionNet& net, torch::optim::Adam& optimizer, const TrainOptions& o,
-                           int frames, const std::string& path, std::ostream& progress) {
+Result<int> LoadCheckpoint(DetectionNet& net,
+                           torch::optim::Adam& optimizer,
+                           const TrainOptions& o,
+                           int frames,
+                           const std::string& path,
+                           std::ostream& progress) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return 0;
   try {
@@ -152,7 +165,8 @@ Result<int> LoadCheckpoint(DetectionNet& net, torch::optim::Adam& optimizer, con
     torch::Tensor run, iteration;
     archive.read("run", run);
     if (!torch::equal(run, RunKey(o, frames))) {
-      progress << "train-detector: " << path << " is of another run (options or data); starting over\n";
+      progress << "train-detector: " << path
+               << " is of another run (options or data); starting over\n";
       return 0;
     }
     archive.read("iteration", iteration);
@@ -176,27 +190,33 @@ cv::Mat DrawLossCurves(const std::vector<std::pair<int, LossTerms>>& rows, int i
   if (rows.empty()) return image;
   double lo = 1e9, hi = -1e9;
   for (const auto& [it, t] : rows) {
-    for (double v : t.terms) if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
+    for (double v : t.terms)
+      if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
     hi = std::max(hi, t.total);
   }
   lo = std::pow(10.0, std::floor(std::log10(lo))), hi = std::pow(10.0, std::ceil(std::log10(hi)));
-  const auto X = [&](double it) { return left + (w - left - right) * it / std::max(1, iterations); };
+  const auto X = [&](double it) {
+    return left + (w - left - right) * it / std::max(1, iterations);
+  };
   const auto Y = [&](double v) {
     return top + (h - top - bottom) * (std::log10(hi) - std::log10(std::max(v, lo))) /
                      (std::log10(hi) - std::log10(lo));
   };
   for (double d = lo; d <= hi * 1.001; d *= 10) {
-    cv::line(image, {left, static_cast<int>(Y(d))}, {w - right, static_cast<int>(Y(d))}, {220, 220, 220});
+    cv::line(image, {left, static_cast<int>(Y(d))}, {w - right, static_cast<int>(Y(d))},
+             {220, 220, 220});
     char label[32];
     std::snprintf(label, sizeof(label), "%g", d);
-    cv::putText(image, label, {5, static_cast<int>(Y(d)) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0});
+    cv::putText(image, label, {5, static_cast<int>(Y(d)) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                {0, 0, 0});
   }
   cv::putText(image, "iteration", {w / 2 - 60, h - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0});
   char end[32];
   std::snprintf(end, sizeof(end), "%d", iterations);
-  cv::putText(image, end, {w - right - 40, h - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0});
-  const cv::Scalar colours[] = {{200, 0, 0},   {0, 140, 0},   {0, 0, 220},  {0, 150, 220},
-                                {150, 0, 150}, {120, 120, 0}, {0, 90, 160}, {90, 90, 90},
+  cv::putText(image, end, {w - right - 40, h - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              {0, 0, 0});
+  const cv::Scalar colours[] = {{200, 0, 0},   {0, 140, 0},    {0, 0, 220},  {0, 150, 220},
+                                {150, 0, 150}, {120, 120, 0},  {0, 90, 160}, {90, 90, 90},
                                 {220, 120, 0}, {60, 180, 120}, {0, 0, 0}};
   for (int term = 0; term <= LossTerms::kCount; ++term) {
     std::vector<cv::Point> line;
@@ -240,8 +260,7 @@ torch::Tensor DetectionLoss(const torch::Tensor& output,
   const torch::Tensor logits = output.slice(1, 0, kHeatChannels);
   const torch::Tensor p = torch::sigmoid(logits);
   const torch::Tensor positive = heat_target.ge(0.999).to(torch::kFloat32);
-  const torch::Tensor positive_loss =
-      torch::log_sigmoid(logits) * torch::pow(1 - p, 2) * positive;
+  const torch::Tensor positive_loss = torch::log_sigmoid(logits) * torch::pow(1 - p, 2) * positive;
   const torch::Tensor negative_loss = torch::log_sigmoid(-logits) * torch::pow(p, 2) *
                                       torch::pow(1 - heat_target, 4) * (1 - positive);
   torch::Tensor total = torch::zeros({}, output.options());
@@ -271,9 +290,15 @@ torch::Tensor DetectionLoss(const torch::Tensor& output,
 }  // namespace
 
 const char* LossTerms::Name(int i) {
-  static const char* kNames[kCount] = {"objects",        "keypoints",   "lanes",
-                                       "corners",        "box_size",    "centre_offset",
-                                       "keypoint_from_centre", "keypoint_offset", "lane_offset",
+  static const char* kNames[kCount] = {"objects",
+                                       "keypoints",
+                                       "lanes",
+                                       "corners",
+                                       "box_size",
+                                       "centre_offset",
+                                       "keypoint_from_centre",
+                                       "keypoint_offset",
+                                       "lane_offset",
                                        "corner_offset"};
   return kNames[i];
 }
@@ -327,15 +352,16 @@ Result<TrainSummary> TrainDetector(const TrainOptions& options, std::ostream& pr
   summary.frames = n;
   progress << "train-detector: " << n << " frames, iterations " << start.value() << " to "
            << options.iterations << ", batch " << options.batch << ", " << options.threads
-           << " threads\n" << std::flush;
+           << " threads\n"
+           << std::flush;
   std::vector<int> order;
   int order_epoch = -1;
   LossTerms window;
   int in_window = 0;
   auto window_start = std::chrono::steady_clock::now();
   net->train();
-  const int end = options.stop_at > 0 ? std::min(options.stop_at, options.iterations)
-                                      : options.iterations;
+  const int end =
+      options.stop_at > 0 ? std::min(options.stop_at, options.iterations) : options.iterations;
   for (int it = start.value(); it < end; ++it) {
     const double lr = LearningRate(options, it);
     for (auto& group : optimizer.param_groups())
@@ -361,13 +387,13 @@ Result<TrainSummary> TrainDetector(const TrainOptions& options, std::ostream& pr
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
       char line[512];
-      std::snprintf(line, sizeof(line),
-                    "iteration %d/%d  loss %.4f  (objects %.3f keypoints %.3f lanes %.3f "
-                    "corners %.3f; size %.3f offsets %.3f %.3f %.3f %.3f %.3f)  lr %.2e  %.2f s/it\n",
-                    it + 1, options.iterations, window.total, window.terms[0], window.terms[1],
-                    window.terms[2], window.terms[3], window.terms[4], window.terms[5],
-                    window.terms[6], window.terms[7], window.terms[8], window.terms[9], lr,
-                    seconds / in_window);
+      std::snprintf(
+          line, sizeof(line),
+          "iteration %d/%d  loss %.4f  (objects %.3f keypoints %.3f lanes %.3f "
+          "corners %.3f; size %.3f offsets %.3f %.3f %.3f %.3f %.3f)  lr %.2e  %.2f s/it\n",
+          it + 1, options.iterations, window.total, window.terms[0], window.terms[1],
+          window.terms[2], window.terms[3], window.terms[4], window.terms[5], window.terms[6],
+          window.terms[7], window.terms[8], window.terms[9], lr, seconds / in_window);
       progress << line << std::flush;
       window = LossTerms{};
       in_window = 0;

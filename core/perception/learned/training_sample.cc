@@ -35,7 +35,9 @@ AugmentOptions NoAugmentation() {
   return a;
 }
 
-int PaddedSize(int pixels) { return (pixels + kInputMultiple - 1) / kInputMultiple * kInputMultiple; }
+int PaddedSize(int pixels) {
+  return (pixels + kInputMultiple - 1) / kInputMultiple * kInputMultiple;
+}
 
 FrameLabels TransformLabels(const FrameLabels& labels, double scale, const cv::Point2d& shift) {
   const Eigen::Vector2d centre(0.5 * (labels.width - 1), 0.5 * (labels.height - 1));
@@ -50,12 +52,14 @@ FrameLabels TransformLabels(const FrameLabels& labels, double scale, const cv::P
     // Box edges, not pixel centres, scale.
     const Eigen::Vector2d lo = move(Eigen::Vector2d(o.box[0] - 0.5, o.box[1] - 0.5));
     const Eigen::Vector2d hi = move(Eigen::Vector2d(o.box[2] + 0.5, o.box[3] + 0.5));
-    const double u0 = std::max(0.0, std::round(lo.x() + 0.5)), v0 = std::max(0.0, std::round(lo.y() + 0.5));
+    const double u0 = std::max(0.0, std::round(lo.x() + 0.5)),
+                 v0 = std::max(0.0, std::round(lo.y() + 0.5));
     const double u1 = std::min(labels.width - 1.0, std::round(hi.x() - 0.5));
     const double v1 = std::min(labels.height - 1.0, std::round(hi.y() - 0.5));
     const double area = (hi.x() - lo.x()) * (hi.y() - lo.y());
     const double kept = std::max(0.0, u1 - u0 + 1) * std::max(0.0, v1 - v0 + 1);
-    o.box = {static_cast<int>(u0), static_cast<int>(v0), static_cast<int>(u1), static_cast<int>(v1)};
+    o.box = {static_cast<int>(u0), static_cast<int>(v0), static_cast<int>(u1),
+             static_cast<int>(v1)};
     o.visible_px = area > 0.0 ? static_cast<int>(o.visible_px * scale * scale * kept / area) : 0;
     if (u1 < u0 || v1 < v0) o.visible_px = 0;
     for (KeypointLabel& k : o.keypoints) move_keypoint(k);
@@ -71,8 +75,8 @@ FrameLabels TransformLabels(const FrameLabels& labels, double scale, const cv::P
 cv::Mat NetworkInput(const cv::Mat& image_bgr) {
   cv::Mat input(PaddedSize(image_bgr.rows), PaddedSize(image_bgr.cols), CV_32FC3,
                 cv::Scalar::all(0.0));
-  image_bgr.convertTo(input(cv::Rect(0, 0, image_bgr.cols, image_bgr.rows)), CV_32FC3,
-                      1.0 / 255.0, -0.5);
+  image_bgr.convertTo(input(cv::Rect(0, 0, image_bgr.cols, image_bgr.rows)), CV_32FC3, 1.0 / 255.0,
+                      -0.5);
   return input;
 }
 
@@ -81,7 +85,8 @@ TrainingSample MakeTrainingSample(const cv::Mat& image_bgr,
                                   const AugmentOptions& augment,
                                   const TargetOptions& targets,
                                   Random& random) {
-  const double scale = std::exp(random.Uniform(std::log(augment.min_scale), std::log(augment.max_scale)));
+  const double scale =
+      std::exp(random.Uniform(std::log(augment.min_scale), std::log(augment.max_scale)));
   const cv::Point2d shift(random.Uniform(-augment.max_shift_px, augment.max_shift_px),
                           random.Uniform(-augment.max_shift_px, augment.max_shift_px));
   const double cx = 0.5 * (image_bgr.cols - 1), cy = 0.5 * (image_bgr.rows - 1);
@@ -102,7 +107,8 @@ TrainingSample MakeTrainingSample(const cv::Mat& image_bgr,
                          gain * (1 + random.Uniform(-augment.colour, augment.colour)),
                          gain * (1 + random.Uniform(-augment.colour, augment.colour)));
   cv::multiply(f, gains, f);
-  const double gamma = std::exp(random.Uniform(std::log(augment.min_gamma), std::log(augment.max_gamma)));
+  const double gamma =
+      std::exp(random.Uniform(std::log(augment.min_gamma), std::log(augment.max_gamma)));
   cv::max(f, 0.0, f);
   if (gamma != 1.0) cv::pow(f, gamma, f);
   if (random.Bernoulli(augment.blur_probability)) {

@@ -15,11 +15,11 @@ namespace semroad::learned {
 struct AugmentOptions {
   double min_scale = 0.8, max_scale = 1.25;  // about the frame's centre
   double max_shift_px = 32.0;
-  double brightness = 0.35;                  // gain in [1 - b, 1 + b]
-  double colour = 0.08;                      // per channel gain, beside it
+  double brightness = 0.35;  // gain in [1 - b, 1 + b]
+  double colour = 0.08;      // per channel gain, beside it
   double min_gamma = 0.75, max_gamma = 1.3;
   double blur_probability = 0.3, max_blur_sigma_px = 1.2;
-  double max_noise_dn = 6.0;                 // Gaussian, 8-bit grey values
+  double max_noise_dn = 6.0;  // Gaussian, 8-bit grey values
   std::string Check() const;
 };
 
@@ -30,7 +30,7 @@ AugmentOptions NoAugmentation();
 int PaddedSize(int pixels);
 
 struct TrainingSample {
-  cv::Mat input;  // CV_32FC3, padded, BGR in [-0.5, 0.5] (the network's input)
+  cv::Mat input;       // CV_32FC3, padded, BGR in [-0.5, 0.5] (the network's input)
   FrameLabels labels;  // moved with the image
   HeadMaps targets;
 };
