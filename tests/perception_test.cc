@@ -630,7 +630,8 @@ TEST(LearnedHeadsTest, DecodedTargetsAreTheLabels) {
     const GroupStats& s = evaluator.overall()[g];
     const auto group = static_cast<PerceptionGroup>(g);
     SCOPED_TRACE(PerceptionGroupName(group));
-    const bool lanes = group == PerceptionGroup::kLaneSamples || group == PerceptionGroup::kLaneCorners;
+    const bool lanes =
+        group == PerceptionGroup::kLaneSamples || group == PerceptionGroup::kLaneCorners;
     EXPECT_GT(s.true_positives + s.false_negatives, 10);
     EXPECT_GT(s.precision(), 0.98);
     EXPECT_GT(s.recall(), lanes ? 0.7 : 0.98);

@@ -376,9 +376,9 @@ std::unique_ptr<semroad::Detector> MakeDetector(const DetectorChoice& choice,
 
 #ifdef SEMROAD_WITH_TORCH
 int TrainDetector(int argc, char** argv) {
-  const auto args = ParseArgs(argc, argv, 2,
-                              {"data", "out", "iterations", "batch", "seed", "threads",
-                               "frame-stride", "learning-rate"});
+  const auto args = ParseArgs(
+      argc, argv, 2,
+      {"data", "out", "iterations", "batch", "seed", "threads", "frame-stride", "learning-rate"});
   if (!args || !args->positional.empty() || !args->options.count("data") ||
       !args->options.count("out")) {
     std::cerr << "usage: semroad train-detector --data DIR[,DIR...] --out MODEL.pt "
@@ -417,8 +417,8 @@ int TrainDetector(int argc, char** argv) {
     return 1;
   }
   std::printf("wrote %s (%s.loss.csv, %s.loss.png); loss %.4f -> %.4f over %d iterations\n",
-              options.out.c_str(), options.out.c_str(), options.out.c_str(),
-              summary->first.total, summary->last.total, summary->iterations_run);
+              options.out.c_str(), options.out.c_str(), options.out.c_str(), summary->first.total,
+              summary->last.total, summary->iterations_run);
   return 0;
 }
 #endif
@@ -534,17 +534,15 @@ int MapJob(const std::string& dataset_dir,
 }
 
 int Map(int argc, char** argv) {
-  const auto args =
-      ParseArgs(argc, argv, 2,
-                {"detector", "model", "report", "out", "truth", "threads", "ground-init",
-                 "float-fixes"});
+  const auto args = ParseArgs(
+      argc, argv, 2,
+      {"detector", "model", "report", "out", "truth", "threads", "ground-init", "float-fixes"});
   if (!args || args->positional.size() != 1 || !args->options.count("out")) {
-    std::cerr
-        << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
-           "[--detector image|learned|oracle|oracle-exact] [--model MODEL.pt] "
-           "[--truth WORLD_DIR/ground_truth] [--threads N] "
-           "[--ground-init extrinsics|observations] "
-           "[--float-fixes correlated|independent|ignore]\n";
+    std::cerr << "usage: semroad map DATASET_DIR --out MAP.smap [--report DIR] "
+                 "[--detector image|learned|oracle|oracle-exact] [--model MODEL.pt] "
+                 "[--truth WORLD_DIR/ground_truth] [--threads N] "
+                 "[--ground-init extrinsics|observations] "
+                 "[--float-fixes correlated|independent|ignore]\n";
     return 2;
   }
   semroad::MappingOptions options;
@@ -1072,8 +1070,8 @@ int MapAndLocalize(const semroad::sim::Scenario& scenario,
       entry->drive = drive_names[i];
       runs.push_back([=, &m](std::ostream& log) {
         LocalizeFigures figures;
-        if (int c = LocalizeJob(dataset, m.path, {"image", ""}, semroad::LocalizationRunOptions{}, report,
-                                truth, &figures, detections, &log);
+        if (int c = LocalizeJob(dataset, m.path, {"image", ""}, semroad::LocalizationRunOptions{},
+                                report, truth, &figures, detections, &log);
             c != 0)
           return c;
         entry->run = std::move(figures.run);
