@@ -11,6 +11,10 @@ packages=(
   libgeographiclib-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   libtorch-dev
+  # An optimized BLAS (the highest-priority libblas.so.3 alternative), single-threaded so that
+  # results do not depend on the core count: libtorch's 1x1 convolutions run through it, 9x
+  # faster than the reference BLAS.
+  libopenblas0-serial
   nodejs npm jq
 )
 
