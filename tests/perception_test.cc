@@ -14,6 +14,7 @@
 #include "core/perception/image_detector.h"
 #include "core/perception/lane_detector.h"
 #include "core/perception/learned/head_decoder.h"
+#include "core/perception/learned/head_layout.h"
 #include "core/perception/learned/training_sample.h"
 #include "core/perception/point_features.h"
 #include "core/perception/pole_detector.h"
@@ -636,6 +637,37 @@ TEST(LearnedHeadsTest, DecodedTargetsAreTheLabels) {
     EXPECT_GT(s.precision(), 0.98);
     EXPECT_GT(s.recall(), lanes ? 0.7 : 0.98);
     EXPECT_LT(s.median_error_px(), 0.1);
+  }
+}
+
+// A network's centre peak of a tall pole or a wide crosswalk lands a little off the box's centre:
+// every cell near the centre regresses the whole box, so that an object whose peak moved a cell
+// (here: every object's) is still found with its box. With the box regressed at the centre cell
+// alone, none would be (a box of the default 4 px).
+TEST(LearnedHeadsTest, APeakACellOffTheCentreStillFindsTheBox) {
+  std::vector<double> times;
+  for (double t = 3.0; t < 60.0; t += 8.0) times.push_back(t);
+  PerceptionEvaluator evaluator;
+  ForEachFrame("scenarios/town_loop.yaml", "loc_turns", times,
+               [&](const Scenario&, const RenderedFrame& frame) {
+                 const int w = frame.image.cols, h = frame.image.rows;
+                 learned::HeadMaps maps = learned::EncodeTargets(
+                     frame.labels, learned::PaddedSize(w), learned::PaddedSize(h));
+                 for (int c = learned::kObjectHeat; c < learned::kKeypointHeat; ++c)
+                   for (int y = maps.height - 1; y >= 0; --y)
+                     for (int x = 0; x < maps.width; ++x)
+                       maps.Heat(c, y, x) = y > 0 ? maps.Heat(c, y - 1, x) : 0.0f;
+                 evaluator.Add(frame.labels, learned::DecodeHeads(maps, w, h));
+               });
+  for (PerceptionGroup group :
+       {PerceptionGroup::kPoles, PerceptionGroup::kSigns, PerceptionGroup::kGround}) {
+    const GroupStats& s = evaluator.overall()[static_cast<int>(group)];
+    SCOPED_TRACE(PerceptionGroupName(group));
+    EXPECT_GT(s.true_positives + s.false_negatives, 5);
+    // Not all: an object whose centre is on the last row of cells leaves the maps, and where two
+    // objects' centres are a cell apart the nearer one's regressions win.
+    EXPECT_GT(s.recall(), 0.9);
+    EXPECT_GT(s.precision(), 0.9);
   }
 }
 

@@ -27,7 +27,15 @@ bool Inside(const HeadMaps& maps, int x, int y) {
   return x >= 0 && y >= 0 && x < maps.width && y < maps.height;
 }
 
-void EncodeObject(const ObjectLabel& o, const TargetOptions& options, HeadMaps* maps) {
+// An object's centre is a Gaussian stretched like its box (TTFNet's), so that the centre of a
+// tall pole, which only its far ends define, is a ridge along it rather than a cell. Every cell
+// where that Gaussian reaches `object_regression_min` carries the box's regressions, so that a
+// peak off the centre still finds the box; their weights sum to 1 per object (large objects
+// would otherwise outweigh small ones), and where two objects overlap the nearer centre's wins.
+void EncodeObject(const ObjectLabel& o,
+                  const TargetOptions& options,
+                  HeadMaps* maps,
+                  std::vector<float>* owner) {
   const int channel = ObjectChannel(o.semantic_class);
   if (channel < 0) return;
   const int visible = static_cast<int>(std::count_if(
@@ -39,25 +47,57 @@ void EncodeObject(const ObjectLabel& o, const TargetOptions& options, HeadMaps* 
   const double cx = CellOf(cu), cy = CellOf(cv);
   const int ix = Round(cx), iy = Round(cy);
   if (!Inside(*maps, ix, iy)) return;
-  const double sigma = std::max(options.min_object_sigma_cells,
-                                options.object_sigma_per_extent * std::min(w, h) / kOutputStride);
-  DrawPeak(maps, kObjectHeat + channel, ix, iy, sigma);
-  maps->SetRegression(kBoxSize + 0, iy, ix, static_cast<float>(std::log(w / kOutputStride)));
-  maps->SetRegression(kBoxSize + 1, iy, ix, static_cast<float>(std::log(h / kOutputStride)));
-  maps->SetRegression(kCentreOffset + 0, iy, ix, static_cast<float>(cx - ix));
-  maps->SetRegression(kCentreOffset + 1, iy, ix, static_cast<float>(cy - iy));
+  const double sx = std::max(options.min_object_sigma_cells,
+                             options.object_sigma_per_extent * w / kOutputStride);
+  const double sy = std::max(options.min_object_sigma_cells,
+                             options.object_sigma_per_extent * h / kOutputStride);
+  const int rx = std::max(1, static_cast<int>(std::ceil(3.0 * sx)));
+  const int ry = std::max(1, static_cast<int>(std::ceil(3.0 * sy)));
+  const int x0 = std::max(0, ix - rx), x1 = std::min(maps->width - 1, ix + rx);
+  const int y0 = std::max(0, iy - ry), y1 = std::min(maps->height - 1, iy + ry);
+  const auto gaussian = [&](int x, int y) {
+    const double dx = (x - ix) / sx, dy = (y - iy) / sy;
+    return static_cast<float>(std::exp(-0.5 * (dx * dx + dy * dy)));
+  };
+  double weight_sum = 0.0;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (gaussian(x, y) >= options.object_regression_min) weight_sum += gaussian(x, y);
+
+  std::array<const KeypointLabel*, kKeypointSlots> slots{};
+  for (const KeypointLabel& k : o.keypoints)
+    if (k.visible && k.index >= 0 && k.index < KeypointSlotsOf(o.semantic_class))
+      slots[k.index] = &k;
   const double extent = std::max(w, h);
-  for (const KeypointLabel& k : o.keypoints) {
-    if (!k.visible || k.index < 0 || k.index >= KeypointSlotsOf(o.semantic_class)) continue;
-    const int slot = k.index;
-    maps->SetRegression(kKeypointFromCentre + 2 * slot, iy, ix,
-                        static_cast<float>((k.pixel.x() - cu) / extent));
-    maps->SetRegression(kKeypointFromCentre + 2 * slot + 1, iy, ix,
-                        static_cast<float>((k.pixel.y() - cv) / extent));
-    const double kx = CellOf(k.pixel.x()), ky = CellOf(k.pixel.y());
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const float g = gaussian(x, y);
+      float& heat = maps->Heat(kObjectHeat + channel, y, x);
+      heat = std::max(heat, g);
+      float& own = (*owner)[static_cast<size_t>(y) * maps->width + x];
+      if (g < options.object_regression_min || g <= own) continue;
+      own = g;
+      const auto set = [&](int c, double value, bool known = true) {
+        maps->SetRegression(c, y, x, known ? static_cast<float>(value) : 0.0f,
+                            known ? static_cast<float>(g / weight_sum) : 0.0f);
+      };
+      set(kBoxSize + 0, std::log(w / kOutputStride));
+      set(kBoxSize + 1, std::log(h / kOutputStride));
+      set(kCentreOffset + 0, cx - x);
+      set(kCentreOffset + 1, cy - y);
+      for (int slot = 0; slot < kKeypointSlots; ++slot) {
+        const KeypointLabel* k = slots[slot];
+        set(kKeypointFromCentre + 2 * slot, k ? (k->pixel.x() - cu) / extent : 0.0, k);
+        set(kKeypointFromCentre + 2 * slot + 1, k ? (k->pixel.y() - cv) / extent : 0.0, k);
+      }
+    }
+  }
+  for (const KeypointLabel* k : slots) {
+    if (!k) continue;
+    const double kx = CellOf(k->pixel.x()), ky = CellOf(k->pixel.y());
     const int kix = Round(kx), kiy = Round(ky);
     if (!Inside(*maps, kix, kiy)) continue;
-    DrawPeak(maps, kKeypointHeat + slot, kix, kiy, options.keypoint_sigma_cells);
+    DrawPeak(maps, kKeypointHeat + k->index, kix, kiy, options.keypoint_sigma_cells);
     maps->SetRegression(kKeypointOffset + 0, kiy, kix, static_cast<float>(kx - kix));
     maps->SetRegression(kKeypointOffset + 1, kiy, kix, static_cast<float>(ky - kiy));
   }
@@ -124,10 +164,10 @@ HeadMaps::HeadMaps(int w, int h)
       regression(static_cast<size_t>(kRegressionChannels) * w * h, 0.0f),
       regression_weight(static_cast<size_t>(kRegressionChannels) * w * h, 0.0f) {}
 
-void HeadMaps::SetRegression(int c, int y, int x, float value) {
+void HeadMaps::SetRegression(int c, int y, int x, float value, float weight) {
   const size_t i = (static_cast<size_t>(c) * height + y) * width + x;
   regression[i] = value;
-  regression_weight[i] = 1.0f;
+  regression_weight[i] = weight;
 }
 
 HeadMaps EncodeTargets(const FrameLabels& labels,
@@ -137,7 +177,8 @@ HeadMaps EncodeTargets(const FrameLabels& labels,
   SEMROAD_CHECK(image_width % kInputMultiple == 0 && image_height % kInputMultiple == 0)
       << image_width << "x" << image_height;
   HeadMaps maps(image_width / kOutputStride, image_height / kOutputStride);
-  for (const ObjectLabel& o : labels.objects) EncodeObject(o, options, &maps);
+  std::vector<float> owner(static_cast<size_t>(maps.width) * maps.height, 0.0f);
+  for (const ObjectLabel& o : labels.objects) EncodeObject(o, options, &maps, &owner);
   for (const LaneLabel& l : labels.lanes) EncodeLane(l, options, &maps);
   EncodeCorners(labels, options, &maps);
   return maps;

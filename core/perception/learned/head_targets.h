@@ -32,7 +32,7 @@ struct HeadMaps {
     return regression[(static_cast<size_t>(c) * height + y) * width + x];
   }
   /// Sets a regression target and its weight.
-  void SetRegression(int c, int y, int x, float value);
+  void SetRegression(int c, int y, int x, float value, float weight = 1.0f);
 };
 
 /// What the detector is asked to find, as the evaluation asks it (PerceptionEvalOptions): objects
@@ -49,7 +49,8 @@ struct TargetOptions {
   double keypoint_sigma_cells = 1.0;
   double lane_sigma_cells = 1.0;
   double min_object_sigma_cells = 0.7;
-  double object_sigma_per_extent = 0.12;  // of the box's smaller side, in cells
+  double object_sigma_per_extent = 0.09;  // of the box's width and height, in cells (TTFNet's)
+  double object_regression_min = 0.3;     // of the centre Gaussian, where regressions are set
 };
 
 /// The targets of a frame `image_width` x `image_height` pixels (a multiple of kInputMultiple;
