@@ -65,21 +65,24 @@ TEST(LearnedDetectorTest, TheShippedModelDetectsOnAWorldItNeverSaw) {
                                              s.asked_by_distance[2] + s.asked_by_distance[3]),
                 s.median_error_px());
   }
-  // Floors under what the shipped model measured on these frames (poles 69 % precision, 29 %
-  // recall; lane samples 90 % and 73 %, 0.18 px; corners 84 % and 42 %; signs and ground signs
-  // none: docs/learned_detector.md), so that a model that stopped working, a broken decoder or a
-  // changed head layout shows. Not the targets, which this model misses.
+  // Floors under what the shipped model measured on these frames (poles 89 % precision, 52 %
+  // recall; ground signs 75 % and 33 %, of a handful; lane samples 88 % and 76 %, 0.17 px;
+  // corners 85 % and 49 %; signs 14 % recall: docs/learned_detector.md), so that a model that
+  // stopped working, a broken decoder or a changed head layout shows. Not the targets,
+  // which this model misses.
   const auto& all = evaluator.overall();
   const auto& poles = all[static_cast<int>(PerceptionGroup::kPoles)];
+  const auto& ground = all[static_cast<int>(PerceptionGroup::kGround)];
   const auto& lanes = all[static_cast<int>(PerceptionGroup::kLaneSamples)];
   const auto& corners = all[static_cast<int>(PerceptionGroup::kLaneCorners)];
-  EXPECT_GT(poles.recall(), 0.15);
-  EXPECT_GT(poles.precision(), 0.45);
-  EXPECT_GT(lanes.recall(), 0.55);
+  EXPECT_GT(poles.recall(), 0.35);
+  EXPECT_GT(poles.precision(), 0.7);
+  EXPECT_GT(ground.recall(), 0.15);
+  EXPECT_GT(lanes.recall(), 0.6);
   EXPECT_GT(lanes.precision(), 0.8);
   EXPECT_LT(lanes.median_error_px(), 0.4);
-  EXPECT_GT(corners.recall(), 0.25);
-  EXPECT_GT(corners.precision(), 0.65);
+  EXPECT_GT(corners.recall(), 0.35);
+  EXPECT_GT(corners.precision(), 0.7);
 }
 
 // A few iterations on a simulated dataset lower the loss, and a run stopped and resumed from its

@@ -41,9 +41,12 @@ const Frames& TheFrames() {
   return frames;
 }
 
+// Run once before timing: libtorch's first frame of a size builds its convolutions' kernels
+// (hundreds of milliseconds), which a run of thirty frames would average in.
 std::unique_ptr<learned::LearnedDetector> Learned() {
   auto d = learned::LearnedDetector::Create(learned::DefaultModelPath());
   SEMROAD_CHECK(d.ok()) << d.error().message;
+  (void)d.value()->Heads(TheFrames().images.front());
   return std::move(d.value());
 }
 
@@ -51,9 +54,12 @@ void BM_DetectLearnedNetwork(benchmark::State& state) {
   const Frames& f = TheFrames();
   auto detector = Learned();
   size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(detector->Heads(f.images[i++ % f.images.size()]));
+  for (auto _ : state) {
+    const learned::HeadMaps heads = detector->Heads(f.images[i++ % f.images.size()]);
+    benchmark::DoNotOptimize(heads.heat.data());
+  }
 }
-BENCHMARK(BM_DetectLearnedNetwork)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectLearnedNetwork)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 void BM_DetectLearnedDecode(benchmark::State& state) {
   const Frames& f = TheFrames();
@@ -70,7 +76,7 @@ void BM_DetectLearned(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(detector->Detect(0, f.images[i++ % f.images.size()]));
 }
-BENCHMARK(BM_DetectLearned)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectLearned)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 // Detection and tracking frame after frame (the camera's motion between frames unknown to the
 // tracker: identity), as mapping and localization run them.

@@ -26,6 +26,11 @@ class DetectionNetImpl : public torch::nn::Module {
   /// (N, 3, H, W) BGR in [-0.5, 0.5], H and W multiples of kInputMultiple, to
   /// (N, kOutputChannels, H / 4, W / 4): heatmap logits, then regressions.
   torch::Tensor forward(torch::Tensor x);
+  /// The same as heatmap logits and regressions apart (inference: no concatenation).
+  std::pair<torch::Tensor, torch::Tensor> Heads(torch::Tensor x);
+  /// Inference: the weights in channels-last order, the faster one for libtorch's CPU
+  /// convolutions given an input in it.
+  void UseChannelsLast();
   const DetectionNetOptions& options() const { return options_; }
 
  private:
@@ -44,7 +49,9 @@ Status SaveModel(DetectionNet& net, const ModelInfo& info, const std::string& pa
 /// Errors name the file and what is wrong with it (missing, not a model, another architecture).
 Result<std::pair<DetectionNet, ModelInfo>> LoadModel(const std::string& path);
 
-/// The network's output for a batch, as maps (heat after the sigmoid), one per image.
-std::vector<HeadMaps> ToHeadMaps(const torch::Tensor& output);
+/// The network's heads for a batch (DetectionNetImpl::Heads), as maps (heat after the sigmoid),
+/// one per image.
+std::vector<HeadMaps> ToHeadMaps(const torch::Tensor& heat_logits,
+                                 const torch::Tensor& regressions);
 
 }  // namespace semroad::learned

@@ -11,10 +11,10 @@ namespace semroad::learned {
 // The thresholds: the shipped model's on models/training/validation.yaml, each the lowest whose
 // precision there was 0.6 (objects), 0.75 (corners) and 0.85 (lane samples) or more.
 struct DecodeOptions {
-  double object_threshold = 0.25;      // centre heatmap peak
+  double object_threshold = 0.3;       // centre heatmap peak
   double keypoint_threshold = 0.2;     // a keypoint slot's peak near where the centre puts it
   double keypoint_search_cells = 2.5;  // that far from it (and a tenth of the box beyond)
-  double lane_threshold = 0.4;         // a lane channel's peak along a row
+  double lane_threshold = 0.35;        // a lane channel's peak along a row
   double lane_link_cells = 2.5;        // a contour's next row lies within this of its last one
   double lane_first_link_cells = 8.0;  // ... of its first (its slope still unknown)
   int lane_max_gap_rows = 1;           // rows a contour may skip

@@ -32,8 +32,10 @@ Result<std::unique_ptr<LearnedDetector>> LearnedDetector::Create(const std::stri
   if (std::string e = decode.Check(); !e.empty()) return Error{"decode options: " + e};
   Result<std::pair<DetectionNet, ModelInfo>> model = LoadModel(model_path);
   if (!model.ok()) return model.error();
+  DetectionNet net = model->first;  // a handle: the same module
+  net->UseChannelsLast();
   return std::unique_ptr<LearnedDetector>(
-      new LearnedDetector(std::make_unique<Network>(Network{model->first}), model->second, decode));
+      new LearnedDetector(std::make_unique<Network>(Network{net}), model->second, decode));
 }
 
 HeadMaps LearnedDetector::Heads(const cv::Mat& image_bgr) {
@@ -42,11 +44,13 @@ HeadMaps LearnedDetector::Heads(const cv::Mat& image_bgr) {
   // thread's sums are the same on every run.
   torch::set_num_threads(1);
   c10::InferenceMode inference;
+  // The image's own layout (rows of BGR pixels) is channels-last already.
   const torch::Tensor x =
       torch::from_blob(input.data, {1, input.rows, input.cols, 3}, torch::kFloat32)
           .permute({0, 3, 1, 2})
-          .contiguous();
-  return ToHeadMaps(net_->net->forward(x)).front();
+          .contiguous(torch::MemoryFormat::ChannelsLast);
+  const auto [heat, regression] = net_->net->Heads(x);
+  return ToHeadMaps(heat, regression).front();
 }
 
 Result<FrameDetections> LearnedDetector::Detect(int64_t t_ns, const cv::Mat& image_bgr) {

@@ -12,6 +12,7 @@ struct DetectionNetOptions {
   int stem = 8;
   std::array<int, 4> stages = {16, 32, 64, 96};  // at 1/4, 1/8, 1/16, 1/32
   int decoder = 24;                              // channels of the decoder and heads
+  int context_blocks = 2;                        // dilated blocks at 1/32
 };
 
 /// The architecture, and the frame size the model was trained on.
