@@ -13,10 +13,20 @@ option(SEMROAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(SEMROAD_BUILD_TESTS "Build the tests" ON)
 option(SEMROAD_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(SEMROAD_WITH_TORCH "Build the learned detector (libtorch)" ON)
+option(SEMROAD_FUZZ "Build the readers' libFuzzer binaries (clang; tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(SEMROAD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SEMROAD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEMROAD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Every file is instrumented for coverage; fuzz/CMakeLists.txt links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -76,6 +86,7 @@ add_subdirectory(core)
 add_subdirectory(sensors)
 add_subdirectory(sim)
 add_subdirectory(tools)
+add_subdirectory(fuzz)
 if(SEMROAD_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -499,8 +499,8 @@ std::string PerceptionTableMarkdown(const PerceptionEvaluator& e, const std::str
       for (const GroupStats& g : t) {
         char cell[32];
         const double v = value(g);
-        std::snprintf(cell, sizeof(cell), std::isnan(v) ? " | -" : format, v);
-        out += cell;
+        std::snprintf(cell, sizeof(cell), format, v);
+        out += std::isnan(v) ? " | -" : cell;
       }
       out += " |\n";
     };

@@ -1,0 +1,1 @@
+localization.loc_short.rmse_after_lock_m: {min: abc}
