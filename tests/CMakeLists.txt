@@ -2,10 +2,12 @@
 add_library(semroad_test_support INTERFACE)
 target_include_directories(semroad_test_support INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(semroad_test_support INTERFACE SEMROAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Under the sanitizers the code under test is instrumented and the tests' own files are not: they
-# were a third of the sanitized build's compile time (factors_test.cc alone 211 s against 36 s).
+# Under the sanitizers the tests' own files (a third of the sanitized build's compile time) are
+# checked by AddressSanitizer only, the code under test by both: UBSan's checks cost as much
+# compile time again. Not without ASan: Eigen allocates differently under it (__SANITIZE_ADDRESS__),
+# and a matrix allocated in one file and freed in another must agree.
 if(SEMROAD_SANITIZE)
-  target_compile_options(semroad_test_support INTERFACE -fno-sanitize=all)
+  target_compile_options(semroad_test_support INTERFACE -fno-sanitize=undefined)
 endif()
 
 # End-to-end checks of the CLI: outputs exist, the glTF validator accepts world.glb, bad input is
