@@ -47,10 +47,10 @@ void EncodeObject(const ObjectLabel& o,
   const double cx = CellOf(cu), cy = CellOf(cv);
   const int ix = Round(cx), iy = Round(cy);
   if (!Inside(*maps, ix, iy)) return;
-  const double sx = std::max(options.min_object_sigma_cells,
-                             options.object_sigma_per_extent * w / kOutputStride);
-  const double sy = std::max(options.min_object_sigma_cells,
-                             options.object_sigma_per_extent * h / kOutputStride);
+  const double sx =
+      std::max(options.min_object_sigma_cells, options.object_sigma_per_extent * w / kOutputStride);
+  const double sy =
+      std::max(options.min_object_sigma_cells, options.object_sigma_per_extent * h / kOutputStride);
   const int rx = std::max(1, static_cast<int>(std::ceil(3.0 * sx)));
   const int ry = std::max(1, static_cast<int>(std::ceil(3.0 * sy)));
   const int x0 = std::max(0, ix - rx), x1 = std::min(maps->width - 1, ix + rx);
